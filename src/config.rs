@@ -1,0 +1,203 @@
+//! One typed configuration for the whole pipeline: defaults from the thesis,
+//! overridden by a `params.toml` (`--config`), overridden by command-line flags.
+//!
+//! Each stage owns its parameter struct (in its own module); this file only
+//! gathers them. A `params.toml` names stages as tables:
+//!
+//! ```toml
+//! [voxel]
+//! size = 0.07
+//!
+//! [mat]
+//! thin_to = 0.05
+//! ```
+//!
+//! Unknown keys are rejected, so a typo does not silently run with defaults.
+
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+use crate::doors::DoorParams;
+use crate::mat::MatParams;
+use crate::spaces::SpaceParams;
+use crate::subspace::SubspaceParams;
+use crate::walkable::WalkableParams;
+
+/// A parameter value that cannot be used, with the reason.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("parameter `{param}` = {value}: {reason}")]
+pub struct ParamError {
+    /// Dotted name, e.g. `voxel.size`.
+    pub param: String,
+    /// The offending value as written.
+    pub value: String,
+    /// Why it is rejected and what would be accepted.
+    pub reason: String,
+}
+
+impl ParamError {
+    /// Build a parameter error.
+    pub fn new(param: &str, value: impl std::fmt::Display, reason: &str) -> Self {
+        Self { param: param.to_string(), value: value.to_string(), reason: reason.to_string() }
+    }
+}
+
+/// Reject `v` unless `lo < v <= hi` (and finite).
+pub fn check_range(param: &str, v: f64, lo: f64, hi: f64) -> Result<(), ParamError> {
+    if v.is_finite() && v > lo && v <= hi {
+        Ok(())
+    } else {
+        Err(ParamError::new(param, v, &format!("must be in ({lo}, {hi}]")))
+    }
+}
+
+/// Voxelisation (thesis §2.2.1, §5.2.1).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct VoxelParams {
+    /// Voxel edge in metres. Thesis §5.2.1 (after Staats 2017): 7 cm, small
+    /// enough to resolve stair steps.
+    pub size: f64,
+    /// Noise filter: a voxel with fewer points is not kept (§2.2.1). The thesis
+    /// gives no value; 2 drops isolated range outliers while keeping far, sparse
+    /// walls (a wall 10 m away at 43 k pts/s still puts > 5 points in a 7 cm voxel).
+    pub min_points: u32,
+}
+
+impl Default for VoxelParams {
+    fn default() -> Self {
+        Self { size: 0.07, min_points: 2 }
+    }
+}
+
+impl VoxelParams {
+    /// Cross-field checks.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        check_range("voxel.size", self.size, 0.005, 1.0)?;
+        if self.min_points == 0 {
+            return Err(ParamError::new("voxel.min_points", 0, "must be at least 1"));
+        }
+        Ok(())
+    }
+}
+
+/// Accessibility limits (thesis §4.3.4, §5.2.7).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct AccessParams {
+    /// A door narrower than this is closed to wheelchairs (m). 0.80 m is the
+    /// usual clear-width minimum in building codes.
+    pub min_door_width: f64,
+    /// A door lower than this is closed to wheelchairs (m).
+    pub min_door_height: f64,
+}
+
+impl Default for AccessParams {
+    fn default() -> Self {
+        Self { min_door_width: 0.80, min_door_height: 1.90 }
+    }
+}
+
+impl AccessParams {
+    /// Cross-field checks.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        check_range("access.min_door_width", self.min_door_width, 0.0, 5.0)?;
+        check_range("access.min_door_height", self.min_door_height, 0.0, 10.0)
+    }
+}
+
+/// Every parameter of a run. Stored verbatim in `indoor.dataset.params`.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Config {
+    /// Voxel grid.
+    pub voxel: VoxelParams,
+    /// Normals, shrinking balls, medial sheets, wall-sheet filter.
+    pub mat: MatParams,
+    /// Walkable space and dynamic objects.
+    pub walkable: WalkableParams,
+    /// Doorway detection.
+    pub doors: DoorParams,
+    /// Space polygons.
+    pub spaces: SpaceParams,
+    /// Subspacing and navigation graph.
+    pub subspace: SubspaceParams,
+    /// Accessibility.
+    pub access: AccessParams,
+}
+
+impl Config {
+    /// Read a `params.toml`; missing keys keep their defaults.
+    pub fn from_toml_file(path: &Path) -> Result<Self, ConfigFileError> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| ConfigFileError::Read { path: path.display().to_string(), source: e })?;
+        Self::from_toml_str(&text)
+            .map_err(|e| ConfigFileError::Parse { path: path.display().to_string(), message: e })
+    }
+
+    /// Parse TOML text.
+    pub fn from_toml_str(text: &str) -> Result<Self, String> {
+        toml::from_str(text).map_err(|e| e.to_string())
+    }
+
+    /// All cross-field checks of all stages.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        self.voxel.validate()?;
+        self.access.validate()
+    }
+
+    /// The configuration as JSON, for `indoor.dataset.params`.
+    pub fn to_json(&self) -> serde_json::Value {
+        serde_json::to_value(self).expect("config serialises")
+    }
+}
+
+/// A `params.toml` that cannot be read or parsed.
+#[derive(Debug, thiserror::Error)]
+pub enum ConfigFileError {
+    /// The file cannot be read.
+    #[error("cannot read config file {path}: {source}")]
+    Read {
+        /// The file.
+        path: String,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+    /// The file is not valid TOML for [`Config`].
+    #[error("config file {path}: {message}")]
+    Parse {
+        /// The file.
+        path: String,
+        /// What the TOML parser said (line, column, key).
+        message: String,
+    },
+}
+
+#[cfg(test)]
+mod test {
+    use super::*;
+
+    #[test]
+    fn defaults_are_the_thesis_values_and_valid() {
+        let c = Config::default();
+        assert_eq!(c.voxel.size, 0.07);
+        c.validate().unwrap();
+    }
+
+    #[test]
+    fn toml_overrides_and_rejects_unknown_keys() {
+        let c = Config::from_toml_str("[voxel]\nsize = 0.05\n").unwrap();
+        assert_eq!(c.voxel.size, 0.05);
+        assert_eq!(c.voxel.min_points, VoxelParams::default().min_points);
+        let e = Config::from_toml_str("[voxel]\nsise = 0.05\n").unwrap_err();
+        assert!(e.contains("sise"), "{e}");
+    }
+
+    #[test]
+    fn bad_voxel_size_is_named() {
+        let mut c = Config::default();
+        c.voxel.size = -1.0;
+        let e = c.validate().unwrap_err();
+        assert_eq!(e.param, "voxel.size");
+    }
+}

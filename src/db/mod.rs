@@ -1,0 +1,1 @@
+//! PostGIS access: migrations, binary COPY, EWKB, one reader/writer per table.

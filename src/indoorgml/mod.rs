@@ -1,0 +1,3 @@
+//! IndoorGML 1.0 and GeoJSON export of a [`crate::model::NavModel`].
+//!
+//! (Placeholder.)

@@ -1,0 +1,1 @@
+//! Streaming readers for LAS/LAZ clouds and trajectory text files.

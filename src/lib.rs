@@ -1,0 +1,37 @@
+//! # indoorload
+//!
+//! A hand-held laser scan of a building (LAS/LAZ point cloud plus the
+//! scanner's trajectory) in, an OGC IndoorGML navigation graph out, with every
+//! intermediate layer in PostGIS. The method is Flikweert (2019), *Automatic
+//! extraction of a navigation graph intended for IndoorGML from an indoor point
+//! cloud*, MSc thesis, TU Delft; section numbers in the docs refer to it.
+//!
+//! The pipeline, one module per stage:
+//!
+//! | stage | module | thesis |
+//! |---|---|---|
+//! | read LAS/LAZ + trajectory, voxelise | [`ingest`], [`voxel`] | §2.2.1 |
+//! | normals, shrinking-ball MAT, medial sheets, wall sheets | [`mat`] | §2.4.2, §4.1, §5.2.2 |
+//! | walkable voxels, floor/stair/slope | [`walkable`] | §2.2.2, §5.2.1 |
+//! | doorways above/around the trajectory | [`doors`] | §4.2.2, §5.2.3 |
+//! | clusters, α-shapes, space nodes, connectivity | [`spaces`] | §4.3 |
+//! | 2D medial axis, subspacing, navigation graph | [`subspace`] | §4.4 |
+//! | IndoorGML and GeoJSON | [`indoorgml`] | §2.1 |
+//! | synthetic scans with ground truth | [`simulate`] | §5.1.2 |
+#![warn(missing_docs)]
+
+pub mod config;
+pub mod db;
+pub mod doors;
+pub mod error;
+pub mod grid;
+pub mod indoorgml;
+pub mod ingest;
+pub mod mat;
+pub mod model;
+pub mod pipeline;
+pub mod simulate;
+pub mod spaces;
+pub mod subspace;
+pub mod voxel;
+pub mod walkable;
