@@ -20,16 +20,20 @@
 //! | synthetic scans with ground truth | [`simulate`] | §5.1.2 |
 #![warn(missing_docs)]
 
+pub mod cli;
+pub mod commands;
 pub mod config;
 pub mod db;
 pub mod doors;
 pub mod error;
 pub mod grid;
 pub mod indoorgml;
+pub mod interrupt;
 pub mod ingest;
 pub mod mat;
 pub mod model;
 pub mod pipeline;
+pub mod progress;
 pub mod simulate;
 pub mod spaces;
 pub mod subspace;

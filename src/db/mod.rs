@@ -1,1 +1,234 @@
-//! PostGIS access: migrations, binary COPY, EWKB, one reader/writer per table.
+//! PostGIS access: connection, migrations, binary COPY, EWKB, datasets.
+//!
+//! SQL here is only table plumbing; the method's set-based steps are the
+//! functions in `sql/` (installed by the migrations).
+
+pub mod copy;
+pub mod dataset;
+pub mod ewkb;
+
+use tokio_postgres::{Client, Config, NoTls};
+
+/// The default database (contract: "Database").
+pub const DEFAULT_URL: &str = "postgres://postgres@127.0.0.1:5432/indoorload";
+
+/// A database problem, with the statement or step that failed.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum DbError {
+    /// Cannot reach or log into the server.
+    #[error("cannot connect to the database at {target}: {message}. Is PostgreSQL running? Set --database or DATABASE_URL (default {DEFAULT_URL})")]
+    Connect {
+        /// host:port/dbname.
+        target: String,
+        /// What the client said.
+        message: String,
+    },
+    /// The URL cannot be parsed.
+    #[error("bad database URL {url:?}: {message}")]
+    Url {
+        /// The URL as given.
+        url: String,
+        /// Why.
+        message: String,
+    },
+    /// PostGIS is missing on the server.
+    #[error("PostGIS is not installed on the server ({message}); install it (Debian: apt-get install postgresql-15-postgis-3) or use docker-compose.yml")]
+    NoPostgis {
+        /// What the server said.
+        message: String,
+    },
+    /// Migrations failed.
+    #[error("migrating the schema failed: {message}")]
+    Migrate {
+        /// What refinery said.
+        message: String,
+    },
+    /// A statement failed.
+    #[error("{what}: {}", pg_message(.error))]
+    Query {
+        /// Which step.
+        what: String,
+        /// The server's error.
+        error: tokio_postgres::Error,
+    },
+    /// A dataset name is not usable.
+    #[error("dataset name {name:?} is not a plain identifier (letters, digits, underscore; starting with a letter or underscore; at most 63 characters)")]
+    BadName {
+        /// The name.
+        name: String,
+    },
+    /// No such dataset.
+    #[error("dataset {name:?} not found (see `indoorload datasets list`)")]
+    NotFound {
+        /// The name.
+        name: String,
+    },
+    /// A CRS that cannot be used.
+    #[error("SRID {srid}: {message}")]
+    Crs {
+        /// The SRID.
+        srid: i32,
+        /// Why.
+        message: String,
+    },
+}
+
+/// Tag a tokio-postgres error with the step it happened in.
+pub trait QueryContext<T> {
+    /// Name the step.
+    fn what(self, what: &str) -> Result<T, DbError>;
+}
+
+impl<T> QueryContext<T> for Result<T, tokio_postgres::Error> {
+    fn what(self, what: &str) -> Result<T, DbError> {
+        self.map_err(|e| DbError::Query { what: what.to_string(), error: e })
+    }
+}
+
+/// Render a tokio-postgres error with the server's message, detail and hint.
+pub fn pg_message(e: &tokio_postgres::Error) -> String {
+    match e.as_db_error() {
+        Some(d) => {
+            let mut s = d.message().to_string();
+            if let Some(x) = d.detail() {
+                s += &format!(" ({x})");
+            }
+            s
+        }
+        None => {
+            let mut s = e.to_string();
+            let mut src = std::error::Error::source(e);
+            while let Some(c) = src {
+                s += &format!(": {c}");
+                src = c.source();
+            }
+            s
+        }
+    }
+}
+
+fn target_of(cfg: &Config) -> String {
+    let host = cfg
+        .get_hosts()
+        .first()
+        .map(|h| match h {
+            tokio_postgres::config::Host::Tcp(s) => s.clone(),
+            #[cfg(unix)]
+            tokio_postgres::config::Host::Unix(p) => p.display().to_string(),
+        })
+        .unwrap_or_else(|| "localhost".into());
+    let port = cfg.get_ports().first().copied().unwrap_or(5432);
+    format!("{host}:{port}/{}", cfg.get_dbname().unwrap_or("postgres"))
+}
+
+async fn connect_cfg(cfg: &Config) -> Result<Client, tokio_postgres::Error> {
+    let (client, conn) = cfg.connect(NoTls).await?;
+    tokio::spawn(async move {
+        if let Err(e) = conn.await {
+            tracing::debug!("database connection closed: {e}");
+        }
+    });
+    Ok(client)
+}
+
+/// Connect to `url`; when the database does not exist yet, create it (so any
+/// command works against a fresh server).
+pub async fn connect(url: &str) -> Result<Client, DbError> {
+    let cfg: Config = url.parse().map_err(|e: tokio_postgres::Error| DbError::Url { url: url.into(), message: e.to_string() })?;
+    let mut cfg = cfg;
+    cfg.connect_timeout(std::time::Duration::from_secs(10));
+    cfg.application_name("indoorload");
+    match connect_cfg(&cfg).await {
+        Ok(c) => Ok(c),
+        Err(e) if e.code() == Some(&tokio_postgres::error::SqlState::INVALID_CATALOG_NAME) => {
+            let name = cfg.get_dbname().unwrap_or("indoorload").to_string();
+            let mut admin = cfg.clone();
+            admin.dbname("postgres");
+            let a = connect_cfg(&admin).await.map_err(|e| DbError::Connect { target: target_of(&admin), message: pg_message(&e) })?;
+            let q = format!("CREATE DATABASE \"{}\"", name.replace('"', "\"\""));
+            if let Err(e) = a.batch_execute(&q).await
+                && e.code() != Some(&tokio_postgres::error::SqlState::DUPLICATE_DATABASE)
+            {
+                return Err(DbError::Connect { target: target_of(&cfg), message: format!("database does not exist and cannot be created: {}", pg_message(&e)) });
+            }
+            tracing::info!("created database {name}");
+            connect_cfg(&cfg).await.map_err(|e| DbError::Connect { target: target_of(&cfg), message: pg_message(&e) })
+        }
+        Err(e) => Err(DbError::Connect { target: target_of(&cfg), message: pg_message(&e) }),
+    }
+}
+
+mod embedded {
+    refinery::embed_migrations!("migrations");
+}
+
+/// Advisory-lock namespace of indoorload (first key of two-key locks).
+pub const LOCK_NS: i32 = 0x1d00;
+const LOCK_MIGRATE: i32 = 0;
+
+/// Bring the schema up to date (a no-op when it is). Serialised across
+/// processes with an advisory lock.
+pub async fn migrate(client: &mut Client) -> Result<(), DbError> {
+    let has_postgis = client
+        .query_one("SELECT count(*) FROM pg_available_extensions WHERE name = 'postgis'", &[])
+        .await
+        .what("checking for PostGIS")?
+        .get::<_, i64>(0);
+    if has_postgis == 0 {
+        return Err(DbError::NoPostgis { message: "extension postgis is not available".into() });
+    }
+    client.execute("SELECT pg_advisory_lock($1, $2)", &[&LOCK_NS, &LOCK_MIGRATE]).await.what("locking for migration")?;
+    let r = embedded::migrations::runner().set_abort_divergent(true).run_async(client).await;
+    client.execute("SELECT pg_advisory_unlock($1, $2)", &[&LOCK_NS, &LOCK_MIGRATE]).await.what("unlocking after migration")?;
+    r.map(|_| ()).map_err(|e| DbError::Migrate { message: e.to_string() })
+}
+
+/// Connect, migrate and clean up loads that died midway.
+pub async fn open(url: &str) -> Result<Client, DbError> {
+    let mut c = connect(url).await?;
+    migrate(&mut c).await?;
+    dataset::collect_orphans(&c).await?;
+    Ok(c)
+}
+
+/// A dataset name must be a plain identifier (it names a QGIS schema later and
+/// is never interpolated into SQL).
+pub fn check_name(name: &str) -> Result<(), DbError> {
+    let mut ch = name.chars();
+    let ok = match ch.next() {
+        Some(c) if c.is_ascii_alphabetic() || c == '_' => {
+            name.len() <= 63 && ch.all(|c| c.is_ascii_alphanumeric() || c == '_')
+        }
+        _ => false,
+    };
+    if ok { Ok(()) } else { Err(DbError::BadName { name: name.into() }) }
+}
+
+/// Make a usable default dataset name from a file stem.
+pub fn name_from_stem(stem: &str) -> String {
+    let mut s: String = stem.chars().map(|c| if c.is_ascii_alphanumeric() || c == '_' { c } else { '_' }).collect();
+    if !s.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_') {
+        s.insert(0, '_');
+    }
+    s.truncate(63);
+    s
+}
+
+#[cfg(test)]
+mod test {
+    use super::*;
+
+    #[test]
+    fn names_are_plain_identifiers() {
+        for ok in ["demo", "scan_2019", "_x", "A1"] {
+            check_name(ok).unwrap();
+        }
+        for bad in ["", "1scan", "a b", "x;drop table", "a-b", &"x".repeat(64), "é"] {
+            assert!(check_name(bad).is_err(), "{bad}");
+        }
+        assert_eq!(name_from_stem("my scan-1"), "my_scan_1");
+        assert_eq!(name_from_stem("2019"), "_2019");
+        check_name(&name_from_stem("2019 ü")).unwrap();
+    }
+}

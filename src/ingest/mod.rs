@@ -1,1 +1,449 @@
-//! Streaming readers for LAS/LAZ clouds and trajectory text files.
+//! Streaming ingest: LAS/LAZ points and the trajectory into PostGIS, voxelised
+//! on the way (thesis §2.2.1), invisible until complete (see [`crate::db::dataset`]).
+//!
+//! # Data flow
+//! A blocking worker thread reads the cloud in batches, voxelises each point,
+//! and encodes the `indoor.point` rows as binary COPY; the encoded chunks go to
+//! two database connections in turn (FINDINGS: two connections reach
+//! ~1.3 M logged rows/s, one ~0.9 M). Memory: the batch buffers, a few 1 MiB
+//! chunks in flight, and the voxel map (independent of the number of points).
+
+pub mod las;
+pub mod trajectory;
+
+use bytes::Bytes;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+use tokio::sync::mpsc;
+use tokio_postgres::Client;
+
+use crate::config::Config;
+use crate::db::copy::{CopyBuf, CopyWriter, copy_chunks, copy_sql};
+use crate::db::dataset::{self, NewDataset, RAW};
+use crate::db::{self, DbError, QueryContext};
+use crate::grid::{Grid, VoxelKey};
+use crate::pipeline::RunStats;
+use crate::progress::Progress;
+use crate::voxel::{CentroidAccumulator, TrajectoryVoxel, VoxelAccumulator, VoxelStat, voxelise_trajectory};
+use las::{Batch, CloudInfo, CloudReader, LasError};
+use trajectory::{Sample, TrajectoryError};
+
+/// Points per batch read from the file.
+const BATCH_POINTS: u64 = 1 << 18;
+/// Encoded COPY chunks that may wait per connection.
+const CHUNKS_IN_FLIGHT: usize = 4;
+
+/// What to load.
+#[derive(Debug, Clone)]
+pub struct IngestRequest {
+    /// LAS/LAZ file.
+    pub cloud: PathBuf,
+    /// Trajectory file (optional with `load_only`).
+    pub trajectory: Option<PathBuf>,
+    /// Dataset name.
+    pub dataset: String,
+    /// CRS; default: from the file's CRS VLRs, else a local engineering CRS.
+    pub srid: Option<i32>,
+    /// Load and voxelise only; no extraction.
+    pub load_only: bool,
+    /// Do not require point and trajectory times to overlap.
+    pub ignore_time: bool,
+    /// Every parameter.
+    pub config: Config,
+    /// Voxel size for the thinned copy of the cloud kept in memory for the MAT
+    /// (`None`: keep none).
+    pub thin_to: Option<f64>,
+}
+
+/// An ingest that cannot proceed.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum IngestError {
+    /// The cloud file.
+    #[error(transparent)]
+    Las(#[from] LasError),
+    /// The trajectory file.
+    #[error(transparent)]
+    Trajectory(#[from] TrajectoryError),
+    /// The database.
+    #[error(transparent)]
+    Db(#[from] DbError),
+    /// A run with extraction needs a trajectory.
+    #[error("--trajectory is required unless --load-only is given (doors and walkable space are found from the walk)")]
+    NoTrajectory,
+    /// Point and trajectory times do not overlap.
+    #[error("no time overlap: the points' GPS times span {cloud_min:.3}..{cloud_max:.3} s but the trajectory {traj:?} spans {traj_min:.3}..{traj_max:.3} s; they must share one clock (use --ignore-time to load anyway)")]
+    NoTimeOverlap {
+        /// Earliest point time.
+        cloud_min: f64,
+        /// Latest point time.
+        cloud_max: f64,
+        /// Trajectory file.
+        traj: PathBuf,
+        /// First trajectory time.
+        traj_min: f64,
+        /// Last trajectory time.
+        traj_max: f64,
+    },
+    /// The cloud has no points but extraction was asked for.
+    #[error("{path}: the cloud has no points; nothing to extract (use --load-only to register it anyway)")]
+    EmptyCloud {
+        /// The file.
+        path: PathBuf,
+    },
+    /// The CRS named in the file cannot be used.
+    #[error("{path}: the file's CRS is EPSG:{srid}, which {message}; give --srid to override")]
+    FileCrs {
+        /// The file.
+        path: PathBuf,
+        /// The EPSG code found.
+        srid: i32,
+        /// Why it cannot be used.
+        message: String,
+    },
+    /// The configuration is invalid.
+    #[error(transparent)]
+    Param(#[from] crate::config::ParamError),
+    /// The run was interrupted.
+    #[error("interrupted")]
+    Interrupted,
+}
+
+impl From<tokio_postgres::Error> for IngestError {
+    fn from(e: tokio_postgres::Error) -> Self {
+        IngestError::Db(DbError::Query { what: "loading".into(), error: e })
+    }
+}
+
+/// What a load leaves in memory for the processing stages.
+#[derive(Debug)]
+pub struct Loaded {
+    /// Dataset id (still `loading` until published).
+    pub id: i32,
+    /// Its name.
+    pub name: String,
+    /// CRS.
+    pub srid: i32,
+    /// Grid.
+    pub grid: Grid,
+    /// Header facts.
+    pub info: CloudInfo,
+    /// Points loaded.
+    pub n_points: u64,
+    /// Voxels after the noise filter.
+    pub voxels: Vec<(VoxelKey, VoxelStat)>,
+    /// Trajectory.
+    pub trajectory: Vec<Sample>,
+    /// Trajectory voxels.
+    pub trajectory_voxels: Vec<TrajectoryVoxel>,
+    /// Thinned cloud (local coordinates) when asked for.
+    pub thinned: Vec<[f64; 3]>,
+    /// Point GPS time range, when the cloud has times.
+    pub time_range: Option<(f64, f64)>,
+    /// Stage stats so far.
+    pub stats: RunStats,
+}
+
+struct StreamResult {
+    voxels: VoxelAccumulator,
+    thin: Option<CentroidAccumulator>,
+    n_points: u64,
+    time_range: Option<(f64, f64)>,
+}
+
+/// Read, voxelise and encode on the calling (blocking) thread; chunks go to `txs` in turn.
+fn stream_points(
+    path: PathBuf,
+    grid: Grid,
+    srid: i32,
+    id: i32,
+    thin_to: Option<f64>,
+    txs: Vec<mpsc::Sender<Bytes>>,
+) -> Result<StreamResult, IngestError> {
+    let mut reader = CloudReader::open(&path)?;
+    let n_total = reader.info().n_points;
+    let mut progress = Progress::new("read", Some(n_total), "points");
+    let mut vox = VoxelAccumulator::new(grid);
+    let mut thin = thin_to.map(|s| CentroidAccumulator::new(Grid::new(grid.origin, s)));
+    let mut bufs: Vec<CopyBuf> = txs.iter().map(|_| CopyBuf::new()).collect();
+    let mut batch = Batch::default();
+    let mut tmin = f64::INFINITY;
+    let mut tmax = f64::NEG_INFINITY;
+    let mut n = 0u64;
+    let mut turn = 0usize;
+    let send = |tx: &mpsc::Sender<Bytes>, b: Bytes| tx.blocking_send(b).map_err(|_| IngestError::Interrupted);
+    while reader.next_batch(BATCH_POINTS, &mut batch)? {
+        if crate::interrupt::cancelled() {
+            return Err(IngestError::Interrupted);
+        }
+        let buf = &mut bufs[turn];
+        let times = batch.gps_time.as_deref();
+        for i in 0..batch.len() {
+            let p = [batch.x[i], batch.y[i], batch.z[i]];
+            let t = times.map_or(f64::NAN, |t| t[i]);
+            if t.is_finite() {
+                tmin = tmin.min(t);
+                tmax = tmax.max(t);
+            }
+            vox.add(p, t);
+            if let Some(th) = thin.as_mut() {
+                th.add(p);
+            }
+            buf.row(6);
+            buf.i32(id);
+            buf.i64((batch.first + i as u64) as i64);
+            buf.point_z(srid, p);
+            if t.is_finite() { buf.f64(t) } else { buf.null() }
+            buf.i32(i32::from(batch.intensity[i]));
+            buf.i16(i16::from(batch.classification[i]));
+        }
+        if let Some(chunk) = buf.take_full() {
+            send(&txs[turn], chunk)?;
+        }
+        turn = (turn + 1) % txs.len();
+        n += batch.len() as u64;
+        progress.inc(batch.len() as u64);
+    }
+    for (b, tx) in bufs.iter_mut().zip(&txs) {
+        send(tx, b.take_last())?;
+    }
+    progress.finish();
+    Ok(StreamResult { voxels: vox, thin, n_points: n, time_range: (tmin <= tmax).then_some((tmin, tmax)) })
+}
+
+async fn copy_trajectory(c: &Client, id: i32, srid: i32, samples: &[Sample], tvox: &[TrajectoryVoxel], grid: &Grid) -> Result<(), tokio_postgres::Error> {
+    let mut w = CopyWriter::start(c, &dataset::partition("trajectory", id), &["dataset_id", "seq", "t", "geom"]).await?;
+    for (seq, s) in samples.iter().enumerate() {
+        w.row(4);
+        w.i32(id);
+        w.i32(seq as i32);
+        w.f64(s.t);
+        w.point_z(srid, s.p);
+        w.maybe_flush().await?;
+    }
+    w.finish().await?;
+    let cols = ["dataset_id", "i", "j", "k", "t_min", "t_max", "seq_min", "seq_max", "n_samples", "geom"];
+    let mut w = CopyWriter::start(c, &dataset::partition("trajectory_voxel", id), &cols).await?;
+    for v in tvox {
+        w.row(10);
+        w.i32(id);
+        w.i32(v.key.0);
+        w.i32(v.key.1);
+        w.i32(v.key.2);
+        w.f64(v.t_min);
+        w.f64(v.t_max);
+        w.i32(v.seq_min as i32);
+        w.i32(v.seq_max as i32);
+        w.i32(v.n_samples as i32);
+        w.point_z(srid, grid.center(v.key));
+        w.maybe_flush().await?;
+    }
+    w.finish().await?;
+    Ok(())
+}
+
+async fn copy_voxels(c: &Client, id: i32, srid: i32, grid: &Grid, voxels: &[(VoxelKey, VoxelStat)]) -> Result<(), tokio_postgres::Error> {
+    let cols = ["dataset_id", "i", "j", "k", "n_points", "t_first", "t_last", "geom"];
+    let mut w = CopyWriter::start(c, &dataset::partition("voxel", id), &cols).await?;
+    for (k, s) in voxels {
+        w.row(8);
+        w.i32(id);
+        w.i32(k.0);
+        w.i32(k.1);
+        w.i32(k.2);
+        w.i32(s.n_points as i32);
+        w.opt_f64(s.t_first.is_finite().then_some(s.t_first));
+        w.opt_f64(s.t_last.is_finite().then_some(s.t_last));
+        w.point_z(srid, grid.center(*k));
+        w.maybe_flush().await?;
+    }
+    w.finish().await?;
+    Ok(())
+}
+
+/// Check inputs that need no database, before anything is written.
+pub fn read_inputs(req: &IngestRequest) -> Result<(CloudInfo, Vec<Sample>), IngestError> {
+    req.config.validate()?;
+    if req.trajectory.is_none() && !req.load_only {
+        return Err(IngestError::NoTrajectory);
+    }
+    let reader = CloudReader::open(&req.cloud)?;
+    for w in &reader.info().warnings {
+        tracing::warn!("{}: {w}", req.cloud.display());
+    }
+    if reader.info().n_points == 0 && !req.load_only {
+        return Err(IngestError::EmptyCloud { path: req.cloud.clone() });
+    }
+    let traj = match &req.trajectory {
+        Some(p) => trajectory::read_path(p)?,
+        None => Vec::new(),
+    };
+    Ok((reader.info().clone(), traj))
+}
+
+fn check_time_overlap(req: &IngestRequest, range: Option<(f64, f64)>, traj: &[Sample]) -> Result<(), IngestError> {
+    let (Some((a, b)), Some(first), Some(last)) = (range, traj.first(), traj.last()) else {
+        if range.is_none() && !traj.is_empty() {
+            tracing::warn!("{}: the points have no GPS time; the dynamic-object filter is off", req.cloud.display());
+        }
+        return Ok(());
+    };
+    if req.ignore_time || (a <= last.t && b >= first.t) {
+        return Ok(());
+    }
+    Err(IngestError::NoTimeOverlap {
+        cloud_min: a,
+        cloud_max: b,
+        traj: req.trajectory.clone().unwrap_or_default(),
+        traj_min: first.t,
+        traj_max: last.t,
+    })
+}
+
+/// Stream the cloud and trajectory into new (unpublished) partitions of a new
+/// dataset. On error the partial load is removed before returning.
+pub async fn load(url: &str, client: &Client, req: &IngestRequest) -> Result<Loaded, IngestError> {
+    db::check_name(&req.dataset)?;
+    let (info, traj) = read_inputs(req)?;
+    let srid = req.srid.or(info.epsg).unwrap_or(dataset::LOCAL_SRID);
+    if let Err(e) = dataset::ensure_srid(client, srid).await {
+        return Err(match (e, req.srid) {
+            (DbError::Crs { srid, message }, None) => IngestError::FileCrs { path: req.cloud.clone(), srid, message },
+            (e, _) => e.into(),
+        });
+    }
+    let min = if info.n_points == 0 { [0.0; 3] } else { info.min };
+    let grid = Grid::snapped(min, req.config.voxel.size);
+    let nd = NewDataset {
+        name: req.dataset.clone(),
+        srid,
+        grid,
+        params: req.config.to_json(),
+        source_cloud: Some(req.cloud.display().to_string()),
+        source_trajectory: req.trajectory.as_ref().map(|p| p.display().to_string()),
+    };
+    let id = dataset::begin(client, &nd).await?;
+    crate::interrupt::set_loading(id);
+    match load_into(url, client, req, id, srid, grid, info, traj).await {
+        Ok(l) => Ok(l),
+        Err(e) => {
+            dataset::abort(client, id).await;
+            crate::interrupt::set_loading(0);
+            Err(e)
+        }
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+async fn load_into(
+    url: &str,
+    client: &Client,
+    req: &IngestRequest,
+    id: i32,
+    srid: i32,
+    grid: Grid,
+    info: CloudInfo,
+    traj: Vec<Sample>,
+) -> Result<Loaded, IngestError> {
+    let mut stats = RunStats::default();
+    dataset::create_partitions(client, id, RAW).await?;
+    let t0 = Instant::now();
+    let sql = copy_sql(&dataset::partition("point", id), &["dataset_id", "id", "geom", "gps_time", "intensity", "classification"]);
+    let mut txs = Vec::new();
+    let mut tasks = Vec::new();
+    for _ in 0..2 {
+        let c = db::connect(url).await?;
+        let (tx, rx) = mpsc::channel::<Bytes>(CHUNKS_IN_FLIGHT);
+        let sql = sql.clone();
+        txs.push(tx);
+        tasks.push(tokio::spawn(async move {
+            let r = copy_chunks(&c, &sql, rx).await;
+            (c, r)
+        }));
+    }
+    let thin_to = req.thin_to;
+    let path = req.cloud.clone();
+    let worker = tokio::task::spawn_blocking(move || stream_points(path, grid, srid, id, thin_to, txs));
+    let streamed = worker.await.map_err(|e| IngestError::Las(LasError::Decode {
+        path: req.cloud.clone(),
+        first: 0,
+        last: 0,
+        message: format!("reader thread failed: {e}"),
+    }));
+    let mut conns = Vec::new();
+    let mut copy_err = None;
+    for t in tasks {
+        let (c, r) = t.await.map_err(|_| IngestError::Interrupted)?;
+        if let Err(e) = r {
+            copy_err.get_or_insert(e);
+        }
+        conns.push(c);
+    }
+    // A worker that could not send was stopped by a failed COPY: report the COPY's error then.
+    let streamed = match (streamed?, copy_err) {
+        (Ok(r), None) => r,
+        (Err(IngestError::Interrupted), Some(e)) | (Ok(_), Some(e)) => {
+            return Err(DbError::Query { what: "COPY into indoor.point".into(), error: e }.into());
+        }
+        (Err(e), _) => return Err(e),
+    };
+    check_time_overlap(req, streamed.time_range, &traj)?;
+    let n_points = streamed.n_points;
+    let read_s = t0.elapsed().as_secs_f64();
+    stats.record("ingest", read_s, n_points, n_points);
+
+    let t1 = Instant::now();
+    let voxels = streamed.voxels.finish(req.config.voxel.min_points);
+    let tvox = voxelise_trajectory(&grid, &traj);
+    let (a, b) = (&conns[0], &conns[1]);
+    let (r1, r2) = tokio::join!(copy_voxels(a, id, srid, &grid, &voxels), copy_trajectory(b, id, srid, &traj, &tvox, &grid));
+    r1.what("COPY into indoor.voxel")?;
+    r2.what("COPY into indoor.trajectory")?;
+    stats.record("voxels", t1.elapsed().as_secs_f64(), n_points, voxels.len() as u64);
+
+    let t2 = Instant::now();
+    let (r1, r2) = tokio::join!(
+        dataset::index_partitions(a, id, &["point"]),
+        dataset::index_partitions(b, id, &["voxel", "trajectory", "trajectory_voxel"])
+    );
+    r1?;
+    r2?;
+    stats.record("index", t2.elapsed().as_secs_f64(), n_points + voxels.len() as u64, 0);
+    client
+        .execute(
+            "UPDATE indoor.dataset SET n_points = $2, n_voxels = $3, n_trajectory = $4 WHERE id = $1",
+            &[&id, &(n_points as i64), &(voxels.len() as i64), &(traj.len() as i64)],
+        )
+        .await
+        .what("recording counts")?;
+    let thinned = streamed.thin.map(|t| t.finish_local()).unwrap_or_default();
+    Ok(Loaded {
+        id,
+        name: req.dataset.clone(),
+        srid,
+        grid,
+        info,
+        n_points,
+        voxels,
+        trajectory: traj,
+        trajectory_voxels: tvox,
+        thinned,
+        time_range: streamed.time_range,
+        stats,
+    })
+}
+
+/// Publish a load as-is (`--load-only`): status `loaded`.
+pub async fn publish_loaded(client: &mut Client, l: &Loaded) -> Result<(), IngestError> {
+    let tx = client.transaction().await.what("begin")?;
+    dataset::publish(&tx, l.id, &l.name, "loaded", RAW).await?;
+    tx.execute("UPDATE indoor.dataset SET stats = $2 WHERE id = $1", &[&l.id, &l.stats.to_json()]).await.what("recording stats")?;
+    tx.commit().await.what("commit")?;
+    crate::interrupt::set_loading(0);
+    Ok(())
+}
+
+/// The default dataset name of a cloud file: its stem, made an identifier.
+pub fn default_name(cloud: &Path) -> String {
+    db::name_from_stem(&cloud.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "scan".into()))
+}

@@ -1,0 +1,285 @@
+//! Trajectory text files: GeoSLAM Hub (`%time x y z q0 q1 q2 q3 …`), GeoSLAM
+//! Connect (`//world_time, x, y, z, …`), TUM (headerless `t x y z qx qy qz qw`),
+//! NavVis (`#nsecs, x, y, z, …`, nanoseconds), plain CSV with a header, and
+//! headerless files (first four columns = time, x, y, z). Contract: "Input
+//! formats".
+//!
+//! # Algorithm
+//! Lines are split on commas and/or whitespace. Leading lines that start with
+//! `#`, `%` or `//`, or that hold a non-numeric token, are header candidates; the
+//! last candidate that names a time column and `x`, `y`, `z` (case-insensitive)
+//! gives the column positions. Rows may hold more columns than the header names:
+//! columns are matched by name and the rest ignored. Without such a header the
+//! first four columns are time, x, y, z.
+
+use std::io::BufRead;
+use std::path::Path;
+
+/// One trajectory sample: time (seconds, same clock as the points' GPS time) and position.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    /// Time in seconds.
+    pub t: f64,
+    /// Scanner position (world coordinates).
+    pub p: [f64; 3],
+}
+
+/// A trajectory file that cannot be used.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum TrajectoryError {
+    /// The file cannot be opened or read.
+    #[error("trajectory {path}: cannot read: {source}")]
+    Io {
+        /// The file.
+        path: String,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+    /// A cell is not a number.
+    #[error("trajectory {path}:{line}: column {column} ({name}) is not a number: {value:?}")]
+    NotANumber {
+        /// The file.
+        path: String,
+        /// 1-based line number.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// Column name.
+        name: &'static str,
+        /// The cell.
+        value: String,
+    },
+    /// A row has fewer cells than the columns needed.
+    #[error("trajectory {path}:{line}: row has {found} columns, column {needed} ({name}) is missing")]
+    ShortRow {
+        /// The file.
+        path: String,
+        /// 1-based line number.
+        line: usize,
+        /// Cells found.
+        found: usize,
+        /// 1-based column needed.
+        needed: usize,
+        /// Its name.
+        name: &'static str,
+    },
+    /// A coordinate or time is NaN or infinite.
+    #[error("trajectory {path}:{line}: {name} is not finite ({value})")]
+    NotFinite {
+        /// The file.
+        path: String,
+        /// 1-based line number.
+        line: usize,
+        /// Column name.
+        name: &'static str,
+        /// The value.
+        value: f64,
+    },
+    /// Time goes backwards.
+    #[error("trajectory {path}:{line}: time {t} is earlier than the previous sample's {prev}: the trajectory must be sorted by time")]
+    Unsorted {
+        /// The file.
+        path: String,
+        /// 1-based line number.
+        line: usize,
+        /// This sample's time.
+        t: f64,
+        /// The previous sample's time.
+        prev: f64,
+    },
+    /// Fewer than two samples.
+    #[error("trajectory {path}: has {n} sample(s); at least 2 are needed")]
+    TooFew {
+        /// The file.
+        path: String,
+        /// Samples found.
+        n: usize,
+    },
+}
+
+/// Column positions (0-based) and the time unit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Columns {
+    t: usize,
+    x: usize,
+    y: usize,
+    z: usize,
+    /// Multiply time by this to get seconds (1e-9 for NavVis `nsecs`).
+    t_scale: f64,
+}
+
+const HEADERLESS: Columns = Columns { t: 0, x: 1, y: 2, z: 3, t_scale: 1.0 };
+
+fn split(line: &str) -> impl Iterator<Item = &str> {
+    line.split(|c: char| c == ',' || c == ';' || c.is_whitespace()).filter(|s| !s.is_empty())
+}
+
+fn strip_comment(line: &str) -> (&str, bool) {
+    let t = line.trim_start();
+    for p in ["//", "#", "%"] {
+        if let Some(rest) = t.strip_prefix(p) {
+            return (rest, true);
+        }
+    }
+    (t, false)
+}
+
+/// Recognise a header line; `None` when it does not name time, x, y and z.
+fn parse_header(line: &str) -> Option<Columns> {
+    let (body, _) = strip_comment(line);
+    let names: Vec<String> = split(body)
+        .map(|s| s.trim_matches(|c| c == '%' || c == '#' || c == '"' || c == '/').to_ascii_lowercase())
+        .collect();
+    let find = |cands: &[&str]| names.iter().position(|n| cands.contains(&n.as_str()));
+    let (t, t_scale) = if let Some(i) = find(&["time", "t", "gpstime", "gps_time", "timestamp", "world_time", "sec", "secs", "seconds"]) {
+        (i, 1.0)
+    } else if let Some(i) = find(&["nsecs", "nsec", "ns", "timestamp_ns", "time_ns"]) {
+        (i, 1e-9)
+    } else {
+        return None;
+    };
+    let x = find(&["x", "tx", "pos_x", "px"])?;
+    let y = find(&["y", "ty", "pos_y", "py"])?;
+    let z = find(&["z", "tz", "pos_z", "pz"])?;
+    Some(Columns { t, x, y, z, t_scale })
+}
+
+fn is_numeric_row(line: &str) -> bool {
+    let mut any = false;
+    for tok in split(line) {
+        if tok.parse::<f64>().is_err() {
+            return false;
+        }
+        any = true;
+    }
+    any
+}
+
+/// Read a whole trajectory file (trajectories are small: 100 Hz × 1 h = 360 k rows).
+pub fn read_path(path: &Path) -> Result<Vec<Sample>, TrajectoryError> {
+    let name = path.display().to_string();
+    let f = std::fs::File::open(path).map_err(|e| TrajectoryError::Io { path: name.clone(), source: e })?;
+    read(std::io::BufReader::new(f), &name)
+}
+
+/// Read a trajectory from any reader; `name` is used in error messages.
+pub fn read(input: impl BufRead, name: &str) -> Result<Vec<Sample>, TrajectoryError> {
+    let mut cols: Option<Columns> = None;
+    let mut in_preamble = true;
+    let mut out: Vec<Sample> = Vec::new();
+    for (ln, line) in input.lines().enumerate() {
+        let line = line.map_err(|e| TrajectoryError::Io { path: name.to_string(), source: e })?;
+        let lineno = ln + 1;
+        let trimmed = line.trim();
+        if trimmed.is_empty() {
+            continue;
+        }
+        let (body, commented) = strip_comment(trimmed);
+        if in_preamble && (commented || !is_numeric_row(body)) {
+            if let Some(c) = parse_header(trimmed) {
+                cols = Some(c);
+            } else if !commented && out.is_empty() && cols.is_none() {
+                // A first line that is neither numbers nor a usable header.
+                let bad = split(body).next().unwrap_or("").to_string();
+                return Err(TrajectoryError::NotANumber { path: name.into(), line: lineno, column: 1, name: "time", value: bad });
+            }
+            continue;
+        }
+        if commented {
+            continue; // comment lines between rows
+        }
+        in_preamble = false;
+        let c = cols.unwrap_or(HEADERLESS);
+        let cells: Vec<&str> = split(body).collect();
+        let get = |idx: usize, cname: &'static str| -> Result<f64, TrajectoryError> {
+            let cell = cells.get(idx).ok_or(TrajectoryError::ShortRow {
+                path: name.into(),
+                line: lineno,
+                found: cells.len(),
+                needed: idx + 1,
+                name: cname,
+            })?;
+            let v: f64 = cell.parse().map_err(|_| TrajectoryError::NotANumber {
+                path: name.into(),
+                line: lineno,
+                column: idx + 1,
+                name: cname,
+                value: cell.to_string(),
+            })?;
+            if !v.is_finite() {
+                return Err(TrajectoryError::NotFinite { path: name.into(), line: lineno, name: cname, value: v });
+            }
+            Ok(v)
+        };
+        let t = get(c.t, "time")? * c.t_scale;
+        let p = [get(c.x, "x")?, get(c.y, "y")?, get(c.z, "z")?];
+        if let Some(prev) = out.last()
+            && t < prev.t
+        {
+            return Err(TrajectoryError::Unsorted { path: name.into(), line: lineno, t, prev: prev.t });
+        }
+        out.push(Sample { t, p });
+    }
+    if out.len() < 2 {
+        return Err(TrajectoryError::TooFew { path: name.into(), n: out.len() });
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod test {
+    use super::*;
+
+    fn parse(s: &str) -> Result<Vec<Sample>, TrajectoryError> {
+        read(s.as_bytes(), "t.txt")
+    }
+
+    #[test]
+    fn geoslam_hub_header() {
+        let s = parse("%time x y z q0 q1 q2 q3\n10.0 1 2 3 1 0 0 0\n10.01 1.1 2 3 1 0 0 0\n").unwrap();
+        assert_eq!(s.len(), 2);
+        assert_eq!(s[1].p, [1.1, 2.0, 3.0]);
+        assert_eq!(s[1].t, 10.01);
+    }
+
+    #[test]
+    fn geoslam_connect_comma_header_reordered_columns() {
+        let s = parse("//world_time, x, y, z, q0, q1, q2, q3\n5, 1, 2, 3, 1, 0, 0, 0\n6, 4, 5, 6, 1, 0, 0, 0\n").unwrap();
+        assert_eq!(s[1].p, [4.0, 5.0, 6.0]);
+        let s = parse("x,y,z,time\n1,2,3,100\n4,5,6,101\n").unwrap();
+        assert_eq!(s[0].t, 100.0);
+        assert_eq!(s[0].p, [1.0, 2.0, 3.0]);
+    }
+
+    #[test]
+    fn navvis_nanoseconds_are_converted() {
+        let s = parse("#nsecs, x, y, z, ori_w\n1500000000000000000, 1, 2, 3, 1\n1500000000500000000, 1, 2, 3, 1\n").unwrap();
+        assert!((s[1].t - s[0].t - 0.5).abs() < 1e-3);
+        assert!((s[0].t - 1.5e9).abs() < 1.0);
+    }
+
+    #[test]
+    fn tum_headerless_and_header_with_fewer_columns_than_rows() {
+        let s = parse("1.0 0 0 0 0 0 0 1\n2.0 1 1 1 0 0 0 1\n").unwrap();
+        assert_eq!(s[1].p, [1.0, 1.0, 1.0]);
+        let s = parse("time x y z\n1 0 0 0 9 9 9\n2 1 0 0 9 9 9\n").unwrap();
+        assert_eq!(s[1].p, [1.0, 0.0, 0.0]);
+    }
+
+    #[test]
+    fn bad_input_names_line_and_column() {
+        let e = parse("time x y z\n1 0 0 0\n2 0 abc 0\n").unwrap_err().to_string();
+        assert!(e.contains("t.txt:3") && e.contains("abc") && e.contains("(y)"), "{e}");
+        let e = parse("time x y z\n2 0 0 0\n1 0 0 0\n").unwrap_err().to_string();
+        assert!(e.contains("t.txt:3") && e.contains("sorted"), "{e}");
+        let e = parse("time x y z\n1 0 0 0\n").unwrap_err().to_string();
+        assert!(e.contains("1 sample"), "{e}");
+        let e = parse("").unwrap_err().to_string();
+        assert!(e.contains("0 sample"), "{e}");
+        let e = parse("1 0 0 0\n2 0 NaN 0\n").unwrap_err().to_string();
+        assert!(e.contains("not finite"), "{e}");
+        let e = parse("1 0 0\n").unwrap_err().to_string();
+        assert!(e.contains("missing"), "{e}");
+    }
+}

@@ -1,0 +1,146 @@
+//! Shared test helpers: a scratch PostGIS database per test, the binary, synthetic LAS files.
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// Server URL without a database: `INDOORLOAD_TEST_PG` or the machine default.
+pub fn server() -> String {
+    std::env::var("INDOORLOAD_TEST_PG").unwrap_or_else(|_| "postgres://postgres@127.0.0.1:5432".into())
+}
+
+static N: AtomicUsize = AtomicUsize::new(0);
+
+/// A fresh database, dropped when the guard goes out of scope.
+pub struct ScratchDb {
+    pub name: String,
+    pub url: String,
+}
+
+fn admin(sql: &str) {
+    let out = Command::new("psql")
+        .args([&format!("{}/postgres", server()), "-qAt", "-v", "ON_ERROR_STOP=1", "-c", sql])
+        .output()
+        .expect("psql runs");
+    assert!(out.status.success(), "psql {sql}: {}", String::from_utf8_lossy(&out.stderr));
+}
+
+impl ScratchDb {
+    /// Create `il_t_<test>_<pid>_<n>` (migrated lazily by the first command that uses it).
+    pub fn new(tag: &str) -> Self {
+        let n = N.fetch_add(1, Ordering::SeqCst);
+        let name = format!("il_t_{tag}_{}_{n}", std::process::id());
+        admin(&format!("DROP DATABASE IF EXISTS {name}"));
+        admin(&format!("CREATE DATABASE {name}"));
+        let url = format!("{}/{name}", server());
+        Self { name, url }
+    }
+
+    /// Run SQL, return rows as `|`-separated text lines.
+    pub fn query(&self, sql: &str) -> Vec<String> {
+        let out = Command::new("psql").args([&self.url, "-qAt", "-v", "ON_ERROR_STOP=1", "-c", sql]).output().expect("psql runs");
+        assert!(out.status.success(), "psql {sql}: {}", String::from_utf8_lossy(&out.stderr));
+        String::from_utf8_lossy(&out.stdout).lines().map(|s| s.to_string()).collect()
+    }
+
+    /// One value.
+    pub fn scalar(&self, sql: &str) -> String {
+        self.query(sql).into_iter().next().unwrap_or_default()
+    }
+}
+
+impl Drop for ScratchDb {
+    fn drop(&mut self) {
+        if std::env::var("INDOORLOAD_KEEP_TEST_DB").is_err() {
+            let _ = Command::new("psql")
+                .args([&format!("{}/postgres", server()), "-qAt", "-c", &format!("DROP DATABASE IF EXISTS {} WITH (FORCE)", self.name)])
+                .output();
+        }
+    }
+}
+
+/// The built binary.
+pub fn bin() -> PathBuf {
+    PathBuf::from(env!("CARGO_BIN_EXE_indoorload"))
+}
+
+/// Run the binary with `DATABASE_URL = db` and return its output.
+pub fn run(db: &str, args: &[&str]) -> Output {
+    Command::new(bin()).env("DATABASE_URL", db).env("NO_COLOR", "1").args(args).output().expect("binary runs")
+}
+
+/// Project root.
+pub fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// `../shared` beside the project (where CI has it).
+pub fn shared() -> PathBuf {
+    root().join("../shared")
+}
+
+/// A temp directory under target/, unique per call.
+pub fn temp_dir(tag: &str) -> PathBuf {
+    let n = N.fetch_add(1, Ordering::SeqCst);
+    let d = root().join("target/test-tmp").join(format!("{tag}_{}_{n}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// Write a LAS 1.2 point-format-1 file of `points` (x, y, z, gps_time), scale 1 mm,
+/// offsets at the first point (keeps large coordinates exact).
+pub fn write_las(path: &Path, points: &[[f64; 4]]) {
+    let mut b = las::Builder::from((1, 2));
+    b.point_format = las::point::Format::new(1).unwrap();
+    let o = points.first().map(|p| [p[0].floor(), p[1].floor(), p[2].floor()]).unwrap_or([0.0; 3]);
+    b.transforms = las::Vector {
+        x: las::Transform { scale: 0.001, offset: o[0] },
+        y: las::Transform { scale: 0.001, offset: o[1] },
+        z: las::Transform { scale: 0.001, offset: o[2] },
+    };
+    let header = b.into_header().unwrap();
+    let mut w = las::Writer::from_path(path, header).unwrap();
+    for p in points {
+        let pt = las::Point { x: p[0], y: p[1], z: p[2], gps_time: Some(p[3]), ..Default::default() };
+        w.write_point(pt).unwrap();
+    }
+    w.close().unwrap();
+}
+
+/// A trajectory file (GeoSLAM Hub style) of (t, x, y, z).
+pub fn write_trajectory(path: &Path, samples: &[[f64; 4]]) {
+    let mut s = String::from("%time x y z q0 q1 q2 q3\n");
+    for p in samples {
+        s += &format!("{} {} {} {} 1 0 0 0\n", p[0], p[1], p[2], p[3]);
+    }
+    std::fs::write(path, s).unwrap();
+}
+
+/// A small synthetic "room": a 4 × 3 m floor and two walls, points every 2 cm,
+/// times 1000..1010 s; plus a trajectory across it at 1.3 m.
+pub fn small_scan(dir: &Path, origin: [f64; 2]) -> (PathBuf, PathBuf, usize) {
+    let mut pts = Vec::new();
+    let mut t = 1000.0;
+    let step = 0.02;
+    for i in 0..200 {
+        for j in 0..150 {
+            pts.push([origin[0] + i as f64 * step, origin[1] + j as f64 * step, 0.0, t]);
+            t += 1e-4;
+        }
+    }
+    for i in 0..200 {
+        for k in 0..125 {
+            pts.push([origin[0] + i as f64 * step, origin[1], k as f64 * step, t]);
+            pts.push([origin[0] + i as f64 * step, origin[1] + 3.0, k as f64 * step, t]);
+            t += 1e-4;
+        }
+    }
+    let cloud = dir.join("room.las");
+    write_las(&cloud, &pts);
+    let traj = dir.join("room_traj.txt");
+    let samples: Vec<[f64; 4]> = (0..=100).map(|i| [1000.0 + i as f64 * 0.1, origin[0] + 0.5 + i as f64 * 0.03, origin[1] + 1.5, 1.3]).collect();
+    write_trajectory(&traj, &samples);
+    (cloud, traj, pts.len())
+}
