@@ -142,7 +142,7 @@ fn bad_input_fails_with_one_clear_error_and_leaves_earlier_data_intact() {
     assert_eq!(db.scalar("SELECT count(*) FROM indoor.dataset"), "1");
     assert_eq!(db.scalar("SELECT n_points || ' ' || status FROM indoor.dataset WHERE name = 'keep'"), format!("{n} loaded"));
     assert_eq!(db.scalar("SELECT count(*) FROM indoor.point"), n.to_string());
-    let parts = db.scalar("SELECT count(*) FROM pg_inherits i JOIN pg_class c ON c.oid = i.inhrelid");
+    let parts = db.scalar("SELECT count(*) FROM pg_inherits i JOIN pg_class c ON c.oid = i.inhrelid WHERE c.relkind = 'r'");
     let tables = db.scalar("SELECT count(*) FROM pg_tables WHERE schemaname = 'indoor' AND tablename ~ '_p[0-9]+$'");
     assert_eq!(parts, tables, "no standalone (unattached) partition tables left");
 }
