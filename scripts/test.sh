@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# The README's test command: PostGIS up, a fresh test database, the scorer's
+# Python, then the whole suite against the real PostGIS.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup-postgis.sh
+bash scripts/setup-scorer.sh
+bash scripts/setup-qgis.sh || echo "test: QGIS unavailable: $(cat /tmp/indoorload-qgis-skip-reason 2>/dev/null)" >&2
+export INDOORLOAD_TEST_PG="${INDOORLOAD_TEST_PG:-postgres://postgres@127.0.0.1:5432}"
+psql "$INDOORLOAD_TEST_PG/postgres" -qAt -c "DROP DATABASE IF EXISTS indoorload_test WITH (FORCE)" -c "CREATE DATABASE indoorload_test"
+export DATABASE_URL="$INDOORLOAD_TEST_PG/indoorload_test"
+cargo build --release --all-targets
+cargo test --release -- --test-threads=2
