@@ -143,6 +143,8 @@ impl Config {
     /// All cross-field checks of all stages.
     pub fn validate(&self) -> Result<(), ParamError> {
         self.voxel.validate()?;
+        self.walkable.validate()?;
+        self.doors.validate()?;
         self.access.validate()
     }
 

@@ -1,10 +1,616 @@
-//! Doorway detection from wall sheets and the trajectory (thesis §4.2.2, §5.2.3, §6.2).
+//! Doorway detection from wall sheets and the trajectory (thesis §4.2.2,
+//! §4.3.4, §5.2.3, §6.2).
 //!
-//! (Placeholder.)
+//! # Method
+//! 1. Candidates (SQL, `indoor.door_candidates`): trajectory voxels under a
+//!    wall-sheet voxel (*above*) or between wall-sheet voxels on opposite
+//!    sides (*around*).
+//! 2. [`crossings`]: candidate samples in trajectory order form runs, one per
+//!    passage; an *around*-only run longer than `max_around_run` is a narrow
+//!    corridor, not a door frame, and is dropped (§4.2.2).
+//! 3. **Fallback** ([`fallback_crossings`], beyond the thesis): its scan lost
+//!    7 of 23 doors where an open door leaf hid one face of the wall or a
+//!    thin partition had no medial sheet (§6.1–6.2). Without any wall sheet,
+//!    a doorway is also a short narrow passage of the walk: at 1 m above the
+//!    floor the free width across the walk drops below `max_width` over at
+//!    most `max_fallback_run` metres, with wider space before and after, and
+//!    the opening has a top (a lintel or the ceiling) over it. Furniture and
+//!    lamps are too low or too short to pass both tests.
+//! 4. [`measure`]: the wall line through the passage (from wall-sheet voxels
+//!    when there are, else across the walk), clear width between the jambs
+//!    at 0.4–1.8 m above the floor, clear height to the lintel, floor level.
+//! 5. [`merge`]: a door crossed several times is one door (§4.3.2).
+//!
+//! The door voxels for the region growing are then marked in SQL
+//! (`indoor.mark_door_voxels`).
+
+use std::collections::{HashMap, HashSet};
 
 use serde::{Deserialize, Serialize};
 
+use crate::config::{ParamError, check_range};
+use crate::grid::{Grid, VoxelKey};
+use crate::ingest::trajectory::Sample;
+use crate::walkable::Occupancy;
+
 /// Parameters of door detection.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
-pub struct DoorParams {}
+pub struct DoorParams {
+    /// Lowest a lintel may start above the scanner, m.
+    pub above_min: f64,
+    /// Highest the lintel search goes above the scanner, m.
+    pub above_max: f64,
+    /// Radius around the scanner searched for door jambs, m.
+    pub around_radius: f64,
+    /// Azimuth sectors of the opposite-sides test.
+    pub sectors: i32,
+    /// Longest run of *around* candidates that is still a door frame, m of walk.
+    pub max_around_run: f64,
+    /// Longest run of any candidates, m of walk.
+    pub max_run: f64,
+    /// Time gap that splits runs, s.
+    pub run_gap: f64,
+    /// Use the fallback test (no wall sheet needed).
+    pub fallback: bool,
+    /// Widest opening called a door, m.
+    pub max_width: f64,
+    /// Narrowest opening called a door, m.
+    pub min_width: f64,
+    /// Longest narrow stretch the fallback accepts, m of walk.
+    pub max_fallback_run: f64,
+    /// How much wider the passage must be before and after the fallback's narrow stretch, m.
+    pub fallback_widening: f64,
+    /// Height above the floor where widths are measured, m (low: under door handles, over skirting).
+    pub measure_low: f64,
+    /// Upper end of the width measurement band, m.
+    pub measure_high: f64,
+    /// Doors closer than this are one door crossed again, m.
+    pub merge_distance: f64,
+    /// Half depth of the door frame marked as barrier, m (SQL `mark_door_voxels`).
+    pub frame_depth: f64,
+    /// Extra length at each end of the marked frame, m.
+    pub frame_margin: f64,
+}
+
+impl Default for DoorParams {
+    fn default() -> Self {
+        Self {
+            above_min: 0.3,
+            above_max: 1.6,
+            around_radius: 0.7,
+            sectors: 16,
+            max_around_run: 0.9,
+            max_run: 2.0,
+            run_gap: 0.3,
+            fallback: true,
+            max_width: 1.6,
+            min_width: 0.5,
+            max_fallback_run: 0.9,
+            fallback_widening: 0.5,
+            measure_low: 0.4,
+            measure_high: 1.8,
+            merge_distance: 0.6,
+            frame_depth: 0.25,
+            frame_margin: 0.15,
+        }
+    }
+}
+
+impl DoorParams {
+    /// Check ranges.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        check_range("doors.above_min", self.above_min, 0.0, 5.0)?;
+        check_range("doors.above_max", self.above_max, self.above_min, 10.0)?;
+        check_range("doors.around_radius", self.around_radius, 0.1, 3.0)?;
+        if !(4..=64).contains(&self.sectors) || self.sectors % 2 != 0 {
+            return Err(ParamError::new("doors.sectors", self.sectors, "must be an even number in 4..64"));
+        }
+        check_range("doors.max_around_run", self.max_around_run, 0.0, 10.0)?;
+        check_range("doors.max_run", self.max_run, 0.0, 20.0)?;
+        check_range("doors.min_width", self.min_width, 0.1, 5.0)?;
+        check_range("doors.max_width", self.max_width, self.min_width, 10.0)?;
+        check_range("doors.measure_high", self.measure_high, self.measure_low, 5.0)?;
+        check_range("doors.merge_distance", self.merge_distance, 0.0, 5.0)?;
+        check_range("doors.frame_depth", self.frame_depth, 0.0, 2.0)?;
+        check_range("doors.frame_margin", self.frame_margin, 0.0, 2.0)?;
+        Ok(())
+    }
+}
+
+/// How a door was found.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Method {
+    /// Under a wall sheet.
+    Above,
+    /// Between wall sheets.
+    Around,
+    /// Both.
+    Both,
+    /// Narrow passage without wall sheets.
+    Fallback,
+}
+
+impl Method {
+    /// The contract's name.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Method::Above => "above",
+            Method::Around => "around",
+            Method::Both => "both",
+            Method::Fallback => "fallback",
+        }
+    }
+
+    /// From the SQL candidates' name.
+    pub fn parse(s: &str) -> Option<Self> {
+        Some(match s {
+            "above" => Method::Above,
+            "around" => Method::Around,
+            "both" => Method::Both,
+            "fallback" => Method::Fallback,
+            _ => return None,
+        })
+    }
+
+    fn join(self, o: Method) -> Method {
+        use Method::*;
+        match (self, o) {
+            (a, b) if a == b => a,
+            (Fallback, x) | (x, Fallback) => x,
+            _ => Both,
+        }
+    }
+}
+
+/// One passage of the walk through a doorway.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Crossing {
+    /// First and last sample index.
+    pub seq: (usize, usize),
+    /// Where the walk passed (world xy of the run's middle sample).
+    pub at: [f64; 2],
+    /// Scanner height there.
+    pub scanner_z: f64,
+    /// Unit walking direction.
+    pub dir: [f64; 2],
+    /// How it was found.
+    pub method: Method,
+}
+
+/// A measured doorway.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DoorFound {
+    /// Centre of the opening at floor level (world).
+    pub center: [f64; 3],
+    /// Unit normal of the wall (across the opening).
+    pub normal: [f64; 2],
+    /// Clear width, m.
+    pub width: f64,
+    /// Clear height, m.
+    pub height: f64,
+    /// How it was found.
+    pub method: Method,
+    /// Passages merged into it.
+    pub crossings: usize,
+}
+
+fn norm2(v: [f64; 2]) -> [f64; 2] {
+    let l = (v[0] * v[0] + v[1] * v[1]).sqrt();
+    if l > 1e-12 { [v[0] / l, v[1] / l] } else { [1.0, 0.0] }
+}
+
+fn walk_dir(samples: &[Sample], i: usize, half: f64) -> [f64; 2] {
+    let p = samples[i].p;
+    let mut a = i;
+    while a > 0 && hd(samples[a].p, p) < half {
+        a -= 1;
+    }
+    let mut b = i;
+    while b + 1 < samples.len() && hd(samples[b].p, p) < half {
+        b += 1;
+    }
+    norm2([samples[b].p[0] - samples[a].p[0], samples[b].p[1] - samples[a].p[1]])
+}
+
+fn hd(a: [f64; 3], b: [f64; 3]) -> f64 {
+    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt()
+}
+
+fn path_len(samples: &[Sample], a: usize, b: usize) -> f64 {
+    (a..b).map(|i| hd(samples[i].p, samples[i + 1].p)).sum()
+}
+
+/// Runs of flagged samples: (first, last) index, split where the flag is off
+/// for more than `gap` seconds.
+fn runs(samples: &[Sample], flagged: &[bool], gap: f64) -> Vec<(usize, usize)> {
+    let mut out = Vec::new();
+    let mut cur: Option<(usize, usize)> = None;
+    for (i, &f) in flagged.iter().enumerate() {
+        if !f {
+            continue;
+        }
+        cur = match cur {
+            Some((a, b)) if samples[i].t - samples[b].t <= gap => Some((a, i)),
+            Some(r) => {
+                out.push(r);
+                Some((i, i))
+            }
+            None => Some((i, i)),
+        };
+    }
+    out.extend(cur);
+    out
+}
+
+/// Passages through the SQL candidates, in trajectory order (step 2).
+pub fn crossings(grid: &Grid, samples: &[Sample], candidates: &HashMap<VoxelKey, Method>, p: &DoorParams) -> Vec<Crossing> {
+    let methods: Vec<Option<Method>> = samples.iter().map(|s| candidates.get(&grid.key(s.p)).copied()).collect();
+    let flagged: Vec<bool> = methods.iter().map(Option::is_some).collect();
+    let mut out = Vec::new();
+    for (a, b) in runs(samples, &flagged, p.run_gap) {
+        let method = methods[a..=b].iter().flatten().fold(None, |m: Option<Method>, &x| Some(m.map_or(x, |m| m.join(x)))).unwrap();
+        let len = path_len(samples, a, b);
+        if len > p.max_run || (method == Method::Around && len > p.max_around_run) {
+            continue;
+        }
+        let mid = (a + b) / 2;
+        out.push(Crossing {
+            seq: (a, b),
+            at: [samples[mid].p[0], samples[mid].p[1]],
+            scanner_z: samples[mid].p[2],
+            dir: walk_dir(samples, mid, 0.5),
+            method,
+        });
+    }
+    out
+}
+
+/// Distance from `o` along `d` (xy, at voxel height `k`) to the first occupied voxel, up to `max`.
+fn free_run(grid: &Grid, occ: &Occupancy, o: [f64; 2], d: [f64; 2], k: i32, max: f64) -> f64 {
+    let step = grid.size / 3.0;
+    let mut s = 0.0;
+    while s < max {
+        let key = grid.key([o[0] + d[0] * s, o[1] + d[1] * s, grid.center((0, 0, k))[2]]);
+        if occ.occupied((key.0, key.1, k)) {
+            return s;
+        }
+        s += step;
+    }
+    max
+}
+
+/// The floor voxel height (k) under a world xy, searching `dk` voxels down from `k_from`.
+fn floor_k(grid: &Grid, occ: &Occupancy, xy: [f64; 2], k_from: i32, dk: i32) -> Option<i32> {
+    let c = grid.key([xy[0], xy[1], 0.0]);
+    let mut best: Option<i32> = None;
+    for di in -1..=1 {
+        for dj in -1..=1 {
+            if let Some(k) = (k_from - dk..=k_from).rev().find(|&k| occ.is_top((c.0 + di, c.1 + dj, k))) {
+                best = Some(best.map_or(k, |b: i32| b.max(k)));
+            }
+        }
+    }
+    best
+}
+
+/// Free width across the walk at height `k`: (left, right) distances.
+fn across(grid: &Grid, occ: &Occupancy, at: [f64; 2], dir: [f64; 2], k: i32, max: f64) -> (f64, f64) {
+    let left = [-dir[1], dir[0]];
+    let right = [dir[1], -dir[0]];
+    (free_run(grid, occ, at, left, k, max), free_run(grid, occ, at, right, k, max))
+}
+
+/// Fallback passages (step 3): short narrow stretches of the walk with a top over them.
+pub fn fallback_crossings(grid: &Grid, occ: &Occupancy, samples: &[Sample], p: &DoorParams, seed_max: f64) -> Vec<Crossing> {
+    if samples.len() < 3 {
+        return Vec::new();
+    }
+    let probe = p.max_width;
+    // Width across the walk at ~1 m above the floor, every few centimetres of walk.
+    let mut idx = vec![0usize];
+    for i in 1..samples.len() {
+        if hd(samples[i].p, samples[*idx.last().unwrap()].p) >= grid.size / 2.0 {
+            idx.push(i);
+        }
+    }
+    let info: Vec<Option<(f64, i32)>> = idx
+        .iter()
+        .map(|&i| {
+            let s = samples[i];
+            let ks = grid.key(s.p).2;
+            let fk = floor_k(grid, occ, [s.p[0], s.p[1]], ks - 1, grid.voxels(seed_max))?;
+            let k = fk + grid.voxels(1.0);
+            let dir = walk_dir(samples, i, 0.3);
+            let (l, r) = across(grid, occ, [s.p[0], s.p[1]], dir, k, probe);
+            Some((l + r, fk))
+        })
+        .collect();
+    let narrow: Vec<bool> = info.iter().map(|x| x.is_some_and(|(w, _)| w < p.max_width && w >= p.min_width * 0.8)).collect();
+    let sub: Vec<Sample> = idx.iter().map(|&i| samples[i]).collect();
+    let mut out = Vec::new();
+    for (a, b) in runs(&sub, &narrow, 0.2) {
+        let len = path_len(&sub, a, b);
+        if len > p.max_fallback_run {
+            continue;
+        }
+        let w_in = (a..=b).filter_map(|i| info[i].map(|x| x.0)).fold(f64::INFINITY, f64::min);
+        // Wider before and after, within 1 m of walk.
+        let wider = |range: Box<dyn Iterator<Item = usize>>| {
+            let mut d = 0.0;
+            let mut prev: Option<usize> = None;
+            for i in range {
+                if let Some(q) = prev {
+                    d += hd(sub[q].p, sub[i].p);
+                }
+                prev = Some(i);
+                if d > 1.0 {
+                    break;
+                }
+                if info[i].is_some_and(|(w, _)| w > w_in + p.fallback_widening) {
+                    return true;
+                }
+            }
+            false
+        };
+        if !(wider(Box::new((0..a).rev())) && wider(Box::new(b + 1..sub.len()))) {
+            continue;
+        }
+        let mid = (a + b) / 2;
+        let s = sub[mid];
+        let Some((_, fk)) = info[mid] else { continue };
+        // A top over the opening within 3 m of the floor (a lintel or a ceiling).
+        let c = grid.key(s.p);
+        let top = (fk + grid.voxels(1.8)..=fk + grid.voxels(3.2)).any(|k| occ.occupied((c.0, c.1, k)));
+        if !top {
+            continue;
+        }
+        out.push(Crossing {
+            seq: (idx[a], idx[b]),
+            at: [s.p[0], s.p[1]],
+            scanner_z: s.p[2],
+            dir: walk_dir(samples, idx[mid], 0.5),
+            method: Method::Fallback,
+        });
+    }
+    out
+}
+
+/// Wall direction (unit, along the wall) through `at` from wall-sheet voxels within `r`: principal axis in xy.
+fn wall_direction(grid: &Grid, wall: &HashSet<VoxelKey>, at: [f64; 2], z: f64, r: f64) -> Option<([f64; 2], [f64; 2])> {
+    let c = grid.key([at[0], at[1], z]);
+    let n = grid.voxels(r);
+    let mut pts = Vec::new();
+    for di in -n..=n {
+        for dj in -n..=n {
+            for dk in -5..=grid.voxels(2.0) {
+                if wall.contains(&(c.0 + di, c.1 + dj, c.2 + dk)) {
+                    let w = grid.center((c.0 + di, c.1 + dj, c.2 + dk));
+                    if hd(w, [at[0], at[1], 0.0]) <= r {
+                        pts.push([w[0], w[1]]);
+                    }
+                }
+            }
+        }
+    }
+    if pts.len() < 6 {
+        return None;
+    }
+    let m = pts.iter().fold([0.0, 0.0], |a, p| [a[0] + p[0], a[1] + p[1]]).map(|v| v / pts.len() as f64);
+    let (mut sxx, mut sxy, mut syy) = (0.0, 0.0, 0.0);
+    for p in &pts {
+        let (dx, dy) = (p[0] - m[0], p[1] - m[1]);
+        sxx += dx * dx;
+        sxy += dx * dy;
+        syy += dy * dy;
+    }
+    let theta = 0.5 * (2.0 * sxy).atan2(sxx - syy);
+    Some(([theta.cos(), theta.sin()], m))
+}
+
+/// Measure a passage (step 4). `None` when the opening is not door-sized.
+pub fn measure(grid: &Grid, occ: &Occupancy, wall: &HashSet<VoxelKey>, samples: &[Sample], c: &Crossing, p: &DoorParams, seed_max: f64) -> Option<DoorFound> {
+    let ks = grid.key([c.at[0], c.at[1], c.scanner_z]).2;
+    let fk = floor_k(grid, occ, c.at, ks - 1, grid.voxels(seed_max))?;
+    let floor_z = grid.center((0, 0, fk))[2];
+    // The wall line: from the wall sheet when it is there and crosses the walk, else across the walk.
+    let across_walk = [-c.dir[1], c.dir[0]];
+    let (u, origin) = match wall_direction(grid, wall, c.at, c.scanner_z, 1.0) {
+        Some((u, m)) if (u[0] * c.dir[0] + u[1] * c.dir[1]).abs() < 0.7 => {
+            // Where the walk meets that line.
+            let n = [-u[1], u[0]];
+            let t = ((m[0] - c.at[0]) * n[0] + (m[1] - c.at[1]) * n[1]) / (c.dir[0] * n[0] + c.dir[1] * n[1]);
+            let t = t.clamp(-0.5, 0.5);
+            (u, [c.at[0] + c.dir[0] * t, c.at[1] + c.dir[1] * t])
+        }
+        _ => (across_walk, c.at),
+    };
+    let normal = [-u[1], u[0]];
+    // Clear width: median over the band of the jamb-to-jamb distance, along u.
+    let (klo, khi) = (fk + grid.voxels(p.measure_low), fk + grid.voxels(p.measure_high));
+    let reach = p.max_width * 1.5;
+    let mut widths = Vec::new();
+    let mut mids = Vec::new();
+    for k in klo..=khi {
+        let l = free_run(grid, occ, origin, u, k, reach);
+        let r = free_run(grid, occ, origin, [-u[0], -u[1]], k, reach);
+        if l < reach && r < reach {
+            widths.push(l + r);
+            mids.push((l - r) / 2.0);
+        }
+    }
+    if widths.len() < 3 {
+        return None;
+    }
+    let width = median(&mut widths) + grid.size * 0.5;
+    let shift = median(&mut mids);
+    if width < p.min_width || width > p.max_width {
+        return None;
+    }
+    let centre = [origin[0] + u[0] * shift, origin[1] + u[1] * shift];
+    // Clear height: lowest occupied voxel over the middle of the opening, from 1.2 m up.
+    let mut heights = Vec::new();
+    for f in [-0.25, 0.0, 0.25] {
+        let q = [centre[0] + u[0] * f * width, centre[1] + u[1] * f * width];
+        let key = grid.key([q[0], q[1], 0.0]);
+        if let Some(k) = (fk + grid.voxels(1.2)..=fk + grid.voxels(4.0)).find(|&k| occ.occupied((key.0, key.1, k))) {
+            heights.push(grid.z_bottom(k) - floor_z);
+        }
+    }
+    if heights.is_empty() {
+        return None;
+    }
+    let height = median(&mut heights);
+    let _ = samples;
+    Some(DoorFound { center: [centre[0], centre[1], floor_z], normal, width, height, method: c.method, crossings: 1 })
+}
+
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(|a, b| a.total_cmp(b));
+    v[v.len() / 2]
+}
+
+/// Merge doors crossed several times (step 5): doors within `merge_distance`
+/// and at one height are one; the merged door keeps the mean centre and
+/// width, the largest height and the strongest method.
+pub fn merge(doors: Vec<DoorFound>, p: &DoorParams) -> Vec<DoorFound> {
+    let mut groups: Vec<Vec<DoorFound>> = Vec::new();
+    for d in doors {
+        let g = groups.iter_mut().find(|g| {
+            let c = g[0].center;
+            hd(c, d.center) < p.merge_distance && (c[2] - d.center[2]).abs() < 0.5
+        });
+        match g {
+            Some(g) => g.push(d),
+            None => groups.push(vec![d]),
+        }
+    }
+    groups
+        .into_iter()
+        .map(|g| {
+            let n = g.len() as f64;
+            let mut c = [0.0; 3];
+            let mut w = 0.0;
+            for d in &g {
+                for a in 0..3 {
+                    c[a] += d.center[a] / n;
+                }
+                w += d.width / n;
+            }
+            let h = g.iter().map(|d| d.height).fold(0.0, f64::max);
+            let method = g.iter().map(|d| d.method).reduce(Method::join).unwrap();
+            // The normal of the first, oriented consistently.
+            let n0 = g[0].normal;
+            DoorFound { center: c, normal: n0, width: w, height: h, method, crossings: g.len() }
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod test {
+    use super::*;
+    use crate::walkable::WalkableParams;
+
+    /// A wall at x ∈ [2.0, 2.2) from y = 0 to 6 (floor to 2.6 m) with a 0.9 m door at y ∈ [2.5, 3.4) up to 2.1 m; floor at z = 0.
+    fn scene(g: &Grid, with_lintel: bool) -> HashSet<VoxelKey> {
+        let mut s = HashSet::new();
+        let n = |m: f64| (m / g.size).floor() as i32;
+        for i in 0..n(4.0) {
+            for j in 0..n(6.0) {
+                s.insert((i, j, 0));
+                s.insert((i, j, n(2.6)));
+            }
+        }
+        for j in 0..n(6.0) {
+            let y = (j as f64 + 0.5) * g.size;
+            let in_door = (2.5..3.4).contains(&y);
+            for k in 1..n(2.6) {
+                let z = (k as f64 + 0.5) * g.size;
+                if in_door && (z < 2.1 || !with_lintel) {
+                    continue;
+                }
+                // Only the faces of the wall are scanned; the reveals of the opening too.
+                for i in [n(2.0), n(2.2) - 1] {
+                    s.insert((i, j, k));
+                }
+                let soffit = in_door && z >= 2.1 && z < 2.1 + g.size;
+                if soffit || y < 2.5 + g.size || (y > 3.4 - g.size && y < 3.4 + g.size) {
+                    for i in n(2.0)..n(2.2) {
+                        s.insert((i, j, k));
+                    }
+                }
+            }
+        }
+        s
+    }
+
+    fn walk() -> Vec<Sample> {
+        (0..400).map(|i| Sample { t: i as f64 * 0.01, p: [0.2 + i as f64 * 0.009, 2.95, 1.35] }).collect()
+    }
+
+    #[test]
+    fn a_walked_door_is_found_by_the_fallback_and_measured() {
+        let g = Grid::new([0.0; 3], 0.05);
+        let wp = WalkableParams::default();
+        let occ = Occupancy::new(scene(&g, true), &g, &wp);
+        let p = DoorParams::default();
+        let cs = fallback_crossings(&g, &occ, &walk(), &p, wp.seed_max);
+        assert_eq!(cs.len(), 1, "{cs:?}");
+        let d = measure(&g, &occ, &HashSet::new(), &walk(), &cs[0], &p, wp.seed_max).unwrap();
+        assert!((d.center[0] - 2.1).abs() < 0.2, "{d:?}");
+        assert!((d.center[1] - 2.95).abs() < 0.08, "{d:?}");
+        assert!((d.width - 0.9).abs() < 0.08, "{d:?}");
+        assert!((d.height - 2.1).abs() < 0.1, "{d:?}");
+        assert!(d.center[2].abs() < 0.05);
+    }
+
+    #[test]
+    fn a_corridor_is_not_a_door() {
+        let g = Grid::new([0.0; 3], 0.05);
+        let wp = WalkableParams::default();
+        // A 1.2 m corridor 6 m long with a ceiling.
+        let mut s = HashSet::new();
+        for i in 0..120 {
+            for j in 0..40 {
+                s.insert((i, j, 0));
+                s.insert((i, j, 52));
+                if j < 4 || j >= 28 {
+                    for k in 1..52 {
+                        s.insert((i, j, k));
+                    }
+                }
+            }
+        }
+        let occ = Occupancy::new(s, &g, &wp);
+        let w: Vec<Sample> = (0..500).map(|i| Sample { t: i as f64 * 0.01, p: [0.5 + i as f64 * 0.01, 0.8, 1.35] }).collect();
+        assert!(fallback_crossings(&g, &occ, &w, &DoorParams::default(), wp.seed_max).is_empty());
+    }
+
+    #[test]
+    fn candidate_runs_become_crossings_and_long_around_runs_are_dropped() {
+        let g = Grid::new([0.0; 3], 0.05);
+        let w = walk();
+        let p = DoorParams::default();
+        let mut cand = HashMap::new();
+        for s in &w[190..215] {
+            cand.insert(g.key(s.p), Method::Above);
+        }
+        let cs = crossings(&g, &w, &cand, &p);
+        assert_eq!(cs.len(), 1);
+        assert!((cs[0].dir[0] - 1.0).abs() < 1e-6);
+        // 2.7 m of 'around' is a corridor.
+        let long: HashMap<_, _> = w[50..350].iter().map(|s| (g.key(s.p), Method::Around)).collect();
+        assert!(crossings(&g, &w, &long, &p).is_empty());
+    }
+
+    #[test]
+    fn repeated_crossings_merge() {
+        let p = DoorParams::default();
+        let d = |x: f64, m| DoorFound { center: [x, 0.0, 0.0], normal: [1.0, 0.0], width: 0.9, height: 2.0, method: m, crossings: 1 };
+        let m = merge(vec![d(0.0, Method::Above), d(0.2, Method::Around), d(3.0, Method::Fallback)], &p);
+        assert_eq!(m.len(), 2);
+        assert_eq!(m[0].crossings, 2);
+        assert_eq!(m[0].method, Method::Both);
+        assert_eq!(m[1].method, Method::Fallback);
+    }
+}

@@ -1,10 +1,537 @@
-//! Walkable voxels grown from the trajectory (thesis §2.2.2, Staats 2017; §5.2.1).
+//! Walkable voxels grown from the trajectory (thesis §2.2.2 after Staats
+//! 2017; dynamic objects §5.2.1; clusters §4.3.1).
 //!
-//! (Placeholder.)
+//! # Method
+//! 1. [`classify_trajectory`]: each trajectory sample is on a `floor`, a
+//!    `stair` or a `slope`, from the angle of the walk over a short window
+//!    (stairs are steep, ramps gentle, floors flat).
+//! 2. [`dynamic_voxels`]: a voxel seen only during one short time window,
+//!    while the scanner was near it at other times too, held a moving
+//!    object (a person) and is ignored.
+//! 3. [`grow`]: the top surface voxels under the trajectory are seeds; the
+//!    walkable floor grows over neighbouring top voxels (4- or
+//!    8-connectivity in xy, at most `max_step` up or down), each voxel taking
+//!    the surface of the seed it was reached from. A top voxel is an occupied
+//!    voxel with `clearance` metres free above it, so walls, furniture sides
+//!    and risers stop the growth while floors under tables still count.
+//! 4. [`clusters`]: connected parts of the walkable floor with door voxels
+//!    as barriers and one surface each; parts smaller than
+//!    `min_cluster_area` join the neighbour they share most boundary with.
+//!
+//! 4-connectivity is the default, not the thesis's 8: a thin wall that is
+//! not aligned with the grid leaves diagonal gaps through which an
+//! 8-connected growth leaks into the next room.
+
+use std::collections::{HashMap, HashSet, VecDeque};
 
 use serde::{Deserialize, Serialize};
 
+use crate::config::{ParamError, check_range};
+use crate::grid::{Grid, VoxelKey};
+use crate::ingest::trajectory::Sample;
+use crate::voxel::VoxelStat;
+
+/// What a walker stands on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Surface {
+    /// Level floor.
+    Floor,
+    /// A flight of steps.
+    Stair,
+    /// A ramp.
+    Slope,
+}
+
+impl Surface {
+    /// The contract's name.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Surface::Floor => "floor",
+            Surface::Stair => "stair",
+            Surface::Slope => "slope",
+        }
+    }
+}
+
 /// Parameters of the walkable-space stage.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
-pub struct WalkableParams {}
+pub struct WalkableParams {
+    /// Nearest the floor may be below the scanner, m (hand-held: 1.2–1.5 m).
+    pub seed_min: f64,
+    /// Farthest the floor may be below the scanner, m.
+    pub seed_max: f64,
+    /// Largest height step between neighbouring walkable voxels, m (a stair riser is ≤ 0.2 m).
+    pub max_step: f64,
+    /// Free height above a voxel for it to be a walking surface, m.
+    pub clearance: f64,
+    /// xy connectivity of the growth: 4 or 8.
+    pub connectivity: u8,
+    /// Walk angle above which the walker is on a stair, degrees.
+    pub stair_angle_deg: f64,
+    /// Walk angle above which the walker is on a slope, degrees (a 1:12 ramp is 4.8°).
+    pub slope_angle_deg: f64,
+    /// Horizontal walk over which the angle is measured, m.
+    pub angle_window: f64,
+    /// Shortest stretch of stair or slope kept, m of walk (shorter ones are noise).
+    pub min_run: f64,
+    /// Longest time a voxel of a moving object is seen, s (§5.2.1).
+    pub dynamic_span: f64,
+    /// Time gap that makes two passes of the scanner "different", s (§5.2.1).
+    pub dynamic_gap: f64,
+    /// Distance within which a pass of the scanner sees a voxel, m.
+    pub dynamic_range: f64,
+    /// Smallest cluster kept as its own space, m².
+    pub min_cluster_area: f64,
+}
+
+impl Default for WalkableParams {
+    fn default() -> Self {
+        Self {
+            seed_min: 0.6,
+            seed_max: 2.0,
+            max_step: 0.22,
+            clearance: 0.14,
+            connectivity: 4,
+            stair_angle_deg: 18.0,
+            slope_angle_deg: 2.5,
+            angle_window: 0.8,
+            min_run: 0.6,
+            dynamic_span: 3.0,
+            dynamic_gap: 10.0,
+            dynamic_range: 6.0,
+            min_cluster_area: 0.6,
+        }
+    }
+}
+
+impl WalkableParams {
+    /// Check ranges and cross-field rules.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        check_range("walkable.seed_min", self.seed_min, 0.0, 5.0)?;
+        check_range("walkable.seed_max", self.seed_max, self.seed_min, 10.0)?;
+        check_range("walkable.max_step", self.max_step, 0.0, 1.0)?;
+        check_range("walkable.clearance", self.clearance, 0.0, 3.0)?;
+        if self.connectivity != 4 && self.connectivity != 8 {
+            return Err(ParamError::new("walkable.connectivity", self.connectivity, "must be 4 or 8"));
+        }
+        check_range("walkable.slope_angle_deg", self.slope_angle_deg, 0.0, 45.0)?;
+        check_range("walkable.stair_angle_deg", self.stair_angle_deg, self.slope_angle_deg, 60.0)?;
+        check_range("walkable.angle_window", self.angle_window, 0.05, 10.0)?;
+        check_range("walkable.min_run", self.min_run, 0.0, 100.0)?;
+        check_range("walkable.dynamic_span", self.dynamic_span, 0.0, 1e6)?;
+        check_range("walkable.dynamic_gap", self.dynamic_gap, 0.0, 1e6)?;
+        check_range("walkable.dynamic_range", self.dynamic_range, 0.0, 100.0)?;
+        check_range("walkable.min_cluster_area", self.min_cluster_area, 0.0, 1e6)?;
+        Ok(())
+    }
+}
+
+/// The surface under every trajectory sample, from the walk's angle over
+/// `angle_window` metres of horizontal walk centred on the sample; stretches
+/// of stair/slope shorter than `min_run` become floor, and a walker standing
+/// still keeps the surface he was on.
+pub fn classify_trajectory(samples: &[Sample], p: &WalkableParams) -> Vec<Surface> {
+    let n = samples.len();
+    let mut out = vec![Surface::Floor; n];
+    if n < 2 {
+        return out;
+    }
+    // Cumulative horizontal distance along the walk.
+    let mut s = vec![0.0; n];
+    for i in 1..n {
+        s[i] = s[i - 1] + hdist(samples[i - 1].p, samples[i].p);
+    }
+    let half = p.angle_window / 2.0;
+    let (tan_stair, tan_slope) = (p.stair_angle_deg.to_radians().tan(), p.slope_angle_deg.to_radians().tan());
+    let (mut lo, mut hi) = (0usize, 0usize);
+    for i in 0..n {
+        while s[i] - s[lo] > half {
+            lo += 1;
+        }
+        while hi + 1 < n && s[hi + 1] - s[i] <= half {
+            hi += 1;
+        }
+        let h = s[hi] - s[lo];
+        if h < half {
+            out[i] = if i > 0 { out[i - 1] } else { Surface::Floor };
+            continue;
+        }
+        let g = (samples[hi].p[2] - samples[lo].p[2]).abs() / h;
+        out[i] = if g > tan_stair {
+            Surface::Stair
+        } else if g > tan_slope {
+            Surface::Slope
+        } else {
+            Surface::Floor
+        };
+    }
+    // Drop short runs of stair/slope.
+    let mut i = 0;
+    while i < n {
+        let mut j = i;
+        while j + 1 < n && out[j + 1] == out[i] {
+            j += 1;
+        }
+        if out[i] != Surface::Floor && s[j] - s[i] < p.min_run {
+            for o in &mut out[i..=j] {
+                *o = Surface::Floor;
+            }
+        }
+        i = j + 1;
+    }
+    out
+}
+
+fn hdist(a: [f64; 3], b: [f64; 3]) -> f64 {
+    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt()
+}
+
+/// Voxels that held a moving object (§5.2.1): seen for at most `dynamic_span`
+/// seconds, while the scanner was within `dynamic_range` of them also more
+/// than `dynamic_gap` seconds before or after (another pass that saw the
+/// place empty). Voxels without times are never dynamic.
+pub fn dynamic_voxels(grid: &Grid, voxels: &[(VoxelKey, VoxelStat)], samples: &[Sample], p: &WalkableParams) -> HashSet<VoxelKey> {
+    // Trajectory times per coarse xy cell.
+    let cell = p.dynamic_range.max(0.5);
+    let mut cells: HashMap<(i64, i64), Vec<f64>> = HashMap::new();
+    for s in samples.iter().step_by(10) {
+        let l = grid.to_local(s.p);
+        cells.entry(((l[0] / cell).floor() as i64, (l[1] / cell).floor() as i64)).or_default().push(s.t);
+    }
+    let mut out = HashSet::new();
+    for (k, st) in voxels {
+        if !(st.t_first.is_finite() && st.t_last.is_finite()) || st.t_last - st.t_first > p.dynamic_span {
+            continue;
+        }
+        let c = grid.to_local(grid.center(*k));
+        let (ci, cj) = ((c[0] / cell).floor() as i64, (c[1] / cell).floor() as i64);
+        let other_pass = (-1..=1).any(|di| {
+            (-1..=1).any(|dj| {
+                cells.get(&(ci + di, cj + dj)).is_some_and(|ts| {
+                    ts.iter().any(|&t| t < st.t_first - p.dynamic_gap || t > st.t_last + p.dynamic_gap)
+                })
+            })
+        });
+        if other_pass {
+            out.insert(*k);
+        }
+    }
+    out
+}
+
+/// The walkable floor: voxel → surface.
+pub type Walkable = HashMap<VoxelKey, Surface>;
+
+/// Occupied voxels that a walker could stand on.
+#[derive(Debug, Clone)]
+pub struct Occupancy {
+    occupied: HashSet<VoxelKey>,
+    clear: i32,
+}
+
+impl Occupancy {
+    /// From the occupied voxels (dynamic ones removed) and the clearance.
+    pub fn new(occupied: HashSet<VoxelKey>, grid: &Grid, p: &WalkableParams) -> Self {
+        Self { occupied, clear: grid.voxels(p.clearance).max(1) }
+    }
+
+    /// Is the voxel occupied?
+    pub fn occupied(&self, k: VoxelKey) -> bool {
+        self.occupied.contains(&k)
+    }
+
+    /// An occupied voxel with free space above it.
+    pub fn is_top(&self, k: VoxelKey) -> bool {
+        self.occupied(k) && (1..=self.clear).all(|d| !self.occupied((k.0, k.1, k.2 + d)))
+    }
+
+    /// The voxels.
+    pub fn set(&self) -> &HashSet<VoxelKey> {
+        &self.occupied
+    }
+}
+
+/// The highest top voxel in column (i, j) between heights `k_hi` (incl.) and `k_lo` (incl.).
+fn top_in_column(occ: &Occupancy, i: i32, j: i32, k_hi: i32, k_lo: i32) -> Option<VoxelKey> {
+    (k_lo..=k_hi).rev().map(|k| (i, j, k)).find(|&v| occ.is_top(v))
+}
+
+/// Seeds: the floor under each trajectory sample, with the sample's surface.
+pub fn seeds(grid: &Grid, occ: &Occupancy, samples: &[Sample], surfaces: &[Surface], p: &WalkableParams) -> Vec<(VoxelKey, Surface)> {
+    let (dmin, dmax) = (grid.voxels(p.seed_min), grid.voxels(p.seed_max));
+    let mut out = Vec::new();
+    let mut last: Option<VoxelKey> = None;
+    for (s, &surf) in samples.iter().zip(surfaces) {
+        let k = grid.key(s.p);
+        if last == Some(k) {
+            continue;
+        }
+        last = Some(k);
+        if let Some(v) = top_in_column(occ, k.0, k.1, k.2 - dmin, k.2 - dmax) {
+            out.push((v, surf));
+        }
+    }
+    out
+}
+
+fn neighbours(connectivity: u8) -> &'static [(i32, i32)] {
+    const N4: [(i32, i32); 4] = [(1, 0), (-1, 0), (0, 1), (0, -1)];
+    const N8: [(i32, i32); 8] = [(1, 0), (-1, 0), (0, 1), (0, -1), (1, 1), (1, -1), (-1, 1), (-1, -1)];
+    if connectivity == 8 { &N8 } else { &N4 }
+}
+
+/// Grow the walkable floor from the seeds (breadth first, so each voxel
+/// takes the surface of its nearest seed). In each neighbouring column the
+/// top voxel nearest in height within `max_step` is the next step.
+pub fn grow(grid: &Grid, occ: &Occupancy, seeds: &[(VoxelKey, Surface)], p: &WalkableParams) -> Walkable {
+    let step = grid.voxels(p.max_step).max(1);
+    let mut out: Walkable = HashMap::new();
+    let mut queue = VecDeque::new();
+    for &(v, s) in seeds {
+        if let std::collections::hash_map::Entry::Vacant(e) = out.entry(v) {
+            e.insert(s);
+            queue.push_back(v);
+        }
+    }
+    while let Some(v) = queue.pop_front() {
+        let s = out[&v];
+        for &(di, dj) in neighbours(p.connectivity) {
+            let (i, j) = (v.0 + di, v.1 + dj);
+            let next = (0..=step)
+                .flat_map(|d| if d == 0 { vec![0] } else { vec![d, -d] })
+                .map(|d| (i, j, v.2 + d))
+                .find(|&n| occ.is_top(n));
+            if let Some(n) = next {
+                if let std::collections::hash_map::Entry::Vacant(e) = out.entry(n) {
+                    e.insert(s);
+                    queue.push_back(n);
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Connected parts of the walkable floor, door voxels excluded, one surface
+/// each; small parts merged into the neighbour they touch most. Returns
+/// voxel → cluster id (1-based, ordered by size, largest first).
+pub fn clusters(grid: &Grid, walk: &Walkable, doors: &HashSet<VoxelKey>, p: &WalkableParams) -> HashMap<VoxelKey, i32> {
+    let step = grid.voxels(p.max_step).max(1);
+    // Column index for neighbour lookups.
+    let mut by_col: HashMap<(i32, i32), Vec<i32>> = HashMap::new();
+    for k in walk.keys() {
+        by_col.entry((k.0, k.1)).or_default().push(k.2);
+    }
+    let nb = |v: VoxelKey| -> Vec<VoxelKey> {
+        let mut r = Vec::new();
+        for &(di, dj) in neighbours(p.connectivity) {
+            if let Some(ks) = by_col.get(&(v.0 + di, v.1 + dj)) {
+                for &k in ks {
+                    if (k - v.2).abs() <= step {
+                        r.push((v.0 + di, v.1 + dj, k));
+                    }
+                }
+            }
+        }
+        r
+    };
+    let mut label: HashMap<VoxelKey, i32> = HashMap::new();
+    let mut sizes: Vec<usize> = vec![0];
+    let mut keys: Vec<&VoxelKey> = walk.keys().collect();
+    keys.sort_unstable();
+    for &start in &keys {
+        if doors.contains(start) || label.contains_key(start) {
+            continue;
+        }
+        let id = sizes.len() as i32;
+        let surf = walk[start];
+        let mut q = VecDeque::from([*start]);
+        label.insert(*start, id);
+        let mut n = 0;
+        while let Some(v) = q.pop_front() {
+            n += 1;
+            for w in nb(v) {
+                if !doors.contains(&w) && walk[&w] == surf && !label.contains_key(&w) {
+                    label.insert(w, id);
+                    q.push_back(w);
+                }
+            }
+        }
+        sizes.push(n);
+    }
+    // Small parts join the neighbour (same surface or not, never across a door) they touch most.
+    let min_vox = (p.min_cluster_area / (grid.size * grid.size)).ceil() as usize;
+    let mut order: Vec<i32> = (1..sizes.len() as i32).collect();
+    order.sort_by_key(|&c| sizes[c as usize]);
+    let mut members: HashMap<i32, Vec<VoxelKey>> = HashMap::new();
+    for (k, &c) in &label {
+        members.entry(c).or_default().push(*k);
+    }
+    for c in order {
+        if sizes[c as usize] >= min_vox {
+            continue;
+        }
+        let Some(vs) = members.get(&c).cloned() else { continue };
+        let mut touch: HashMap<i32, usize> = HashMap::new();
+        for &v in &vs {
+            for w in nb(v) {
+                if let Some(&o) = label.get(&w) {
+                    if o != c {
+                        *touch.entry(o).or_default() += 1;
+                    }
+                }
+            }
+        }
+        let target = touch.into_iter().max_by_key(|&(o, n)| (n, -o)).map(|(o, _)| o);
+        for v in &vs {
+            match target {
+                Some(t) => {
+                    label.insert(*v, t);
+                }
+                None => {
+                    label.remove(v);
+                }
+            }
+        }
+        if let Some(t) = target {
+            sizes[t as usize] += vs.len();
+            members.entry(t).or_default().extend(vs);
+        }
+        sizes[c as usize] = 0;
+        members.remove(&c);
+    }
+    // Renumber by size.
+    let mut live: Vec<i32> = members.keys().copied().collect();
+    live.sort_by_key(|&c| (std::cmp::Reverse(sizes[c as usize]), c));
+    let renum: HashMap<i32, i32> = live.iter().enumerate().map(|(n, &c)| (c, n as i32 + 1)).collect();
+    label.into_iter().filter_map(|(k, c)| renum.get(&c).map(|&n| (k, n))).collect()
+}
+
+#[cfg(test)]
+mod test {
+    use super::*;
+
+    fn grid() -> Grid {
+        Grid::new([0.0; 3], 0.1)
+    }
+
+    /// A floor slab at k = 0 over [0, nx) × [0, ny) with walls (columns up to k = 25) where `wall(i, j)`.
+    fn room(nx: i32, ny: i32, wall: impl Fn(i32, i32) -> bool) -> HashSet<VoxelKey> {
+        let mut s = HashSet::new();
+        for i in 0..nx {
+            for j in 0..ny {
+                s.insert((i, j, 0));
+                if wall(i, j) {
+                    for k in 1..25 {
+                        s.insert((i, j, k));
+                    }
+                }
+            }
+        }
+        s
+    }
+
+    fn walk_line(from: [f64; 3], to: [f64; 3], n: usize) -> Vec<Sample> {
+        (0..n)
+            .map(|i| {
+                let f = i as f64 / (n - 1) as f64;
+                Sample { t: i as f64 * 0.01, p: [0, 1, 2].map(|a| from[a] + f * (to[a] - from[a])) }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn stairs_and_ramps_are_told_from_floors() {
+        let p = WalkableParams::default();
+        // 3 m flat, 3 m of stair (30°), 3 m flat.
+        let mut s = walk_line([0.0, 0.0, 1.3], [3.0, 0.0, 1.3], 300);
+        s.extend(walk_line([3.0, 0.0, 1.3], [6.0, 0.0, 1.3 + 3.0 * 30f64.to_radians().tan()], 300));
+        s.extend(walk_line([6.0, 0.0, 3.03], [9.0, 0.0, 3.03], 300));
+        let c = classify_trajectory(&s, &p);
+        assert_eq!(c[100], Surface::Floor);
+        assert_eq!(c[450], Surface::Stair);
+        assert_eq!(c[800], Surface::Floor);
+        // A 1:12 ramp is a slope.
+        let r = walk_line([0.0, 0.0, 1.3], [6.0, 0.0, 1.8], 600);
+        assert_eq!(classify_trajectory(&r, &p)[300], Surface::Slope);
+    }
+
+    #[test]
+    fn growth_stops_at_walls_and_clusters_split_at_doors() {
+        let g = grid();
+        let p = WalkableParams::default();
+        // Two rooms 0..40 × 0..20 split by a wall at i = 20 with a door j in 8..12.
+        let occ = Occupancy::new(room(41, 21, |i, j| i == 20 && !(8..12).contains(&j)), &g, &p);
+        let traj = walk_line([0.5, 1.0, 1.3], [3.5, 1.0, 1.3], 50);
+        let surf = classify_trajectory(&traj, &p);
+        let sd = seeds(&g, &occ, &traj, &surf, &p);
+        assert!(!sd.is_empty());
+        let w = grow(&g, &occ, &sd, &p);
+        // Both rooms are reached through the door; the wall is not walkable.
+        assert!(w.contains_key(&(30, 15, 0)));
+        assert!(!w.keys().any(|k| k.0 == 20 && !(8..12).contains(&k.1)));
+        let doors: HashSet<VoxelKey> = (8..12).map(|j| (20, j, 0)).collect();
+        let c = clusters(&g, &w, &doors, &p);
+        assert_ne!(c[&(5, 5, 0)], c[&(30, 5, 0)]);
+        assert!(!c.contains_key(&(20, 9, 0)));
+        // Without the door barrier they are one.
+        let c1 = clusters(&g, &w, &HashSet::new(), &p);
+        assert_eq!(c1[&(5, 5, 0)], c1[&(30, 5, 0)]);
+    }
+
+    #[test]
+    fn a_diagonal_thin_wall_does_not_leak_with_4_connectivity() {
+        let g = grid();
+        let p = WalkableParams::default();
+        // A one-voxel diagonal wall i == j splits the square.
+        let occ = Occupancy::new(room(20, 20, |i, j| i == j), &g, &p);
+        let sd = vec![((15, 2, 0), Surface::Floor)];
+        let w = grow(&g, &occ, &sd, &p);
+        assert!(!w.contains_key(&(2, 15, 0)));
+        let p8 = WalkableParams { connectivity: 8, ..p };
+        assert!(grow(&g, &occ, &sd, &p8).contains_key(&(2, 15, 0)));
+    }
+
+    #[test]
+    fn furniture_tops_are_not_walkable_but_the_floor_under_a_table_is() {
+        let g = grid();
+        let p = WalkableParams::default();
+        let mut s = room(20, 20, |_, _| false);
+        // A cabinet 5..8 × 5..8 up to 0.8 m; a table top at 0.75 m over 12..16 × 12..16.
+        for i in 5..8 {
+            for j in 5..8 {
+                for k in 1..8 {
+                    s.insert((i, j, k));
+                }
+            }
+        }
+        for i in 12..16 {
+            for j in 12..16 {
+                s.insert((i, j, 7));
+            }
+        }
+        let occ = Occupancy::new(s, &g, &p);
+        let w = grow(&g, &occ, &[((1, 1, 0), Surface::Floor)], &p);
+        assert!(!w.contains_key(&(6, 6, 7)));
+        assert!(w.contains_key(&(14, 14, 0)));
+        assert!(!w.keys().any(|k| k.2 > 0));
+    }
+
+    #[test]
+    fn a_person_seen_once_among_other_passes_is_dynamic() {
+        let g = grid();
+        let p = WalkableParams::default();
+        let st = |a: f64, b: f64| VoxelStat { n_points: 5, t_first: a, t_last: b };
+        let voxels = vec![((10, 10, 10), st(50.0, 51.0)), ((11, 10, 10), st(0.0, 100.0))];
+        // The scanner is near the place at t = 0..100.
+        let traj: Vec<Sample> = (0..1000).map(|i| Sample { t: i as f64 * 0.1, p: [1.0, 1.0, 1.3] }).collect();
+        let d = dynamic_voxels(&g, &voxels, &traj, &p);
+        assert!(d.contains(&(10, 10, 10)));
+        assert!(!d.contains(&(11, 10, 10)));
+        // Seen on the only pass: not dynamic.
+        let short: Vec<Sample> = (0..20).map(|i| Sample { t: 50.0 + i as f64 * 0.1, p: [1.0, 1.0, 1.3] }).collect();
+        assert!(dynamic_voxels(&g, &voxels, &short, &p).is_empty());
+    }
+}
