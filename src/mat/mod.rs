@@ -1,10 +1,278 @@
 //! 3D medial axis transform and wall sheets (thesis §2.4.2, §4.1, §5.2.2, §6.1).
 //!
-//! (Placeholder: the stage is being written; see issue "3D medial axis transform and wall sheets".)
+//! Medial balls inside a wall that was scanned from both sides touch the
+//! wall's two faces: they have a small, steady radius (half the wall's
+//! thickness), a separation angle θ near π and horizontal normals, and they
+//! grow into large medial sheets. Those **wall sheets** are what door
+//! detection looks for (§4.2.2: a doorway is where the trajectory passes
+//! under, or between, wall-sheet voxels).
+//!
+//! # Method
+//! | step | module | what |
+//! |---|---|---|
+//! | 1 | [`thin`] | voxel-centroid thinning to `thin_to` |
+//! | 2 | [`normals`] | k-NN PCA normals, robust refit, projection onto the local plane |
+//! | 3 | [`shrink`] | shrinking balls (Ma et al. 2012) along +n and −n, with a noise-band guard |
+//! | 4 | [`sheets`] | region growing into medial sheets (Peters 2018, adapted for θ ≈ π) |
+//! | 5 | [`filter`] | Table 5.2 on each sheet's wall part (per-point n_z, §6.1), area instead of a point count |
+//! | 6 | [`wall_voxels`] | retained ball centres on the dataset's voxel grid |
+//!
+//! Steps 2–4 are what made wall sheets appear on σ = 1.5 cm hand-held noise
+//! (the plain method gives ≈ 0.2 % wall balls, `/work/shared/FINDINGS.md`).
+//!
+//! # Parameters
+//! [`MatParams`]: `thin_to` plus one struct per step ([`NormalParams`],
+//! [`ShrinkParams`], [`SheetParams`], [`FilterParams`]), each documenting
+//! its defaults. In a `params.toml`:
+//! ```toml
+//! [mat]
+//! thin_to = 0.05
+//! [mat.filter]
+//! min_area = 0.25
+//! ```
+//!
+//! # Examples
+//! ```
+//! use indoorload::grid::Grid;
+//! use indoorload::mat::{run, wall_voxels, MatParams};
+//! use indoorload::mat::testscene::{test_building, ScanParams};
+//! let (scene, _) = test_building();
+//! let scan = scene.scan(&ScanParams { density: 600.0, ..ScanParams::default() });
+//! let out = run(&scan.points, &MatParams::default()).unwrap();
+//! let vox = wall_voxels(&out, &Grid::new([0.0; 3], 0.07));
+//! let m = scene.wall_metrics(&scan, &vox, &Grid::new([0.0; 3], 0.07));
+//! assert!(m.precision() > 0.9);
+//! ```
 
+pub mod filter;
+pub mod normals;
+pub mod sheets;
+pub mod shrink;
+pub mod testscene;
+pub mod thin;
+
+pub use filter::FilterParams;
+pub use normals::NormalParams;
+pub use sheets::{Sheet, SheetParams, SheetStats};
+pub use shrink::{MedialBall, ShrinkParams};
+
+use crate::config::ParamError;
+use crate::grid::{Grid, VoxelKey};
 use serde::{Deserialize, Serialize};
+use std::time::Instant;
+
+/// The k-d tree used by every step (u32 items: at most 4 294 967 295 points).
+pub(crate) type KdTree3 = kiddo::ImmutableKdTree<f64, 3>;
 
 /// Parameters of the MAT stage.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
-pub struct MatParams {}
+pub struct MatParams {
+    /// Voxel-centroid thinning cube edge (m); 0 disables thinning. Default
+    /// 0.05 m: at 3 cm the sheets did not form on σ = 1.5 cm noise
+    /// (`/work/shared/FINDINGS.md`), at 5 cm with projection they did; larger
+    /// cubes start to lose 7–10 cm partitions (fewer than two points across
+    /// the ball's footprint on each face). See `examples/mat_bench.rs` for the
+    /// measurements.
+    pub thin_to: f64,
+    /// Normals and smoothing.
+    pub normals: NormalParams,
+    /// Shrinking balls.
+    pub shrink: ShrinkParams,
+    /// Sheet growing.
+    pub sheets: SheetParams,
+    /// Wall-sheet filter.
+    pub filter: FilterParams,
+}
+
+impl Default for MatParams {
+    fn default() -> Self {
+        Self {
+            thin_to: 0.05,
+            normals: NormalParams::default(),
+            shrink: ShrinkParams::default(),
+            sheets: SheetParams::default(),
+            filter: FilterParams::default(),
+        }
+    }
+}
+
+impl MatParams {
+    /// Check every value.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        if !(self.thin_to.is_finite() && (0.0..=1.0).contains(&self.thin_to)) {
+            return Err(ParamError::new("mat.thin_to", self.thin_to, "must be in [0, 1] m (0 = no thinning)"));
+        }
+        self.normals.validate()?;
+        self.shrink.validate()?;
+        self.sheets.validate()?;
+        self.filter.validate()
+    }
+}
+
+/// Seconds per step and sizes, for `indoor.dataset.stats`.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct MatTimings {
+    /// Thinning (s).
+    pub thin: f64,
+    /// Normals and projection (s).
+    pub normals: f64,
+    /// Shrinking balls (s).
+    pub shrink: f64,
+    /// Sheet growing (s).
+    pub sheets: f64,
+    /// Sheet statistics and filter (s).
+    pub filter: f64,
+    /// Input points.
+    pub input_points: usize,
+    /// Points after thinning.
+    pub thinned_points: usize,
+    /// Medial balls.
+    pub balls: usize,
+    /// Sheets.
+    pub sheets_n: usize,
+    /// Wall sheets.
+    pub wall_sheets: usize,
+    /// Balls retained as wall points.
+    pub wall_balls: usize,
+}
+
+impl MatTimings {
+    /// Total seconds.
+    pub fn total(&self) -> f64 {
+        self.thin + self.normals + self.shrink + self.sheets + self.filter
+    }
+}
+
+/// Result of [`run`].
+#[derive(Debug, Clone, Default)]
+pub struct MatOutput {
+    /// Surface points after thinning and projection, local metres; the
+    /// `point`/`touching` indices of the balls refer to these.
+    pub points: Vec<[f64; 3]>,
+    /// Medial balls, each with its sheet id and wall flag.
+    pub balls: Vec<MedialBall>,
+    /// Medial sheets; `sheets[i].id == i`.
+    pub sheets: Vec<Sheet>,
+    /// Timings and sizes.
+    pub timings: MatTimings,
+}
+
+/// Why the MAT cannot run.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum MatError {
+    /// A parameter is out of range.
+    #[error(transparent)]
+    Params(#[from] ParamError),
+    /// An input coordinate is NaN or infinite.
+    #[error("point {index} has a non-finite coordinate {point:?}")]
+    NonFinite {
+        /// Index of the point in the input slice.
+        index: usize,
+        /// Its coordinates.
+        point: [f64; 3],
+    },
+    /// Too few points (after thinning) to fit planes.
+    #[error("{got} points after thinning to {thin_to} m; the normals need at least {need} (mat.normals.k)")]
+    TooFewPoints {
+        /// Points after thinning.
+        got: usize,
+        /// Required.
+        need: usize,
+        /// The thinning used.
+        thin_to: f64,
+    },
+    /// More points than the k-d tree indices can address.
+    #[error("{got} points after thinning; at most {max} are supported (thin more: mat.thin_to)")]
+    TooManyPoints {
+        /// Points after thinning.
+        got: usize,
+        /// The limit.
+        max: usize,
+    },
+}
+
+/// Run the whole MAT stage on `points` (local metres, relative to the
+/// dataset's grid origin).
+///
+/// # Errors
+/// [`MatError`] for invalid parameters, non-finite coordinates, or a cloud
+/// too small or too large.
+pub fn run(points: &[[f64; 3]], params: &MatParams) -> Result<MatOutput, MatError> {
+    params.validate()?;
+    if let Some(index) = points.iter().position(|p| !p.iter().all(|v| v.is_finite())) {
+        return Err(MatError::NonFinite { index, point: points[index] });
+    }
+    let mut t = MatTimings { input_points: points.len(), ..MatTimings::default() };
+
+    let clock = Instant::now();
+    let thinned = thin::voxel_centroids(points, params.thin_to);
+    t.thin = clock.elapsed().as_secs_f64();
+    t.thinned_points = thinned.points.len();
+    if thinned.points.len() < params.normals.k {
+        return Err(MatError::TooFewPoints { got: thinned.points.len(), need: params.normals.k, thin_to: params.thin_to });
+    }
+    if thinned.points.len() > u32::MAX as usize {
+        return Err(MatError::TooManyPoints { got: thinned.points.len(), max: u32::MAX as usize });
+    }
+
+    let clock = Instant::now();
+    let surface = normals::estimate(&thinned.points, &params.normals);
+    drop(thinned);
+    t.normals = clock.elapsed().as_secs_f64();
+
+    let clock = Instant::now();
+    let mut balls = shrink::shrink_all(&surface.points, &surface.normals, &params.shrink);
+    t.shrink = clock.elapsed().as_secs_f64();
+    t.balls = balls.len();
+
+    let clock = Instant::now();
+    let n_sheets = sheets::grow(&mut balls, &surface.points, &params.sheets);
+    t.sheets = clock.elapsed().as_secs_f64();
+    t.sheets_n = n_sheets;
+
+    let clock = Instant::now();
+    let sheets = filter::classify(&mut balls, n_sheets, params.sheets.area_cell, &params.filter);
+    t.filter = clock.elapsed().as_secs_f64();
+    t.wall_sheets = sheets.iter().filter(|s| s.is_wall).count();
+    t.wall_balls = balls.iter().filter(|b| b.wall).count();
+
+    Ok(MatOutput { points: surface.points, balls, sheets, timings: t })
+}
+
+/// The voxels (on `grid`) holding the centre of a retained wall-sheet ball,
+/// sorted and without duplicates. Ball centres are local coordinates, hence
+/// [`Grid::key_local`].
+pub fn wall_voxels(out: &MatOutput, grid: &Grid) -> Vec<VoxelKey> {
+    let mut v: Vec<VoxelKey> = out.balls.iter().filter(|b| b.wall).map(|b| grid.key_local(b.centre)).collect();
+    v.sort_unstable();
+    v.dedup();
+    v
+}
+
+#[cfg(test)]
+mod test {
+    use super::*;
+
+    #[test]
+    fn defaults_validate_and_round_trip_through_toml() {
+        let p = MatParams::default();
+        p.validate().unwrap();
+        let text = toml::to_string(&p).unwrap();
+        let back: MatParams = toml::from_str(&text).unwrap();
+        assert_eq!(back, p);
+        let e = toml::from_str::<MatParams>("[filter]\nmin_aera = 1.0\n").unwrap_err();
+        assert!(e.to_string().contains("min_aera"), "{e}");
+    }
+
+    #[test]
+    fn bad_input_is_named() {
+        let e = run(&[[0.0, f64::NAN, 0.0]], &MatParams::default()).unwrap_err();
+        assert!(matches!(e, MatError::NonFinite { index: 0, .. }), "{e}");
+        let e = run(&[[0.0; 3]; 5], &MatParams::default()).unwrap_err();
+        assert!(matches!(e, MatError::TooFewPoints { got: 1, .. }), "{e}");
+        let e = run(&[[0.0; 3]; 5], &MatParams { thin_to: -1.0, ..MatParams::default() }).unwrap_err();
+        assert!(matches!(e, MatError::Params(ParamError { ref param, .. }) if param == "mat.thin_to"), "{e}");
+    }
+}
