@@ -18,7 +18,7 @@
 //!
 //! Steps 1–4 are repeated `iterations` times on the projected points.
 //! Also returned is the surface variation λ₀ / (λ₀ + λ₁ + λ₂) (Pauly et al.
-//! 2002): 0 on a plane, 1/3 for an isotropic blob; high at edges and corners.
+//! 2002) of the final inlier fit: 0 on a plane, 1/3 for an isotropic blob.
 //!
 //! Normals are not oriented: the MAT shoots a ball along both +n and −n.
 //!
@@ -89,7 +89,7 @@ pub struct SurfacePoints {
     pub points: Vec<[f64; 3]>,
     /// Unit normals (unoriented).
     pub normals: Vec<[f64; 3]>,
-    /// Surface variation λ₀ / (λ₀ + λ₁ + λ₂) of the last fit.
+    /// Surface variation λ₀ / (λ₀ + λ₁ + λ₂) of the last (inlier) fit.
     pub variation: Vec<f32>,
 }
 
@@ -145,15 +145,30 @@ fn plane_distance(p: &[f64; 3], c: &[f64; 3], n: &[f64; 3]) -> f64 {
     (p[0] - c[0]) * n[0] + (p[1] - c[1]) * n[1] + (p[2] - c[2]) * n[2]
 }
 
-/// Plane fit with one robust refit on the inliers within `band` of the first plane.
+/// Robust plane fit of a neighbourhood sorted by distance from its point.
+///
+/// The seed plane is fitted to the nearest half of `nb` (at least 5 points):
+/// that half lies within ≈ 0.7 × the neighbourhood radius, so it rarely
+/// reaches the far face of a thin wall, whereas a fit to all of `nb` is
+/// tilted by it. All of `nb` within `band` of the seed plane are then
+/// refitted, twice (the second pass recovers own-face points the seed's
+/// small tilt dropped).
 pub fn robust_fit(nb: &[[f64; 3]], band: f64) -> Option<PlaneFit> {
-    let first = fit_plane(nb)?;
-    let inliers: Vec<[f64; 3]> =
-        nb.iter().copied().filter(|p| plane_distance(p, &first.centroid, &first.normal).abs() <= band).collect();
-    if inliers.len() == nb.len() || inliers.len() < 3 {
-        return Some(first);
+    let seed_n = (nb.len() / 2).max(5).min(nb.len());
+    let mut plane = fit_plane(&nb[..seed_n]).or_else(|| fit_plane(nb))?;
+    let mut inliers: Vec<[f64; 3]> = Vec::with_capacity(nb.len());
+    for _ in 0..2 {
+        inliers.clear();
+        inliers.extend(nb.iter().copied().filter(|p| plane_distance(p, &plane.centroid, &plane.normal).abs() <= band));
+        if inliers.len() < 3 {
+            break;
+        }
+        match fit_plane(&inliers) {
+            Some(f) => plane = f,
+            None => break,
+        }
     }
-    fit_plane(&inliers).or(Some(first))
+    Some(plane)
 }
 
 /// Normals (and projected points) for every point; see the module docs.
@@ -266,7 +281,7 @@ mod test {
     }
 
     #[test]
-    fn corner_points_have_high_variation() {
+    fn corner_normals_follow_one_face_not_the_blend() {
         // Two perpendicular faces meeting along the z axis.
         let mut pts = Vec::new();
         for i in 0..20 {
@@ -278,7 +293,12 @@ mod test {
         let s = estimate(&pts, &NormalParams { project: false, iterations: 1, ..NormalParams::default() });
         let corner = pts.iter().position(|p| p[0] == 0.0 && p[1] == 0.0 && p[2] == 0.5).unwrap();
         let flat = pts.iter().position(|p| p[0] == 0.5 && p[1] == 0.0 && p[2] == 0.5).unwrap();
-        assert!(s.variation[corner] > 0.05, "{}", s.variation[corner]);
+        // A plain PCA fit at the corner blends the faces (normal ≈ 45°); the
+        // robust fit keeps one face.
+        let plain = fit_plane(&pts.iter().copied().filter(|p| p[0].hypot(p[1]) < 0.11 && (p[2] - 0.5).abs() < 0.11).collect::<Vec<_>>()).unwrap();
+        assert!(plain.normal[0].abs().max(plain.normal[1].abs()) < 0.95, "{plain:?}");
+        let n = s.normals[corner];
+        assert!(n[0].abs().max(n[1].abs()) > 0.98, "{n:?}");
         assert!(s.variation[flat] < 1e-6);
         assert!(s.normals[flat][1].abs() > 0.999999);
     }

@@ -403,7 +403,8 @@ mod test {
         let s = sheet_stats(&balls, &m[0], 0.1);
         assert!((s.median_radius - 0.05).abs() < 1e-12);
         assert!(s.std_radius < 1e-12);
-        assert!(s.median_nz < 1e-6);
+        // |n_z| = cos(θ/2) for the balls whose bisector is vertical: ≤ 0.07 at θ = 172°.
+        assert!(s.median_nz < 0.1, "{s:?}");
         // 0.96 m x 0.96 m of centres: 10 x 10 cells of 0.1 m (give or take one row).
         assert!((0.9..=1.21).contains(&s.area), "area {}", s.area);
         let s1 = sheet_stats(&balls, &m[1], 0.1);

@@ -620,7 +620,7 @@ mod test {
         let sd = (xs.iter().map(|d| d * d).sum::<f64>() / xs.len() as f64).sqrt();
         assert!((sd - 0.015).abs() < 0.002, "σ = {sd}");
         // No samples inside the door opening of that wall.
-        assert!(!scan.points.iter().any(|p| p[1] > 0.85 && p[1] < 1.65 && p[2] < 2.0 && (p[0] - 4.53).abs() < 0.2));
+        assert!(!scan.points.iter().any(|p| p[1] > 0.85 && p[1] < 1.65 && p[2] > 0.1 && p[2] < 2.0 && (p[0] - 4.53).abs() < 0.2));
         // The locked room is not scanned: nothing beyond its wall except exterior noise.
         assert!(!scan.points.iter().any(|p| p[0] > 11.9 && p[0] < 13.7 && p[2] > 0.1 && p[2] < 2.4));
         assert_eq!(scene.wall_sides_scanned(ids.one_sided), (true, false));

@@ -73,11 +73,14 @@ pub fn voxel_centroids(points: &[[f64; 3]], cell: f64) -> Thinned {
     let (lo, hi) = bounds(points);
     // Coarsen the order key (not the thinning) if the extent would overflow it.
     let extent = (0..3).map(|a| hi[a] - lo[a]).fold(0.0, f64::max);
-    while extent / edge > MAX_AXIS as f64 {
+    while extent / edge + 1.0 > MAX_AXIS as f64 {
         edge *= 2.0;
     }
+    // Cubes are aligned with the local origin: cube index floor(p / edge),
+    // offset by the index of the minimum corner so keys start at 0.
+    let base = lo.map(|v| (v / edge).floor());
     let key_of = |p: &[f64; 3]| {
-        let c = |a: usize| (((p[a] - lo[a]) / edge).floor() as i64).clamp(0, MAX_AXIS) as u64;
+        let c = |a: usize| (((p[a] / edge).floor() - base[a]) as i64).clamp(0, MAX_AXIS) as u64;
         morton(c(0), c(1), c(2))
     };
     let mut keyed: Vec<(u64, u32)> = points.par_iter().enumerate().map(|(i, p)| (key_of(p), i as u32)).collect();
@@ -91,7 +94,7 @@ pub fn voxel_centroids(points: &[[f64; 3]], cell: f64) -> Thinned {
                 counts: vec![1; keyed.len()],
             }
         } else {
-            exact_cubes(points, &keyed, lo, cell)
+            exact_cubes(points, &keyed, cell)
         };
     }
     // Runs of equal keys are the cubes; split the runs into chunks for rayon.
@@ -135,12 +138,12 @@ fn centroid(it: impl Iterator<Item = [f64; 3]>) -> ([f64; 3], u32) {
 
 /// Thinning with a hash map of exact cubes, used when the Morton grid is coarser
 /// than `cell`; keeps the coarse Morton order of first appearance.
-fn exact_cubes(points: &[[f64; 3]], keyed: &[(u64, u32)], lo: [f64; 3], cell: f64) -> Thinned {
+fn exact_cubes(points: &[[f64; 3]], keyed: &[(u64, u32)], cell: f64) -> Thinned {
     let mut slot: std::collections::HashMap<[i64; 3], usize> = std::collections::HashMap::new();
     let mut sums: Vec<([f64; 3], u32)> = Vec::new();
     for &(_, i) in keyed {
         let p = points[i as usize];
-        let c = [0, 1, 2].map(|a| ((p[a] - lo[a]) / cell).floor() as i64);
+        let c = [0, 1, 2].map(|a| (p[a] / cell).floor() as i64);
         let s = *slot.entry(c).or_insert_with(|| {
             sums.push(([0.0; 3], 0));
             sums.len() - 1
