@@ -1,10 +1,205 @@
 //! Spaces: clusters, α-shape floor polygons, space nodes and the connectivity graph (thesis §4.3).
 //!
-//! (Placeholder.)
+//! The geometry half of the stage (this module's algorithm files take slices
+//! and return values; no I/O):
+//!
+//! | file | algorithm | thesis |
+//! |---|---|---|
+//! | [`alpha`] | α-shape of a space's floor voxel centres, automatic α, Douglas-Peucker, half-voxel offset | §2.3, §4.3.3, §5.2.5 |
+//! | [`pole`] | pole of inaccessibility: the space node (never the centroid) | §4.3.2, Figure 4.13 |
+//! | [`partition`] | adjacent spaces made non-overlapping and meeting at their doors | §4.3.3, §7.4 |
+//!
+//! # Example
+//! ```
+//! use indoorload::spaces::{alpha::alpha_shape, pole::pole, SpaceParams};
+//! // a 3 m x 2 m room of 0.1 m voxels (centres at 0.05, 0.15, ...)
+//! let h = 0.1;
+//! let pts: Vec<[f64; 2]> = (0..30)
+//!     .flat_map(|i| (0..20).map(move |j| [(i as f64 + 0.5) * h, (j as f64 + 0.5) * h]))
+//!     .collect();
+//! let params = SpaceParams::default();
+//! let shape = alpha_shape(&pts, h, &params).unwrap();
+//! use geo::Area;
+//! assert!((shape.polygon.unsigned_area() - 6.0).abs() < 0.01);
+//! let pole = pole(&shape.polygon, params.pole_precision).unwrap();
+//! // every point of the segment x in [1, 2], y = 1 is 1 m from the walls
+//! assert!((pole.point[1] - 1.0).abs() < 0.02 && (pole.distance - 1.0).abs() < 0.02);
+//! ```
 
 use serde::{Deserialize, Serialize};
 
-/// Parameters of the space geometry stage.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+use crate::config::{ParamError, check_range};
+
+pub mod alpha;
+pub mod partition;
+pub mod pole;
+
+pub use alpha::{AlphaError, AlphaShape, alpha_shape};
+pub use partition::{partition, partition_with};
+pub use pole::{Pole, pole, pole_of_inaccessibility};
+
+/// Floor polygon of one space: [`alpha_shape`] of its floor-voxel centres with
+/// α chosen automatically from the voxel size (unless fixed), holes above
+/// `min_hole_area` kept, Douglas-Peucker simplified and offset to the voxel
+/// footprint.
+///
+/// # Parameters
+/// - `cells`: floor voxel centres `[x, y]` (world coordinates) of one space.
+/// - `voxel_size`: voxel edge, metres.
+/// - `params`: see [`SpaceParams`].
+///
+/// # Returns
+/// Exteriors counter-clockwise, holes clockwise; [`alpha_shape`] also returns
+/// the α used.
+pub fn floor_polygon(
+    cells: &[[f64; 2]],
+    voxel_size: f64,
+    params: &SpaceParams,
+) -> Result<geo::MultiPolygon<f64>, AlphaError> {
+    alpha_shape(cells, voxel_size, params).map(|s| s.polygon)
+}
+
+/// Parameters of the space geometry stage (thesis §2.3, §4.3.3, §5.2.5).
+///
+/// The thesis gives α = 10 and a Douglas-Peucker tolerance of 3 without units
+/// (§5.2.5, §5.2.6). They cannot be metres: a circumradius of 10 m would give
+/// the convex hull of a whole storey, and a 3 m tolerance would erase a 2 m
+/// wide corridor, while the thesis reports that tolerance 4 (not 3) is what
+/// removes the medial-axis branch in an L-turn. Its voxel octree works in
+/// voxel units (§5.2.1, 7 cm voxels), so we read them as voxels: α ≈ 0.7 m,
+/// tolerance ≈ 0.21 m.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
-pub struct SpaceParams {}
+pub struct SpaceParams {
+    /// Fixed α in metres (circumradius limit). `None` (the default) chooses α
+    /// per space: the smallest value on a geometric ladder from
+    /// `alpha_min_voxels` to `alpha_max_voxels` that leaves no hole smaller
+    /// than `min_hole_area` and no more significant parts than at the top of
+    /// the ladder (the thesis could not find one α for all spaces, §7.1, §7.4).
+    pub alpha: Option<f64>,
+    /// Bottom of the automatic α ladder, in voxels. A full voxel grid has
+    /// Delaunay triangles of circumradius 1/√2 ≈ 0.707 voxel, so anything
+    /// above that covers a gap-free footprint; 0.75 leaves margin for rounding.
+    pub alpha_min_voxels: f64,
+    /// Top of the automatic α ladder, in voxels. The thesis' α = 5 (§5.2.5,
+    /// Figure 5.20: "very sharp around corners") bridges gaps up to 2α = 0.7 m,
+    /// less than a door's width, so two parts of a floor a doorway apart are
+    /// never glued; its α = 10 (chosen for one corridor) bridges 1.4 m.
+    pub alpha_max_voxels: f64,
+    /// Ratio between consecutive α values of the ladder (10 steps from 0.75 to 5).
+    pub alpha_step: f64,
+    /// Holes (columns, furniture footprints) smaller than this many m² are
+    /// filled, and α is raised while they exist. A 3 × 3 voxel dropout is
+    /// 0.044 m²; 0.1 m² (a 0.32 m square column) is the smallest obstacle a
+    /// 7 cm grid with dropouts can tell from missing voxels.
+    pub min_hole_area: f64,
+    /// Parts smaller than this many m² are dropped (noise specks, floor seen
+    /// through an opening): smaller than a wheelchair footprint (0.7 × 1.2 m),
+    /// so nobody can use it as a place.
+    pub min_component_area: f64,
+    /// Douglas-Peucker tolerance in metres applied to the α-shape (thesis
+    /// §2.3.2, §5.2.6: filtering value 3 read as 3 voxels = 0.21 m; it keeps
+    /// the L-turn and removes noise).
+    pub simplify_tolerance: f64,
+    /// Outward offset of the polygon in voxels. Voxel centres lie half a voxel
+    /// inside the footprint of the voxels, so the α-shape of the centres is the
+    /// footprint eroded by half a voxel; offsetting by 0.5 restores the
+    /// footprint's outer edge (exact for axis-parallel walls).
+    pub boundary_offset_voxels: f64,
+    /// Precision of the pole of inaccessibility search in metres (well below a
+    /// voxel).
+    pub pole_precision: f64,
+    /// Door width in metres used when a door's width was not measured (a
+    /// standard 0.93 m leaf gives about 0.85-0.9 m clear width).
+    pub door_width: f64,
+    /// Largest gap in metres between a door line and a space's polygon that
+    /// [`partition`] closes by extending the polygon (the wall thickness plus
+    /// the door voxels removed around the opening; interior walls are
+    /// 0.1-0.3 m).
+    pub door_max_gap: f64,
+}
+
+impl Default for SpaceParams {
+    fn default() -> Self {
+        Self {
+            alpha: None,
+            alpha_min_voxels: 0.75,
+            alpha_max_voxels: 5.0,
+            alpha_step: 1.25,
+            min_hole_area: 0.1,
+            min_component_area: 0.5,
+            simplify_tolerance: 0.21,
+            boundary_offset_voxels: 0.5,
+            pole_precision: 0.01,
+            door_width: 0.9,
+            door_max_gap: 0.6,
+        }
+    }
+}
+
+impl SpaceParams {
+    /// Range and cross-field checks.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        if let Some(a) = self.alpha {
+            check_range("spaces.alpha", a, 0.0, 100.0)?;
+        }
+        check_range("spaces.alpha_min_voxels", self.alpha_min_voxels, 0.0, 100.0)?;
+        if self.alpha_min_voxels <= std::f64::consts::FRAC_1_SQRT_2 {
+            return Err(ParamError::new(
+                "spaces.alpha_min_voxels",
+                self.alpha_min_voxels,
+                "must exceed 1/sqrt(2) = 0.707, the circumradius of a grid square, or a full grid is not covered",
+            ));
+        }
+        check_range("spaces.alpha_max_voxels", self.alpha_max_voxels, 0.0, 100.0)?;
+        if self.alpha_max_voxels < self.alpha_min_voxels {
+            return Err(ParamError::new(
+                "spaces.alpha_max_voxels",
+                self.alpha_max_voxels,
+                "must be at least spaces.alpha_min_voxels",
+            ));
+        }
+        check_range("spaces.alpha_step", self.alpha_step, 1.0, 10.0)?;
+        check_nonneg("spaces.min_hole_area", self.min_hole_area, 1e6)?;
+        check_nonneg("spaces.min_component_area", self.min_component_area, 1e6)?;
+        check_nonneg("spaces.simplify_tolerance", self.simplify_tolerance, 10.0)?;
+        check_nonneg("spaces.boundary_offset_voxels", self.boundary_offset_voxels, 5.0)?;
+        check_range("spaces.pole_precision", self.pole_precision, 0.0, 10.0)?;
+        check_range("spaces.door_width", self.door_width, 0.0, 20.0)?;
+        check_nonneg("spaces.door_max_gap", self.door_max_gap, 10.0)
+    }
+}
+
+/// Reject `v` unless `0 <= v <= hi` (and finite).
+pub(crate) fn check_nonneg(param: &str, v: f64, hi: f64) -> Result<(), ParamError> {
+    if v.is_finite() && (0.0..=hi).contains(&v) {
+        Ok(())
+    } else {
+        Err(ParamError::new(param, v, &format!("must be in [0, {hi}]")))
+    }
+}
+
+#[cfg(test)]
+mod test {
+    use super::*;
+
+    #[test]
+    fn defaults_validate_and_bad_values_are_named() {
+        SpaceParams::default().validate().unwrap();
+        let p = SpaceParams { alpha_min_voxels: 0.7, ..Default::default() };
+        assert_eq!(p.validate().unwrap_err().param, "spaces.alpha_min_voxels");
+        let p = SpaceParams { alpha_max_voxels: 0.72, alpha_min_voxels: 0.8, ..Default::default() };
+        assert_eq!(p.validate().unwrap_err().param, "spaces.alpha_max_voxels");
+        let p = SpaceParams { alpha: Some(-1.0), ..Default::default() };
+        assert_eq!(p.validate().unwrap_err().param, "spaces.alpha");
+    }
+
+    #[test]
+    fn toml_overrides_and_rejects_unknown_keys() {
+        let p: SpaceParams = toml::from_str("alpha = 0.3\nmin_hole_area = 0.5\n").unwrap();
+        assert_eq!(p.alpha, Some(0.3));
+        assert_eq!(p.min_hole_area, 0.5);
+        assert_eq!(p.simplify_tolerance, SpaceParams::default().simplify_tolerance);
+        assert!(toml::from_str::<SpaceParams>("alfa = 0.3\n").is_err());
+    }
+}
