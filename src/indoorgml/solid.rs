@@ -1,0 +1,204 @@
+//! Extrusion of a floor polygon (with holes) into the closed, outward-oriented
+//! boundary of a prism: the `gml:Shell` of a cell's `gml:Solid`.
+//!
+//! # Algorithm
+//! The thesis models every space as a 2D α-shape polygon at floor level and
+//! notes that "the 2D model can be extruded to a 3D model, using height
+//! information from the point cloud" (Flikweert 2019, §4.3.3). The prism of a
+//! polygon `P` between `z0 < z1` is bounded by
+//! 1. the floor `P × {z0}`, facing down (its rings reversed),
+//! 2. the ceiling `P × {z1}`, facing up,
+//! 3. one vertical quad `a0 b0 b1 a1` per ring edge `a → b`.
+//!
+//! With the exterior counter-clockwise and holes clockwise, the quad's normal
+//! `(b − a) × ẑ` points to the right of `a → b`, which is away from the
+//! polygon's interior for both kinds of ring, so every face points out of the
+//! solid. Each edge of the shell is then used by exactly two faces in opposite
+//! directions (the GML / ISO 19107 condition for a closed, consistently
+//! oriented shell). Rings are first cleaned of repeated consecutive points
+//! and re-oriented, so input orientation does not matter.
+
+use crate::model::Polygon2;
+
+/// A planar polygon in 3D: the exterior ring and the holes, each open
+/// (first point != last; the writer closes them).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Face3 {
+    /// Exterior ring; seen from the side its normal points to, counter-clockwise.
+    pub exterior: Vec<[f64; 3]>,
+    /// Inner rings, opposite to the exterior.
+    pub holes: Vec<Vec<[f64; 3]>>,
+}
+
+/// A ring of a polygon that has fewer than 3 distinct corners.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct DegenerateRing {
+    /// 0 = exterior, k = the k-th hole (1-based).
+    pub ring: usize,
+    /// Distinct consecutive points left after cleaning.
+    pub distinct: usize,
+}
+
+/// Twice the signed area of an open ring (shoelace formula); positive when
+/// counter-clockwise.
+pub fn signed_area2(ring: &[[f64; 2]]) -> f64 {
+    let n = ring.len();
+    (0..n)
+        .map(|i| {
+            let (a, b) = (ring[i], ring[(i + 1) % n]);
+            a[0] * b[1] - b[0] * a[1]
+        })
+        .sum()
+}
+
+/// Drop repeated consecutive points and a closing point equal to the first.
+pub fn clean_ring(ring: &[[f64; 2]]) -> Vec<[f64; 2]> {
+    let mut out: Vec<[f64; 2]> = Vec::with_capacity(ring.len());
+    for &p in ring {
+        if out.last() != Some(&p) {
+            out.push(p);
+        }
+    }
+    while out.len() > 1 && out.first() == out.last() {
+        out.pop();
+    }
+    out
+}
+
+/// Minimum distinct corners of a ring.
+const MIN_RING_POINTS: usize = 3;
+
+/// Clean every ring and orient the exterior counter-clockwise, holes
+/// clockwise (the orientation of `crate::model::Polygon2` and RFC 7946).
+///
+/// # Returns
+/// The normalised polygon, or the first ring with fewer than 3 distinct points.
+pub fn normalise_polygon(p: &Polygon2) -> Result<Polygon2, DegenerateRing> {
+    let orient = |ring: &[[f64; 2]], ccw: bool, index: usize| {
+        let mut r = clean_ring(ring);
+        if r.len() < MIN_RING_POINTS {
+            return Err(DegenerateRing { ring: index, distinct: r.len() });
+        }
+        if (signed_area2(&r) > 0.0) != ccw {
+            r.reverse();
+        }
+        Ok(r)
+    };
+    Ok(Polygon2 {
+        exterior: orient(&p.exterior, true, 0)?,
+        holes: p
+            .holes
+            .iter()
+            .enumerate()
+            .map(|(k, h)| orient(h, false, k + 1))
+            .collect::<Result<_, _>>()?,
+    })
+}
+
+fn lift(ring: &[[f64; 2]], z: f64) -> Vec<[f64; 3]> {
+    ring.iter().map(|p| [p[0], p[1], z]).collect()
+}
+
+fn lift_reversed(ring: &[[f64; 2]], z: f64) -> Vec<[f64; 3]> {
+    ring.iter().rev().map(|p| [p[0], p[1], z]).collect()
+}
+
+/// The polygon at height `z`, facing up (a floor surface seen from above).
+pub fn up_face(p: &Polygon2, z: f64) -> Face3 {
+    Face3 { exterior: lift(&p.exterior, z), holes: p.holes.iter().map(|h| lift(h, z)).collect() }
+}
+
+/// The faces of the prism of `p` (normalised by [`normalise_polygon`])
+/// between `z0` and `z1 > z0`: floor, ceiling, then the walls of the
+/// exterior ring and of each hole in ring order. All face outward.
+pub fn extrude(p: &Polygon2, z0: f64, z1: f64) -> Vec<Face3> {
+    let floor = Face3 {
+        exterior: lift_reversed(&p.exterior, z0),
+        holes: p.holes.iter().map(|h| lift_reversed(h, z0)).collect(),
+    };
+    let mut faces = vec![floor, up_face(p, z1)];
+    for ring in std::iter::once(&p.exterior).chain(&p.holes) {
+        let n = ring.len();
+        for i in 0..n {
+            let (a, b) = (ring[i], ring[(i + 1) % n]);
+            faces.push(Face3 {
+                exterior: vec![[a[0], a[1], z0], [b[0], b[1], z0], [b[0], b[1], z1], [a[0], a[1], z1]],
+                holes: Vec::new(),
+            });
+        }
+    }
+    faces
+}
+
+#[cfg(test)]
+mod test {
+    use super::*;
+    use std::collections::HashMap;
+
+    fn square_with_hole() -> Polygon2 {
+        Polygon2 {
+            // clockwise on purpose, with a repeated point and a closing point
+            exterior: vec![[0.0, 0.0], [0.0, 4.0], [4.0, 4.0], [4.0, 4.0], [4.0, 0.0], [0.0, 0.0]],
+            // counter-clockwise on purpose
+            holes: vec![vec![[1.0, 1.0], [2.0, 1.0], [2.0, 2.0], [1.0, 2.0]]],
+        }
+    }
+
+    /// Signed volume by the divergence theorem (fan-triangulated faces).
+    fn volume(faces: &[Face3]) -> f64 {
+        let mut v = 0.0;
+        for f in faces {
+            for ring in std::iter::once(&f.exterior).chain(&f.holes) {
+                for i in 1..ring.len() - 1 {
+                    let (a, b, c) = (ring[0], ring[i], ring[i + 1]);
+                    v += a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0])
+                        + a[2] * (b[0] * c[1] - b[1] * c[0]);
+                }
+            }
+        }
+        v / 6.0
+    }
+
+    #[test]
+    fn normalise_orients_and_cleans() {
+        let p = normalise_polygon(&square_with_hole()).unwrap();
+        assert_eq!(p.exterior.len(), 4);
+        assert!(signed_area2(&p.exterior) > 0.0);
+        assert!(signed_area2(&p.holes[0]) < 0.0);
+        assert_eq!(signed_area2(&p.exterior), 32.0);
+    }
+
+    #[test]
+    fn degenerate_hole_is_reported() {
+        let mut p = square_with_hole();
+        p.holes.push(vec![[3.0, 3.0], [3.5, 3.0], [3.5, 3.0]]);
+        assert_eq!(normalise_polygon(&p), Err(DegenerateRing { ring: 2, distinct: 2 }));
+    }
+
+    #[test]
+    fn prism_is_closed_and_outward() {
+        let p = normalise_polygon(&square_with_hole()).unwrap();
+        let faces = extrude(&p, 1.0, 3.5);
+        // floor + ceiling + 4 outer walls + 4 hole walls
+        assert_eq!(faces.len(), 10);
+        let mut uses: HashMap<[u64; 6], i32> = HashMap::new();
+        for f in &faces {
+            for ring in std::iter::once(&f.exterior).chain(&f.holes) {
+                for i in 0..ring.len() {
+                    let (a, b) = (ring[i], ring[(i + 1) % ring.len()]);
+                    let key = |a: [f64; 3], b: [f64; 3]| {
+                        [a[0], a[1], a[2], b[0], b[1], b[2]].map(f64::to_bits)
+                    };
+                    *uses.entry(key(a, b)).or_default() += 1;
+                }
+            }
+        }
+        for (k, n) in &uses {
+            assert_eq!(*n, 1, "directed edge used twice: {k:?}");
+            let rev = [k[3], k[4], k[5], k[0], k[1], k[2]];
+            assert_eq!(uses.get(&rev), Some(&1), "edge without its opposite");
+        }
+        // (16 - 1) m² × 2.5 m, positive: faces point outward
+        assert!((volume(&faces) - 37.5).abs() < 1e-9, "volume {}", volume(&faces));
+    }
+}
