@@ -172,8 +172,9 @@ COMMENT ON FUNCTION indoor.merge_clusters(integer) IS
   'Merges clusters of one surface that touch within one voxel of height, to a fixpoint (thesis §4.3.1, Algorithm 4.2). Returns the number of rounds.';
 
 -- The two spaces of each door (§4.3.2): on each side of the door line (by the
--- sign along the door normal), the cluster with the most walkable voxels
--- within reach metres of the door centre.
+-- sign along the door normal), the merged cluster (a space's id is its
+-- cluster's id) with the most walkable voxels within reach metres of the
+-- door centre.
 CREATE OR REPLACE FUNCTION indoor.assign_door_spaces(
     ds    integer,                      -- dataset id
     reach double precision DEFAULT 0.6  -- m from the door centre
@@ -184,12 +185,12 @@ DECLARE
 BEGIN
     WITH side AS (
         -- Walkable voxels near the door with the side they are on.
-        SELECT d.id AS door, v.space_id AS space,
+        SELECT d.id AS door, v.cluster_id AS space,
                sign((ST_X(v.geom) - ST_X(d.geom)) * d.normal_x + (ST_Y(v.geom) - ST_Y(d.geom)) * d.normal_y) AS s,
                count(*) AS n
         FROM indoor.door d
         JOIN indoor.voxel v ON v.dataset_id = ds
-         AND v.space_id IS NOT NULL
+         AND v.cluster_id IS NOT NULL
          AND ST_DWithin(v.geom, d.geom, reach)
          AND abs(ST_Z(v.geom) - ST_Z(d.geom)) < 0.5
         WHERE d.dataset_id = ds

@@ -23,6 +23,16 @@ pub struct Cli {
 pub enum Command {
     /// Stream a LAS/LAZ cloud and its trajectory into PostGIS, voxelise, and run the extraction.
     Ingest(IngestArgs),
+    /// Re-run the extraction on a loaded dataset (with new parameters).
+    Process(ProcessArgs),
+    /// Write the IndoorGML document or GeoJSON layers of a dataset.
+    Export(ExportArgs),
+    /// Simulate a hand-held scan of a described building (cloud, trajectory, truth.json).
+    Simulate(SimulateArgs),
+    /// Simulate a built-in building, ingest it, export IndoorGML, print a summary.
+    Demo(DemoArgs),
+    /// Shortest path on the navigation graph.
+    Route(RouteArgs),
     /// What is loaded: `datasets list`, `datasets drop NAME`.
     Datasets {
         /// list (default) or drop.
@@ -72,4 +82,115 @@ pub enum DatasetsAction {
         /// Dataset name.
         name: String,
     },
+}
+
+/// `indoorload process`.
+#[derive(Debug, Args)]
+pub struct ProcessArgs {
+    /// Dataset name.
+    #[arg(long)]
+    pub dataset: String,
+    /// First stage to run again: `mat` (everything) or `doors` (keep the wall sheets).
+    #[arg(long, value_enum, default_value = "mat")]
+    pub from: crate::extract::Stage,
+    /// Parameters file (TOML; see README "Parameters").
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+}
+
+/// Export formats.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ExportFormat {
+    /// OGC IndoorGML 1.0 (validates against the OGC schemas).
+    Indoorgml,
+    /// GeoJSON FeatureCollection of spaces, doors, nodes and edges.
+    Geojson,
+}
+
+/// `indoorload export`.
+#[derive(Debug, Args)]
+pub struct ExportArgs {
+    /// Dataset name.
+    #[arg(long)]
+    pub dataset: String,
+    /// Output format.
+    #[arg(long, value_enum, default_value = "indoorgml")]
+    pub format: ExportFormat,
+    /// Output file.
+    #[arg(short, long)]
+    pub output: PathBuf,
+}
+
+/// Cloud formats of `simulate`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum SimCloudFormat {
+    /// LAZ (LAS 1.4, compressed).
+    Laz,
+    /// LAS 1.2.
+    Las,
+}
+
+/// Trajectory formats of `simulate`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum SimTrajectoryFormat {
+    /// GeoSLAM-style text with a `%time x y z q0 q1 q2 q3` header.
+    Geoslam,
+    /// CSV with a header.
+    Csv,
+}
+
+/// `indoorload simulate`.
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    /// Scene description (TOML; see docs/scenes.md) or the name of a built-in scene (tiny, office, two_storey).
+    pub scene: String,
+    /// Output directory.
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// Cloud format.
+    #[arg(long, value_enum, default_value = "laz")]
+    pub format: SimCloudFormat,
+    /// Trajectory format.
+    #[arg(long, value_enum, default_value = "geoslam")]
+    pub trajectory_format: SimTrajectoryFormat,
+    /// Points per second of the simulated scanner (ZEB-REVO: 43200).
+    #[arg(long)]
+    pub points_per_second: Option<f64>,
+    /// Random seed.
+    #[arg(long)]
+    pub seed: Option<u64>,
+}
+
+/// `indoorload demo`.
+#[derive(Debug, Args)]
+pub struct DemoArgs {
+    /// Built-in scene to simulate.
+    #[arg(long, default_value = "two_storey")]
+    pub scene: String,
+    /// Directory for the simulated scan and the exports.
+    #[arg(short, long, default_value = "out/demo")]
+    pub output: PathBuf,
+    /// Dataset name.
+    #[arg(long, default_value = "demo")]
+    pub dataset: String,
+}
+
+/// `indoorload route`.
+#[derive(Debug, Args)]
+pub struct RouteArgs {
+    /// Dataset name.
+    #[arg(long)]
+    pub dataset: String,
+    /// Start node id (navigation graph; `door:N` for the node of door N).
+    #[arg(long)]
+    pub from: String,
+    /// End node id (navigation graph; `door:N` for the node of door N).
+    #[arg(long)]
+    pub to: String,
+    /// Avoid stairs and doors narrower or lower than the configured minimum.
+    #[arg(long)]
+    pub wheelchair: bool,
+    /// Print the route as a GeoJSON LineString feature.
+    #[arg(long)]
+    pub geojson: bool,
 }

@@ -3,7 +3,9 @@
 use anyhow::{Context, Result};
 use std::process::ExitCode;
 
-use crate::cli::{Cli, Command, DatasetsAction, IngestArgs};
+use crate::cli::{Cli, Command, DatasetsAction, ExportArgs, ExportFormat, IngestArgs, ProcessArgs, RouteArgs};
+use crate::extract::{self, Stage};
+use crate::pipeline::RunStats;
 use crate::config::Config;
 use crate::db;
 use crate::ingest::{self, IngestRequest};
@@ -27,12 +29,41 @@ pub fn resolve_config(file: Option<&std::path::Path>, voxel_size: Option<f64>, m
 /// Run one parsed command line.
 pub async fn run(cli: Cli) -> Result<ExitCode> {
     match cli.command {
-        Command::Ingest(a) => ingest_cmd(&cli.database, a).await,
+        Command::Ingest(a) => ingest_cmd(&cli.database, a).await.map(|_| ExitCode::SUCCESS),
+        Command::Process(a) => process_cmd(&cli.database, a).await,
+        Command::Export(a) => export_cmd(&cli.database, a).await,
+        Command::Route(a) => route_cmd(&cli.database, a).await,
+        Command::Simulate(_) | Command::Demo(_) => anyhow::bail!("TEMP"),
         Command::Datasets { action } => datasets_cmd(&cli.database, action.unwrap_or(DatasetsAction::List)).await,
     }
 }
 
-async fn ingest_cmd(url: &str, a: IngestArgs) -> Result<ExitCode> {
+/// Size of the voxel-centroid copy of the cloud kept for the MAT
+/// (`mat.thin_to`; 0 means no thinning, kept at a quarter voxel).
+fn mat_thin_size(config: &Config) -> f64 {
+    if config.mat.thin_to > 0.0 { config.mat.thin_to } else { config.voxel.size / 4.0 }
+}
+
+/// What an ingest did.
+#[derive(Debug, Clone)]
+pub struct IngestOutcome {
+    /// Dataset name.
+    pub name: String,
+    /// Points loaded.
+    pub points: u64,
+    /// Voxels.
+    pub voxels: usize,
+    /// Trajectory samples.
+    pub trajectory: usize,
+    /// Extraction counts (none with `--load-only`).
+    pub summary: Option<extract::Summary>,
+    /// Per-stage stats.
+    pub stats: RunStats,
+}
+
+/// `indoorload ingest`: load, then (unless `--load-only`) extract, and
+/// publish both in one transaction.
+pub async fn ingest_cmd(url: &str, a: IngestArgs) -> Result<IngestOutcome> {
     let config = resolve_config(a.config.as_deref(), a.voxel_size, a.min_points_per_voxel)?;
     let name = match &a.dataset {
         Some(n) => {
@@ -41,6 +72,7 @@ async fn ingest_cmd(url: &str, a: IngestArgs) -> Result<ExitCode> {
         }
         None => ingest::default_name(&a.cloud),
     };
+    let thin_to = (!a.load_only).then(|| mat_thin_size(&config));
     let req = IngestRequest {
         cloud: a.cloud.clone(),
         trajectory: a.trajectory.clone(),
@@ -48,27 +80,164 @@ async fn ingest_cmd(url: &str, a: IngestArgs) -> Result<ExitCode> {
         srid: a.srid,
         load_only: a.load_only,
         ignore_time: a.ignore_time,
-        config,
-        thin_to: None,
+        config: config.clone(),
+        thin_to,
     };
     // Check the files before touching the database.
     ingest::read_inputs(&req).context("ingest")?;
     let mut client = db::open(url).await.context("database")?;
     let loaded = ingest::load(url, &client, &req).await.context("ingest")?;
-    if !req.load_only {
-        tracing::warn!("extraction stages are not built yet; publishing the loaded data only");
+    if req.load_only {
+        if let Err(e) = ingest::publish_loaded(&mut client, &loaded).await {
+            crate::db::dataset::abort(&client, loaded.id).await;
+            return Err(e).context("ingest");
+        }
+        println!(
+            "dataset {name}: {} points, {} voxels, {} trajectory samples (SRID {}), loaded without extraction",
+            loaded.n_points,
+            loaded.voxels.len(),
+            loaded.trajectory.len(),
+            loaded.srid
+        );
+        return Ok(IngestOutcome {
+            name,
+            points: loaded.n_points,
+            voxels: loaded.voxels.len(),
+            trajectory: loaded.trajectory.len(),
+            summary: None,
+            stats: loaded.stats.clone(),
+        });
     }
-    if let Err(e) = ingest::publish_loaded(&mut client, &loaded).await {
-        crate::db::dataset::abort(&client, loaded.id).await;
-        return Err(e).context("ingest");
+    let (id, points, nvox, ntraj) = (loaded.id, loaded.n_points, loaded.voxels.len(), loaded.trajectory.len());
+    let mut stats = loaded.stats.clone();
+    let input = extract::Input {
+        id,
+        srid: loaded.srid,
+        grid: loaded.grid,
+        voxels: loaded.voxels,
+        trajectory: loaded.trajectory,
+        thinned: loaded.thinned,
+    };
+    let r = publish_extracted(&mut client, &input, &name, &config, &mut stats).await;
+    drop(input);
+    match r {
+        Ok(summary) => {
+            crate::interrupt::set_loading(0);
+            print_summary(&name, points, nvox, &summary, &stats);
+            Ok(IngestOutcome { name, points, voxels: nvox, trajectory: ntraj, summary: Some(summary), stats })
+        }
+        Err(e) => {
+            crate::db::dataset::abort(&client, id).await;
+            crate::interrupt::set_loading(0);
+            Err(e)
+        }
     }
+}
+
+/// One transaction: replace the old dataset of that name, attach the raw
+/// partitions, write everything derived, mark the dataset ready.
+async fn publish_extracted(client: &mut tokio_postgres::Client, input: &extract::Input, name: &str, config: &Config, stats: &mut RunStats) -> Result<extract::Summary> {
+    use crate::db::QueryContext;
+    let tx = client.transaction().await.what("begin").context("ingest")?;
+    crate::db::dataset::publish(&tx, input.id, name, "ready", crate::db::dataset::RAW).await.context("ingest")?;
+    let summary = extract::run(&tx, input, config, Stage::Mat, stats).await.context("extraction")?;
+    tx.execute("UPDATE indoor.dataset SET stats = $2, updated_at = now() WHERE id = $1", &[&input.id, &stats.to_json()])
+        .await
+        .what("recording stats")
+        .context("extraction")?;
+    tx.commit().await.what("commit").context("extraction")?;
+    Ok(summary)
+}
+
+/// Print what a run produced.
+pub fn print_summary(name: &str, points: u64, voxels: usize, s: &extract::Summary, stats: &RunStats) {
     println!(
-        "dataset {name}: {} points, {} voxels, {} trajectory samples (SRID {})",
-        loaded.n_points,
-        loaded.voxels.len(),
-        loaded.trajectory.len(),
-        loaded.srid
+        "dataset {name}: {points} points, {voxels} voxels, {} wall-sheet voxels, {} doors, {} spaces, {} nodes, {} edges",
+        s.wall_voxels, s.doors, s.spaces, s.nodes, s.edges
     );
+    let stages: Vec<String> = stats.stages.iter().map(|(k, v)| format!("{k} {:.1}s", v.seconds)).collect();
+    println!("  stages: {}", stages.join(", "));
+    println!("  peak memory: {:.0} MiB", stats.peak_rss_bytes as f64 / (1 << 20) as f64);
+}
+
+async fn process_cmd(url: &str, a: ProcessArgs) -> Result<ExitCode> {
+    use crate::db::QueryContext;
+    let config = resolve_config(a.config.as_deref(), None, None)?;
+    let mut client = db::open(url).await.context("database")?;
+    let d = crate::db::read::grid(&client, &a.dataset).await?;
+    let status: String = client.query_one("SELECT status FROM indoor.dataset WHERE id = $1", &[&d.id]).await.what("dataset status")?.get(0);
+    let has_traj: i64 = client.query_one("SELECT count(*) FROM indoor.trajectory WHERE dataset_id = $1", &[&d.id]).await.what("trajectory")?.get(0);
+    if has_traj == 0 {
+        anyhow::bail!("dataset {} (status {status}) has no trajectory; load it again with --trajectory to extract", a.dataset);
+    }
+    let thin = (a.from <= Stage::Mat).then(|| mat_thin_size(&config));
+    let input = crate::db::read::extraction_input(&client, d, thin).await.context("reading the dataset")?;
+    let mut stats = RunStats::default();
+    let tx = client.transaction().await.what("begin")?;
+    tx.execute("SELECT 1 FROM indoor.dataset WHERE id = $1 FOR UPDATE", &[&d.id]).await.what("locking the dataset")?;
+    extract::clear_derived(&tx, d.id, a.from > Stage::Mat).await.context("process")?;
+    let summary = extract::run(&tx, &input, &config, a.from, &mut stats).await.context("process")?;
+    tx.execute(
+        "UPDATE indoor.dataset SET status = 'ready', params = $2, stats = stats || $3, updated_at = now() WHERE id = $1",
+        &[&d.id, &config.to_json(), &stats.to_json()],
+    )
+    .await
+    .what("recording stats")?;
+    tx.commit().await.what("commit")?;
+    let n: i64 = client.query_one("SELECT coalesce(n_points, 0) FROM indoor.dataset WHERE id = $1", &[&d.id]).await.what("counts")?.get(0);
+    print_summary(&a.dataset, n as u64, input.voxels.len(), &summary, &stats);
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Write `bytes` to `path` through a temporary file, so a failed export never leaves half a file.
+pub fn write_atomic(path: &std::path::Path, bytes: &[u8]) -> Result<()> {
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    }
+    let tmp = path.with_extension("partial");
+    std::fs::write(&tmp, bytes).with_context(|| format!("writing {}", tmp.display()))?;
+    std::fs::rename(&tmp, path).with_context(|| format!("renaming to {}", path.display()))?;
+    Ok(())
+}
+
+/// Export a dataset's model to `path`.
+pub async fn export_to(client: &tokio_postgres::Client, dataset: &str, format: ExportFormat, path: &std::path::Path) -> Result<crate::model::NavModel> {
+    let model = crate::db::read::model(client, dataset).await?;
+    let mut buf = Vec::new();
+    match format {
+        ExportFormat::Indoorgml => crate::indoorgml::write_indoorgml(&model, &crate::indoorgml::GmlOptions::default(), &mut buf)?,
+        ExportFormat::Geojson => crate::indoorgml::write_geojson(&model, &mut buf)?,
+    }
+    write_atomic(path, &buf)?;
+    Ok(model)
+}
+
+async fn export_cmd(url: &str, a: ExportArgs) -> Result<ExitCode> {
+    let client = db::open(url).await.context("database")?;
+    let m = export_to(&client, &a.dataset, a.format, &a.output).await.context("export")?;
+    println!("{}: {} spaces, {} doors, {} nodes, {} edges", a.output.display(), m.spaces.len(), m.doors.len(), m.nodes.len(), m.edges.len());
+    Ok(ExitCode::SUCCESS)
+}
+
+async fn route_cmd(url: &str, a: RouteArgs) -> Result<ExitCode> {
+    let client = db::open(url).await.context("database")?;
+    let model = crate::db::read::model(&client, &a.dataset).await?;
+    let from = crate::route::resolve(&model, &a.from).with_context(|| format!("--from {}: no such navigation node in dataset {}", a.from, a.dataset))?;
+    let to = crate::route::resolve(&model, &a.to).with_context(|| format!("--to {}: no such navigation node in dataset {}", a.to, a.dataset))?;
+    let Some(r) = crate::route::shortest(&model, from, to, a.wheelchair) else {
+        anyhow::bail!("no {}route from {} to {} in dataset {}", if a.wheelchair { "wheelchair-accessible " } else { "" }, a.from, a.to, a.dataset);
+    };
+    if a.geojson {
+        let f = serde_json::json!({
+            "type": "Feature",
+            "properties": {"dataset": a.dataset, "from": from, "to": to, "length_m": r.length, "wheelchair": a.wheelchair, "nodes": r.nodes},
+            "geometry": {"type": "LineString", "coordinates": r.line},
+        });
+        println!("{f}");
+    } else {
+        println!("route {from} -> {to}: {:.2} m over {} edges", r.length, r.edges.len());
+        println!("nodes: {}", r.nodes.iter().map(|n| n.to_string()).collect::<Vec<_>>().join(" "));
+    }
     Ok(ExitCode::SUCCESS)
 }
 

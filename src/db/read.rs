@@ -1,0 +1,191 @@
+//! Reading a dataset back: the navigation model (for export, plot, route)
+//! and the extraction input (for `process`).
+
+use futures_util::{TryStreamExt, pin_mut};
+use tokio_postgres::GenericClient;
+
+use super::ewkb::{self, Geometry};
+use super::{DbError, QueryContext};
+use crate::grid::Grid;
+use crate::ingest::trajectory::Sample;
+use crate::model::{Door, Edge, GraphKind, NavModel, Node, NodeKind, Polygon2, Space, SpaceKind};
+use crate::voxel::{CentroidAccumulator, VoxelStat};
+
+/// A dataset's grid and CRS.
+#[derive(Debug, Clone, Copy)]
+pub struct DatasetGrid {
+    /// Id.
+    pub id: i32,
+    /// CRS.
+    pub srid: i32,
+    /// Grid.
+    pub grid: Grid,
+}
+
+/// The grid of dataset `name` (published datasets only).
+pub async fn grid<C: GenericClient>(c: &C, name: &str) -> Result<DatasetGrid, DbError> {
+    let r = c
+        .query_opt("SELECT id, srid, origin_x, origin_y, origin_z, voxel_size FROM indoor.dataset WHERE name = $1", &[&name])
+        .await
+        .what("finding the dataset")?
+        .ok_or_else(|| DbError::NotFound { name: name.to_string() })?;
+    Ok(DatasetGrid { id: r.get(0), srid: r.get(1), grid: Grid::new([r.get(2), r.get(3), r.get(4)], r.get(5)) })
+}
+
+fn rings(g: Geometry) -> Vec<Polygon2> {
+    let open = |r: Vec<[f64; 3]>| -> Vec<[f64; 2]> {
+        let mut v: Vec<[f64; 2]> = r.into_iter().map(|p| [p[0], p[1]]).collect();
+        if v.len() > 1 && v.first() == v.last() {
+            v.pop();
+        }
+        v
+    };
+    let poly = |rs: Vec<Vec<[f64; 3]>>| {
+        let mut it = rs.into_iter();
+        Polygon2 { exterior: it.next().map(open).unwrap_or_default(), holes: it.map(open).collect() }
+    };
+    match g {
+        Geometry::Polygon(p) => vec![poly(p)],
+        Geometry::MultiPolygon(ps) => ps.into_iter().map(poly).collect(),
+        _ => Vec::new(),
+    }
+}
+
+fn point(b: &[u8]) -> [f64; 3] {
+    match ewkb::read(b) {
+        Ok(Geometry::Point(p)) => p,
+        _ => [f64::NAN; 3],
+    }
+}
+
+/// Everything `export`, `plot` and `route` need of dataset `name`.
+pub async fn model<C: GenericClient>(c: &C, name: &str) -> Result<NavModel, DbError> {
+    let d = grid(c, name).await?;
+    let id = d.id;
+    let mut spaces = Vec::new();
+    for r in c
+        .query(
+            "SELECT id, kind, floor_z, coalesce(height_m, 0), coalesce(area_m2, 0), ST_AsEWKB(geom) FROM indoor.space WHERE dataset_id = $1 ORDER BY id",
+            &[&id],
+        )
+        .await
+        .what("reading spaces")?
+    {
+        let g: Option<Vec<u8>> = r.get(5);
+        spaces.push(Space {
+            id: r.get::<_, i32>(0) as i64,
+            kind: SpaceKind::parse(r.get(1)).unwrap_or(SpaceKind::Room),
+            floor_z: r.get(2),
+            height_m: r.get(3),
+            area_m2: r.get(4),
+            polygons: g.and_then(|b| ewkb::read(&b).ok()).map(rings).unwrap_or_default(),
+        });
+    }
+    let mut doors = Vec::new();
+    for r in c
+        .query(
+            "SELECT id, ST_AsEWKB(geom), width_m, height_m, method, space_a, space_b, normal_x, normal_y FROM indoor.door WHERE dataset_id = $1 ORDER BY id",
+            &[&id],
+        )
+        .await
+        .what("reading doors")?
+    {
+        let nx: Option<f64> = r.get(7);
+        let ny: Option<f64> = r.get(8);
+        doors.push(Door {
+            id: r.get::<_, i32>(0) as i64,
+            center: point(r.get(1)),
+            width_m: r.get(2),
+            height_m: r.get(3),
+            method: r.get(4),
+            space_a: r.get::<_, Option<i32>>(5).map(i64::from),
+            space_b: r.get::<_, Option<i32>>(6).map(i64::from),
+            normal: nx.zip(ny).map(|(x, y)| [x, y]),
+        });
+    }
+    let mut nodes = Vec::new();
+    for r in c
+        .query("SELECT id, graph, kind, space_id, door_id, ST_AsEWKB(geom) FROM indoor.node WHERE dataset_id = $1 ORDER BY graph, id", &[&id])
+        .await
+        .what("reading nodes")?
+    {
+        nodes.push(Node {
+            id: r.get::<_, i32>(0) as i64,
+            graph: GraphKind::parse(r.get(1)).unwrap_or(GraphKind::Navigation),
+            kind: NodeKind::parse(r.get(2)).unwrap_or(NodeKind::Subspace),
+            space_id: r.get::<_, Option<i32>>(3).map(i64::from),
+            door_id: r.get::<_, Option<i32>>(4).map(i64::from),
+            pos: point(r.get(5)),
+        });
+    }
+    let mut edges = Vec::new();
+    for r in c
+        .query(
+            "SELECT id, graph, source, target, cost, reverse_cost, wheelchair, ST_AsEWKB(geom) FROM indoor.edge WHERE dataset_id = $1 ORDER BY graph, id",
+            &[&id],
+        )
+        .await
+        .what("reading edges")?
+    {
+        let g: Option<Vec<u8>> = r.get(7);
+        let line = match g.and_then(|b| ewkb::read(&b).ok()) {
+            Some(Geometry::LineString(l)) => l,
+            _ => Vec::new(),
+        };
+        edges.push(Edge {
+            id: r.get::<_, i32>(0) as i64,
+            graph: GraphKind::parse(r.get(1)).unwrap_or(GraphKind::Navigation),
+            source: r.get::<_, i32>(2) as i64,
+            target: r.get::<_, i32>(3) as i64,
+            cost: r.get(4),
+            reverse_cost: r.get(5),
+            wheelchair: r.get(6),
+            line,
+        });
+    }
+    Ok(NavModel { dataset: name.to_string(), srid: d.srid, spaces, doors, nodes, edges })
+}
+
+/// Voxels, trajectory and (when `thin_to` is given) the thinned cloud of dataset `id`, streamed.
+pub async fn extraction_input(
+    c: &tokio_postgres::Client,
+    d: DatasetGrid,
+    thin_to: Option<f64>,
+) -> Result<crate::extract::Input, DbError> {
+    let id = d.id;
+    let voxels = c
+        .query("SELECT i, j, k, n_points, t_first, t_last FROM indoor.voxel WHERE dataset_id = $1", &[&id])
+        .await
+        .what("reading voxels")?
+        .iter()
+        .map(|r| {
+            let stat = VoxelStat {
+                n_points: r.get::<_, i32>(3) as u32,
+                t_first: r.get::<_, Option<f64>>(4).unwrap_or(f64::NAN),
+                t_last: r.get::<_, Option<f64>>(5).unwrap_or(f64::NAN),
+            };
+            ((r.get(0), r.get(1), r.get(2)), stat)
+        })
+        .collect();
+    let trajectory = c
+        .query("SELECT t, ST_X(geom), ST_Y(geom), ST_Z(geom) FROM indoor.trajectory WHERE dataset_id = $1 ORDER BY seq", &[&id])
+        .await
+        .what("reading the trajectory")?
+        .iter()
+        .map(|r| Sample { t: r.get(0), p: [r.get(1), r.get(2), r.get(3)] })
+        .collect();
+    let mut thinned = Vec::new();
+    if let Some(s) = thin_to {
+        let mut acc = CentroidAccumulator::new(Grid::new(d.grid.origin, s));
+        let stream = c
+            .query_raw("SELECT ST_X(geom), ST_Y(geom), ST_Z(geom) FROM indoor.point WHERE dataset_id = $1", [&id])
+            .await
+            .what("reading points")?;
+        pin_mut!(stream);
+        while let Some(r) = stream.try_next().await.what("reading points")? {
+            acc.add([r.get(0), r.get(1), r.get(2)]);
+        }
+        thinned = acc.finish_local();
+    }
+    Ok(crate::extract::Input { id, srid: d.srid, grid: d.grid, voxels, trajectory, thinned })
+}

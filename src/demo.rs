@@ -1,0 +1,91 @@
+//! `indoorload simulate` and `indoorload demo`: the simulator behind the
+//! command line, and the README's first command (simulate a built-in
+//! building, ingest it with the full extraction, export IndoorGML and
+//! GeoJSON next to it, print a summary).
+
+use std::path::Path;
+use std::process::ExitCode;
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+
+use crate::cli::{DemoArgs, ExportFormat, IngestArgs, SimCloudFormat, SimTrajectoryFormat, SimulateArgs};
+use crate::simulate::{self, CloudFormat, SimOptions, SimReport, TrajectoryFormat};
+
+/// Run the simulator on a scene file or a built-in scene name.
+pub fn simulate_to(scene: &str, out: &Path, opts: &SimOptions) -> Result<SimReport> {
+    let r = if simulate::builtin_scene(scene).is_some() && !Path::new(scene).exists() {
+        simulate::simulate_builtin(scene, out, opts)
+    } else {
+        simulate::simulate_file(Path::new(scene), out, opts)
+    };
+    r.with_context(|| format!("simulate {scene}"))
+}
+
+/// `indoorload simulate`.
+pub fn simulate_cmd(a: SimulateArgs) -> Result<ExitCode> {
+    let opts = SimOptions {
+        seed: a.seed.unwrap_or(1),
+        points_per_second: a.points_per_second.map(|p| p.round() as u32),
+        format: match a.format {
+            SimCloudFormat::Laz => CloudFormat::Laz,
+            SimCloudFormat::Las => CloudFormat::Las,
+        },
+        trajectory_format: match a.trajectory_format {
+            SimTrajectoryFormat::Geoslam => TrajectoryFormat::Geoslam,
+            SimTrajectoryFormat::Csv => TrajectoryFormat::Csv,
+        },
+        ..SimOptions::default()
+    };
+    let r = simulate_to(&a.scene, &a.output, &opts)?;
+    println!(
+        "{}: {} points, {} poses ({:.0} s of walk), doors walked: {}; {:.1} s",
+        a.output.display(),
+        r.points,
+        r.poses,
+        r.seconds,
+        r.walked_doors.join(" "),
+        r.elapsed
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `indoorload demo`.
+pub async fn demo_cmd(url: &str, a: DemoArgs) -> Result<ExitCode> {
+    let t0 = Instant::now();
+    println!("demo: simulating the built-in scene {:?} into {}", a.scene, a.output.display());
+    let sim = simulate_to(&a.scene, &a.output, &SimOptions::default())?;
+    let sim_s = t0.elapsed().as_secs_f64();
+    println!("  simulated {} points along {} poses in {sim_s:.1} s", sim.points, sim.poses);
+    let outcome = crate::commands::ingest_cmd(
+        url,
+        IngestArgs {
+            cloud: sim.cloud.clone(),
+            trajectory: Some(sim.trajectory.clone()),
+            dataset: Some(a.dataset.clone()),
+            srid: None,
+            config: None,
+            voxel_size: None,
+            min_points_per_voxel: None,
+            load_only: false,
+            ignore_time: false,
+        },
+    )
+    .await?;
+    let client = crate::db::open(url).await.context("database")?;
+    let gml = a.output.join(format!("{}.gml", a.dataset));
+    let geojson = a.output.join(format!("{}.geojson", a.dataset));
+    crate::commands::export_to(&client, &a.dataset, ExportFormat::Indoorgml, &gml).await.context("export")?;
+    crate::commands::export_to(&client, &a.dataset, ExportFormat::Geojson, &geojson).await.context("export")?;
+    println!("  IndoorGML: {}", gml.display());
+    println!("  GeoJSON:   {}", geojson.display());
+    println!("  ground truth: {}", sim.truth.display());
+    println!(
+        "demo: done in {:.1} s (dataset {:?}: {} points, {} doors)",
+        t0.elapsed().as_secs_f64(),
+        outcome.name,
+        outcome.points,
+        outcome.summary.as_ref().map_or(0, |s| s.doors)
+    );
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,495 @@
+//! The extraction pipeline: from a loaded dataset (voxels, trajectory,
+//! thinned cloud) to wall sheets, doors, walkable voxels, spaces and both
+//! graphs, all written inside the caller's one transaction so that a failed
+//! run leaves the earlier result untouched.
+//!
+//! | stage | compute | SQL |
+//! |---|---|---|
+//! | `mat` | [`crate::mat::run`] | COPY into `mat_point`, `mat_sheet`, `wall_voxel` |
+//! | `walkable` | [`crate::walkable`]: trajectory surfaces, dynamic voxels, growth | |
+//! | `doors` | [`crate::doors`]: passages, fallback, measuring, merging | `indoor.door_candidates`, `indoor.mark_door_voxels` |
+//! | `clusters` | [`crate::walkable::clusters`] | `indoor.merge_clusters` |
+//! | `spaces` | [`crate::spaces`]: α-shapes, partition, interior points | `indoor.assign_door_spaces` |
+//! | `graph` | stair ends | `indoor.build_connectivity` |
+//! | `subspace` | [`crate::subspace`]: navigation graph | |
+
+pub mod navigation;
+pub mod spaces;
+
+use std::collections::{HashMap, HashSet};
+use std::time::Instant;
+
+use tokio_postgres::Transaction;
+
+use crate::config::Config;
+use crate::db::copy::CopyWriter;
+use crate::db::dataset;
+use crate::db::{DbError, QueryContext, ewkb};
+use crate::doors::{self, DoorFound, Method};
+use crate::grid::{Grid, VoxelKey};
+use crate::ingest::trajectory::Sample;
+use crate::mat;
+use crate::model::SpaceKind;
+use crate::pipeline::RunStats;
+use crate::voxel::VoxelStat;
+use crate::walkable::{self, Occupancy, Surface};
+
+/// Where a rerun starts (`process --from`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, clap::ValueEnum)]
+pub enum Stage {
+    /// Everything: normals, medial axis, wall sheets, then the rest.
+    Mat,
+    /// Keep the wall sheets; doors, walkable space, spaces and graphs again.
+    Doors,
+}
+
+/// What the extraction works on.
+#[derive(Debug, Clone)]
+pub struct Input {
+    /// Dataset id.
+    pub id: i32,
+    /// CRS.
+    pub srid: i32,
+    /// The dataset's grid.
+    pub grid: Grid,
+    /// Occupied voxels with their stats.
+    pub voxels: Vec<(VoxelKey, VoxelStat)>,
+    /// Trajectory (world coordinates).
+    pub trajectory: Vec<Sample>,
+    /// Thinned cloud, local coordinates (relative to the grid origin); empty when the MAT is not rerun.
+    pub thinned: Vec<[f64; 3]>,
+}
+
+/// An extraction that failed.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum ExtractError {
+    /// The database.
+    #[error(transparent)]
+    Db(#[from] DbError),
+    /// The medial axis stage.
+    #[error("stage mat: {0}")]
+    Mat(#[from] mat::MatError),
+    /// A stage found nothing to work with.
+    #[error("stage {stage}: {message}")]
+    Empty {
+        /// The stage.
+        stage: &'static str,
+        /// What was missing.
+        message: String,
+    },
+}
+
+/// Counts of the result, for the summary.
+#[derive(Debug, Clone, Default)]
+pub struct Summary {
+    /// Wall-sheet voxels.
+    pub wall_voxels: usize,
+    /// Doors.
+    pub doors: usize,
+    /// Spaces.
+    pub spaces: usize,
+    /// Nodes (both graphs).
+    pub nodes: usize,
+    /// Edges (both graphs).
+    pub edges: usize,
+}
+
+fn what<T>(r: Result<T, tokio_postgres::Error>, w: &str) -> Result<T, ExtractError> {
+    r.what(w).map_err(ExtractError::from)
+}
+
+/// Remove everything derived of dataset `id` (inside the transaction), keep the raw data.
+pub async fn clear_derived(tx: &Transaction<'_>, id: i32, keep_mat: bool) -> Result<(), ExtractError> {
+    if !keep_mat {
+        for t in dataset::DERIVED_PARTITIONED {
+            what(tx.batch_execute(&format!("DROP TABLE IF EXISTS {}", dataset::partition(t, id))).await, "dropping derived partitions")?;
+        }
+        what(tx.execute("DELETE FROM indoor.mat_sheet WHERE dataset_id = $1", &[&id]).await, "clearing mat_sheet")?;
+    }
+    for t in ["door", "space", "node", "edge", "stair_end"] {
+        what(tx.execute(&format!("DELETE FROM indoor.{t} WHERE dataset_id = $1"), &[&id]).await, &format!("clearing {t}"))?;
+    }
+    what(
+        tx.execute(
+            "UPDATE indoor.voxel SET walkable = false, surface = NULL, in_door = false, cluster_id = NULL, space_id = NULL, dynamic = false
+             WHERE dataset_id = $1 AND (walkable OR in_door OR dynamic OR cluster_id IS NOT NULL OR space_id IS NOT NULL)",
+            &[&id],
+        )
+        .await,
+        "resetting voxel flags",
+    )?;
+    Ok(())
+}
+
+/// Run the extraction from `from` on, writing into `tx`.
+pub async fn run(tx: &Transaction<'_>, input: &Input, config: &Config, from: Stage, stats: &mut RunStats) -> Result<Summary, ExtractError> {
+    let id = input.id;
+    let grid = &input.grid;
+    let mut summary = Summary::default();
+
+    // --- mat: normals, shrinking balls, sheets, wall sheets (§2.4.2, §4.1).
+    let wall: HashSet<VoxelKey> = if from <= Stage::Mat {
+        let t = Instant::now();
+        if input.thinned.len() < 100 {
+            return Err(ExtractError::Empty { stage: "mat", message: format!("{} points in the thinned cloud; a scan needs thousands", input.thinned.len()) });
+        }
+        let out = mat::run(&input.thinned, &config.mat)?;
+        let local = Grid::new([0.0; 3], grid.size);
+        let wv = mat::wall_voxels(&out, &local);
+        write_mat(tx, input, &out, &wv).await?;
+        let tm = &out.timings;
+        stats.record("normals", tm.thin + tm.normals, tm.input_points as u64, tm.thinned_points as u64);
+        stats.record("mat", tm.shrink, tm.thinned_points as u64, tm.balls as u64);
+        stats.record("sheets", tm.sheets + tm.filter, tm.balls as u64, tm.wall_sheets as u64);
+        stats.record("wall_voxels", t.elapsed().as_secs_f64() - tm.total(), tm.wall_balls as u64, wv.len() as u64);
+        wv.into_iter().collect()
+    } else {
+        let rows = what(tx.query("SELECT i, j, k FROM indoor.wall_voxel WHERE dataset_id = $1", &[&id]).await, "reading wall voxels")?;
+        rows.iter().map(|r| (r.get(0), r.get(1), r.get(2))).collect()
+    };
+    summary.wall_voxels = wall.len();
+
+    // --- walkable: trajectory surfaces, dynamic objects, growth (§2.2.2, §5.2.1).
+    let t = Instant::now();
+    let wp = &config.walkable;
+    let dynamic = walkable::dynamic_voxels(grid, &input.voxels, &input.trajectory, wp);
+    let occ = Occupancy::new(input.voxels.iter().map(|(k, _)| *k).filter(|k| !dynamic.contains(k)).collect(), grid, wp);
+    let surfaces = walkable::classify_trajectory(&input.trajectory, wp);
+    let seeds = walkable::seeds(grid, &occ, &input.trajectory, &surfaces, wp);
+    let walk = walkable::grow(grid, &occ, &seeds, wp);
+    if walk.is_empty() {
+        return Err(ExtractError::Empty {
+            stage: "walkable",
+            message: format!(
+                "no floor found {:.1}–{:.1} m under the trajectory; is the trajectory in the cloud's coordinates?",
+                wp.seed_min, wp.seed_max
+            ),
+        });
+    }
+    stats.record("walkable", t.elapsed().as_secs_f64(), input.voxels.len() as u64, walk.len() as u64);
+
+    // --- doors (§4.2.2): SQL candidates, passages, fallback, measure, merge.
+    let t = Instant::now();
+    let dp = &config.doors;
+    let rows = what(
+        tx.query(
+            "SELECT i, j, k, method FROM indoor.door_candidates($1, $2, $3, $4, $5)",
+            &[&id, &dp.above_min, &dp.above_max, &dp.around_radius, &dp.sectors],
+        )
+        .await,
+        "indoor.door_candidates",
+    )?;
+    let cand: HashMap<VoxelKey, Method> =
+        rows.iter().filter_map(|r| Method::parse(r.get::<_, &str>(3)).map(|m| ((r.get(0), r.get(1), r.get(2)), m))).collect();
+    let mut passages = doors::crossings(grid, &input.trajectory, &cand, dp);
+    if dp.fallback {
+        passages.extend(doors::fallback_crossings(grid, &occ, &input.trajectory, dp, wp.seed_max));
+    }
+    let found: Vec<DoorFound> =
+        passages.iter().filter_map(|c| doors::measure(grid, &occ, &wall, &input.trajectory, c, dp, wp.seed_max)).collect();
+    let found = doors::merge(found, dp);
+    write_doors(tx, input, &found).await?;
+    let marked: i32 = what(
+        tx.query_one("SELECT indoor.mark_door_voxels($1, $2, $3)", &[&id, &dp.frame_depth, &dp.frame_margin]).await,
+        "indoor.mark_door_voxels",
+    )?
+    .get(0);
+    summary.doors = found.len();
+    stats.record("doors", t.elapsed().as_secs_f64(), cand.len() as u64, found.len() as u64);
+
+    // --- clusters (§4.3.1): components with door voxels as barriers, merged in SQL.
+    let t = Instant::now();
+    let door_vox: HashSet<VoxelKey> = what(
+        tx.query("SELECT i, j, k FROM indoor.voxel WHERE dataset_id = $1 AND in_door", &[&id]).await,
+        "reading door voxels",
+    )?
+    .iter()
+    .map(|r| (r.get(0), r.get(1), r.get(2)))
+    .collect();
+    let clusters = walkable::clusters(grid, &walk, &door_vox, wp);
+    write_walkable(tx, id, &walk, &clusters, &dynamic, &input.trajectory, &surfaces).await?;
+    let rounds: i32 = what(tx.query_one("SELECT indoor.merge_clusters($1)", &[&id]).await, "indoor.merge_clusters")?.get(0);
+    tracing::debug!("{marked} door voxels; clusters merged in {rounds} rounds");
+    stats.record("clusters", t.elapsed().as_secs_f64(), walk.len() as u64, clusters.values().collect::<HashSet<_>>().len() as u64);
+
+    // --- spaces (§4.3.3): polygons, kinds, interior points; the doors' spaces.
+    let t = Instant::now();
+    what(tx.query_one("SELECT indoor.assign_door_spaces($1, $2)", &[&id, &(dp.frame_depth + 0.4)]).await, "indoor.assign_door_spaces")?;
+    let spaces = spaces::build_spaces(tx, input, config).await?;
+    summary.spaces = spaces.len();
+    stats.record("spaces", t.elapsed().as_secs_f64(), walk.len() as u64, spaces.len() as u64);
+
+    // --- graph (§4.3.2, §4.4.2): stair ends, connectivity graph.
+    let t = Instant::now();
+    let ends = stair_ends(grid, &occ, &input.trajectory, &surfaces, wp.seed_max);
+    write_stair_ends(tx, input, &ends).await?;
+    let n: i32 = what(
+        tx.query_one(
+            "SELECT indoor.build_connectivity($1, $2, $3)",
+            &[&id, &config.access.min_door_width, &config.access.min_door_height],
+        )
+        .await,
+        "indoor.build_connectivity",
+    )?
+    .get(0);
+    stats.record("graph", t.elapsed().as_secs_f64(), (spaces.len() + found.len()) as u64, n as u64);
+
+    // --- subspace (§4.4): the navigation graph.
+    let t = Instant::now();
+    let (nn, ne) = navigation::build_navigation(tx, input, config, &spaces).await?;
+    stats.record("subspace", t.elapsed().as_secs_f64(), spaces.len() as u64, ne as u64);
+
+    let counts = what(
+        tx.query_one(
+            "SELECT (SELECT count(*) FROM indoor.node WHERE dataset_id = $1), (SELECT count(*) FROM indoor.edge WHERE dataset_id = $1)",
+            &[&id],
+        )
+        .await,
+        "counting",
+    )?;
+    summary.nodes = counts.get::<_, i64>(0) as usize;
+    summary.edges = counts.get::<_, i64>(1) as usize;
+    let _ = nn;
+    Ok(summary)
+}
+
+async fn write_mat(tx: &Transaction<'_>, input: &Input, out: &mat::MatOutput, wv: &[VoxelKey]) -> Result<(), ExtractError> {
+    let id = input.id;
+    let (srid, grid) = (input.srid, &input.grid);
+    dataset::create_partitions(tx, id, dataset::DERIVED_PARTITIONED).await?;
+    let cols = ["dataset_id", "id", "geom", "radius", "theta", "nz", "sheet_id", "is_wall"];
+    let mut w = what(CopyWriter::start(tx, &dataset::partition("mat_point", id), &cols).await, "COPY into mat_point")?;
+    for (n, b) in out.balls.iter().enumerate() {
+        w.row(8);
+        w.i32(id);
+        w.i64(n as i64);
+        w.point_z(srid, grid.to_world(b.centre));
+        w.f32(b.radius as f32);
+        w.f32(b.theta as f32);
+        w.f32(b.nz() as f32);
+        w.opt_i32(b.sheet.map(|s| s as i32));
+        w.bool(b.wall);
+        what(w.maybe_flush().await, "COPY into mat_point")?;
+    }
+    what(w.finish().await, "COPY into mat_point")?;
+    let cols = ["dataset_id", "id", "n_points", "median_radius", "std_radius", "median_theta", "median_nz", "area_m2", "is_wall"];
+    let mut w = what(CopyWriter::start(tx, "indoor.mat_sheet", &cols).await, "COPY into mat_sheet")?;
+    for s in &out.sheets {
+        w.row(9);
+        w.i32(id);
+        w.i32(s.id as i32);
+        w.i32(s.stats.n_points as i32);
+        w.f32(s.stats.median_radius as f32);
+        w.f32(s.stats.std_radius as f32);
+        w.f32(s.stats.median_theta as f32);
+        w.f32(s.stats.median_nz as f32);
+        w.f32(s.stats.area as f32);
+        w.bool(s.is_wall);
+        what(w.maybe_flush().await, "COPY into mat_sheet")?;
+    }
+    what(w.finish().await, "COPY into mat_sheet")?;
+    let cols = ["dataset_id", "i", "j", "k", "geom"];
+    let mut w = what(CopyWriter::start(tx, &dataset::partition("wall_voxel", id), &cols).await, "COPY into wall_voxel")?;
+    for k in wv {
+        w.row(5);
+        w.i32(id);
+        w.i32(k.0);
+        w.i32(k.1);
+        w.i32(k.2);
+        w.point_z(srid, grid.center(*k));
+        what(w.maybe_flush().await, "COPY into wall_voxel")?;
+    }
+    what(w.finish().await, "COPY into wall_voxel")?;
+    dataset::index_partitions(tx, id, dataset::DERIVED_PARTITIONED).await?;
+    dataset::attach_partitions(tx, id, dataset::DERIVED_PARTITIONED).await?;
+    Ok(())
+}
+
+async fn write_doors(tx: &Transaction<'_>, input: &Input, doors: &[DoorFound]) -> Result<(), ExtractError> {
+    let cols = ["dataset_id", "id", "geom", "width_m", "height_m", "method", "normal_x", "normal_y", "n_crossings"];
+    let mut w = what(CopyWriter::start(tx, "indoor.door", &cols).await, "COPY into door")?;
+    for (n, d) in doors.iter().enumerate() {
+        w.row(9);
+        w.i32(input.id);
+        w.i32(n as i32 + 1);
+        w.point_z(input.srid, d.center);
+        w.f64(d.width);
+        w.f64(d.height);
+        w.text(d.method.as_str());
+        w.f64(d.normal[0]);
+        w.f64(d.normal[1]);
+        w.i32(d.crossings as i32);
+    }
+    what(w.finish().await, "COPY into door")?;
+    Ok(())
+}
+
+async fn write_walkable(
+    tx: &Transaction<'_>,
+    id: i32,
+    walk: &walkable::Walkable,
+    clusters: &HashMap<VoxelKey, i32>,
+    dynamic: &HashSet<VoxelKey>,
+    traj: &[Sample],
+    surfaces: &[Surface],
+) -> Result<(), ExtractError> {
+    what(
+        tx.batch_execute(
+            "CREATE TEMP TABLE _il_walk (i integer, j integer, k integer, surface text, cluster_id integer, dynamic boolean) ON COMMIT DROP;
+             CREATE TEMP TABLE _il_trajsurf (seq integer, surface text) ON COMMIT DROP;",
+        )
+        .await,
+        "creating temp tables",
+    )?;
+    let mut w = what(CopyWriter::start(tx, "_il_walk", &["i", "j", "k", "surface", "cluster_id", "dynamic"]).await, "COPY walkable")?;
+    for (k, s) in walk {
+        w.row(6);
+        w.i32(k.0);
+        w.i32(k.1);
+        w.i32(k.2);
+        w.text(s.as_str());
+        w.opt_i32(clusters.get(k).copied());
+        w.bool(false);
+        what(w.maybe_flush().await, "COPY walkable")?;
+    }
+    for k in dynamic {
+        w.row(6);
+        w.i32(k.0);
+        w.i32(k.1);
+        w.i32(k.2);
+        w.null();
+        w.null();
+        w.bool(true);
+        what(w.maybe_flush().await, "COPY walkable")?;
+    }
+    what(w.finish().await, "COPY walkable")?;
+    // Walkable voxels: surface and cluster (§2.2.2, §4.3.1); dynamic voxels (§5.2.1).
+    what(
+        tx.execute(
+            "UPDATE indoor.voxel v SET walkable = w.surface IS NOT NULL, surface = w.surface, cluster_id = w.cluster_id, dynamic = w.dynamic
+             FROM _il_walk w WHERE v.dataset_id = $1 AND (v.i, v.j, v.k) = (w.i, w.j, w.k)",
+            &[&id],
+        )
+        .await,
+        "marking walkable voxels",
+    )?;
+    let mut w = what(CopyWriter::start(tx, "_il_trajsurf", &["seq", "surface"]).await, "COPY trajectory surfaces")?;
+    for (n, s) in surfaces.iter().enumerate() {
+        w.row(2);
+        w.i32(n as i32);
+        w.text(s.as_str());
+        what(w.maybe_flush().await, "COPY trajectory surfaces")?;
+    }
+    what(w.finish().await, "COPY trajectory surfaces")?;
+    let _ = traj;
+    what(
+        tx.execute(
+            "UPDATE indoor.trajectory t SET surface = s.surface FROM _il_trajsurf s WHERE t.dataset_id = $1 AND t.seq = s.seq AND t.surface IS DISTINCT FROM s.surface",
+            &[&id],
+        )
+        .await,
+        "marking trajectory surfaces",
+    )?;
+    Ok(())
+}
+
+/// An end of a stair or slope flight.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StairEnd {
+    /// Floor-level position (world).
+    pub at: [f64; 3],
+    /// Bottom or top.
+    pub top: bool,
+    /// Stair or slope.
+    pub surface: Surface,
+    /// Passages merged.
+    pub n: usize,
+}
+
+/// Where the walk changes between floor and stair/slope (§4.4.2), at the
+/// floor under that place; ends of several passes within 1 m merge.
+pub fn stair_ends(grid: &Grid, occ: &Occupancy, traj: &[Sample], surfaces: &[Surface], seed_max: f64) -> Vec<StairEnd> {
+    let mut raw = Vec::new();
+    let mut i = 0;
+    while i < traj.len() {
+        if surfaces[i] == Surface::Floor {
+            i += 1;
+            continue;
+        }
+        let s = surfaces[i];
+        let mut j = i;
+        while j + 1 < traj.len() && surfaces[j + 1] == s {
+            j += 1;
+        }
+        let (a, b) = (traj[i].p, traj[j].p);
+        let (lo, hi) = if a[2] <= b[2] { (a, b) } else { (b, a) };
+        for (p, top) in [(lo, false), (hi, true)] {
+            let k = grid.key(p);
+            let fk = (k.2 - grid.voxels(seed_max)..=k.2 - 1).rev().find(|&kk| occ.is_top((k.0, k.1, kk)));
+            let z = fk.map(|kk| grid.center((0, 0, kk))[2]).unwrap_or(p[2] - 1.3);
+            raw.push(StairEnd { at: [p[0], p[1], z], top, surface: s, n: 1 });
+        }
+        i = j + 1;
+    }
+    let mut out: Vec<StairEnd> = Vec::new();
+    for e in raw {
+        match out.iter_mut().find(|o| o.top == e.top && o.surface == e.surface && dist3(o.at, e.at) < 1.0) {
+            Some(o) => {
+                let n = o.n as f64;
+                for a in 0..3 {
+                    o.at[a] = (o.at[a] * n + e.at[a]) / (n + 1.0);
+                }
+                o.n += 1;
+            }
+            None => out.push(e),
+        }
+    }
+    out
+}
+
+fn dist3(a: [f64; 3], b: [f64; 3]) -> f64 {
+    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+}
+
+async fn write_stair_ends(tx: &Transaction<'_>, input: &Input, ends: &[StairEnd]) -> Result<(), ExtractError> {
+    // The stair space is the stair/slope space with walkable voxels nearest the end;
+    // the floor space the nearest floor space beside it (both by SQL on the voxels).
+    for (n, e) in ends.iter().enumerate() {
+        let mut g = Vec::new();
+        ewkb::point_z(&mut g, input.srid, e.at);
+        what(
+            tx.execute(
+                "WITH p AS (SELECT ST_GeomFromEWKB($3) AS g)
+                 INSERT INTO indoor.stair_end (dataset_id, id, stair_space, floor_space, \"end\", geom)
+                 SELECT $1, $2,
+                   (SELECT v.space_id FROM indoor.voxel v, p WHERE v.dataset_id = $1 AND v.space_id IS NOT NULL AND v.surface = $4
+                      AND ST_DWithin(v.geom, p.g, 1.5) ORDER BY ST_3DDistance(v.geom, p.g) LIMIT 1),
+                   (SELECT v.space_id FROM indoor.voxel v, p WHERE v.dataset_id = $1 AND v.space_id IS NOT NULL AND v.surface = 'floor'
+                      AND ST_DWithin(v.geom, p.g, 1.5) AND abs(ST_Z(v.geom) - ST_Z(p.g)) < 0.3 ORDER BY ST_3DDistance(v.geom, p.g) LIMIT 1),
+                   $5, p.g
+                 FROM p
+                 WHERE EXISTS (SELECT 1 FROM indoor.voxel v WHERE v.dataset_id = $1 AND v.space_id IS NOT NULL AND v.surface = $4 AND ST_DWithin(v.geom, p.g, 1.5))",
+                &[&input.id, &(n as i32 + 1), &g, &e.surface.as_str(), &(if e.top { "top" } else { "bottom" })],
+            )
+            .await,
+            "writing stair ends",
+        )?;
+    }
+    Ok(())
+}
+
+/// A space as the later stages need it.
+#[derive(Debug, Clone)]
+pub struct SpaceOut {
+    /// Id (= cluster id).
+    pub id: i32,
+    /// Kind.
+    pub kind: SpaceKind,
+    /// Floor height.
+    pub floor_z: f64,
+    /// Floor polygon (world xy).
+    pub polygon: geo::MultiPolygon<f64>,
+    /// Interior point (world xy).
+    pub node: [f64; 2],
+}

@@ -1,0 +1,209 @@
+//! Glue of the subspace stage (§4.4): the navigation graph from each space's
+//! polygon and its portals (doors and stair ends), via
+//! [`crate::subspace::navigate_space`]; stairs and slopes as one edge from
+//! bottom to top along the flight. Written as `graph = 'navigation'` rows
+//! of `indoor.node` / `indoor.edge`.
+//!
+//! Node ids: doors `1_000_000 + door id`, stair ends `1_200_000 + id`,
+//! subspace and space nodes from `1_400_000`; edge ids from `1_000_000`
+//! (connectivity ids stay below).
+
+use std::collections::HashMap;
+
+use tokio_postgres::Transaction;
+
+use super::{ExtractError, Input, SpaceOut, what};
+use crate::config::Config;
+use crate::db::copy::CopyWriter;
+use crate::model::SpaceKind;
+use crate::subspace::{self, SubNodeKind};
+
+const DOOR_BASE: i32 = 1_000_000;
+const STAIR_BASE: i32 = 1_200_000;
+const SUB_BASE: i32 = 1_400_000;
+const EDGE_BASE: i32 = 1_000_000;
+
+/// A place where a walk enters or leaves a space.
+#[derive(Debug, Clone)]
+struct Portal {
+    node: i32,
+    at: [f64; 3],
+    accessible: bool,
+}
+
+#[derive(Debug, Clone)]
+struct NavNode {
+    id: i32,
+    kind: &'static str,
+    space: Option<i32>,
+    door: Option<i32>,
+    at: [f64; 3],
+}
+
+#[derive(Debug, Clone)]
+struct NavEdge {
+    source: i32,
+    target: i32,
+    wheelchair: bool,
+    line: Vec<[f64; 3]>,
+}
+
+fn length(line: &[[f64; 3]]) -> f64 {
+    line.windows(2).map(|w| ((w[1][0] - w[0][0]).powi(2) + (w[1][1] - w[0][1]).powi(2) + (w[1][2] - w[0][2]).powi(2)).sqrt()).sum()
+}
+
+/// Build and write the navigation graph; returns (nodes, edges).
+pub async fn build_navigation(tx: &Transaction<'_>, input: &Input, config: &Config, spaces: &[SpaceOut]) -> Result<(usize, usize), ExtractError> {
+    let id = input.id;
+    let acc = &config.access;
+    let mut nodes: Vec<NavNode> = Vec::new();
+    let mut edges: Vec<NavEdge> = Vec::new();
+    let mut portals: HashMap<i32, Vec<Portal>> = HashMap::new();
+
+    // Door nodes, shared by the door's two spaces.
+    let rows = what(
+        tx.query(
+            "SELECT id, ST_X(geom), ST_Y(geom), ST_Z(geom), width_m, height_m, space_a, space_b FROM indoor.door WHERE dataset_id = $1 ORDER BY id",
+            &[&id],
+        )
+        .await,
+        "reading doors",
+    )?;
+    for r in &rows {
+        let did: i32 = r.get(0);
+        let at = [r.get(1), r.get(2), r.get(3)];
+        let w: Option<f64> = r.get(4);
+        let h: Option<f64> = r.get(5);
+        let accessible = w.is_none_or(|w| w >= acc.min_door_width) && h.is_none_or(|h| h >= acc.min_door_height);
+        let node = DOOR_BASE + did;
+        nodes.push(NavNode { id: node, kind: "door", space: None, door: Some(did), at });
+        for s in [r.get::<_, Option<i32>>(6), r.get::<_, Option<i32>>(7)].into_iter().flatten() {
+            portals.entry(s).or_default().push(Portal { node, at, accessible });
+        }
+    }
+    // Stair ends: a portal of the floor space they lead to and of their stair space.
+    let rows = what(
+        tx.query(
+            "SELECT id, ST_X(geom), ST_Y(geom), ST_Z(geom), stair_space, floor_space, \"end\" FROM indoor.stair_end WHERE dataset_id = $1 ORDER BY id",
+            &[&id],
+        )
+        .await,
+        "reading stair ends",
+    )?;
+    let mut flights: HashMap<i32, Vec<(i32, [f64; 3], bool)>> = HashMap::new();
+    for r in &rows {
+        let eid: i32 = r.get(0);
+        let at = [r.get(1), r.get(2), r.get(3)];
+        let stair: i32 = r.get(4);
+        let node = STAIR_BASE + eid;
+        nodes.push(NavNode { id: node, kind: "stair", space: Some(stair), door: None, at });
+        if let Some(f) = r.get::<_, Option<i32>>(5) {
+            portals.entry(f).or_default().push(Portal { node, at, accessible: true });
+        }
+        flights.entry(stair).or_default().push((node, at, r.get::<_, &str>(6) == "top"));
+    }
+
+    let mut next = SUB_BASE;
+    for s in spaces {
+        let ps = portals.get(&s.id).cloned().unwrap_or_default();
+        if matches!(s.kind, SpaceKind::Stair | SpaceKind::Slope) {
+            // Bottom to top along the flight (§4.4.2).
+            let f = flights.get(&s.id).cloned().unwrap_or_default();
+            let wheel = s.kind == SpaceKind::Slope;
+            for (b, bat, _) in f.iter().filter(|x| !x.2) {
+                for (t, tat, _) in f.iter().filter(|x| x.2) {
+                    edges.push(NavEdge { source: *b, target: *t, wheelchair: wheel, line: vec![*bat, *tat] });
+                }
+            }
+            // Doors into a stair space join its nearest end.
+            for p in &ps {
+                if let Some((n, at, _)) = f.iter().min_by(|a, b| dist2(a.1, p.at).total_cmp(&dist2(b.1, p.at))) {
+                    edges.push(NavEdge { source: p.node, target: *n, wheelchair: false, line: vec![p.at, *at] });
+                }
+            }
+            continue;
+        }
+        // In local coordinates (relative to the grid origin), so the triangulation stays precise.
+        let o = input.grid.origin;
+        let local: Vec<(i64, [f64; 2])> = ps.iter().enumerate().map(|(n, p)| (n as i64, [p.at[0] - o[0], p.at[1] - o[1]])).collect();
+        let poly = {
+            use geo::MapCoords;
+            s.polygon.map_coords(|c| geo::Coord { x: c.x - o[0], y: c.y - o[1] })
+        };
+        let mut g = subspace::navigate_space(&poly, &local, &config.subspace);
+        for n in &mut g.nodes {
+            n.pos = [n.pos[0] + o[0], n.pos[1] + o[1]];
+        }
+        for e in &mut g.edges {
+            for p in &mut e.line {
+                *p = [p[0] + o[0], p[1] + o[1]];
+            }
+        }
+        let mut ids = Vec::with_capacity(g.nodes.len());
+        for n in &g.nodes {
+            match n.kind {
+                SubNodeKind::Door(k) => ids.push(ps[k as usize].node),
+                other => {
+                    let kind = if matches!(other, SubNodeKind::Space) { "space" } else { "subspace" };
+                    nodes.push(NavNode { id: next, kind, space: Some(s.id), door: None, at: [n.pos[0], n.pos[1], s.floor_z] });
+                    ids.push(next);
+                    next += 1;
+                }
+            }
+        }
+        let z_of = |nid: i32| nodes.iter().find(|n| n.id == nid).map(|n| n.at[2]).unwrap_or(s.floor_z);
+        for e in &g.edges {
+            let (a, b) = (ids[e.a], ids[e.b]);
+            if a == b {
+                continue;
+            }
+            let mut line: Vec<[f64; 3]> = e.line.iter().map(|p| [p[0], p[1], s.floor_z]).collect();
+            if let Some(f) = line.first_mut() {
+                f[2] = z_of(a);
+            }
+            if let Some(l) = line.last_mut() {
+                l[2] = z_of(b);
+            }
+            let wheel = [a, b].iter().all(|n| ps.iter().find(|p| p.node == *n).is_none_or(|p| p.accessible));
+            edges.push(NavEdge { source: a, target: b, wheelchair: wheel, line });
+        }
+    }
+
+    // Write.
+    let cols = ["dataset_id", "id", "graph", "kind", "space_id", "door_id", "geom"];
+    let mut w = what(CopyWriter::start(tx, "indoor.node", &cols).await, "COPY navigation nodes")?;
+    for n in &nodes {
+        w.row(7);
+        w.i32(id);
+        w.i32(n.id);
+        w.text("navigation");
+        w.text(n.kind);
+        w.opt_i32(n.space);
+        w.opt_i32(n.door);
+        w.point_z(input.srid, n.at);
+    }
+    what(w.finish().await, "COPY navigation nodes")?;
+    let cols = ["dataset_id", "id", "graph", "source", "target", "cost", "reverse_cost", "wheelchair", "geom"];
+    let mut w = what(CopyWriter::start(tx, "indoor.edge", &cols).await, "COPY navigation edges")?;
+    for (n, e) in edges.iter().enumerate() {
+        let len = length(&e.line);
+        w.row(9);
+        w.i32(id);
+        w.i32(EDGE_BASE + n as i32);
+        w.text("navigation");
+        w.i32(e.source);
+        w.i32(e.target);
+        w.f64(len);
+        w.f64(len);
+        w.bool(e.wheelchair);
+        let mut g = Vec::new();
+        crate::db::ewkb::linestring_z(&mut g, input.srid, &e.line);
+        w.geom(&g);
+    }
+    what(w.finish().await, "COPY navigation edges")?;
+    Ok((nodes.len(), edges.len()))
+}
+
+fn dist2(a: [f64; 3], b: [f64; 3]) -> f64 {
+    (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)
+}

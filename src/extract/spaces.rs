@@ -1,0 +1,200 @@
+//! Glue of the spaces stage (§4.3.3): the merged clusters read back from
+//! `indoor.voxel`, one α-shape floor polygon per cluster
+//! ([`crate::spaces::alpha`]), overlaps removed ([`crate::spaces::partition`]),
+//! kind, floor height, clear height and interior point; written to
+//! `indoor.space` and `voxel.space_id`.
+
+use std::collections::{HashMap, HashSet};
+
+use geo::{Area, MinimumRotatedRect, MultiPolygon};
+use tokio_postgres::Transaction;
+
+use super::{ExtractError, Input, SpaceOut, what};
+use crate::config::Config;
+use crate::db::ewkb;
+use crate::grid::VoxelKey;
+use crate::model::SpaceKind;
+use crate::spaces::{alpha, partition, pole};
+
+/// One merged cluster's voxels.
+#[derive(Debug, Default, Clone)]
+struct Cluster {
+    cells: Vec<VoxelKey>,
+    stair: usize,
+    slope: usize,
+}
+
+/// Kind of a floor space from its shape and doors: long and narrow with
+/// several doors is a corridor, very large is a hall, else a room.
+pub fn kind_of(polygon: &MultiPolygon<f64>, n_doors: usize) -> SpaceKind {
+    let area = polygon.unsigned_area();
+    let elong = polygon
+        .minimum_rotated_rect()
+        .map(|r| {
+            let c: Vec<_> = r.exterior().0.clone();
+            let a = ((c[1].x - c[0].x).powi(2) + (c[1].y - c[0].y).powi(2)).sqrt();
+            let b = ((c[2].x - c[1].x).powi(2) + (c[2].y - c[1].y).powi(2)).sqrt();
+            a.max(b) / a.min(b).max(1e-9)
+        })
+        .unwrap_or(1.0);
+    if elong >= 3.0 && n_doors >= 2 {
+        SpaceKind::Corridor
+    } else if area > 80.0 {
+        SpaceKind::Hall
+    } else {
+        SpaceKind::Room
+    }
+}
+
+/// Build and write the spaces of dataset `input.id`.
+pub async fn build_spaces(tx: &Transaction<'_>, input: &Input, config: &Config) -> Result<Vec<SpaceOut>, ExtractError> {
+    let id = input.id;
+    let grid = &input.grid;
+    let rows = what(
+        tx.query("SELECT cluster_id, i, j, k, surface FROM indoor.voxel WHERE dataset_id = $1 AND cluster_id IS NOT NULL", &[&id]).await,
+        "reading clusters",
+    )?;
+    let mut clusters: HashMap<i32, Cluster> = HashMap::new();
+    for r in &rows {
+        let c = clusters.entry(r.get(0)).or_default();
+        c.cells.push((r.get(1), r.get(2), r.get(3)));
+        match r.get::<_, Option<&str>>(4) {
+            Some("stair") => c.stair += 1,
+            Some("slope") => c.slope += 1,
+            _ => {}
+        }
+    }
+    let occupied: HashSet<VoxelKey> = input.voxels.iter().map(|(k, _)| *k).collect();
+    let doors = what(
+        tx.query("SELECT ST_X(geom), ST_Y(geom), ST_Z(geom), width_m, space_a, space_b FROM indoor.door WHERE dataset_id = $1", &[&id]).await,
+        "reading doors",
+    )?;
+    let door_pts: Vec<([f64; 3], f64)> =
+        doors.iter().map(|r| ([r.get(0), r.get(1), r.get(2)], r.get::<_, Option<f64>>(3).unwrap_or(0.9))).collect();
+    let door_sides: Vec<(i64, i64)> = doors
+        .iter()
+        .map(|r| (r.get::<_, Option<i32>>(4).map_or(-1, i64::from), r.get::<_, Option<i32>>(5).map_or(-1, i64::from)))
+        .collect();
+
+    // Polygons per cluster in local coordinates (relative to the grid origin: spade and geo stay precise).
+    let mut polys: Vec<(i64, MultiPolygon<f64>)> = Vec::new();
+    let mut meta: HashMap<i64, (SpaceKind, f64, f64, usize)> = HashMap::new();
+    let mut ids: Vec<i32> = clusters.keys().copied().collect();
+    ids.sort_unstable();
+    for cid in ids {
+        let c = &clusters[&cid];
+        let pts: Vec<[f64; 2]> = c.cells.iter().map(|k| {
+            let l = grid.to_local(grid.center(*k));
+            [l[0], l[1]]
+        }).collect();
+        let shape = match alpha::alpha_shape(&pts, grid.size, &config.spaces) {
+            Ok(s) => s,
+            Err(e) => {
+                tracing::debug!("cluster {cid}: no floor polygon ({e})");
+                continue;
+            }
+        };
+        let mut zs: Vec<f64> = c.cells.iter().map(|k| grid.center(*k)[2]).collect();
+        zs.sort_by(f64::total_cmp);
+        let floor_z = zs[zs.len() / 2];
+        let height = clear_height(&occupied, &c.cells, grid.size);
+        let surface_kind = if c.stair * 2 > c.cells.len() {
+            Some(SpaceKind::Stair)
+        } else if c.slope * 2 > c.cells.len() {
+            Some(SpaceKind::Slope)
+        } else {
+            None
+        };
+        let n_doors = door_pts
+            .iter()
+            .filter(|(p, _)| {
+                let l = grid.to_local(*p);
+                (l[2] - floor_z + grid.origin[2]).abs() < 0.6
+                    && geo::Distance::distance(geo::Euclidean, &geo::Point::new(l[0], l[1]), &shape.polygon) < 0.6
+            })
+            .count();
+        let kind = surface_kind.unwrap_or_else(|| kind_of(&shape.polygon, n_doors));
+        meta.insert(cid as i64, (kind, floor_z, height, c.cells.len()));
+        polys.push((cid as i64, shape.polygon));
+    }
+    // Neighbouring spaces do not overlap and meet at their doors.
+    let door_list: Vec<([f64; 2], f64, i64, i64)> = door_pts
+        .iter()
+        .zip(&door_sides)
+        .map(|((p, w), (a, b))| {
+            let l = grid.to_local(*p);
+            ([l[0], l[1]], *w, *a, *b)
+        })
+        .collect();
+    let polys = partition::partition_with(&polys, &door_list, &config.spaces);
+
+    let mut out = Vec::new();
+    for (sid, poly) in polys {
+        let Some(&(kind, floor_z, height, n_vox)) = meta.get(&sid) else { continue };
+        if poly.0.is_empty() {
+            continue;
+        }
+        let node_local = pole::pole_of_inaccessibility(&poly, grid.size / 2.0);
+        let world_poly = to_world(&poly, grid.origin);
+        let node = [node_local[0] + grid.origin[0], node_local[1] + grid.origin[1]];
+        let rings: Vec<Vec<Vec<[f64; 3]>>> = world_poly
+            .0
+            .iter()
+            .map(|p| {
+                std::iter::once(p.exterior())
+                    .chain(p.interiors())
+                    .map(|r| r.0.iter().map(|c| [c.x, c.y, floor_z]).collect())
+                    .collect()
+            })
+            .collect();
+        let mut g = Vec::new();
+        ewkb::multipolygon_z(&mut g, input.srid, &rings);
+        let mut n = Vec::new();
+        ewkb::point_z(&mut n, input.srid, [node[0], node[1], floor_z]);
+        let area = world_poly.unsigned_area();
+        what(
+            tx.execute(
+                "INSERT INTO indoor.space (dataset_id, id, kind, class, floor_z, height_m, area_m2, n_voxels, geom, node_geom)
+                 VALUES ($1, $2, $3, $4, $5, $6, $7, $8, ST_GeomFromEWKB($9), ST_GeomFromEWKB($10))",
+                &[&id, &(sid as i32), &kind.as_str(), &kind.class(), &floor_z, &height, &area, &(n_vox as i32), &g, &n],
+            )
+            .await,
+            "writing spaces",
+        )?;
+        out.push(SpaceOut { id: sid as i32, kind, floor_z, polygon: world_poly, node });
+    }
+    // Walkable voxels carry their space (§4.3.1: a space is a merged cluster).
+    what(
+        tx.execute(
+            "UPDATE indoor.voxel v SET space_id = v.cluster_id FROM indoor.space s
+             WHERE v.dataset_id = $1 AND s.dataset_id = $1 AND s.id = v.cluster_id",
+            &[&id],
+        )
+        .await,
+        "setting voxel.space_id",
+    )?;
+    Ok(out)
+}
+
+/// Median free height over a space's floor voxels: the first occupied voxel
+/// more than 1.5 m above the floor in each column (the ceiling, unless a lamp
+/// or shelf is in the way, which the median ignores).
+fn clear_height(occ: &HashSet<VoxelKey>, cells: &[VoxelKey], size: f64) -> f64 {
+    let start = (1.5 / size).ceil() as i32;
+    let stop = (8.0 / size).ceil() as i32;
+    let mut h: Vec<f64> = cells
+        .iter()
+        .step_by(7)
+        .filter_map(|c| (start..stop).find(|d| occ.contains(&(c.0, c.1, c.2 + d))).map(|d| d as f64 * size))
+        .collect();
+    if h.is_empty() {
+        return 0.0;
+    }
+    h.sort_by(f64::total_cmp);
+    h[h.len() / 2]
+}
+
+fn to_world(p: &MultiPolygon<f64>, o: [f64; 3]) -> MultiPolygon<f64> {
+    use geo::MapCoords;
+    p.map_coords(|c| geo::Coord { x: c.x + o[0], y: c.y + o[1] })
+}
