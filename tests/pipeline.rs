@@ -1,0 +1,174 @@
+//! End to end on a real PostGIS: `simulate` → `ingest` (full extraction) →
+//! contract tables, scorer against truth.json, `export` validated against
+//! the OGC schemas, `route`, `process` reruns and their atomicity.
+
+mod common;
+
+use common::*;
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn ok(out: &std::process::Output) -> String {
+    assert!(
+        out.status.success(),
+        "command failed ({}):\nstdout:\n{}\nstderr:\n{}",
+        out.status,
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+/// The scorer's SUMMARY line as key → value.
+fn score(db: &ScratchDb, truth: &Path, dataset: &str) -> HashMap<String, f64> {
+    let py = root().join(".venv-score/bin/python");
+    assert!(py.exists(), "{} is missing: run `bash scripts/setup-scorer.sh` (scripts/test.sh does)", py.display());
+    let out = Command::new(&py)
+        .arg(shared().join("bench/score.py"))
+        .args(["--truth", truth.to_str().unwrap(), "--dataset", dataset, "--database", &db.url])
+        .output()
+        .expect("score.py runs");
+    let text = String::from_utf8_lossy(&out.stdout).into_owned();
+    assert!(out.status.success(), "score.py failed: {text}\n{}", String::from_utf8_lossy(&out.stderr));
+    let line = text.lines().rev().find(|l| l.starts_with("SUMMARY")).expect("a SUMMARY line");
+    println!("{dataset}: {line}");
+    line.split_whitespace()
+        .skip(1)
+        .filter_map(|kv| kv.split_once('='))
+        .map(|(k, v)| (k.to_string(), v.parse::<f64>().unwrap_or(f64::NAN)))
+        .collect()
+}
+
+fn simulate(scene: &str, tag: &str) -> PathBuf {
+    let dir = temp_dir(tag);
+    ok(&run("", &["simulate", scene, "-o", dir.to_str().unwrap()]));
+    dir
+}
+
+fn ingest(db: &ScratchDb, dir: &Path, name: &str) -> String {
+    ok(&run(
+        &db.url,
+        &[
+            "ingest",
+            dir.join("cloud.laz").to_str().unwrap(),
+            "--trajectory",
+            dir.join("trajectory.txt").to_str().unwrap(),
+            "--dataset",
+            name,
+        ],
+    ))
+}
+
+#[test]
+fn tiny_scene_end_to_end() {
+    let db = ScratchDb::new("tiny");
+    let dir = simulate("tiny", "tiny");
+    let summary = ingest(&db, &dir, "tiny");
+    assert!(summary.contains("doors"), "{summary}");
+
+    // The dataset is ready, with stats for every stage.
+    assert_eq!(db.scalar("SELECT status FROM indoor.dataset WHERE name = 'tiny'"), "ready");
+    for stage in ["ingest", "normals", "mat", "sheets", "walkable", "doors", "clusters", "spaces", "graph", "subspace"] {
+        let s = db.scalar(&format!("SELECT stats->'stages' ? '{stage}' FROM indoor.dataset WHERE name = 'tiny'"));
+        assert_eq!(s, "t", "no stats for stage {stage}");
+    }
+    // Wall sheets exist; walkable voxels carry a surface and most a space.
+    assert!(db.scalar("SELECT count(*) FROM indoor.wall_voxel").parse::<i64>().unwrap() > 50);
+    assert_eq!(db.scalar("SELECT count(*) FROM indoor.voxel WHERE walkable AND surface IS NULL"), "0");
+    // Each door joins two different spaces; each door node has an edge to both.
+    assert_eq!(db.scalar("SELECT count(*) FROM indoor.door WHERE space_a IS NULL OR space_b IS NULL OR space_a = space_b"), "0");
+    assert_eq!(
+        db.scalar(
+            "SELECT count(*) FROM indoor.node n WHERE graph = 'connectivity' AND kind = 'door'
+               AND (SELECT count(*) FROM indoor.edge e WHERE e.graph = 'connectivity' AND n.id IN (e.source, e.target)) <> 2"
+        ),
+        "0"
+    );
+    // Nodes sit at floor level: within 0.1 m of their space's floor.
+    assert_eq!(
+        db.scalar(
+            "SELECT count(*) FROM indoor.node n JOIN indoor.space s ON s.dataset_id = n.dataset_id AND s.id = n.space_id
+             WHERE s.kind NOT IN ('stair', 'slope') AND abs(ST_Z(n.geom) - s.floor_z) > 0.1"
+        ),
+        "0"
+    );
+    // Navigation edges stay inside the walkable space (the spaces' polygons, slightly buffered at doors).
+    assert_eq!(
+        db.scalar(
+            "SELECT count(*) FROM indoor.edge e WHERE graph = 'navigation'
+               AND NOT ST_CoveredBy(ST_Force2D(e.geom), (SELECT ST_Buffer(ST_Union(ST_Force2D(geom)), 0.35) FROM indoor.space))"
+        ),
+        "0"
+    );
+    // Costs are the geometry's length.
+    assert_eq!(db.scalar("SELECT count(*) FROM indoor.edge WHERE abs(cost - ST_3DLength(geom)) > 1e-6 OR cost <> reverse_cost"), "0");
+
+    // Against the ground truth.
+    let s = score(&db, &dir.join("truth.json"), "tiny");
+    assert_eq!(s["door_recall"], 1.0, "{s:?}");
+    assert_eq!(s["door_precision"], 1.0, "{s:?}");
+    assert_eq!(s["space_recall"], 1.0, "{s:?}");
+    assert_eq!(s["conn_edge_recall"], 1.0, "{s:?}");
+    assert_eq!(s["wall_crossing_edges"], 0.0, "{s:?}");
+    assert!(s["width_mae"] < 0.1, "{s:?}");
+
+    // IndoorGML export validates against the OGC schemas.
+    let gml = dir.join("tiny.gml");
+    ok(&run(&db.url, &["export", "--dataset", "tiny", "--format", "indoorgml", "-o", gml.to_str().unwrap()]));
+    let xsd = shared().join("schemas/schemas.opengis.net/indoorgml/1.0/indoorgmlnavi.xsd");
+    let v = Command::new("xmllint").args(["--nonet", "--noout", "--schema"]).arg(&xsd).arg(&gml).output().expect("xmllint runs");
+    assert!(v.status.success(), "{}", String::from_utf8_lossy(&v.stderr));
+    let text = std::fs::read_to_string(&gml).unwrap();
+    let doors: usize = db.scalar("SELECT count(*) FROM indoor.door").parse().unwrap();
+    assert!(text.matches("<core:CellSpace ").count() + text.matches("<navi:").count() > doors);
+    let gj = dir.join("tiny.geojson");
+    ok(&run(&db.url, &["export", "--dataset", "tiny", "--format", "geojson", "-o", gj.to_str().unwrap()]));
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&gj).unwrap()).unwrap();
+    assert!(v["features"].as_array().unwrap().len() >= doors);
+
+    // A route from the door's node to a space node and back has equal length.
+    let door = db.scalar("SELECT min(door_id) FROM indoor.node WHERE graph = 'navigation' AND kind = 'door'");
+    let space = db.scalar("SELECT max(id) FROM indoor.node WHERE graph = 'navigation' AND kind <> 'door'");
+    let there = ok(&run(&db.url, &["route", "--dataset", "tiny", "--from", &format!("door:{door}"), "--to", &space]));
+    let back = ok(&run(&db.url, &["route", "--dataset", "tiny", "--from", &space, "--to", &format!("door:{door}"), "--geojson"]));
+    let len: f64 = there.split_whitespace().nth(4).unwrap().parse().unwrap();
+    let f: serde_json::Value = serde_json::from_str(back.trim()).unwrap();
+    assert!((f["properties"]["length_m"].as_f64().unwrap() - len).abs() < 0.01, "{there} / {back}");
+    assert_eq!(f["geometry"]["type"], "LineString");
+}
+
+#[test]
+fn process_reruns_with_new_parameters_and_a_failed_rerun_keeps_the_old_result() {
+    let db = ScratchDb::new("rerun");
+    let dir = simulate("tiny", "rerun");
+    ingest(&db, &dir, "t");
+    let doors = db.scalar("SELECT count(*) FROM indoor.door");
+    let nodes = db.scalar("SELECT count(*) FROM indoor.node");
+    let first_walk = db.scalar("SELECT count(*) FROM indoor.voxel WHERE walkable");
+    // Rerun from the doors with the fallback off and a smaller clearance: still a valid result.
+    let cfg = dir.join("p.toml");
+    std::fs::write(&cfg, "[doors]\nfallback = false\n[walkable]\nclearance = 0.07\n").unwrap();
+    ok(&run(&db.url, &["process", "--dataset", "t", "--from", "doors", "--config", cfg.to_str().unwrap()]));
+    assert_eq!(db.scalar("SELECT params->'doors'->>'fallback' FROM indoor.dataset WHERE name = 't'"), "false");
+    assert_ne!(db.scalar("SELECT count(*) FROM indoor.voxel WHERE walkable"), "0");
+    // A full rerun with the defaults reproduces the first result.
+    ok(&run(&db.url, &["process", "--dataset", "t"]));
+    assert_eq!(db.scalar("SELECT count(*) FROM indoor.door"), doors);
+    assert_eq!(db.scalar("SELECT count(*) FROM indoor.node"), nodes);
+    assert_eq!(db.scalar("SELECT count(*) FROM indoor.voxel WHERE walkable"), first_walk);
+    // A rerun that fails (a door search band the walkable floor cannot satisfy) changes nothing.
+    std::fs::write(&cfg, "[walkable]\nseed_min = 4.0\nseed_max = 5.0\n").unwrap();
+    let out = run(&db.url, &["process", "--dataset", "t", "--config", cfg.to_str().unwrap()]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("walkable"), "{err}");
+    assert_eq!(db.scalar("SELECT count(*) FROM indoor.door"), doors);
+    assert_eq!(db.scalar("SELECT count(*) FROM indoor.node"), nodes);
+    assert_eq!(db.scalar("SELECT status FROM indoor.dataset WHERE name = 't'"), "ready");
+    // Bad parameters are named before any work.
+    std::fs::write(&cfg, "[doors]\nmax_width = -1\n").unwrap();
+    let out = run(&db.url, &["process", "--dataset", "t", "--config", cfg.to_str().unwrap()]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("doors.max_width"));
+}
