@@ -6,6 +6,7 @@
 pub mod copy;
 pub mod dataset;
 pub mod ewkb;
+pub mod layers;
 
 use tokio_postgres::{Client, Config, NoTls};
 
