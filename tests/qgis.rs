@@ -1,0 +1,82 @@
+//! Real QGIS against the published layers: tests/qgis/check_layers.py (PyQGIS,
+//! headless) opens every view of the example dataset through the `postgres`
+//! provider, checks validity, feature counts, geometry types, CRS and that the
+//! default styles from public.layer_styles were applied, and renders a PNG.
+//! Without QGIS (`/usr/bin/python3 -c "import qgis"` fails) the test prints
+//! `SKIPPED: <reason>` and returns (scripts/setup-qgis.sh installs it).
+
+mod common;
+mod support;
+use common::*;
+use support::*;
+
+use std::process::Command;
+use std::time::Instant;
+
+const PYTHON: &str = "/usr/bin/python3";
+
+/// Why QGIS cannot be used here, if it cannot.
+fn qgis_missing() -> Option<String> {
+    let out = Command::new(PYTHON).args(["-c", "import qgis.core"]).env("QT_QPA_PLATFORM", "offscreen").output();
+    match out {
+        Ok(o) if o.status.success() => None,
+        Ok(o) => {
+            let mut reason = format!("{PYTHON} cannot import qgis ({})", String::from_utf8_lossy(&o.stderr).lines().last().unwrap_or("").trim());
+            if let Ok(r) = std::fs::read_to_string("/tmp/indoorload-qgis-skip-reason") {
+                reason += &format!("; {}", r.trim());
+            }
+            Some(reason + "; run scripts/setup-qgis.sh")
+        }
+        Err(e) => Some(format!("{PYTHON} does not run ({e})")),
+    }
+}
+
+#[test]
+fn qgis_opens_styles_and_renders_every_layer() {
+    if let Some(reason) = qgis_missing() {
+        println!("SKIPPED: {reason}");
+        eprintln!("SKIPPED: {reason}");
+        return;
+    }
+    let db = example_db("qgis");
+    publish_with_library(&db);
+    let dir = temp_dir("qgis");
+    let expect: serde_json::Map<String, serde_json::Value> = EXAMPLE_LAYERS
+        .iter()
+        .map(|(l, n, t, r)| (l.to_string(), serde_json::json!({"count": n, "type": t, "renderer": r})))
+        .collect();
+    let expect_path = dir.join("expect.json");
+    std::fs::write(&expect_path, serde_json::to_string_pretty(&expect).unwrap()).unwrap();
+    let png = dir.join("example.png");
+    let t0 = Instant::now();
+    let out = Command::new(PYTHON)
+        .arg(root().join("tests/qgis/check_layers.py"))
+        .args(["--dbname", &db.name, "--schema", EXAMPLE_SCHEMA, "--srid", "28992"])
+        .arg("--expect")
+        .arg(&expect_path)
+        .arg("--png")
+        .arg(&png)
+        .env("QT_QPA_PLATFORM", "offscreen")
+        .env("XDG_RUNTIME_DIR", &dir)
+        .output()
+        .expect("python runs");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    println!("{stdout}\n(check_layers.py took {:.1} s)", t0.elapsed().as_secs_f64());
+    assert!(out.status.success(), "check_layers.py failed:\n{stdout}\n{}", String::from_utf8_lossy(&out.stderr));
+    // Every layer was checked, none failed.
+    assert!(!stdout.contains("FAIL"), "{stdout}");
+    for (layer, n, _, _) in EXAMPLE_LAYERS {
+        assert!(stdout.contains(&format!("ok   {layer}: {n} features")), "{layer} not checked:\n{stdout}");
+    }
+    assert!(stdout.contains("ok   doors: symbol colour"), "{stdout}");
+    // The PNG exists, is a PNG, and is not blank.
+    let bytes = std::fs::read(&png).expect("the PNG was written");
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "not a PNG");
+    assert!(bytes.len() > 5_000, "PNG of {} bytes looks blank", bytes.len());
+    let nonblank: usize = stdout
+        .split_whitespace()
+        .find_map(|w| w.strip_prefix("nonblank_pixels="))
+        .and_then(|v| v.parse().ok())
+        .expect("nonblank_pixels reported");
+    assert!(nonblank > 2000, "{nonblank} non-background pixels");
+}
