@@ -141,6 +141,7 @@ async fn publish_extracted(client: &mut tokio_postgres::Client, input: &extract:
     let tx = client.transaction().await.what("begin").context("ingest")?;
     crate::db::dataset::publish(&tx, input.id, name, "ready", crate::db::dataset::RAW).await.context("ingest")?;
     let summary = extract::run(&tx, input, config, Stage::Mat, stats).await.context("extraction")?;
+    crate::db::layers::publish_layers(&tx, input.id).await.context("QGIS layers")?;
     tx.execute("UPDATE indoor.dataset SET stats = $2, updated_at = now() WHERE id = $1", &[&input.id, &stats.to_json()])
         .await
         .what("recording stats")
@@ -177,6 +178,7 @@ async fn process_cmd(url: &str, a: ProcessArgs) -> Result<ExitCode> {
     tx.execute("SELECT 1 FROM indoor.dataset WHERE id = $1 FOR UPDATE", &[&d.id]).await.what("locking the dataset")?;
     extract::clear_derived(&tx, d.id, a.from > Stage::Mat).await.context("process")?;
     let summary = extract::run(&tx, &input, &config, a.from, &mut stats).await.context("process")?;
+    crate::db::layers::publish_layers(&tx, d.id).await.context("QGIS layers")?;
     tx.execute(
         "UPDATE indoor.dataset SET status = 'ready', params = $2, stats = stats || $3, updated_at = now() WHERE id = $1",
         &[&d.id, &config.to_json(), &stats.to_json()],
