@@ -51,7 +51,7 @@ pub struct DoorParams {
     pub max_run: f64,
     /// Time gap that splits runs, s.
     pub run_gap: f64,
-    /// Use the fallback test (no wall sheet needed).
+    /// Use the fallback test (no wall sheet needed; both sides must be walls up to 2.2 m).
     pub fallback: bool,
     /// Widest opening called a door, m.
     pub max_width: f64,
@@ -301,6 +301,17 @@ fn across(grid: &Grid, occ: &Occupancy, at: [f64; 2], dir: [f64; 2], k: i32, max
     (free_run(grid, occ, at, left, k, max), free_run(grid, occ, at, right, k, max))
 }
 
+/// Are both sides of a passage walls at every height of `WALL_PROBES`?
+/// The side distances at 1 m must hold (within 0.2 m) up to 2.2 m.
+fn sides_are_walls(grid: &Grid, occ: &Occupancy, at: [f64; 2], dir: [f64; 2], fk: i32, max: f64) -> bool {
+    const WALL_PROBES: [f64; 3] = [1.0, 1.6, 2.2];
+    let (l0, r0) = across(grid, occ, at, dir, fk + grid.voxels(WALL_PROBES[0]), max);
+    WALL_PROBES[1..].iter().all(|h| {
+        let (l, r) = across(grid, occ, at, dir, fk + grid.voxels(*h), max);
+        l <= l0 + 0.2 && r <= r0 + 0.2
+    })
+}
+
 /// Fallback passages (step 3): short narrow stretches of the walk with a top over them.
 pub fn fallback_crossings(grid: &Grid, occ: &Occupancy, samples: &[Sample], p: &DoorParams, seed_max: f64) -> Vec<Crossing> {
     if samples.len() < 3 {
@@ -359,10 +370,10 @@ pub fn fallback_crossings(grid: &Grid, occ: &Occupancy, samples: &[Sample], p: &
         let mid = (a + b) / 2;
         let s = sub[mid];
         let Some((_, fk)) = info[mid] else { continue };
-        // A top over the opening within 3 m of the floor (a lintel or a ceiling).
-        let c = grid.key(s.p);
-        let top = (fk + grid.voxels(1.8)..=fk + grid.voxels(3.2)).any(|k| occ.occupied((c.0, c.1, k)));
-        if !top {
+        // Both sides are walls, not furniture or a door leaf: still there at
+        // 1.0, 1.6 and 2.2 m above the floor (a leaf ends near 2.05 m).
+        let dir = walk_dir(samples, idx[mid], 0.3);
+        if !sides_are_walls(grid, occ, [s.p[0], s.p[1]], dir, fk, p.max_width) {
             continue;
         }
         out.push(Crossing {
@@ -584,6 +595,28 @@ mod test {
         let occ = Occupancy::new(s, &g, &wp);
         let w: Vec<Sample> = (0..500).map(|i| Sample { t: i as f64 * 0.01, p: [0.5 + i as f64 * 0.01, 0.8, 1.35] }).collect();
         assert!(fallback_crossings(&g, &occ, &w, &DoorParams::default(), wp.seed_max).is_empty());
+    }
+
+    #[test]
+    fn a_gap_between_two_cabinets_is_not_a_door() {
+        let g = Grid::new([0.0; 3], 0.05);
+        let wp = WalkableParams::default();
+        // A room 4 × 6 m, ceiling 2.6 m; two 1.8 m high cabinets 0.3 m deep leave a 0.9 m gap at y 2.5..3.4.
+        let mut s = HashSet::new();
+        for i in 0..80 {
+            for j in 0..120 {
+                s.insert((i, j, 0));
+                s.insert((i, j, 52));
+                let y = (j as f64 + 0.5) * 0.05;
+                if (40..46).contains(&i) && !(2.5..3.4).contains(&y) && (1.0..5.0).contains(&y) {
+                    for k in 1..36 {
+                        s.insert((i, j, k));
+                    }
+                }
+            }
+        }
+        let occ = Occupancy::new(s, &g, &wp);
+        assert!(fallback_crossings(&g, &occ, &walk(), &DoorParams::default(), wp.seed_max).is_empty());
     }
 
     #[test]

@@ -186,6 +186,8 @@ pub async fn run(tx: &Transaction<'_>, input: &Input, config: &Config, from: Sta
     if dp.fallback {
         passages.extend(doors::fallback_crossings(grid, &occ, &input.trajectory, dp, wp.seed_max));
     }
+    // Doorways are walked on a floor: a flight passing under the storey above is not one.
+    passages.retain(|c| surfaces[(c.seq.0 + c.seq.1) / 2] == Surface::Floor);
     let found: Vec<DoorFound> =
         passages.iter().filter_map(|c| doors::measure(grid, &occ, &wall, &input.trajectory, c, dp, wp.seed_max)).collect();
     let found = doors::merge(found, dp);

@@ -110,7 +110,7 @@ pub async fn build_spaces(tx: &Transaction<'_>, input: &Input, config: &Config) 
             .filter(|(p, _)| {
                 let l = grid.to_local(*p);
                 (l[2] - floor_z + grid.origin[2]).abs() < 0.6
-                    && geo::Distance::distance(geo::Euclidean, &geo::Point::new(l[0], l[1]), &shape.polygon) < 0.6
+                    && geo::Distance::distance(&geo::Euclidean, &geo::Point::new(l[0], l[1]), &shape.polygon) < 0.6
             })
             .count();
         let kind = surface_kind.unwrap_or_else(|| kind_of(&shape.polygon, n_doors));
