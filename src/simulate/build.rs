@@ -351,7 +351,7 @@ pub fn build_world(scene: &SceneFile) -> World {
         let z0 = st.floor_z + w.base;
         let ext = if w.caps { w.thickness / 2.0 } else { 0.0 };
         let t = w.thickness;
-        let mut piece = |b: &mut Builder, s0: f64, s1: f64, w0: f64, w1: f64| {
+        let piece = |b: &mut Builder, s0: f64, s1: f64, w0: f64, w1: f64| {
             if s1 - s0 < 1e-6 || w1 - w0 < 1e-6 {
                 return;
             }
@@ -459,7 +459,7 @@ pub fn build_world(scene: &SceneFile) -> World {
         let (ax, ay) = ([r.cos(), r.sin()], [-r.sin(), r.cos()]);
         let z0 = st.floor_z + f.base;
         let corner = |sx: f64, sy: f64| [f.center[0] + sx * ax[0] + sy * ay[0], f.center[1] + sx * ax[1] + sy * ay[1]];
-        let mut add = |b: &mut Builder, cx: f64, cy: f64, lx: f64, ly: f64, zz0: f64, hh: f64| {
+        let add = |b: &mut Builder, cx: f64, cy: f64, lx: f64, ly: f64, zz0: f64, hh: f64| {
             let p = corner(cx - lx / 2.0, cy - ly / 2.0);
             b.boxy(
                 v3(p[0], p[1], zz0),

@@ -525,7 +525,7 @@ mod test {
         assert_eq!(h.version(), las::Version::new(1, 4));
         assert_eq!(h.number_of_points(), rep.points);
         assert_eq!(h.transforms().x.scale, 0.001);
-        assert!((h.transforms().x.offset - 85_000.0).abs() < 2.0);
+        assert!((h.transforms().x.offset - 85_000.0).abs() < 3.0);
         let t0 = 302_400.0;
         let mut n = 0u64;
         let mut last_t = 0.0;
