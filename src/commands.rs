@@ -33,7 +33,8 @@ pub async fn run(cli: Cli) -> Result<ExitCode> {
         Command::Process(a) => process_cmd(&cli.database, a).await,
         Command::Export(a) => export_cmd(&cli.database, a).await,
         Command::Route(a) => route_cmd(&cli.database, a).await,
-        Command::Simulate(_) | Command::Demo(_) => anyhow::bail!("TEMP"),
+        Command::Simulate(a) => crate::demo::simulate_cmd(a),
+        Command::Demo(a) => crate::demo::demo_cmd(&cli.database, a).await,
         Command::Datasets { action } => datasets_cmd(&cli.database, action.unwrap_or(DatasetsAction::List)).await,
     }
 }
