@@ -13,21 +13,25 @@ use support::*;
 use std::process::Command;
 use std::time::Instant;
 
-const PYTHON: &str = "/usr/bin/python3";
+/// The Python with PyQGIS (Debian's); `INDOORLOAD_QGIS_PYTHON` overrides it.
+fn python() -> String {
+    std::env::var("INDOORLOAD_QGIS_PYTHON").unwrap_or_else(|_| "/usr/bin/python3".into())
+}
 
 /// Why QGIS cannot be used here, if it cannot.
 fn qgis_missing() -> Option<String> {
-    let out = Command::new(PYTHON).args(["-c", "import qgis.core"]).env("QT_QPA_PLATFORM", "offscreen").output();
+    let py = python();
+    let out = Command::new(&py).args(["-c", "import qgis.core"]).env("QT_QPA_PLATFORM", "offscreen").output();
     match out {
         Ok(o) if o.status.success() => None,
         Ok(o) => {
-            let mut reason = format!("{PYTHON} cannot import qgis ({})", String::from_utf8_lossy(&o.stderr).lines().last().unwrap_or("").trim());
+            let mut reason = format!("{py} cannot import qgis ({})", String::from_utf8_lossy(&o.stderr).lines().last().unwrap_or("").trim());
             if let Ok(r) = std::fs::read_to_string("/tmp/indoorload-qgis-skip-reason") {
                 reason += &format!("; {}", r.trim());
             }
             Some(reason + "; run scripts/setup-qgis.sh")
         }
-        Err(e) => Some(format!("{PYTHON} does not run ({e})")),
+        Err(e) => Some(format!("{py} does not run ({e})")),
     }
 }
 
@@ -49,7 +53,7 @@ fn qgis_opens_styles_and_renders_every_layer() {
     std::fs::write(&expect_path, serde_json::to_string_pretty(&expect).unwrap()).unwrap();
     let png = dir.join("example.png");
     let t0 = Instant::now();
-    let out = Command::new(PYTHON)
+    let out = Command::new(python())
         .arg(root().join("tests/qgis/check_layers.py"))
         .args(["--dbname", &db.name, "--schema", EXAMPLE_SCHEMA, "--srid", "28992"])
         .arg("--expect")

@@ -169,9 +169,9 @@ fn accessibility_queries() {
     // Without the stair the upper floor is reached by the ramp (and the stair top from the upper corridor).
     let reach = db.scalar("SELECT string_agg(node::text, ',' ORDER BY node) FROM indoor.reachable_without_stairs('example', 1)");
     assert_eq!(reach, "1,2,3,4,5,6,7,8,9,10,11,12,13");
-    // Take the ramp away: the upper floor is out of reach.
+    // Take the ramp away: the upper floor is out of reach (the foot of the ramp, 10, is not).
     db.query("UPDATE indoor.edge SET cost = -1, reverse_cost = -1 WHERE dataset_id = 7 AND id = 10");
-    assert_eq!(db.scalar("SELECT string_agg(node::text, ',' ORDER BY node) FROM indoor.reachable_without_stairs('example', 1)"), "1,2,3,4,5,6,7");
+    assert_eq!(db.scalar("SELECT string_agg(node::text, ',' ORDER BY node) FROM indoor.reachable_without_stairs('example', 1)"), "1,2,3,4,5,6,7,10");
     // From the top of the stair one stays upstairs.
     assert_eq!(db.scalar("SELECT string_agg(node::text, ',' ORDER BY node) FROM indoor.reachable_without_stairs('example', 8)"), "8,9,11,12,13");
     // Storeys: rooms A, B and the corridor at 0 m (60 m²), the upper corridor and room C at 3 m (36 m²).
