@@ -55,10 +55,9 @@ $$;
 
 -- One symbol: `marker` (SimpleMarker), `line` (SimpleLine) or `fill` (SimpleFill)
 -- named `name` (the renderer refers to symbols by name), colour "r,g,b,a".
--- `dashed` applies to lines only, `outline` (a dark rim) to markers only.
+-- `dashed` applies to lines only.
 CREATE OR REPLACE FUNCTION indoor._il_qml_symbol(name text, symbol_type text, color text,
-                                                 size double precision DEFAULT NULL, dashed boolean DEFAULT false,
-                                                 outline boolean DEFAULT true)
+                                                 size double precision DEFAULT NULL, dashed boolean DEFAULT false)
 RETURNS text
 LANGUAGE sql IMMUTABLE
 AS $$
@@ -67,8 +66,7 @@ AS $$
     CASE symbol_type WHEN 'marker' THEN 'SimpleMarker' WHEN 'line' THEN 'SimpleLine' ELSE 'SimpleFill' END,
     indoor._il_qml_props(CASE symbol_type
       WHEN 'marker' THEN jsonb_build_object(
-        'name', 'circle', 'color', color, 'outline_color', '35,35,35,255',
-        'outline_style', CASE WHEN outline THEN 'solid' ELSE 'no' END,
+        'name', 'circle', 'color', color, 'outline_color', '35,35,35,255', 'outline_style', 'solid',
         'outline_width', '0.2', 'outline_width_unit', 'MM', 'size', coalesce(size, 2.6)::text, 'size_unit', 'MM',
         'angle', '0', 'joinstyle', 'bevel', 'scale_method', 'diameter')
       WHEN 'line' THEN jsonb_build_object(
@@ -161,7 +159,7 @@ BEGIN
     SELECT array_agg(s.id::text ORDER BY s.id), array_agg(format('%s %s', s.kind, s.id) ORDER BY s.id),
            array_agg(CASE WHEN layer = 'spaces'
                           THEN indoor._il_qml_symbol((row_number - 1)::text, 'fill', indoor._il_space_color(s.id, s.kind, 170))
-                          ELSE indoor._il_qml_symbol((row_number - 1)::text, 'marker', indoor._il_space_color(s.id, s.kind, 255), 1.4, false, false) END
+                          ELSE indoor._il_qml_symbol((row_number - 1)::text, 'marker', indoor._il_space_color(s.id, s.kind, 255), 1.2) END
                      ORDER BY s.id)
       INTO vals, labels, syms
     FROM (SELECT sp.*, row_number() OVER (ORDER BY sp.id) FROM indoor.space sp WHERE sp.dataset_id = _il_layer_qml.dataset_id) s;
@@ -190,7 +188,7 @@ BEGIN
             indoor._il_qml_symbol('3', 'line', '31,120,180,255', 0.8, true)]);
   WHEN 'wall_voxels' THEN
     -- Walls dark grey, small.
-    RETURN indoor._il_qml_single(indoor._il_qml_symbol('0', 'marker', '90,90,90,255', 1.0, false, false));
+    RETURN indoor._il_qml_single(indoor._il_qml_symbol('0', 'marker', '90,90,90,255', 1.0));
   ELSE
     RAISE EXCEPTION 'indoor._il_layer_qml: unknown layer %', layer;
   END CASE;
