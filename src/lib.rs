@@ -17,6 +17,7 @@
 //! | clusters, α-shapes, space nodes, connectivity | [`spaces`] | §4.3 |
 //! | 2D medial axis, subspacing, navigation graph | [`subspace`] | §4.4 |
 //! | IndoorGML and GeoJSON | [`indoorgml`] | §2.1 |
+//! | floor-plan SVG/PNG | [`plot`] | |
 //! | synthetic scans with ground truth | [`simulate`] | §5.1.2 |
 #![warn(missing_docs)]
 
@@ -30,6 +31,7 @@ pub mod ingest;
 pub mod mat;
 pub mod model;
 pub mod pipeline;
+pub mod plot;
 pub mod simulate;
 pub mod spaces;
 pub mod subspace;
