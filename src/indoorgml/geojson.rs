@@ -59,7 +59,7 @@ pub fn write_geojson(model: &NavModel, out: impl Write) -> Result<(), GmlError> 
     }
     let head = serde_json::to_string(&Value::Object(head))?;
     // open the object, drop its closing brace, then stream the features
-    out.write_all(head[..head.len() - 1].as_bytes())?;
+    out.write_all(&head.as_bytes()[..head.len() - 1])?;
     out.write_all(b",\"features\":[")?;
     for (i, f) in features.enumerate() {
         out.write_all(if i == 0 { b"\n" } else { b",\n" })?;

@@ -94,11 +94,11 @@ pub(crate) fn write_escaped<W: Write>(out: &mut W, s: &str, attr: bool) -> io::R
             c if (c as u32) < 0x20 || c == '\u{FFFE}' || c == '\u{FFFF}' => "\u{FFFD}",
             _ => continue,
         };
-        out.write_all(s[last..i].as_bytes())?;
+        out.write_all(&s.as_bytes()[last..i])?;
         out.write_all(rep.as_bytes())?;
         last = i + c.len_utf8();
     }
-    out.write_all(s[last..].as_bytes())
+    out.write_all(&s.as_bytes()[last..])
 }
 
 #[cfg(test)]

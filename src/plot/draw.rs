@@ -403,6 +403,9 @@ fn north_arrow(layout: &Layout) -> Group {
     g
 }
 
+/// Draws a legend symbol centred at height y.
+type Symbol = Box<dyn Fn(f64) -> (Shape, Style)>;
+
 fn legend(scene: &PlotScene, opts: &PlotOptions, layout: &Layout) -> Group {
     let mut g = Group::new("legend");
     let x = layout.map_px[2] + 14.0;
@@ -414,7 +417,7 @@ fn legend(scene: &PlotScene, opts: &PlotOptions, layout: &Layout) -> Group {
             Style::fill(BLACK),
         );
     };
-    let mut rows: Vec<(&str, Box<dyn Fn(f64) -> (Shape, Style)>)> = Vec::new();
+    let mut rows: Vec<(&str, Symbol)> = Vec::new();
     let has_node = |k: NodeKind| scene.nodes.iter().any(|n| n.kind == k);
     let has_edge = |gk: GraphKind, wc: Option<bool>| {
         scene.edges.iter().any(|e| e.graph == gk && wc.is_none_or(|w| e.wheelchair == w))
@@ -439,7 +442,7 @@ fn legend(scene: &PlotScene, opts: &PlotOptions, layout: &Layout) -> Group {
     if !scene.doors.is_empty() {
         rows.push(("door (width)", Box::new(move |y| (Shape::Path { parts: vec![vec![[x + 12.0, y - 7.0], [x + 12.0, y + 7.0]]], closed: false }, Style::stroke(DOOR, 4.0)))));
     }
-    let node_row = |k: NodeKind| -> Box<dyn Fn(f64) -> (Shape, Style)> {
+    let node_row = |k: NodeKind| -> Symbol {
         Box::new(move |y| {
             let (s, _) = node_style(GraphKind::Navigation, k);
             (Shape::Circle { c: [x + 12.0, y], r: 4.5 }, s)
@@ -455,7 +458,7 @@ fn legend(scene: &PlotScene, opts: &PlotOptions, layout: &Layout) -> Group {
             rows.push((label, node_row(k)));
         }
     }
-    let edge_row = |c: Rgba, w: f64, dash: Option<[f64; 2]>| -> Box<dyn Fn(f64) -> (Shape, Style)> {
+    let edge_row = |c: Rgba, w: f64, dash: Option<[f64; 2]>| -> Symbol {
         Box::new(move |y| {
             let mut s = Style::stroke(c, w);
             s.dash = dash;

@@ -105,8 +105,8 @@ fn extent(scene: &PlotScene) -> Result<([f64; 2], [f64; 2]), PlotError> {
             hi[i] = hi[i].max(p[i] + r);
         }
     };
-    if !(scene.walkable.is_empty() && scene.wall_voxels.is_empty())
-        && !(scene.voxel_size > 0.0 && scene.voxel_size.is_finite())
+    let has_voxels = !scene.walkable.is_empty() || !scene.wall_voxels.is_empty();
+    if has_voxels && !(scene.voxel_size > 0.0 && scene.voxel_size.is_finite())
     {
         return Err(PlotError::BadVoxelSize(scene.voxel_size));
     }
@@ -143,7 +143,8 @@ fn extent(scene: &PlotScene) -> Result<([f64; 2], [f64; 2]), PlotError> {
             add([p[0], p[1]], 0.0);
         }
     }
-    if !(lo[0] <= hi[0]) {
+    // nothing added: lo is still +inf
+    if lo[0] > hi[0] {
         return Err(PlotError::EmptyScene);
     }
     for i in 0..2 {

@@ -21,7 +21,10 @@ const SPACES: [(i64, SpaceKind, f64, f64, f64, f64); 4] = [
 ];
 
 /// Door centres (local), width, normal.
-const DOORS: [(i64, [f64; 2], Option<f64>, Option<[f64; 2]>, i64, i64); 4] = [
+/// id, centre, width, normal, space a, space b.
+type DoorRow = (i64, [f64; 2], Option<f64>, Option<[f64; 2]>, i64, i64);
+
+const DOORS: [DoorRow; 4] = [
     (1, [2.0, 4.15], Some(0.9), Some([0.0, 1.0]), 1, 3),
     (2, [7.5, 4.15], Some(0.7), Some([0.0, -1.0]), 2, 3),
     (3, [4.15, 2.0], None, None, 1, 2),
