@@ -15,7 +15,8 @@
 //!    their midpoints lie on the centre line; every axis segment lies inside
 //!    one triangle, hence inside the polygon.
 //! 4. Prune: repeatedly remove, all at once, every leaf branch (leaf to the
-//!    first vertex of degree ≥ 3) whose length minus `√2 · r` is below
+//!    first vertex of degree ≥ 3) whose reach (straight distance from leaf to
+//!    junction; the chordal axis zig-zags) minus `√2 · r` is below
 //!    `prune_length`, where `r` is the clearance (distance to the boundary) at
 //!    its junction. A right-angled corner makes a branch of length ≈ `√2 · r`
 //!    whatever the width, so corners go however wide the space is; a real side
@@ -237,8 +238,11 @@ fn prune(ax: MedialAxis, prune_length: f64) -> MedialAxis {
                     break;
                 }
             }
-            let _ = prev;
-            if degree(cur, &alive_edge) >= 3 && len - std::f64::consts::SQRT_2 * ax.clearance[cur] < prune_length {
+            let _ = (prev, len);
+            // protrusion measured straight from the leaf to its junction: the
+            // chordal axis zig-zags in corners (its path is up to ~20 % longer)
+            let reach = dist(ax.vertices[v], ax.vertices[cur]);
+            if degree(cur, &alive_edge) >= 3 && reach - std::f64::consts::SQRT_2 * ax.clearance[cur] < prune_length {
                 doomed.extend(path);
             }
         }
@@ -314,6 +318,8 @@ mod test {
         let hole = LineString::from(vec![(3., 2.), (3., 4.), (5., 4.), (5., 2.), (3., 2.)]);
         let h = MultiPolygon(vec![Polygon::new(ext, vec![hole])]);
         let ax = medial_axis(&h, 0.1, 0.5);
+        // the four corner branches are pruned: no leaves remain, only loops
+        assert!(ax.degrees().iter().all(|&d| d >= 2), "{:?}", ax.degrees());
         // a graph with a cycle: edges >= vertices in the component
         assert!(ax.edges.len() >= ax.vertices.len(), "{} edges, {} vertices", ax.edges.len(), ax.vertices.len());
         assert!(h.contains(&ax.lines()));
