@@ -10,7 +10,7 @@
 use std::time::Instant;
 
 use geo::{LineString, MultiPolygon, Polygon, polygon};
-use indoorload::subspace::{MedialAxis, medial_axis};
+use indoorload::subspace::{MedialAxis, SubspaceParams, medial_axis, navigate_space};
 
 const RUNS: usize = 20;
 
@@ -155,6 +155,16 @@ async fn main() {
             row += &format!(" {:>9.3} {:>9.2} {:>11.3} {:>11.3} {:>10.3}   (sfcgal on the 0.1 m densified ring: {:.1} ms; SELECT 1: {:.3} ms)", best, l, h_raw, h, directed, best_dens, rtt);
         }
         println!("{row}");
+    }
+    // the whole subspacing step on the same polygons, doors on the walls
+    let doors: [&[(i64, [f64; 2])]; 3] = [
+        &[(1, [0.0, 1.0]), (2, [10.0, 0.0]), (3, [20.0, 2.0]), (4, [30.0, 1.0])],
+        &[(1, [0.0, 1.0]), (2, [5.0, 2.0]), (3, [11.0, 12.0])],
+        &[(1, [0.0, 7.0]), (2, [12.0, 0.0]), (3, [24.0, 3.0]), (4, [12.0, 14.0]), (5, [3.0, 14.0])],
+    ];
+    for ((name, poly), d) in polygons().into_iter().zip(doors) {
+        let (t, g) = time(|| navigate_space(&poly, d, &SubspaceParams::default()));
+        println!("navigate_space {name:<24} {t:>8.3} ms  {} nodes, {} edges", g.nodes.len(), g.edges.len());
     }
     println!(
         "ours: chordal axis, boundary densified to 0.1 m, pruned at 0.5 m (best of {RUNS}); sfcgal: client-side time of the query incl. round trip (best of 5; a SELECT 1 round trip shown for scale).\n\
