@@ -254,6 +254,23 @@ mod test {
     }
 
     #[test]
+    fn projections_closer_than_merge_distance_become_one_node() {
+        // doors almost opposite each other across a 2 m corridor: projections 0.3 m apart
+        let c = MultiPolygon(vec![polygon![(x: 0., y: 0.), (x: 10., y: 0.), (x: 10., y: 2.), (x: 0., y: 2.)]]);
+        let doors = [(1, [0.0, 1.0]), (2, [5.0, 0.0]), (3, [5.3, 2.0]), (4, [10.0, 1.0])];
+        let junctions = |p: &SubspaceParams| {
+            let g = navigate_space(&c, &doors, p);
+            all_inside(&c, &g);
+            assert!(connected(&g));
+            g.nodes.iter().filter(|n| n.kind == SubNodeKind::Junction).count()
+        };
+        let no_d2d = SubspaceParams { door_to_door: false, ..Default::default() };
+        let unmerged = junctions(&SubspaceParams { merge_distance: 0.0, ..no_d2d.clone() });
+        let merged = junctions(&no_d2d);
+        assert_eq!(unmerged, merged + 1, "unmerged {unmerged}, merged {merged}");
+    }
+
+    #[test]
     fn params_defaults_validate_and_toml_rejects_unknown() {
         SubspaceParams::default().validate().unwrap();
         let p: SubspaceParams = toml::from_str("merge_distance = 1.0\ndoor_to_door = false\n").unwrap();
