@@ -1,8 +1,12 @@
 //! Compare the simulated office scan with a real indoor scan.
 //!
 //! ```text
-//! cargo run --release --example sim_vs_real [-- REAL.pcd|.las|.laz] [--pps N]
+//! cargo run --release --example sim_vs_real [-- REAL.pcd|.las|.laz] [--pps N] [--all]
 //! ```
+//!
+//! `--all` first simulates every built-in scene and prints points and timings;
+//! `--pps N` scans the office at N points per second (the ZEB-REVO's 43,200
+//! for a like-for-like density).
 //!
 //! For both clouds it prints
 //! * the median nearest-neighbour spacing,
@@ -184,7 +188,7 @@ impl Grid {
                         }
                         if let Some(v) = self.map.get(&(k.0 + dx, k.1 + dy, k.2 + dz)) {
                             for &j in v {
-                                if j as usize != i {
+                                if j as usize != i && pts[j as usize] != *q {
                                     best = best.min(d2(&pts[j as usize], q));
                                 }
                             }
@@ -265,9 +269,10 @@ fn median(mut v: Vec<f64>) -> f64 {
 /// `range_of(i)`: distance from the scanner when point `i` was taken.
 fn analyse(pts: &[P], range_of: &dyn Fn(usize) -> f64) -> Stats {
     let grid = Grid::new(pts, 0.15);
-    // spacing: a fixed sample of 50k points
+    // spacing: a fixed sample of 50k points; exact duplicates (repeated
+    // returns of an organised scan) are not neighbours
     let step = (pts.len() / 50_000).max(1);
-    let spacing = median((0..pts.len()).step_by(step).map(|i| grid.nearest(pts, i)).collect());
+    let spacing = median((0..pts.len()).step_by(step).map(|i| grid.nearest(pts, i)).filter(|&d| d > 0.0).collect());
     // wall patches
     let r = 0.15;
     let mut rms = Vec::new();
@@ -346,13 +351,35 @@ fn main() {
         real = PathBuf::from("/work/shared/data/real/indoor/pcl/room_scan1.pcd");
     }
     let mut pps: Option<u32> = None;
+    let mut all = false;
     let mut it = args.iter();
     while let Some(a) = it.next() {
-        if a == "--pps" {
+        if a == "--all" {
+            all = true;
+        } else if a == "--pps" {
             pps = Some(it.next().expect("--pps N").parse().expect("a number"));
         } else {
             real = PathBuf::from(a);
         }
+    }
+
+    if all {
+        // every built-in scene at its default options
+        println!("{:<12} {:>10} {:>8} {:>10} {:>10} {:>7}  walked doors", "scene", "points", "poses", "scan [s]", "wall [s]", "Mray/s");
+        for name in ["tiny", "office", "two_storey"] {
+            let out = std::env::temp_dir().join(format!("indoorload-builtin-{name}"));
+            let r = simulate_builtin(name, &out, &SimOptions::default()).expect("simulate");
+            println!(
+                "{name:<12} {:>10} {:>8} {:>10.1} {:>10.2} {:>7.2}  {}",
+                r.points,
+                r.poses,
+                r.seconds,
+                r.elapsed,
+                r.rays_per_second / 1e6,
+                r.walked_doors.join(",")
+            );
+        }
+        println!();
     }
 
     // --- simulated office
@@ -387,6 +414,29 @@ fn main() {
         Some("pcd") => read_pcd(&real).expect("PCD"),
         _ => read_las(&real).into_iter().map(|(p, _)| p).collect(),
     };
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    for p in &real_pts {
+        for a in 0..3 {
+            lo[a] = lo[a].min(p[a]);
+            hi[a] = hi[a].max(p[a]);
+        }
+    }
+    let mut keys: Vec<[u32; 3]> = real_pts.iter().map(|p| [p[0] as f32, p[1] as f32, p[2] as f32].map(f32::to_bits)).collect();
+    keys.sort_unstable();
+    keys.dedup();
+    println!(
+        "real {}: {} points ({} distinct), bounds x {:.2}..{:.2} y {:.2}..{:.2} z {:.2}..{:.2}",
+        real.display(),
+        real_pts.len(),
+        keys.len(),
+        lo[0],
+        hi[0],
+        lo[1],
+        hi[1],
+        lo[2],
+        hi[2]
+    );
     let rp = real_pts.clone();
     let real_stats = analyse(&real_pts, &move |i| (rp[i][0].powi(2) + rp[i][1].powi(2) + rp[i][2].powi(2)).sqrt());
 

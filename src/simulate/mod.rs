@@ -125,7 +125,9 @@ pub enum TrajectoryFormat {
 pub struct SimOptions {
     /// Random seed (1).
     pub seed: u64,
-    /// Points per second instead of the scene's.
+    /// Points (rays) per second instead of the scene's `[scanner] points_per_second`
+    /// (None: the scene's; the built-in scenes use 12,000/s to keep the demo fast,
+    /// a real ZEB-REVO does 43,200/s).
     pub points_per_second: Option<u32>,
     /// Range noise σ instead of the scene's.
     pub noise: Option<f64>,
@@ -626,6 +628,21 @@ mod test {
         let e = err_of(&tiny.replace("kind = \"lintel\"\nleaf = { angle = 90.0, hinge = \"start\", side = \"left\" }\n", "kind = \"closed\"\n"));
         assert!(e.contains("walk") && e.contains("wall[4]"), "{e}");
         assert!(matches!(simulate_builtin("nope", "/nonexistent".as_ref(), &SimOptions::default()), Err(SimError::UnknownScene(_))));
+    }
+
+    /// The built-in scenes stay demo-sized at their default options.
+    #[test]
+    fn builtin_scene_sizes() {
+        for (name, lo, hi) in [("tiny", 50_000u64, 300_000u64), ("office", 500_000, 2_000_000), ("two_storey", 500_000, 2_000_000)] {
+            let p = prepared(name);
+            let sc = p.scanner(&SimOptions::default()).unwrap();
+            let n = p.total_rays(&sc);
+            assert!(n >= lo && n <= hi, "{name}: {n} rays");
+        }
+        // the option overrides the scene
+        let p = prepared("tiny");
+        let sc = p.scanner(&SimOptions { points_per_second: Some(43_200), ..Default::default() }).unwrap();
+        assert_eq!(sc.per_line, 1080);
     }
 
     #[test]
