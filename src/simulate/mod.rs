@@ -630,6 +630,23 @@ mod test {
         assert!(matches!(simulate_builtin("nope", "/nonexistent".as_ref(), &SimOptions::default()), Err(SimError::UnknownScene(_))));
     }
 
+    /// In two_storey the person walking through the hall is hit at different places over time, and the low lamps are seen.
+    #[test]
+    fn person_moves_and_lamps_are_seen() {
+        let p = prepared("two_storey");
+        let sc = p.scanner(&SimOptions::default()).unwrap();
+        let per_s = sc.rays_per_second() as u64;
+        let rets = p.returns(&sc, 0..40 * per_s);
+        let person: Vec<&Return> = rets.iter().filter(|r| r.surface == Surface::Person).collect();
+        assert!(person.len() > 200, "{}", person.len());
+        // early and late hits of the person are metres apart along the hall
+        let early = person.iter().filter(|r| r.t < 10.0).map(|r| r.pos.x).sum::<f64>() / person.iter().filter(|r| r.t < 10.0).count().max(1) as f64;
+        let late = person.iter().filter(|r| r.t > 28.0).map(|r| r.pos.x).sum::<f64>() / person.iter().filter(|r| r.t > 28.0).count().max(1) as f64;
+        assert!((late - early).abs() > 2.0, "person at x {early:.2} then {late:.2}");
+        assert!(person.iter().all(|r| (r.pos.y - 6.5).abs() < 0.5 && r.pos.z < 1.9));
+        assert!(rets.iter().filter(|r| r.surface == Surface::Lamp).count() > 100);
+    }
+
     /// The built-in scenes stay demo-sized at their default options.
     #[test]
     fn builtin_scene_sizes() {
