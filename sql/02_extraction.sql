@@ -102,7 +102,7 @@ CREATE OR REPLACE FUNCTION indoor.mark_door_voxels(
 ) RETURNS integer
 LANGUAGE plpgsql AS $$
 DECLARE
-    n integer;
+    n_rows integer;
 BEGIN
     -- Clear earlier marks of this dataset.
     UPDATE indoor.voxel SET in_door = false WHERE dataset_id = ds AND in_door;
@@ -123,8 +123,8 @@ BEGIN
     WHERE v.dataset_id = ds
       AND ST_Z(v.geom) BETWEEN f.z - 0.3 AND f.z + 0.3
       AND ST_Intersects(v.geom, f.area);
-    GET DIAGNOSTICS n = ROW_COUNT;
-    RETURN n;
+    GET DIAGNOSTICS n_rows = ROW_COUNT;
+    RETURN n_rows;
 END
 $$;
 COMMENT ON FUNCTION indoor.mark_door_voxels(integer, double precision, double precision) IS
@@ -181,7 +181,7 @@ CREATE OR REPLACE FUNCTION indoor.assign_door_spaces(
 ) RETURNS integer
 LANGUAGE plpgsql AS $$
 DECLARE
-    n integer;
+    n_rows integer;
 BEGIN
     WITH side AS (
         -- Walkable voxels near the door with the side they are on.
@@ -204,8 +204,8 @@ BEGIN
     SET space_a = (SELECT space FROM best b WHERE b.door = d.id AND b.s < 0),
         space_b = (SELECT space FROM best b WHERE b.door = d.id AND b.s > 0)
     WHERE d.dataset_id = ds;
-    GET DIAGNOSTICS n = ROW_COUNT;
-    RETURN n;
+    GET DIAGNOSTICS n_rows = ROW_COUNT;
+    RETURN n_rows;
 END
 $$;
 COMMENT ON FUNCTION indoor.assign_door_spaces(integer, double precision) IS
@@ -224,7 +224,7 @@ CREATE OR REPLACE FUNCTION indoor.build_connectivity(
 ) RETURNS integer
 LANGUAGE plpgsql AS $$
 DECLARE
-    n integer;
+    n_rows integer;
 BEGIN
     -- Replace an earlier connectivity graph of this dataset.
     DELETE FROM indoor.edge WHERE dataset_id = ds AND graph = 'connectivity';
@@ -259,8 +259,8 @@ BEGIN
     FROM indoor.stair_end e
     JOIN indoor.space s ON s.dataset_id = ds AND s.id IN (e.stair_space, e.floor_space) AND s.node_geom IS NOT NULL
     WHERE e.dataset_id = ds;
-    SELECT count(*) INTO n FROM indoor.edge WHERE dataset_id = ds AND graph = 'connectivity';
-    RETURN n;
+    SELECT count(*) INTO n_rows FROM indoor.edge WHERE dataset_id = ds AND graph = 'connectivity';
+    RETURN n_rows;
 END
 $$;
 COMMENT ON FUNCTION indoor.build_connectivity(integer, double precision, double precision) IS
