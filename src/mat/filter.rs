@@ -109,7 +109,7 @@ pub fn point_passes(b: &MedialBall, params: &FilterParams) -> bool {
 /// Whether the statistics of a wall part pass the sheet tests.
 pub fn stats_pass(s: &SheetStats, params: &FilterParams) -> bool {
     s.n_points > 0
-        && s.area >= params.min_area
+        && s.area_m2 >= params.min_area
         && s.median_radius < params.max_median_radius
         && s.median_radius >= params.min_median_radius
         && s.median_theta > params.min_median_theta
@@ -118,7 +118,7 @@ pub fn stats_pass(s: &SheetStats, params: &FilterParams) -> bool {
 }
 
 /// Compute every sheet's statistics, decide which are walls and mark the
-/// retained balls (`ball.wall`). `balls[i].sheet` must be set
+/// retained balls (`ball.is_wall`). `balls[i].sheet` must be set
 /// ([`super::sheets::grow`]); `n_sheets` is its return value.
 pub fn classify(balls: &mut [MedialBall], n_sheets: usize, area_cell: f64, params: &FilterParams) -> Vec<Sheet> {
     let m = members(balls, n_sheets);
@@ -135,11 +135,11 @@ pub fn classify(balls: &mut [MedialBall], n_sheets: usize, area_cell: f64, param
         })
         .collect();
     for b in balls.iter_mut() {
-        b.wall = false;
+        b.is_wall = false;
     }
     for (_, part) in &sheets {
         for &i in part {
-            balls[i as usize].wall = true;
+            balls[i as usize].is_wall = true;
         }
     }
     sheets.into_iter().map(|(s, _)| s).collect()
@@ -150,7 +150,7 @@ mod test {
     use super::*;
 
     fn ball(centre: [f64; 3], radius: f64, theta: f64, normal: [f32; 3], sheet: u32) -> MedialBall {
-        MedialBall { centre, radius, point: 0, touching: 0, theta, normal, sheet: Some(sheet), wall: false }
+        MedialBall { centre, radius, point: 0, touching: 0, theta, normal, sheet: Some(sheet), is_wall: false }
     }
 
     /// An L-shaped sheet: a wall part (x = 0, z in [0, wall_h]) and a floor part
@@ -178,13 +178,13 @@ mod test {
         assert!(sheets[0].stats.median_nz > 0.5, "{:?}", sheets[0].stats);
         assert!(sheets[0].is_wall, "{:?}", sheets[0].wall_part);
         for b in &balls {
-            assert_eq!(b.wall, b.normal[2] == 0.0, "{b:?}");
+            assert_eq!(b.is_wall, b.normal[2] == 0.0, "{b:?}");
         }
         // With the per-point test off, the filter is Table 5.2 on whole sheets.
         let thesis = FilterParams { point_max_nz: 1.0, ..FilterParams::default() };
         let sheets = classify(&mut balls, 1, 0.1, &thesis);
         assert!(!sheets[0].is_wall);
-        assert!(balls.iter().all(|b| !b.wall));
+        assert!(balls.iter().all(|b| !b.is_wall));
     }
 
     #[test]
@@ -195,12 +195,12 @@ mod test {
             std_radius: 0.01,
             median_theta: 0.95 * PI,
             median_nz: 0.05,
-            area: 2.0,
+            area_m2: 2.0,
         };
         let p = FilterParams::default();
         assert!(stats_pass(&good, &p));
         let bad = [
-            SheetStats { area: 0.2, ..good },
+            SheetStats { area_m2: 0.2, ..good },
             SheetStats { median_radius: 0.45, ..good },
             SheetStats { median_radius: 0.02, ..good },
             SheetStats { median_theta: 0.75 * PI, ..good },

@@ -137,10 +137,34 @@ pub struct MatTimings {
     pub wall_balls: usize,
 }
 
+/// One pipeline stage's entry of `indoor.dataset.stats.stages`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct StageStat {
+    /// Stage name of the contract: `normals`, `mat` or `sheets`.
+    pub stage: &'static str,
+    /// Seconds.
+    pub seconds: f64,
+    /// Items in.
+    pub input: usize,
+    /// Items out.
+    pub output: usize,
+}
+
 impl MatTimings {
     /// Total seconds.
     pub fn total(&self) -> f64 {
         self.thin + self.normals + self.shrink + self.sheets + self.filter
+    }
+
+    /// The three contract stages: `normals` (thinning + normals: input points
+    /// → surface points), `mat` (shrinking: surface points → balls), `sheets`
+    /// (growing + filter: balls → wall balls).
+    pub fn stages(&self) -> [StageStat; 3] {
+        [
+            StageStat { stage: "normals", seconds: self.thin + self.normals, input: self.input_points, output: self.thinned_points },
+            StageStat { stage: "mat", seconds: self.shrink, input: self.thinned_points, output: self.balls },
+            StageStat { stage: "sheets", seconds: self.sheets + self.filter, input: self.balls, output: self.wall_balls },
+        ]
     }
 }
 
@@ -152,7 +176,10 @@ pub struct MatOutput {
     pub points: Vec<[f64; 3]>,
     /// Medial balls, each with its sheet id and wall flag.
     pub balls: Vec<MedialBall>,
-    /// Medial sheets; `sheets[i].id == i`.
+    /// Medial sheets; `sheets[i].id == i`. For `mat_sheet` write
+    /// [`Sheet::stats`] (the whole sheet) and [`Sheet::is_wall`];
+    /// [`Sheet::wall_part`] holds the statistics the wall decision was made on
+    /// (the balls passing the per-point n_z test), worth extra columns.
     pub sheets: Vec<Sheet>,
     /// Timings and sizes.
     pub timings: MatTimings,
@@ -236,7 +263,7 @@ pub fn run(points: &[[f64; 3]], params: &MatParams) -> Result<MatOutput, MatErro
     let sheets = filter::classify(&mut balls, n_sheets, params.sheets.area_cell, &params.filter);
     t.filter = clock.elapsed().as_secs_f64();
     t.wall_sheets = sheets.iter().filter(|s| s.is_wall).count();
-    t.wall_balls = balls.iter().filter(|b| b.wall).count();
+    t.wall_balls = balls.iter().filter(|b| b.is_wall).count();
 
     Ok(MatOutput { points: surface.points, balls, sheets, timings: t })
 }
@@ -245,7 +272,7 @@ pub fn run(points: &[[f64; 3]], params: &MatParams) -> Result<MatOutput, MatErro
 /// sorted and without duplicates. Ball centres are local coordinates, hence
 /// [`Grid::key_local`].
 pub fn wall_voxels(out: &MatOutput, grid: &Grid) -> Vec<VoxelKey> {
-    let mut v: Vec<VoxelKey> = out.balls.iter().filter(|b| b.wall).map(|b| grid.key_local(b.centre)).collect();
+    let mut v: Vec<VoxelKey> = out.balls.iter().filter(|b| b.is_wall).map(|b| grid.key_local(b.centre)).collect();
     v.sort_unstable();
     v.dedup();
     v

@@ -15,10 +15,19 @@
 //! Hence the similarity used here, for balls `a`, `b` among each other's
 //! neighbours (within `max_distance`):
 //!
-//! - |θa − θb| < `max_theta_diff_deg`, and
-//! - if both θ ≥ `flat_theta_deg`: the unsigned angle between the chords is below
-//!   `max_axis_diff_deg`; otherwise the angle between the bisectors is below
-//!   `max_bisector_diff_deg` (Peters' test).
+//! - if both θ ≥ `flat_theta_deg` (*flat* balls): |θa − θb| <
+//!   `flat_theta_diff_deg`, the unsigned angle between the chords is below
+//!   `max_axis_diff_deg`, and the radii differ by less than
+//!   `max_radius_diff` × the larger one (a wall has one thickness: this keeps a
+//!   wall sheet from leaking into the sheets of corners and rooms, whose
+//!   radii grow quickly);
+//! - otherwise |θa − θb| < `max_theta_diff_deg` and the angle between the
+//!   bisectors is below `max_bisector_diff_deg` (Peters' test).
+//!
+//! With σ = 1.5 cm noise the θ of balls in 8–10 cm walls scatters by ±10°
+//! (160–175°): under Peters' 10° the sheets of thin walls fell apart into
+//! patches of < 0.3 m² (measured on `testscene::test_building`); 20° with
+//! the radius test keeps them whole without merging walls into rooms.
 //!
 //! Sheets are the connected components of this similarity graph (union–find;
 //! independent of seed order, unlike a breadth-first growth from random
@@ -60,9 +69,15 @@ pub struct SheetParams {
     /// (Table 5.2 calls a sheet a wall from a median θ of 0.8π = 144°.)
     pub flat_theta_deg: f64,
     /// Largest unsigned angle between chords of linked flat balls (degrees).
-    /// 15°: neighbouring wall balls' chords differ by the normal noise plus
-    /// the lateral offset of q (≈ 10° in 0.1 m walls at 5 cm thinning).
+    /// 25°: neighbouring wall balls' chords differ by the normal noise plus
+    /// the lateral offset of q (≈ 10–20° in 0.08–0.1 m walls at 5 cm thinning).
     pub max_axis_diff_deg: f64,
+    /// Largest |Δθ| between linked flat balls (degrees); see the module docs.
+    pub flat_theta_diff_deg: f64,
+    /// Largest relative radius difference |ra − rb| / max(ra, rb) of linked
+    /// flat balls. 0.25: the radii in an 8 cm wall scatter by ±15 % with
+    /// σ = 1.5 cm noise.
+    pub max_radius_diff: f64,
     /// Components with fewer balls get no sheet (skel3d: 10).
     pub min_points: usize,
     /// Cell edge of the area estimate (m). 0.1 m: larger than the spacing of
@@ -78,7 +93,9 @@ impl Default for SheetParams {
             max_theta_diff_deg: 10.0,
             max_bisector_diff_deg: 10.0,
             flat_theta_deg: 150.0,
-            max_axis_diff_deg: 15.0,
+            max_axis_diff_deg: 25.0,
+            flat_theta_diff_deg: 20.0,
+            max_radius_diff: 0.25,
             min_points: 10,
             area_cell: 0.1,
         }
@@ -96,6 +113,8 @@ impl SheetParams {
         check_range("mat.sheets.max_bisector_diff_deg", self.max_bisector_diff_deg, 0.0, 180.0)?;
         check_range("mat.sheets.flat_theta_deg", self.flat_theta_deg, 0.0, 180.0)?;
         check_range("mat.sheets.max_axis_diff_deg", self.max_axis_diff_deg, 0.0, 90.0)?;
+        check_range("mat.sheets.flat_theta_diff_deg", self.flat_theta_diff_deg, 0.0, 180.0)?;
+        check_range("mat.sheets.max_radius_diff", self.max_radius_diff, 0.0, 1.0)?;
         if self.min_points == 0 {
             return Err(ParamError::new("mat.sheets.min_points", 0, "must be at least 1"));
         }
@@ -117,7 +136,7 @@ pub struct SheetStats {
     /// Median |n_z| of the generating points' normals.
     pub median_nz: f64,
     /// Area estimate (m²), see the module docs.
-    pub area: f64,
+    pub area_m2: f64,
 }
 
 /// A medial sheet.
@@ -137,6 +156,7 @@ pub struct Sheet {
 /// Geometry of a ball needed for the similarity test.
 struct Descriptor {
     theta: f64,
+    radius: f64,
     chord: [f64; 3],
     bisector: [f64; 3],
 }
@@ -148,7 +168,7 @@ fn descriptor(b: &MedialBall, points: &[[f64; 3]]) -> Descriptor {
     let chord = [q[0] - p[0], q[1] - p[1], q[2] - p[2]];
     let (r1, r2) = (dist(&p, &c).max(1e-12), dist(&q, &c).max(1e-12));
     let bisector = [0, 1, 2].map(|a| (p[a] - c[a]) / r1 + (q[a] - c[a]) / r2);
-    Descriptor { theta: b.theta, chord, bisector }
+    Descriptor { theta: b.theta, radius: b.radius, chord, bisector }
 }
 
 #[inline]
@@ -158,19 +178,22 @@ fn dist(a: &[f64; 3], b: &[f64; 3]) -> f64 {
 
 /// The similarity test of the module docs (angles in radians).
 fn similar(a: &Descriptor, b: &Descriptor, t: &Thresholds) -> bool {
-    if (a.theta - b.theta).abs() >= t.theta {
-        return false;
-    }
+    let dtheta = (a.theta - b.theta).abs();
     if a.theta >= t.flat && b.theta >= t.flat {
+        if dtheta >= t.flat_theta || (a.radius - b.radius).abs() >= t.radius * a.radius.max(b.radius) {
+            return false;
+        }
         let g = angle(&a.chord, &b.chord);
         g.min(std::f64::consts::PI - g) < t.axis
     } else {
-        angle(&a.bisector, &b.bisector) < t.bisector
+        dtheta < t.theta && angle(&a.bisector, &b.bisector) < t.bisector
     }
 }
 
 struct Thresholds {
     theta: f64,
+    flat_theta: f64,
+    radius: f64,
     flat: f64,
     axis: f64,
     bisector: f64,
@@ -230,6 +253,8 @@ pub fn grow(balls: &mut [MedialBall], points: &[[f64; 3]], params: &SheetParams)
     let tree = KdTree3::new_from_slice(&centres).expect("k-d tree construction");
     let t = Thresholds {
         theta: params.max_theta_diff_deg.to_radians(),
+        flat_theta: params.flat_theta_diff_deg.to_radians(),
+        radius: params.max_radius_diff,
         flat: params.flat_theta_deg.to_radians(),
         axis: params.max_axis_diff_deg.to_radians(),
         bisector: params.max_bisector_diff_deg.to_radians(),
@@ -298,7 +323,7 @@ pub fn sheet_stats(balls: &[MedialBall], members: &[u32], area_cell: f64) -> She
         std_radius: var.sqrt(),
         median_theta: median(&mut th),
         median_nz: median(&mut nz),
-        area: area(balls, members, area_cell),
+        area_m2: area(balls, members, area_cell),
     }
 }
 
@@ -363,7 +388,7 @@ mod test {
             theta,
             normal: n,
             sheet: None,
-            wall: false,
+            is_wall: false,
         }
     }
 
@@ -406,7 +431,7 @@ mod test {
         // |n_z| = cos(θ/2) for the balls whose bisector is vertical: ≤ 0.07 at θ = 172°.
         assert!(s.median_nz < 0.1, "{s:?}");
         // 0.96 m x 0.96 m of centres: 10 x 10 cells of 0.1 m (give or take one row).
-        assert!((0.9..=1.21).contains(&s.area), "area {}", s.area);
+        assert!((0.9..=1.21).contains(&s.area_m2), "area {}", s.area_m2);
         let s1 = sheet_stats(&balls, &m[1], 0.1);
         assert!((s1.median_nz - 1.0).abs() < 1e-6);
     }

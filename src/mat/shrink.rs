@@ -124,7 +124,7 @@ pub struct MedialBall {
     /// Medial sheet, once grown (see [`super::sheets`]).
     pub sheet: Option<u32>,
     /// Retained as a wall point (see [`super::filter`]).
-    pub wall: bool,
+    pub is_wall: bool,
 }
 
 impl MedialBall {
@@ -236,7 +236,7 @@ pub fn shrink_one(
         theta,
         normal: [dir[0] as f32, dir[1] as f32, dir[2] as f32],
         sheet: None,
-        wall: false,
+        is_wall: false,
     })
 }
 
