@@ -1,4 +1,10 @@
-//! Diagnostics of the MAT on the test building: per wall, what the balls look like.
+//! Diagnostics of the MAT on `testscene::test_building`: coverage/precision, per
+//! wall what the balls and sheets look like, and the sheets that only the area
+//! test rejects.
+//!
+//! ```text
+//! cargo run --release --example mat_diag [DENSITY] [PARAMS.toml]   # TOML of MatParams
+//! ```
 use indoorload::mat::testscene::{ScanParams, test_building};
 use indoorload::mat::{MatParams, run};
 
@@ -11,6 +17,9 @@ fn main() {
     let scan = scene.scan(&ScanParams { density, ..ScanParams::default() });
     let out = run(&scan.points, &p).unwrap();
     println!("{:?}", out.timings);
+    let grid = indoorload::grid::Grid::new([0.0; 3], 0.07);
+    let m = scene.wall_metrics(&scan, &indoorload::mat::wall_voxels(&out, &grid), &grid);
+    println!("coverage {:.3} precision {:.3} {m:?}", m.coverage(), m.precision());
     for (name, i, t) in [("w08", ids.w08, 0.08), ("w10", ids.w10, 0.10), ("w20", ids.w20, 0.2), ("w30", ids.w30, 0.3), ("upper", ids.upper, 0.1)] {
         let b = scene.solids[i].aabb;
         let inside: Vec<_> = out.balls.iter().filter(|m| b.contains(m.centre, 0.0)).collect();
@@ -34,5 +43,22 @@ fn main() {
             let sh = &out.sheets[*s as usize];
             println!("   sheet {s}: {n} here, {:?} wall={}", sh.wall_part, sh.is_wall);
         }
+    }
+    // Sheets that fail only the area test: how big, and are they in walls?
+    let f = &p.filter;
+    let mut rows = Vec::new();
+    for sh in &out.sheets {
+        let w = &sh.wall_part;
+        let others = w.n_points > 0 && w.median_radius < f.max_median_radius && w.median_radius >= f.min_median_radius
+            && w.median_theta > f.min_median_theta && w.std_radius < f.max_std_radius && w.median_nz.abs() < f.max_median_nz;
+        if others {
+            let balls: Vec<_> = out.balls.iter().filter(|b| b.sheet == Some(sh.id)).collect();
+            let inw = balls.iter().filter(|b| scene.in_wall(b.centre, 0.035)).count();
+            rows.push((w.area_m2, w.n_points, inw as f64 / balls.len() as f64, sh.is_wall));
+        }
+    }
+    rows.sort_by(|a, b| a.0.total_cmp(&b.0));
+    for (a, n, fr, is) in rows {
+        println!("passes all but area: area {a:.2} m2, {n} balls, {:.0} % in walls, wall={is}", 100.0 * fr);
     }
 }
