@@ -78,7 +78,8 @@ fn coverage_and_precision_on_the_test_building() {
         m.voxels
     );
     assert!(m.both_side_cells > 2000, "{m:?}");
-    assert!(m.coverage() > 0.65, "{m:?}");
+    // Measured 0.79 (see the crate report); the margin absorbs seed changes.
+    assert!(m.coverage() > 0.72, "{m:?}");
     assert!(m.precision() > 0.98, "{m:?}");
 }
 

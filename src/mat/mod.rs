@@ -20,6 +20,23 @@
 //! Steps 2–4 are what made wall sheets appear on σ = 1.5 cm hand-held noise
 //! (the plain method gives ≈ 0.2 % wall balls, `/work/shared/FINDINGS.md`).
 //!
+//! # Measured (σ = 1.5 cm, defaults; `tests/mat.rs`, `examples/mat_bench.rs`)
+//! - [`testscene::test_building`] at 1500 pts/m² (346 k points): coverage
+//!   0.79 of the both-sides wall cells, precision 0.999; median wall-sheet
+//!   radius 0.0413 / 0.0516 / 0.1016 / 0.1513 m in the 0.08 / 0.10 / 0.20 /
+//!   0.30 m walls (≤ 3.3 % from half the thickness); no wall ball in the
+//!   slab between the storeys nor in the wall scanned from one side.
+//! - [`testscene::office`] (two storeys, 1.6 M raw points → 714 k thinned →
+//!   1.34 M balls): coverage 0.83, precision 1.000, 20.3 CPU seconds in all
+//!   (≈ 10 s wall on two free cores); the shrinking balls are 65 % of it.
+//!
+//! # Output for the contract tables
+//! `mat_point` ← [`MatOutput::balls`]: `centre`, `radius`, `theta`,
+//! [`MedialBall::nz`], `sheet`, `is_wall`. `mat_sheet` ← [`MatOutput::sheets`]:
+//! `id`, `stats.{n_points, median_radius, std_radius, median_theta,
+//! median_nz, area_m2}`, `is_wall`. `dataset.stats.stages` ←
+//! [`MatTimings::stages`].
+//!
 //! # Parameters
 //! [`MatParams`]: `thin_to` plus one struct per step ([`NormalParams`],
 //! [`ShrinkParams`], [`SheetParams`], [`FilterParams`]), each documenting
@@ -68,12 +85,22 @@ pub(crate) type KdTree3 = kiddo::ImmutableKdTree<f64, 3>;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct MatParams {
-    /// Voxel-centroid thinning cube edge (m); 0 disables thinning. Default
-    /// 0.05 m: at 3 cm the sheets did not form on σ = 1.5 cm noise
-    /// (`/work/shared/FINDINGS.md`), at 5 cm with projection they did; larger
-    /// cubes start to lose 7–10 cm partitions (fewer than two points across
-    /// the ball's footprint on each face). See `examples/mat_bench.rs` for the
-    /// measurements.
+    /// Voxel-centroid thinning cube edge (m), applied inside [`run`] (pass
+    /// the raw cloud); 0 disables thinning (for input already thinned).
+    /// Default 0.05 m, measured with `examples/mat_bench.rs` on the
+    /// synthetic two-storey office (1.6 M raw points, σ = 1.5 cm):
+    ///
+    /// | thin_to | points kept | coverage | precision | CPU s (whole run) |
+    /// |---|---|---|---|---|
+    /// | 0.04 | 897 k | 0.73 | 1.000 | 30.6 |
+    /// | **0.05** | 714 k | **0.80** | 1.000 | 21.4 |
+    /// | 0.06 | 477 k | 0.78 | 1.000 | 12.2 |
+    /// | 0.07 | 348 k | 0.61 | 1.000 | 7.9 |
+    ///
+    /// (with `normals.k = 16`; at the default k = 12 and 5 cm: coverage 0.83,
+    /// 20.3 CPU s). Finer cubes keep more noise (and cost more), coarser ones
+    /// leave too few points across 8–10 cm walls; `/work/shared/FINDINGS.md`
+    /// found no wall sheets at 3 cm.
     pub thin_to: f64,
     /// Normals and smoothing.
     pub normals: NormalParams,
