@@ -40,9 +40,15 @@ use std::f64::consts::PI;
 #[serde(default, deny_unknown_fields)]
 pub struct FilterParams {
     /// Smallest wall-part area (m²). Replaces Table 5.2's "> 1000 points",
-    /// which depends on density. 0.25 m² is a 0.5 m × 0.5 m patch: a wall pier
-    /// beside a door or a lintel above one (0.9 m × ≥ 0.3 m) passes, while the
-    /// sheets grown in noise and clutter are smaller.
+    /// which the thesis itself calls "highly dependent on the density"
+    /// (§5.2.2): the area of the sheet's footprint (see
+    /// [`super::sheets`]) does not change with scan density or thinning.
+    /// 0.25 m² is a 0.5 m × 0.5 m patch: the wall elements door detection
+    /// needs, a lintel above a door (0.9 m × ≥ 0.3 m) or a pier beside one,
+    /// pass; scattered sheets in clutter (cupboards, radiators, people) are
+    /// smaller. Measured on `testscene::test_building` (which has no clutter,
+    /// so only the cost shows): coverage 0.802 at 0.1 m², 0.794 at 0.25 and
+    /// 0.5 m²; the 21 sheets rejected by area alone are all < 0.25 m².
     pub min_area: f64,
     /// Median radius must be below this (m). Table 5.2: 0.4 m.
     pub max_median_radius: f64,
