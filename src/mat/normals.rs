@@ -135,7 +135,7 @@ pub fn fit_plane(pts: &[[f64; 3]]) -> Option<PlaneFit> {
     }
     let v = e.eigenvectors.column(i0);
     let norm = v.norm();
-    if !(norm > 0.0) {
+    if norm.is_nan() || norm <= 0.0 {
         return None;
     }
     let variation = if sum > 0.0 { e.eigenvalues[i0].max(0.0) / sum } else { 0.0 };

@@ -219,7 +219,7 @@ pub fn shrink_one(
         let d = sub(&points[j], &p);
         let h = dot(&dir, &d);
         let r_new = dot(&d, &d) / (2.0 * h);
-        if !(r_new < r) {
+        if r_new.is_nan() || r_new >= r {
             break;
         }
         r = r_new;
