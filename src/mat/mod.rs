@@ -20,6 +20,23 @@
 //! Steps 2–4 are what made wall sheets appear on σ = 1.5 cm hand-held noise
 //! (the plain method gives ≈ 0.2 % wall balls, `/work/shared/FINDINGS.md`).
 //!
+//! # Measured (σ = 1.5 cm, defaults; `tests/mat.rs`, `examples/mat_bench.rs`)
+//! - [`testscene::test_building`] at 1500 pts/m² (346 k points): coverage
+//!   0.79 of the both-sides wall cells, precision 0.999; median wall-sheet
+//!   radius 0.0413 / 0.0516 / 0.1016 / 0.1513 m in the 0.08 / 0.10 / 0.20 /
+//!   0.30 m walls (≤ 3.3 % from half the thickness); no wall ball in the
+//!   slab between the storeys nor in the wall scanned from one side.
+//! - [`testscene::office`] (two storeys, 1.6 M raw points → 714 k thinned →
+//!   1.34 M balls): coverage 0.83, precision 1.000, 20.3 CPU seconds in all
+//!   (≈ 10 s wall on two free cores); the shrinking balls are 65 % of it.
+//!
+//! # Output for the contract tables
+//! `mat_point` ← [`MatOutput::balls`]: `centre`, `radius`, `theta`,
+//! [`MedialBall::nz`], `sheet`, `is_wall`. `mat_sheet` ← [`MatOutput::sheets`]:
+//! `id`, `stats.{n_points, median_radius, std_radius, median_theta,
+//! median_nz, area_m2}`, `is_wall`. `dataset.stats.stages` ←
+//! [`MatTimings::stages`].
+//!
 //! # Parameters
 //! [`MatParams`]: `thin_to` plus one struct per step ([`NormalParams`],
 //! [`ShrinkParams`], [`SheetParams`], [`FilterParams`]), each documenting
@@ -68,12 +85,22 @@ pub(crate) type KdTree3 = kiddo::ImmutableKdTree<f64, 3>;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct MatParams {
-    /// Voxel-centroid thinning cube edge (m); 0 disables thinning. Default
-    /// 0.05 m: at 3 cm the sheets did not form on σ = 1.5 cm noise
-    /// (`/work/shared/FINDINGS.md`), at 5 cm with projection they did; larger
-    /// cubes start to lose 7–10 cm partitions (fewer than two points across
-    /// the ball's footprint on each face). See `examples/mat_bench.rs` for the
-    /// measurements.
+    /// Voxel-centroid thinning cube edge (m), applied inside [`run`] (pass
+    /// the raw cloud); 0 disables thinning (for input already thinned).
+    /// Default 0.05 m, measured with `examples/mat_bench.rs` on the
+    /// synthetic two-storey office (1.6 M raw points, σ = 1.5 cm):
+    ///
+    /// | thin_to | points kept | coverage | precision | CPU s (whole run) |
+    /// |---|---|---|---|---|
+    /// | 0.04 | 897 k | 0.73 | 1.000 | 30.6 |
+    /// | **0.05** | 714 k | **0.80** | 1.000 | 21.4 |
+    /// | 0.06 | 477 k | 0.78 | 1.000 | 12.2 |
+    /// | 0.07 | 348 k | 0.61 | 1.000 | 7.9 |
+    ///
+    /// (with `normals.k = 16`; at the default k = 12 and 5 cm: coverage 0.83,
+    /// 20.3 CPU s). Finer cubes keep more noise (and cost more), coarser ones
+    /// leave too few points across 8–10 cm walls; `/work/shared/FINDINGS.md`
+    /// found no wall sheets at 3 cm.
     pub thin_to: f64,
     /// Normals and smoothing.
     pub normals: NormalParams,
@@ -137,10 +164,34 @@ pub struct MatTimings {
     pub wall_balls: usize,
 }
 
+/// One pipeline stage's entry of `indoor.dataset.stats.stages`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct StageStat {
+    /// Stage name of the contract: `normals`, `mat` or `sheets`.
+    pub stage: &'static str,
+    /// Seconds.
+    pub seconds: f64,
+    /// Items in.
+    pub input: usize,
+    /// Items out.
+    pub output: usize,
+}
+
 impl MatTimings {
     /// Total seconds.
     pub fn total(&self) -> f64 {
         self.thin + self.normals + self.shrink + self.sheets + self.filter
+    }
+
+    /// The three contract stages: `normals` (thinning + normals: input points
+    /// → surface points), `mat` (shrinking: surface points → balls), `sheets`
+    /// (growing + filter: balls → wall balls).
+    pub fn stages(&self) -> [StageStat; 3] {
+        [
+            StageStat { stage: "normals", seconds: self.thin + self.normals, input: self.input_points, output: self.thinned_points },
+            StageStat { stage: "mat", seconds: self.shrink, input: self.thinned_points, output: self.balls },
+            StageStat { stage: "sheets", seconds: self.sheets + self.filter, input: self.balls, output: self.wall_balls },
+        ]
     }
 }
 
@@ -152,7 +203,10 @@ pub struct MatOutput {
     pub points: Vec<[f64; 3]>,
     /// Medial balls, each with its sheet id and wall flag.
     pub balls: Vec<MedialBall>,
-    /// Medial sheets; `sheets[i].id == i`.
+    /// Medial sheets; `sheets[i].id == i`. For `mat_sheet` write
+    /// [`Sheet::stats`] (the whole sheet) and [`Sheet::is_wall`];
+    /// [`Sheet::wall_part`] holds the statistics the wall decision was made on
+    /// (the balls passing the per-point n_z test), worth extra columns.
     pub sheets: Vec<Sheet>,
     /// Timings and sizes.
     pub timings: MatTimings,
@@ -236,7 +290,7 @@ pub fn run(points: &[[f64; 3]], params: &MatParams) -> Result<MatOutput, MatErro
     let sheets = filter::classify(&mut balls, n_sheets, params.sheets.area_cell, &params.filter);
     t.filter = clock.elapsed().as_secs_f64();
     t.wall_sheets = sheets.iter().filter(|s| s.is_wall).count();
-    t.wall_balls = balls.iter().filter(|b| b.wall).count();
+    t.wall_balls = balls.iter().filter(|b| b.is_wall).count();
 
     Ok(MatOutput { points: surface.points, balls, sheets, timings: t })
 }
@@ -245,7 +299,7 @@ pub fn run(points: &[[f64; 3]], params: &MatParams) -> Result<MatOutput, MatErro
 /// sorted and without duplicates. Ball centres are local coordinates, hence
 /// [`Grid::key_local`].
 pub fn wall_voxels(out: &MatOutput, grid: &Grid) -> Vec<VoxelKey> {
-    let mut v: Vec<VoxelKey> = out.balls.iter().filter(|b| b.wall).map(|b| grid.key_local(b.centre)).collect();
+    let mut v: Vec<VoxelKey> = out.balls.iter().filter(|b| b.is_wall).map(|b| grid.key_local(b.centre)).collect();
     v.sort_unstable();
     v.dedup();
     v

@@ -124,7 +124,7 @@ pub struct MedialBall {
     /// Medial sheet, once grown (see [`super::sheets`]).
     pub sheet: Option<u32>,
     /// Retained as a wall point (see [`super::filter`]).
-    pub wall: bool,
+    pub is_wall: bool,
 }
 
 impl MedialBall {
@@ -219,7 +219,7 @@ pub fn shrink_one(
         let d = sub(&points[j], &p);
         let h = dot(&dir, &d);
         let r_new = dot(&d, &d) / (2.0 * h);
-        if !(r_new < r) {
+        if r_new.is_nan() || r_new >= r {
             break;
         }
         r = r_new;
@@ -236,7 +236,7 @@ pub fn shrink_one(
         theta,
         normal: [dir[0] as f32, dir[1] as f32, dir[2] as f32],
         sheet: None,
-        wall: false,
+        is_wall: false,
     })
 }
 
