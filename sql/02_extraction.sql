@@ -142,29 +142,38 @@ DECLARE
     changed integer;
     rounds  integer := 0;
 BEGIN
+    -- Work on a keyed copy of the clustered voxels (small next to indoor.voxel).
+    DROP TABLE IF EXISTS _il_cv;
+    CREATE TEMP TABLE _il_cv ON COMMIT DROP AS
+        SELECT i, j, k, surface, cluster_id FROM indoor.voxel WHERE dataset_id = ds AND cluster_id IS NOT NULL;
+    CREATE INDEX ON _il_cv (i, j, k);
+    ANALYZE _il_cv;
     LOOP
-        -- The smallest neighbouring cluster id of each cluster (same surface, |Δk| ≤ 1).
+        -- The smallest neighbouring cluster id of each cluster (4-neighbours, same surface, |Δk| ≤ 1).
         WITH touch AS (
             SELECT a.cluster_id AS c, min(b.cluster_id) AS m
-            FROM indoor.voxel a
-            JOIN indoor.voxel b
-              ON b.dataset_id = ds
-             AND b.i BETWEEN a.i - 1 AND a.i + 1
-             AND b.j BETWEEN a.j - 1 AND a.j + 1
-             AND abs(b.i - a.i) + abs(b.j - a.j) = 1
+            FROM _il_cv a
+            CROSS JOIN (VALUES (1, 0), (-1, 0), (0, 1), (0, -1)) o(di, dj)
+            JOIN _il_cv b
+              ON b.i = a.i + o.di AND b.j = a.j + o.dj
              AND b.k BETWEEN a.k - 1 AND a.k + 1
              AND b.cluster_id < a.cluster_id
              AND b.surface IS NOT DISTINCT FROM a.surface
-            WHERE a.dataset_id = ds AND a.cluster_id IS NOT NULL
             GROUP BY a.cluster_id
         )
-        UPDATE indoor.voxel v SET cluster_id = t.m
+        -- Relabel each such cluster to that id.
+        UPDATE _il_cv v SET cluster_id = t.m
         FROM touch t
-        WHERE v.dataset_id = ds AND v.cluster_id = t.c;
+        WHERE v.cluster_id = t.c;
         GET DIAGNOSTICS changed = ROW_COUNT;
         rounds := rounds + 1;
         EXIT WHEN changed = 0 OR rounds > 100;
     END LOOP;
+    -- Write the merged labels back where they changed.
+    UPDATE indoor.voxel v SET cluster_id = c.cluster_id
+    FROM _il_cv c
+    WHERE v.dataset_id = ds AND (v.i, v.j, v.k) = (c.i, c.j, c.k) AND v.cluster_id <> c.cluster_id;
+    DROP TABLE _il_cv;
     RETURN rounds;
 END
 $$;

@@ -33,6 +33,8 @@ pub enum Command {
     Demo(DemoArgs),
     /// Shortest path on the navigation graph.
     Route(RouteArgs),
+    /// Draw a floor plan of a dataset (walkable voxels by space, wall sheets, doors, graphs).
+    Plot(PlotArgs),
     /// What is loaded: `datasets list`, `datasets drop NAME`.
     Datasets {
         /// list (default) or drop.
@@ -193,4 +195,24 @@ pub struct RouteArgs {
     /// Print the route as a GeoJSON LineString feature.
     #[arg(long)]
     pub geojson: bool,
+}
+
+/// `indoorload plot`.
+#[derive(Debug, Args)]
+pub struct PlotArgs {
+    /// Dataset name.
+    #[arg(long)]
+    pub dataset: String,
+    /// Storey (0 = lowest floor level); default: all.
+    #[arg(long)]
+    pub storey: Option<usize>,
+    /// Output file: .png or .svg.
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// Picture width in pixels.
+    #[arg(long, default_value_t = 1600)]
+    pub width: u32,
+    /// Picture height in pixels.
+    #[arg(long, default_value_t = 1000)]
+    pub height: u32,
 }

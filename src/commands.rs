@@ -33,6 +33,7 @@ pub async fn run(cli: Cli) -> Result<ExitCode> {
         Command::Process(a) => process_cmd(&cli.database, a).await,
         Command::Export(a) => export_cmd(&cli.database, a).await,
         Command::Route(a) => route_cmd(&cli.database, a).await,
+        Command::Plot(a) => plot_cmd(&cli.database, a).await,
         Command::Simulate(a) => crate::demo::simulate_cmd(a),
         Command::Demo(a) => crate::demo::demo_cmd(&cli.database, a).await,
         Command::Datasets { action } => datasets_cmd(&cli.database, action.unwrap_or(DatasetsAction::List)).await,
@@ -219,6 +220,69 @@ async fn export_cmd(url: &str, a: ExportArgs) -> Result<ExitCode> {
     let client = db::open(url).await.context("database")?;
     let m = export_to(&client, &a.dataset, a.format, &a.output).await.context("export")?;
     println!("{}: {} spaces, {} doors, {} nodes, {} edges", a.output.display(), m.spaces.len(), m.doors.len(), m.nodes.len(), m.edges.len());
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Floor levels of a model: the lowest floor_z of each group of non-stair
+/// spaces whose floors lie within 1 m of each other.
+pub fn storey_levels(model: &crate::model::NavModel) -> Vec<f64> {
+    use crate::model::SpaceKind;
+    let mut z: Vec<f64> =
+        model.spaces.iter().filter(|s| !matches!(s.kind, SpaceKind::Stair | SpaceKind::Slope)).map(|s| s.floor_z).collect();
+    z.sort_by(f64::total_cmp);
+    let mut levels: Vec<f64> = Vec::new();
+    for v in z {
+        if levels.last().is_none_or(|l| v - l > 1.0) {
+            levels.push(v);
+        }
+    }
+    levels
+}
+
+/// Render dataset `dataset` (one storey or all) to `path` (.png/.svg).
+pub async fn plot_to(client: &tokio_postgres::Client, dataset: &str, storey: Option<usize>, path: &std::path::Path, size: (u32, u32)) -> Result<()> {
+    use crate::db::QueryContext;
+    let format = crate::plot::PlotFormat::from_path(path).with_context(|| format!("{}: the picture must be .png or .svg", path.display()))?;
+    let model = crate::db::read::model(client, dataset).await?;
+    let d = crate::db::read::grid(client, dataset).await?;
+    let levels = storey_levels(&model);
+    let range = match storey {
+        None => None,
+        Some(n) => {
+            let lo = *levels.get(n).with_context(|| format!("--storey {n}: dataset {dataset} has {} storeys (0..{})", levels.len(), levels.len().saturating_sub(1)))?;
+            let hi = levels.get(n + 1).copied().unwrap_or(f64::INFINITY);
+            Some((lo - 0.5)..(hi - 0.5))
+        }
+    };
+    let mut scene = crate::plot::PlotScene::from_model(&model, range.clone(), d.grid.size);
+    let inside = |z: f64, top: f64| range.as_ref().is_none_or(|r| z >= r.start && z < (r.start + top).min(r.end));
+    for r in client
+        .query("SELECT ST_X(geom), ST_Y(geom), ST_Z(geom), space_id FROM indoor.voxel WHERE dataset_id = $1 AND walkable", &[&d.id])
+        .await
+        .what("reading walkable voxels")?
+    {
+        if inside(r.get(2), f64::INFINITY) {
+            scene.walkable.push(([r.get(0), r.get(1)], r.get::<_, Option<i32>>(3).map(i64::from)));
+        }
+    }
+    for r in client
+        .query("SELECT ST_X(geom), ST_Y(geom), ST_Z(geom) FROM indoor.wall_voxel WHERE dataset_id = $1", &[&d.id])
+        .await
+        .what("reading wall voxels")?
+    {
+        if inside(r.get(2), 3.0) {
+            scene.wall_voxels.push([r.get(0), r.get(1)]);
+        }
+    }
+    let opts = crate::plot::PlotOptions { width: size.0, height: size.1, ..Default::default() };
+    let bytes = crate::plot::render(&scene, &opts, format)?;
+    write_atomic(path, &bytes)
+}
+
+async fn plot_cmd(url: &str, a: crate::cli::PlotArgs) -> Result<ExitCode> {
+    let client = db::open(url).await.context("database")?;
+    plot_to(&client, &a.dataset, a.storey, &a.output, (a.width, a.height)).await.context("plot")?;
+    println!("{}", a.output.display());
     Ok(ExitCode::SUCCESS)
 }
 

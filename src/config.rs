@@ -143,8 +143,11 @@ impl Config {
     /// All cross-field checks of all stages.
     pub fn validate(&self) -> Result<(), ParamError> {
         self.voxel.validate()?;
+        self.mat.validate()?;
         self.walkable.validate()?;
         self.doors.validate()?;
+        self.spaces.validate()?;
+        self.subspace.validate()?;
         self.access.validate()
     }
 

@@ -271,7 +271,7 @@ async fn write_mat(tx: &Transaction<'_>, input: &Input, out: &mat::MatOutput, wv
         w.f32(b.theta as f32);
         w.f32(b.nz() as f32);
         w.opt_i32(b.sheet.map(|s| s as i32));
-        w.bool(b.wall);
+        w.bool(b.is_wall);
         what(w.maybe_flush().await, "COPY into mat_point")?;
     }
     what(w.finish().await, "COPY into mat_point")?;
@@ -286,7 +286,7 @@ async fn write_mat(tx: &Transaction<'_>, input: &Input, out: &mat::MatOutput, wv
         w.f32(s.stats.std_radius as f32);
         w.f32(s.stats.median_theta as f32);
         w.f32(s.stats.median_nz as f32);
-        w.f32(s.stats.area as f32);
+        w.f32(s.stats.area_m2 as f32);
         w.bool(s.is_wall);
         what(w.maybe_flush().await, "COPY into mat_sheet")?;
     }

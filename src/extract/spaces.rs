@@ -126,7 +126,7 @@ pub async fn build_spaces(tx: &Transaction<'_>, input: &Input, config: &Config) 
             ([l[0], l[1]], *w, *a, *b)
         })
         .collect();
-    let polys = partition::partition_with(&polys, &door_list, &config.spaces);
+    let polys = partition_by_level(&polys, &meta, &door_list, config);
 
     let mut out = Vec::new();
     for (sid, poly) in polys {
@@ -174,6 +174,42 @@ pub async fn build_spaces(tx: &Transaction<'_>, input: &Input, config: &Config) 
         "setting voxel.space_id",
     )?;
     Ok(out)
+}
+
+/// Partition (non-overlapping polygons meeting at doors) within each floor
+/// level: spaces whose floors lie within 0.6 m of each other (chained);
+/// storeys overlap in xy by nature, and stairs and slopes span levels, so
+/// they keep their own polygons.
+fn partition_by_level(
+    polys: &[(i64, MultiPolygon<f64>)],
+    meta: &HashMap<i64, (SpaceKind, f64, f64, usize)>,
+    doors: &[([f64; 2], f64, i64, i64)],
+    config: &Config,
+) -> Vec<(i64, MultiPolygon<f64>)> {
+    let level_gap = 0.6;
+    let mut floors: Vec<(f64, i64)> = polys
+        .iter()
+        .filter(|(id, _)| !matches!(meta[id].0, SpaceKind::Stair | SpaceKind::Slope))
+        .map(|(id, _)| (meta[id].1, *id))
+        .collect();
+    floors.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut level: HashMap<i64, usize> = HashMap::new();
+    let mut n = 0;
+    for (w, (z, id)) in floors.iter().enumerate() {
+        if w > 0 && z - floors[w - 1].0 > level_gap {
+            n += 1;
+        }
+        level.insert(*id, n);
+    }
+    let mut out: HashMap<i64, MultiPolygon<f64>> = polys.iter().cloned().collect();
+    for l in 0..=n {
+        let group: Vec<(i64, MultiPolygon<f64>)> = polys.iter().filter(|(id, _)| level.get(id) == Some(&l)).cloned().collect();
+        let ds: Vec<_> = doors.iter().filter(|d| level.get(&d.2) == Some(&l) && level.get(&d.3) == Some(&l)).copied().collect();
+        for (id, p) in partition::partition_with(&group, &ds, &config.spaces) {
+            out.insert(id, p);
+        }
+    }
+    polys.iter().map(|(id, _)| (*id, out.remove(id).unwrap())).collect()
 }
 
 /// Median free height over a space's floor voxels: the first occupied voxel

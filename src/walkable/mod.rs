@@ -66,6 +66,17 @@ pub struct WalkableParams {
     pub max_step: f64,
     /// Free height above a voxel for it to be a walking surface, m.
     pub clearance: f64,
+    /// Height above a walking surface that must be mostly free, m (a person).
+    pub headroom: f64,
+    /// Largest share of occupied voxels in that headroom: a floor has a
+    /// table top or a lamp above it, a gap in a wall's points has the rest
+    /// of the wall.
+    pub max_fill: f64,
+    /// Farthest a walkable voxel may lie above or below the seed it grew
+    /// from, m: gaps in a wall's points behind furniture make "top" voxels
+    /// up the wall, and without this band the growth climbs them to the
+    /// ceiling.
+    pub max_rise: f64,
     /// xy connectivity of the growth: 4 or 8.
     pub connectivity: u8,
     /// Walk angle above which the walker is on a stair, degrees.
@@ -93,6 +104,9 @@ impl Default for WalkableParams {
             seed_max: 2.0,
             max_step: 0.22,
             clearance: 0.14,
+            max_rise: 0.5,
+            headroom: 1.8,
+            max_fill: 0.35,
             connectivity: 4,
             stair_angle_deg: 18.0,
             slope_angle_deg: 2.5,
@@ -113,6 +127,9 @@ impl WalkableParams {
         check_range("walkable.seed_max", self.seed_max, self.seed_min, 10.0)?;
         check_range("walkable.max_step", self.max_step, 0.0, 1.0)?;
         check_range("walkable.clearance", self.clearance, 0.0, 3.0)?;
+        check_range("walkable.max_rise", self.max_rise, 0.0, 10.0)?;
+        check_range("walkable.headroom", self.headroom, self.clearance, 5.0)?;
+        check_range("walkable.max_fill", self.max_fill, 0.0, 1.0)?;
         if self.connectivity != 4 && self.connectivity != 8 {
             return Err(ParamError::new("walkable.connectivity", self.connectivity, "must be 4 or 8"));
         }
@@ -229,12 +246,15 @@ pub type Walkable = HashMap<VoxelKey, Surface>;
 pub struct Occupancy {
     occupied: HashSet<VoxelKey>,
     clear: i32,
+    headroom: i32,
+    max_filled: i32,
 }
 
 impl Occupancy {
     /// From the occupied voxels (dynamic ones removed) and the clearance.
     pub fn new(occupied: HashSet<VoxelKey>, grid: &Grid, p: &WalkableParams) -> Self {
-        Self { occupied, clear: grid.voxels(p.clearance).max(1) }
+        let headroom = grid.voxels(p.headroom).max(1);
+        Self { occupied, clear: grid.voxels(p.clearance).max(1), headroom, max_filled: (p.max_fill * headroom as f64).floor() as i32 }
     }
 
     /// Is the voxel occupied?
@@ -242,9 +262,12 @@ impl Occupancy {
         self.occupied.contains(&k)
     }
 
-    /// An occupied voxel with free space above it.
+    /// An occupied voxel with `clearance` free above it and a mostly free
+    /// headroom (at most `max_fill` of it occupied).
     pub fn is_top(&self, k: VoxelKey) -> bool {
-        self.occupied(k) && (1..=self.clear).all(|d| !self.occupied((k.0, k.1, k.2 + d)))
+        self.occupied(k)
+            && (1..=self.clear).all(|d| !self.occupied((k.0, k.1, k.2 + d)))
+            && (self.clear + 1..=self.headroom).filter(|d| self.occupied((k.0, k.1, k.2 + d))).count() as i32 <= self.max_filled
     }
 
     /// The voxels.
@@ -287,25 +310,30 @@ fn neighbours(connectivity: u8) -> &'static [(i32, i32)] {
 /// top voxel nearest in height within `max_step` is the next step.
 pub fn grow(grid: &Grid, occ: &Occupancy, seeds: &[(VoxelKey, Surface)], p: &WalkableParams) -> Walkable {
     let step = grid.voxels(p.max_step).max(1);
+    let rise = (p.max_rise / grid.size).floor() as i32;
     let mut out: Walkable = HashMap::new();
+    // The height of the seed each voxel grew from.
+    let mut origin: HashMap<VoxelKey, i32> = HashMap::new();
     let mut queue = VecDeque::new();
     for &(v, s) in seeds {
         if let std::collections::hash_map::Entry::Vacant(e) = out.entry(v) {
             e.insert(s);
+            origin.insert(v, v.2);
             queue.push_back(v);
         }
     }
     while let Some(v) = queue.pop_front() {
-        let s = out[&v];
+        let (s, o) = (out[&v], origin[&v]);
         for &(di, dj) in neighbours(p.connectivity) {
             let (i, j) = (v.0 + di, v.1 + dj);
             let next = (0..=step)
                 .flat_map(|d| if d == 0 { vec![0] } else { vec![d, -d] })
                 .map(|d| (i, j, v.2 + d))
-                .find(|&n| occ.is_top(n));
+                .find(|&n| occ.is_top(n) && (n.2 - o).abs() <= rise);
             if let Some(n) = next {
                 if let std::collections::hash_map::Entry::Vacant(e) = out.entry(n) {
                     e.insert(s);
+                    origin.insert(n, o);
                     queue.push_back(n);
                 }
             }
@@ -517,6 +545,33 @@ mod test {
         assert!(!w.contains_key(&(6, 6, 7)));
         assert!(w.contains_key(&(14, 14, 0)));
         assert!(!w.keys().any(|k| k.2 > 0));
+    }
+
+    #[test]
+    fn growth_does_not_climb_a_wall_with_gaps() {
+        let g = grid();
+        let p = WalkableParams::default();
+        // A wall at i = 10 whose points have a gap every other voxel, staggered by column: a ladder of top voxels.
+        let mut s = room(20, 20, |_, _| false);
+        for j in 0..20 {
+            for k in 1..26 {
+                if (k + j) % 3 != 0 {
+                    s.insert((10, j, k));
+                }
+            }
+        }
+        for i in 0..20 {
+            for j in 0..20 {
+                s.insert((i, j, 26));
+            }
+        }
+        let occ = Occupancy::new(s, &g, &p);
+        let w = grow(&g, &occ, &[((2, 2, 0), Surface::Floor)], &p);
+        assert!(w.contains_key(&(15, 15, 0)) || w.contains_key(&(5, 15, 0)));
+        assert!(!w.keys().any(|k| k.2 > 5), "climbed to {:?}", w.keys().map(|k| k.2).max());
+        // Nor is the wall itself walkable anywhere, so it separates the two sides.
+        assert!(!w.keys().any(|k| k.0 == 10), "{:?}", w.keys().filter(|k| k.0 == 10).collect::<Vec<_>>());
+        assert!(!(w.contains_key(&(15, 15, 0)) && w.contains_key(&(5, 15, 0))));
     }
 
     #[test]
