@@ -21,9 +21,10 @@ CREATE TABLE indoor.stair_end (
     floor_space integer,
     "end"       text NOT NULL CHECK ("end" IN ('bottom', 'top')),
     geom        geometry(PointZ) NOT NULL,
+    approach    geometry(PointZ),
     PRIMARY KEY (dataset_id, id)
 );
-COMMENT ON TABLE indoor.stair_end IS 'Bottom and top of each stair or slope flight at floor level (§4.4.2), with the stair space and the floor space it leads to.';
+COMMENT ON TABLE indoor.stair_end IS 'Bottom and top of each stair or slope flight at floor level (§4.4.2), with the stair space and the floor space it leads to; approach = where the walk continues on that floor, 0.5 m on.';
 CREATE INDEX stair_end_geom ON indoor.stair_end USING gist (geom);
 
 -- Door candidates, both variants of §4.2.2, as one set of trajectory voxels.

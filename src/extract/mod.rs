@@ -154,7 +154,8 @@ pub async fn run(tx: &Transaction<'_>, input: &Input, config: &Config, from: Sta
     let t = Instant::now();
     let wp = &config.walkable;
     let dynamic = walkable::dynamic_voxels(grid, &input.voxels, &input.trajectory, wp);
-    let occ = Occupancy::new(input.voxels.iter().map(|(k, _)| *k).filter(|k| !dynamic.contains(k)).collect(), grid, wp);
+    let occ = Occupancy::new(input.voxels.iter().map(|(k, _)| *k).filter(|k| !dynamic.contains(k)).collect(), grid, wp)
+        .with_not_floor(walkable::seen_from_below(grid, &input.voxels, &input.trajectory));
     let surfaces = walkable::classify_trajectory(&input.trajectory, wp);
     let seeds = walkable::seeds(grid, &occ, &input.trajectory, &surfaces, wp);
     let walk = walkable::grow(grid, &occ, &seeds, wp);
@@ -401,6 +402,8 @@ async fn write_walkable(
 pub struct StairEnd {
     /// Floor-level position (world).
     pub at: [f64; 3],
+    /// Where the walk continues on the floor beside it, 0.5 m on (world, floor level).
+    pub approach: [f64; 3],
     /// Bottom or top.
     pub top: bool,
     /// Stair or slope.
@@ -424,13 +427,14 @@ pub fn stair_ends(grid: &Grid, occ: &Occupancy, traj: &[Sample], surfaces: &[Sur
         while j + 1 < traj.len() && surfaces[j + 1] == s {
             j += 1;
         }
-        let (a, b) = (traj[i].p, traj[j].p);
-        let (lo, hi) = if a[2] <= b[2] { (a, b) } else { (b, a) };
-        for (p, top) in [(lo, false), (hi, true)] {
+        // Each end with the point 0.5 m of walk beyond it on the floor side.
+        let (a, b) = ((traj[i].p, beyond(traj, i, false)), (traj[j].p, beyond(traj, j, true)));
+        let (lo, hi) = if a.0[2] <= b.0[2] { (a, b) } else { (b, a) };
+        for ((p, q), top) in [(lo, false), (hi, true)] {
             let k = grid.key(p);
             let fk = (k.2 - grid.voxels(seed_max)..=k.2 - 1).rev().find(|&kk| occ.is_top((k.0, k.1, kk)));
             let z = fk.map(|kk| grid.center((0, 0, kk))[2]).unwrap_or(p[2] - 1.3);
-            raw.push(StairEnd { at: [p[0], p[1], z], top, surface: s, n: 1 });
+            raw.push(StairEnd { at: [p[0], p[1], z], approach: [q[0], q[1], z], top, surface: s, n: 1 });
         }
         i = j + 1;
     }
@@ -441,6 +445,7 @@ pub fn stair_ends(grid: &Grid, occ: &Occupancy, traj: &[Sample], surfaces: &[Sur
                 let n = o.n as f64;
                 for a in 0..3 {
                     o.at[a] = (o.at[a] * n + e.at[a]) / (n + 1.0);
+                    o.approach[a] = (o.approach[a] * n + e.approach[a]) / (n + 1.0);
                 }
                 o.n += 1;
             }
@@ -448,6 +453,20 @@ pub fn stair_ends(grid: &Grid, occ: &Occupancy, traj: &[Sample], surfaces: &[Sur
         }
     }
     out
+}
+
+/// The trajectory point 0.5 m of walk after (or before) sample `i`.
+fn beyond(traj: &[Sample], i: usize, forward: bool) -> [f64; 3] {
+    let mut d = 0.0;
+    let mut k = i;
+    loop {
+        let next = if forward { k + 1 } else { k.wrapping_sub(1) };
+        if next >= traj.len() || d >= 0.5 {
+            return traj[k].p;
+        }
+        d += ((traj[next].p[0] - traj[k].p[0]).powi(2) + (traj[next].p[1] - traj[k].p[1]).powi(2)).sqrt();
+        k = next;
+    }
 }
 
 fn dist3(a: [f64; 3], b: [f64; 3]) -> f64 {
@@ -460,19 +479,21 @@ async fn write_stair_ends(tx: &Transaction<'_>, input: &Input, ends: &[StairEnd]
     for (n, e) in ends.iter().enumerate() {
         let mut g = Vec::new();
         ewkb::point_z(&mut g, input.srid, e.at);
+        let mut q = Vec::new();
+        ewkb::point_z(&mut q, input.srid, e.approach);
         what(
             tx.execute(
                 "WITH p AS (SELECT ST_GeomFromEWKB($3) AS g)
-                 INSERT INTO indoor.stair_end (dataset_id, id, stair_space, floor_space, \"end\", geom)
+                 INSERT INTO indoor.stair_end (dataset_id, id, stair_space, floor_space, \"end\", geom, approach)
                  SELECT $1, $2,
                    (SELECT v.space_id FROM indoor.voxel v, p WHERE v.dataset_id = $1 AND v.space_id IS NOT NULL AND v.surface = $4
                       AND ST_DWithin(v.geom, p.g, 1.5) ORDER BY ST_3DDistance(v.geom, p.g) LIMIT 1),
                    (SELECT v.space_id FROM indoor.voxel v, p WHERE v.dataset_id = $1 AND v.space_id IS NOT NULL AND v.surface = 'floor'
                       AND ST_DWithin(v.geom, p.g, 1.5) AND abs(ST_Z(v.geom) - ST_Z(p.g)) < 0.3 ORDER BY ST_3DDistance(v.geom, p.g) LIMIT 1),
-                   $5, p.g
+                   $5, p.g, ST_GeomFromEWKB($6)
                  FROM p
                  WHERE EXISTS (SELECT 1 FROM indoor.voxel v WHERE v.dataset_id = $1 AND v.space_id IS NOT NULL AND v.surface = $4 AND ST_DWithin(v.geom, p.g, 1.5))",
-                &[&input.id, &(n as i32 + 1), &g, &e.surface.as_str(), &(if e.top { "top" } else { "bottom" })],
+                &[&input.id, &(n as i32 + 1), &g, &e.surface.as_str(), &(if e.top { "top" } else { "bottom" }), &q],
             )
             .await,
             "writing stair ends",

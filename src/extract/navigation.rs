@@ -28,7 +28,37 @@ const EDGE_BASE: i32 = 1_000_000;
 struct Portal {
     node: i32,
     at: [f64; 3],
+    /// Door normal (doors) or the point where the walk continues (stair ends).
+    toward: Toward,
     accessible: bool,
+}
+
+/// Which way a portal leads into a space.
+#[derive(Debug, Clone, Copy)]
+enum Toward {
+    Normal([f64; 2]),
+    Point([f64; 3]),
+    Unknown,
+}
+
+/// Distance a door node's approach point lies inside its space, m: the
+/// graph inside the space starts there, so a door-to-door edge along a wall
+/// does not run on the wall.
+const DOOR_APPROACH: f64 = 0.3;
+
+/// The point inside `poly` where a portal's graph starts.
+fn anchor(p: &Portal, poly: &geo::MultiPolygon<f64>) -> [f64; 3] {
+    use geo::Contains;
+    let inside = |q: [f64; 3]| poly.contains(&geo::Point::new(q[0], q[1]));
+    match p.toward {
+        Toward::Normal(n) => [1.0, -1.0]
+            .iter()
+            .map(|s| [p.at[0] + s * DOOR_APPROACH * n[0], p.at[1] + s * DOOR_APPROACH * n[1], p.at[2]])
+            .find(|q| inside(*q))
+            .unwrap_or(p.at),
+        Toward::Point(q) if inside(q) => q,
+        _ => p.at,
+    }
 }
 
 #[derive(Debug, Clone)]
@@ -63,7 +93,7 @@ pub async fn build_navigation(tx: &Transaction<'_>, input: &Input, config: &Conf
     // Door nodes, shared by the door's two spaces.
     let rows = what(
         tx.query(
-            "SELECT id, ST_X(geom), ST_Y(geom), ST_Z(geom), width_m, height_m, space_a, space_b FROM indoor.door WHERE dataset_id = $1 ORDER BY id",
+            "SELECT id, ST_X(geom), ST_Y(geom), ST_Z(geom), width_m, height_m, space_a, space_b, normal_x, normal_y FROM indoor.door WHERE dataset_id = $1 ORDER BY id",
             &[&id],
         )
         .await,
@@ -77,14 +107,19 @@ pub async fn build_navigation(tx: &Transaction<'_>, input: &Input, config: &Conf
         let accessible = w.is_none_or(|w| w >= acc.min_door_width) && h.is_none_or(|h| h >= acc.min_door_height);
         let node = DOOR_BASE + did;
         nodes.push(NavNode { id: node, kind: "door", space: None, door: Some(did), at });
+        let toward = match (r.get::<_, Option<f64>>(8), r.get::<_, Option<f64>>(9)) {
+            (Some(x), Some(y)) => Toward::Normal([x, y]),
+            _ => Toward::Unknown,
+        };
         for s in [r.get::<_, Option<i32>>(6), r.get::<_, Option<i32>>(7)].into_iter().flatten() {
-            portals.entry(s).or_default().push(Portal { node, at, accessible });
+            portals.entry(s).or_default().push(Portal { node, at, toward, accessible });
         }
     }
     // Stair ends: a portal of the floor space they lead to and of their stair space.
     let rows = what(
         tx.query(
-            "SELECT id, ST_X(geom), ST_Y(geom), ST_Z(geom), stair_space, floor_space, \"end\" FROM indoor.stair_end WHERE dataset_id = $1 ORDER BY id",
+            "SELECT id, ST_X(geom), ST_Y(geom), ST_Z(geom), stair_space, floor_space, \"end\",
+                    ST_X(approach), ST_Y(approach), ST_Z(approach) FROM indoor.stair_end WHERE dataset_id = $1 ORDER BY id",
             &[&id],
         )
         .await,
@@ -97,8 +132,12 @@ pub async fn build_navigation(tx: &Transaction<'_>, input: &Input, config: &Conf
         let stair: i32 = r.get(4);
         let node = STAIR_BASE + eid;
         nodes.push(NavNode { id: node, kind: "stair", space: Some(stair), door: None, at });
+        let toward = match (r.get::<_, Option<f64>>(7), r.get::<_, Option<f64>>(8), r.get::<_, Option<f64>>(9)) {
+            (Some(x), Some(y), Some(z)) => Toward::Point([x, y, z]),
+            _ => Toward::Unknown,
+        };
         if let Some(f) = r.get::<_, Option<i32>>(5) {
-            portals.entry(f).or_default().push(Portal { node, at, accessible: true });
+            portals.entry(f).or_default().push(Portal { node, at, toward, accessible: true });
         }
         flights.entry(stair).or_default().push((node, at, r.get::<_, &str>(6) == "top"));
     }
@@ -125,7 +164,8 @@ pub async fn build_navigation(tx: &Transaction<'_>, input: &Input, config: &Conf
         }
         // In local coordinates (relative to the grid origin), so the triangulation stays precise.
         let o = input.grid.origin;
-        let local: Vec<(i64, [f64; 2])> = ps.iter().enumerate().map(|(n, p)| (n as i64, [p.at[0] - o[0], p.at[1] - o[1]])).collect();
+        let anchors: Vec<[f64; 3]> = ps.iter().map(|p| anchor(p, &s.polygon)).collect();
+        let local: Vec<(i64, [f64; 2])> = anchors.iter().enumerate().map(|(n, a)| (n as i64, [a[0] - o[0], a[1] - o[1]])).collect();
         let poly = {
             use geo::MapCoords;
             s.polygon.map_coords(|c| geo::Coord { x: c.x - o[0], y: c.y - o[1] })
@@ -140,9 +180,15 @@ pub async fn build_navigation(tx: &Transaction<'_>, input: &Input, config: &Conf
             }
         }
         let mut ids = Vec::with_capacity(g.nodes.len());
+        // The portal's own position where its graph starts at an approach point.
+        let mut lead: HashMap<i32, [f64; 3]> = HashMap::new();
         for n in &g.nodes {
             match n.kind {
-                SubNodeKind::Door(k) => ids.push(ps[k as usize].node),
+                SubNodeKind::Door(k) => {
+                    let p = &ps[k as usize];
+                    ids.push(p.node);
+                    lead.insert(p.node, p.at);
+                }
                 other => {
                     let kind = if matches!(other, SubNodeKind::Space) { "space" } else { "subspace" };
                     nodes.push(NavNode { id: next, kind, space: Some(s.id), door: None, at: [n.pos[0], n.pos[1], s.floor_z] });
@@ -158,6 +204,13 @@ pub async fn build_navigation(tx: &Transaction<'_>, input: &Input, config: &Conf
                 continue;
             }
             let mut line: Vec<[f64; 3]> = e.line.iter().map(|p| [p[0], p[1], s.floor_z]).collect();
+            if let Some(at) = lead.get(&a) {
+                line.insert(0, *at);
+            }
+            if let Some(at) = lead.get(&b) {
+                line.push(*at);
+            }
+            line.dedup_by(|x, y| (x[0] - y[0]).abs() < 1e-9 && (x[1] - y[1]).abs() < 1e-9);
             if let Some(f) = line.first_mut() {
                 f[2] = z_of(a);
             }

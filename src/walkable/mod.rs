@@ -72,11 +72,14 @@ pub struct WalkableParams {
     /// table top or a lamp above it, a gap in a wall's points has the rest
     /// of the wall.
     pub max_fill: f64,
-    /// Farthest a walkable voxel may lie above or below the seed it grew
-    /// from, m: gaps in a wall's points behind furniture make "top" voxels
-    /// up the wall, and without this band the growth climbs them to the
-    /// ceiling.
+    /// Farthest a walkable stair or slope voxel may lie above or below the
+    /// seed it grew from, m: gaps in a wall's points behind furniture make
+    /// "top" voxels up the wall, and without this band the growth climbs them.
     pub max_rise: f64,
+    /// The same band for floors, m: a floor is level, and a looser band lets
+    /// the growth step from a floor down onto the ceiling of the storey below
+    /// at a stairwell's edge (and along it under the walls above).
+    pub floor_band: f64,
     /// xy connectivity of the growth: 4 or 8.
     pub connectivity: u8,
     /// Walk angle above which the walker is on a stair, degrees.
@@ -105,6 +108,7 @@ impl Default for WalkableParams {
             max_step: 0.22,
             clearance: 0.14,
             max_rise: 0.5,
+            floor_band: 0.10,
             headroom: 1.8,
             max_fill: 0.35,
             connectivity: 4,
@@ -128,6 +132,7 @@ impl WalkableParams {
         check_range("walkable.max_step", self.max_step, 0.0, 1.0)?;
         check_range("walkable.clearance", self.clearance, 0.0, 3.0)?;
         check_range("walkable.max_rise", self.max_rise, 0.0, 10.0)?;
+        check_range("walkable.floor_band", self.floor_band, 0.0, 10.0)?;
         check_range("walkable.headroom", self.headroom, self.clearance, 5.0)?;
         check_range("walkable.max_fill", self.max_fill, 0.0, 1.0)?;
         if self.connectivity != 4 && self.connectivity != 8 {
@@ -238,6 +243,29 @@ pub fn dynamic_voxels(grid: &Grid, voxels: &[(VoxelKey, VoxelStat)], samples: &[
     out
 }
 
+/// Voxels seen only from below: the scanner was lower than the voxel both
+/// when it first and when it last saw it. Such a voxel is a ceiling (or the
+/// underside of a table or stair), never a walking surface: without this a
+/// floor grows onto the ceiling of the storey below at a stairwell's edge.
+/// Voxels without times are never excluded.
+pub fn seen_from_below(grid: &Grid, voxels: &[(VoxelKey, VoxelStat)], samples: &[Sample]) -> HashSet<VoxelKey> {
+    let z_at = |t: f64| -> Option<f64> {
+        if samples.is_empty() || !t.is_finite() {
+            return None;
+        }
+        let i = samples.partition_point(|s| s.t < t).min(samples.len() - 1);
+        Some(samples[i].p[2])
+    };
+    voxels
+        .iter()
+        .filter(|(k, st)| {
+            let z = grid.center(*k)[2];
+            matches!((z_at(st.t_first), z_at(st.t_last)), (Some(a), Some(b)) if a < z && b < z)
+        })
+        .map(|(k, _)| *k)
+        .collect()
+}
+
 /// The walkable floor: voxel → surface.
 pub type Walkable = HashMap<VoxelKey, Surface>;
 
@@ -245,6 +273,7 @@ pub type Walkable = HashMap<VoxelKey, Surface>;
 #[derive(Debug, Clone)]
 pub struct Occupancy {
     occupied: HashSet<VoxelKey>,
+    below: HashSet<VoxelKey>,
     clear: i32,
     headroom: i32,
     max_filled: i32,
@@ -254,7 +283,13 @@ impl Occupancy {
     /// From the occupied voxels (dynamic ones removed) and the clearance.
     pub fn new(occupied: HashSet<VoxelKey>, grid: &Grid, p: &WalkableParams) -> Self {
         let headroom = grid.voxels(p.headroom).max(1);
-        Self { occupied, clear: grid.voxels(p.clearance).max(1), headroom, max_filled: (p.max_fill * headroom as f64).floor() as i32 }
+        Self { occupied, below: HashSet::new(), clear: grid.voxels(p.clearance).max(1), headroom, max_filled: (p.max_fill * headroom as f64).floor() as i32 }
+    }
+
+    /// Voxels that cannot be walking surfaces however free above ([`seen_from_below`]).
+    pub fn with_not_floor(mut self, below: HashSet<VoxelKey>) -> Self {
+        self.below = below;
+        self
     }
 
     /// Is the voxel occupied?
@@ -266,6 +301,7 @@ impl Occupancy {
     /// headroom (at most `max_fill` of it occupied).
     pub fn is_top(&self, k: VoxelKey) -> bool {
         self.occupied(k)
+            && !self.below.contains(&k)
             && (1..=self.clear).all(|d| !self.occupied((k.0, k.1, k.2 + d)))
             && (self.clear + 1..=self.headroom).filter(|d| self.occupied((k.0, k.1, k.2 + d))).count() as i32 <= self.max_filled
     }
@@ -309,8 +345,11 @@ fn neighbours(connectivity: u8) -> &'static [(i32, i32)] {
 /// takes the surface of its nearest seed). In each neighbouring column the
 /// top voxel nearest in height within `max_step` is the next step.
 pub fn grow(grid: &Grid, occ: &Occupancy, seeds: &[(VoxelKey, Surface)], p: &WalkableParams) -> Walkable {
-    let step = grid.voxels(p.max_step).max(1);
-    let rise = (p.max_rise / grid.size).floor() as i32;
+    let step = ((p.max_step / grid.size).round() as i32).max(1);
+    let band = |s: Surface| match s {
+        Surface::Floor => (p.floor_band / grid.size).floor() as i32,
+        _ => (p.max_rise / grid.size).floor() as i32,
+    };
     let mut out: Walkable = HashMap::new();
     // The height of the seed each voxel grew from.
     let mut origin: HashMap<VoxelKey, i32> = HashMap::new();
@@ -329,7 +368,7 @@ pub fn grow(grid: &Grid, occ: &Occupancy, seeds: &[(VoxelKey, Surface)], p: &Wal
             let next = (0..=step)
                 .flat_map(|d| if d == 0 { vec![0] } else { vec![d, -d] })
                 .map(|d| (i, j, v.2 + d))
-                .find(|&n| occ.is_top(n) && (n.2 - o).abs() <= rise);
+                .find(|&n| occ.is_top(n) && (n.2 - o).abs() <= band(s));
             if let Some(n) = next {
                 if let std::collections::hash_map::Entry::Vacant(e) = out.entry(n) {
                     e.insert(s);
@@ -346,18 +385,22 @@ pub fn grow(grid: &Grid, occ: &Occupancy, seeds: &[(VoxelKey, Surface)], p: &Wal
 /// each; small parts merged into the neighbour they touch most. Returns
 /// voxel → cluster id (1-based, ordered by size, largest first).
 pub fn clusters(grid: &Grid, walk: &Walkable, doors: &HashSet<VoxelKey>, p: &WalkableParams) -> HashMap<VoxelKey, i32> {
-    let step = grid.voxels(p.max_step).max(1);
+    let step = ((p.max_step / grid.size).round() as i32).max(1);
     // Column index for neighbour lookups.
     let mut by_col: HashMap<(i32, i32), Vec<i32>> = HashMap::new();
     for k in walk.keys() {
         by_col.entry((k.0, k.1)).or_default().push(k.2);
     }
+    // Neighbours on a floor differ by at most one voxel in height (a floor is
+    // level: a raised stage beside it is another space); on stairs and
+    // slopes by up to a step.
     let nb = |v: VoxelKey| -> Vec<VoxelKey> {
+        let lim = if walk[&v] == Surface::Floor { 1 } else { step };
         let mut r = Vec::new();
         for &(di, dj) in neighbours(p.connectivity) {
             if let Some(ks) = by_col.get(&(v.0 + di, v.1 + dj)) {
                 for &k in ks {
-                    if (k - v.2).abs() <= step {
+                    if (k - v.2).abs() <= lim {
                         r.push((v.0 + di, v.1 + dj, k));
                     }
                 }
@@ -572,6 +615,39 @@ mod test {
         // Nor is the wall itself walkable anywhere, so it separates the two sides.
         assert!(!w.keys().any(|k| k.0 == 10), "{:?}", w.keys().filter(|k| k.0 == 10).collect::<Vec<_>>());
         assert!(!(w.contains_key(&(15, 15, 0)) && w.contains_key(&(5, 15, 0))));
+    }
+
+    #[test]
+    fn a_floor_does_not_grow_onto_the_ceiling_below_at_a_stairwell() {
+        let g = grid();
+        let p = WalkableParams::default();
+        // Upper floor at k = 30 over i < 10, open stairwell at i >= 10; the ceiling below at k = 27 everywhere.
+        let mut s = HashSet::new();
+        for i in 0..20 {
+            for j in 0..10 {
+                s.insert((i, j, 27));
+                if i < 10 {
+                    s.insert((i, j, 30));
+                }
+            }
+        }
+        let occ = Occupancy::new(s, &g, &p);
+        let w = grow(&g, &occ, &[((2, 2, 30), Surface::Floor)], &p);
+        assert!(w.contains_key(&(9, 5, 30)));
+        assert!(!w.keys().any(|k| k.2 == 27), "grew onto the ceiling below");
+    }
+
+    #[test]
+    fn a_ceiling_seen_from_below_is_not_a_floor() {
+        let g = grid();
+        let st = |t: f64| VoxelStat { n_points: 5, t_first: t, t_last: t + 1.0 };
+        // The scanner walks at z = 1.3 for t < 10 and at z = 4.3 after.
+        let traj: Vec<Sample> = (0..200).map(|i| Sample { t: i as f64 * 0.1, p: [1.0, 1.0, if i < 100 { 1.3 } else { 4.3 }] }).collect();
+        let voxels = vec![((0, 0, 27), st(2.0)), ((0, 0, 0), st(2.0)), ((0, 0, 30), st(15.0))];
+        let b = seen_from_below(&g, &voxels, &traj);
+        assert!(b.contains(&(0, 0, 27)));
+        assert!(!b.contains(&(0, 0, 0)));
+        assert!(!b.contains(&(0, 0, 30)));
     }
 
     #[test]
