@@ -172,3 +172,59 @@ fn process_reruns_with_new_parameters_and_a_failed_rerun_keeps_the_old_result() 
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("doors.max_width"));
 }
+
+#[test]
+fn demo_runs_the_two_storey_building_with_the_hard_cases() {
+    let db = ScratchDb::new("demo");
+    let dir = temp_dir("demo");
+    let out = ok(&run(&db.url, &["demo", "-o", dir.to_str().unwrap()]));
+    assert!(out.contains("IndoorGML"), "{out}");
+    assert!(dir.join("demo.gml").exists() && dir.join("demo.geojson").exists());
+    // Open leaves hiding walls, a full-height door, a thin partition, a diagonal wall, a ramp and a stair.
+    let s = score(&db, &dir.join("truth.json"), "demo");
+    assert_eq!(s["door_recall"], 1.0, "{s:?}");
+    assert_eq!(s["door_precision"], 1.0, "{s:?}");
+    assert!(s["space_recall"] >= 0.875, "{s:?}");
+    assert_eq!(s["undersegmented"], 0.0, "{s:?}");
+    assert!(s["conn_edge_recall"] >= 0.85, "{s:?}");
+    assert_eq!(s["stair_recall"], 1.0, "{s:?}");
+    assert_eq!(s["wall_crossing_edges"], 0.0, "{s:?}");
+    assert!(s["route_ratio_median"] < 1.2, "{s:?}");
+    assert!(s["width_mae"] < 0.1 && s["height_mae"] < 0.15, "{s:?}");
+    // The stair is not wheelchair accessible; the ramp is.
+    let flights = |kind: &str| {
+        db.query(&format!(
+            "SELECT e.wheelchair FROM indoor.edge e
+               JOIN indoor.node a ON a.dataset_id = e.dataset_id AND a.id = e.source AND a.kind = 'stair'
+               JOIN indoor.node b ON b.dataset_id = e.dataset_id AND b.id = e.target AND b.kind = 'stair' AND b.space_id = a.space_id
+               JOIN indoor.space s ON s.dataset_id = e.dataset_id AND s.id = a.space_id AND s.kind = '{kind}'
+             WHERE e.graph = 'navigation'"
+        ))
+    };
+    assert!(!flights("stair").is_empty() && flights("stair").iter().all(|w| w == "f"), "{:?}", flights("stair"));
+    assert!(!flights("slope").is_empty() && flights("slope").iter().all(|w| w == "t"), "{:?}", flights("slope"));
+    assert_eq!(db.scalar("SELECT count(*) > 0 FROM indoor.space WHERE kind = 'slope'"), "t");
+    // A plan of each storey renders.
+    for storey in ["0", "1"] {
+        let png = dir.join(format!("plan{storey}.png"));
+        ok(&run(&db.url, &["plot", "--dataset", "demo", "--storey", storey, "-o", png.to_str().unwrap()]));
+        let bytes = std::fs::read(&png).unwrap();
+        assert_eq!(&bytes[1..4], b"PNG");
+    }
+    let out = run(&db.url, &["plot", "--dataset", "demo", "--storey", "5", "-o", dir.join("x.png").to_str().unwrap()]);
+    assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("--storey 5"));
+}
+
+#[test]
+fn office_floor_scores() {
+    let db = ScratchDb::new("office");
+    let dir = simulate("office", "office");
+    ingest(&db, &dir, "office");
+    let s = score(&db, &dir.join("truth.json"), "office");
+    assert_eq!(s["door_recall"], 1.0, "{s:?}");
+    assert_eq!(s["door_precision"], 1.0, "{s:?}");
+    assert_eq!(s["space_recall"], 1.0, "{s:?}");
+    assert_eq!(s["conn_edge_recall"], 1.0, "{s:?}");
+    assert_eq!(s["wall_crossing_edges"], 0.0, "{s:?}");
+    assert!(s["route_ratio_p90"] < 1.3, "{s:?}");
+}

@@ -80,7 +80,7 @@ const LAYER_CLASS: &str = "TOPOGRAPHIC";
 /// write_indoorgml(&model, &GmlOptions::default(), &mut gml).unwrap();
 /// let gml = String::from_utf8(gml).unwrap();
 /// assert!(gml.contains(r#"<navi:GeneralSpace gml:id="CS_1">"#));
-/// assert!(gml.contains(r#"<core:duality xlink:href="#ST_con_1"/>"#));
+/// assert!(gml.contains(r##"<core:duality xlink:href="#ST_con_1"/>"##));
 /// ```
 pub fn write_indoorgml(model: &NavModel, opts: &GmlOptions, out: impl Write) -> Result<(), GmlError> {
     opts.validate()?;

@@ -186,7 +186,7 @@ mod test {
     #[test]
     fn sparse_trajectory_gives_a_connected_voxel_path() {
         let g = Grid::new([0.0; 3], 0.07);
-        let s = [Sample { t: 0.0, p: [0.0, 0.0, 1.3] }, Sample { t: 1.0, p: [1.4, 0.0, 1.3] }];
+        let s = [Sample { t: 0.0, p: [0.0, 0.0, 1.3] }, Sample { t: 1.0, p: [1.42, 0.0, 1.3] }];
         let v = voxelise_trajectory(&g, &s);
         let mut is: Vec<i32> = v.iter().map(|t| t.key.0).collect();
         is.sort();
