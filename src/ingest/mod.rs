@@ -28,6 +28,10 @@ use crate::voxel::{CentroidAccumulator, TrajectoryVoxel, VoxelAccumulator, Voxel
 use las::{Batch, CloudInfo, CloudReader, LasError};
 use trajectory::{Sample, TrajectoryError};
 
+/// Session setting for the index builds after a load (sorting 20 M keys in
+/// 64 MB, the default, spills to disk).
+const INDEX_SESSION: &str = "SET maintenance_work_mem = '256MB'";
+
 /// Points per batch read from the file.
 const BATCH_POINTS: u64 = 1 << 18;
 /// Encoded COPY chunks that may wait per connection.
@@ -392,23 +396,35 @@ async fn load_into(
     let read_s = t0.elapsed().as_secs_f64();
     stats.record("ingest", read_s, n_points, n_points);
 
+    // Three connections at once: the points' indexes, the voxels (COPY then
+    // indexes), the trajectory (COPY then indexes).
     let t1 = Instant::now();
     let voxels = streamed.voxels.finish(req.config.voxel.min_points);
     let tvox = voxelise_trajectory(&grid, &traj);
     let (a, b) = (&conns[0], &conns[1]);
-    let (r1, r2) = tokio::join!(copy_voxels(a, id, srid, &grid, &voxels), copy_trajectory(b, id, srid, &traj, &tvox, &grid));
-    r1.what("COPY into indoor.voxel")?;
-    r2.what("COPY into indoor.trajectory")?;
-    stats.record("voxels", t1.elapsed().as_secs_f64(), n_points, voxels.len() as u64);
-
-    let t2 = Instant::now();
-    let (r1, r2) = tokio::join!(
+    for c in [a, b, client] {
+        c.batch_execute(INDEX_SESSION).await.what("index settings")?;
+    }
+    let (r1, r2, r3) = tokio::join!(
         dataset::index_partitions(a, id, &["point"]),
-        dataset::index_partitions(b, id, &["voxel", "trajectory", "trajectory_voxel"])
+        async {
+            copy_voxels(b, id, srid, &grid, &voxels).await.what("COPY into indoor.voxel")?;
+            let copied = t1.elapsed().as_secs_f64();
+            dataset::index_partitions(b, id, &["voxel"]).await.map(|_| copied)
+        },
+        async {
+            copy_trajectory(client, id, srid, &traj, &tvox, &grid).await.what("COPY into indoor.trajectory")?;
+            dataset::index_partitions(client, id, &["trajectory", "trajectory_voxel"]).await
+        }
     );
     r1?;
-    r2?;
-    stats.record("index", t2.elapsed().as_secs_f64(), n_points + voxels.len() as u64, 0);
+    let voxel_copy_s = r2?;
+    r3?;
+    for c in [a, b, client] {
+        c.batch_execute("RESET maintenance_work_mem").await.what("index settings")?;
+    }
+    stats.record("voxels", voxel_copy_s, n_points, voxels.len() as u64);
+    stats.record("index", t1.elapsed().as_secs_f64() - voxel_copy_s, n_points + voxels.len() as u64, 0);
     client
         .execute(
             "UPDATE indoor.dataset SET n_points = $2, n_voxels = $3, n_trajectory = $4 WHERE id = $1",
