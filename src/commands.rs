@@ -173,7 +173,8 @@ async fn process_cmd(url: &str, a: ProcessArgs) -> Result<ExitCode> {
     if has_traj == 0 {
         anyhow::bail!("dataset {} (status {status}) has no trajectory; load it again with --trajectory to extract", a.dataset);
     }
-    let thin = (a.from <= Stage::Mat).then(|| mat_thin_size(&config));
+    // The thinned cloud: for the MAT, and for measuring doors on the points.
+    let thin = Some(mat_thin_size(&config));
     let input = crate::db::read::extraction_input(&client, d, thin).await.context("reading the dataset")?;
     let mut stats = RunStats::default();
     let tx = client.transaction().await.what("begin")?;

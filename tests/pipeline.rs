@@ -111,7 +111,7 @@ fn tiny_scene_end_to_end() {
     assert_eq!(s["space_recall"], 1.0, "{s:?}");
     assert_eq!(s["conn_edge_recall"], 1.0, "{s:?}");
     assert_eq!(s["wall_crossing_edges"], 0.0, "{s:?}");
-    assert!(s["width_mae"] < 0.1, "{s:?}");
+    assert!(s["width_mae"] <= 0.05 && s["height_mae"] <= 0.05, "{s:?}");
 
     // IndoorGML export validates against the OGC schemas.
     let gml = dir.join("tiny.gml");
@@ -190,7 +190,7 @@ fn demo_runs_the_two_storey_building_with_the_hard_cases() {
     assert_eq!(s["stair_recall"], 1.0, "{s:?}");
     assert_eq!(s["wall_crossing_edges"], 0.0, "{s:?}");
     assert!(s["route_ratio_median"] < 1.2, "{s:?}");
-    assert!(s["width_mae"] < 0.1 && s["height_mae"] < 0.15, "{s:?}");
+    assert!(s["width_mae"] <= 0.05 && s["height_mae"] <= 0.05, "{s:?}");
     // The stair is not wheelchair accessible; the ramp is.
     let flights = |kind: &str| {
         db.query(&format!(

@@ -476,6 +476,115 @@ pub fn measure(grid: &Grid, occ: &Occupancy, wall: &HashSet<VoxelKey>, samples: 
     Some(DoorFound { center: [centre[0], centre[1], floor_z], normal, width, height, method: c.method, crossings: 1 })
 }
 
+/// Points indexed by 2D cell, for measuring openings on the points (finer
+/// than the voxels).
+#[derive(Debug, Clone, Default)]
+pub struct PointIndex {
+    cell: f64,
+    map: HashMap<(i64, i64), Vec<[f64; 3]>>,
+}
+
+impl PointIndex {
+    /// Index `points` (any frame; queries use the same frame).
+    pub fn new(points: &[[f64; 3]], cell: f64) -> Self {
+        let mut map: HashMap<(i64, i64), Vec<[f64; 3]>> = HashMap::new();
+        for p in points {
+            map.entry(((p[0] / cell).floor() as i64, (p[1] / cell).floor() as i64)).or_default().push(*p);
+        }
+        Self { cell, map }
+    }
+
+    /// Points within the xy box centred at `c` with half sizes `r`.
+    fn around(&self, c: [f64; 2], r: f64) -> impl Iterator<Item = &[f64; 3]> {
+        let (i0, i1) = (((c[0] - r) / self.cell).floor() as i64, ((c[0] + r) / self.cell).floor() as i64);
+        let (j0, j1) = (((c[1] - r) / self.cell).floor() as i64, ((c[1] + r) / self.cell).floor() as i64);
+        (i0..=i1).flat_map(move |i| (j0..=j1).filter_map(move |j| self.map.get(&(i, j)))).flatten()
+    }
+
+    /// Is the index empty?
+    pub fn is_empty(&self) -> bool {
+        self.map.is_empty()
+    }
+}
+
+/// Re-measure a door on the points (step 4, refined): the voxel grid
+/// quantises floor, lintel and jambs to a voxel each; the (thinned) points
+/// give them to the noise level. In the door's frame (along the wall `u`,
+/// across `n`): the floor is the median height of floor points in the
+/// opening, the lintel the 10th percentile of points over the opening's
+/// middle above 1.5 m, each jamb the nearest point along the wall at
+/// `measure_low..measure_high` (median over 0.2 m height bands). Falls back
+/// to the voxel measure where points are missing.
+pub fn refine(d: &DoorFound, pts: &PointIndex, p: &DoorParams) -> DoorFound {
+    let (c, n) = ([d.center[0], d.center[1]], d.normal);
+    let u = [n[1], -n[0]];
+    let reach = d.width / 2.0 + 0.4;
+    let local: Vec<(f64, f64, f64)> = pts
+        .around(c, reach)
+        .map(|q| {
+            let (dx, dy) = (q[0] - c[0], q[1] - c[1]);
+            (dx * u[0] + dy * u[1], dx * n[0] + dy * n[1], q[2])
+        })
+        .filter(|(a, x, _)| a.abs() <= reach && x.abs() <= 0.4)
+        .collect();
+    let mut out = d.clone();
+    // Floor in the opening.
+    let mut fz: Vec<f64> =
+        local.iter().filter(|(a, x, z)| a.abs() < d.width / 2.0 - 0.1 && x.abs() < 0.3 && (z - d.center[2]).abs() < 0.12).map(|t| t.2).collect();
+    if fz.len() >= 5 {
+        out.center[2] = median(&mut fz);
+    }
+    let floor = out.center[2];
+    // Jambs: per height band and side, the points along the wall nearest the
+    // opening, within 5 cm of the wall's middle plane (the reveal; an open
+    // leaf beside it starts further out); the face is the median of the
+    // points within 5 cm of the nearest one (the nearest alone is biased
+    // inwards by the noise).
+    let face = |mut v: Vec<f64>| -> Option<f64> {
+        if v.len() < 3 {
+            return None;
+        }
+        v.sort_by(f64::total_cmp);
+        let mut near: Vec<f64> = v.iter().copied().take_while(|a| *a <= v[0] + 0.05).collect();
+        Some(median(&mut near))
+    };
+    let mut lefts = Vec::new();
+    let mut rights = Vec::new();
+    let mut h = p.measure_low;
+    while h < p.measure_high {
+        let band: Vec<(f64, f64, f64)> =
+            local.iter().copied().filter(|(_, x, z)| x.abs() < 0.05 && *z >= floor + h && *z < floor + h + 0.2).collect();
+        let l = face(band.iter().filter(|t| t.0 > 0.0).map(|t| t.0).collect());
+        let r = face(band.iter().filter(|t| t.0 < 0.0).map(|t| -t.0).collect());
+        if let (Some(l), Some(r)) = (l, r) {
+            lefts.push(l);
+            rights.push(r);
+        }
+        h += 0.2;
+    }
+    if lefts.len() >= 3 {
+        let (l, r) = (median(&mut lefts), median(&mut rights));
+        let w = l + r;
+        if (w - d.width).abs() < 0.25 {
+            out.width = w;
+            let shift = (l - r) / 2.0;
+            out.center[0] += u[0] * shift;
+            out.center[1] += u[1] * shift;
+        }
+    }
+    // Lintel (or ceiling) over the middle of the opening.
+    let half = out.width / 4.0;
+    let mut tops: Vec<f64> = local.iter().filter(|(a, x, z)| a.abs() < half && x.abs() < 0.12 && *z > floor + 1.5).map(|t| t.2).collect();
+    if tops.len() >= 5 {
+        tops.sort_by(f64::total_cmp);
+        let top = tops[tops.len() / 10];
+        if (top - floor - d.height).abs() < 0.25 {
+            out.height = top - floor;
+        }
+    }
+    out
+}
+
 fn median(v: &mut [f64]) -> f64 {
     v.sort_by(|a, b| a.total_cmp(b));
     v[v.len() / 2]
@@ -634,6 +743,42 @@ mod test {
         // 2.7 m of 'around' is a corridor.
         let long: HashMap<_, _> = w[50..350].iter().map(|s| (g.key(s.p), Method::Around)).collect();
         assert!(crossings(&g, &w, &long, &p).is_empty());
+    }
+
+    #[test]
+    fn refine_measures_the_opening_on_noisy_points() {
+        // Points on the reveals of a 0.9 m opening (jambs at y = 2.5 and 3.4) in a 0.2 m wall at x 2.0..2.2,
+        // its soffit at 2.05 m, and the floor at 0; ±1.5 cm of deterministic noise.
+        let mut pts = Vec::new();
+        let mut k = 0u32;
+        let mut noise = || {
+            k = k.wrapping_mul(1_103_515_245).wrapping_add(12_345);
+            ((k >> 8) as f64 / (1u32 << 24) as f64 - 0.5) * 0.05
+        };
+        let mut x = 2.0;
+        while x <= 2.2 {
+            let mut z = 0.0;
+            while z < 2.05 {
+                pts.push([x + noise(), 2.5 + noise() * 0.6, z]);
+                pts.push([x + noise(), 3.4 + noise() * 0.6, z]);
+                z += 0.03;
+            }
+            let mut y = 2.5;
+            while y < 3.4 {
+                pts.push([x, y, 2.05 + noise() * 0.6]);
+                pts.push([x + noise(), y, noise() * 0.6]);
+                y += 0.03;
+            }
+            x += 0.03;
+        }
+        let index = PointIndex::new(&pts, 0.25);
+        let rough = DoorFound { center: [2.1, 3.0, 0.035], normal: [1.0, 0.0], width: 0.83, height: 2.0, method: Method::Both, crossings: 1 };
+        let d = refine(&rough, &index, &DoorParams::default());
+        assert!((d.width - 0.9).abs() < 0.02, "{d:?}");
+        assert!((d.height - 2.05).abs() < 0.02, "{d:?}");
+        assert!((d.center[1] - 2.95).abs() < 0.02 && d.center[2].abs() < 0.01, "{d:?}");
+        // Without points the rough measure stays.
+        assert_eq!(refine(&rough, &PointIndex::new(&[], 0.25), &DoorParams::default()), rough);
     }
 
     #[test]

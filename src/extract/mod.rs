@@ -191,6 +191,12 @@ pub async fn run(tx: &Transaction<'_>, input: &Input, config: &Config, from: Sta
     passages.retain(|c| surfaces[(c.seq.0 + c.seq.1) / 2] == Surface::Floor);
     let found: Vec<DoorFound> =
         passages.iter().filter_map(|c| doors::measure(grid, &occ, &wall, &input.trajectory, c, dp, wp.seed_max)).collect();
+    // Measured again on the thinned points (world frame), finer than the voxels.
+    let o = grid.origin;
+    let world: Vec<[f64; 3]> = input.thinned.iter().map(|q| [q[0] + o[0], q[1] + o[1], q[2] + o[2]]).collect();
+    let index = doors::PointIndex::new(&world, 0.25);
+    drop(world);
+    let found: Vec<DoorFound> = if index.is_empty() { found } else { found.iter().map(|d| doors::refine(d, &index, dp)).collect() };
     let found = doors::merge(found, dp);
     write_doors(tx, input, &found).await?;
     let marked: i32 = what(
