@@ -275,3 +275,30 @@ END
 $$;
 COMMENT ON FUNCTION indoor.build_connectivity(integer, double precision, double precision) IS
   'Rebuilds the thick-wall connectivity graph (graph = connectivity) from spaces, doors and stair ends (thesis §4.3.2). Returns the number of edges.';
+
+-- The connectivity graph again for a dataset named by the analyst, with the
+-- accessibility thresholds the dataset was processed with (§4.3.2, §4.3.4).
+CREATE OR REPLACE FUNCTION indoor.rebuild_connectivity(dataset text) RETURNS integer
+LANGUAGE sql AS $$
+    SELECT indoor.build_connectivity(
+        d.id,
+        coalesce((d.params->'access'->>'min_door_width')::float8, 0.80),
+        coalesce((d.params->'access'->>'min_door_height')::float8, 1.90))
+    FROM indoor.dataset d WHERE d.name = dataset
+$$;
+COMMENT ON FUNCTION indoor.rebuild_connectivity(text) IS
+  'Rebuilds the connectivity graph of the named dataset from its spaces, doors and stair ends with its own access parameters (thesis §4.3.2). Returns the number of edges; NULL for an unknown dataset.';
+
+-- The Subspaces table of §5.2.8 (Figure 5.27) as a view: every node of the
+-- navigation graph inside a space (subspace or space node) with the space it
+-- belongs to and the array of its neighbours (door, stair or subspace nodes).
+CREATE VIEW indoor.subspace AS
+SELECT n.dataset_id, n.id, n.space_id, n.kind, n.geom,
+       array(SELECT CASE WHEN e.source = n.id THEN e.target ELSE e.source END
+             FROM indoor.edge e
+             WHERE e.dataset_id = n.dataset_id AND e.graph = 'navigation' AND n.id IN (e.source, e.target)
+             ORDER BY 1) AS neighbours
+FROM indoor.node n
+WHERE n.graph = 'navigation' AND n.kind IN ('subspace', 'space');
+COMMENT ON VIEW indoor.subspace IS
+  'Subspaced nodes with their space and neighbours (thesis §5.2.8, Figure 5.27).';

@@ -256,13 +256,13 @@ pub async fn plot_to(client: &tokio_postgres::Client, dataset: &str, storey: Opt
         }
     };
     let mut scene = crate::plot::PlotScene::from_model(&model, range.clone(), d.grid.size);
-    let inside = |z: f64, top: f64| range.as_ref().is_none_or(|r| z >= r.start && z < (r.start + top).min(r.end));
+    let inside = |z: f64| range.as_ref().is_none_or(|r| r.contains(&z));
     for r in client
         .query("SELECT ST_X(geom), ST_Y(geom), ST_Z(geom), space_id FROM indoor.voxel WHERE dataset_id = $1 AND walkable", &[&d.id])
         .await
         .what("reading walkable voxels")?
     {
-        if inside(r.get(2), f64::INFINITY) {
+        if inside(r.get(2)) {
             scene.walkable.push(([r.get(0), r.get(1)], r.get::<_, Option<i32>>(3).map(i64::from)));
         }
     }
@@ -271,7 +271,9 @@ pub async fn plot_to(client: &tokio_postgres::Client, dataset: &str, storey: Opt
         .await
         .what("reading wall voxels")?
     {
-        if inside(r.get(2), 3.0) {
+        // Wall sheets of this storey: from 0.8 to 2.7 m above its floor (not the storey below's).
+        let z: f64 = r.get(2);
+        if range.as_ref().is_none_or(|r| z >= r.start + 0.8 && z < r.start + 2.7) {
             scene.wall_voxels.push([r.get(0), r.get(1)]);
         }
     }

@@ -39,13 +39,14 @@ pub fn simulate_cmd(a: SimulateArgs) -> Result<ExitCode> {
     };
     let r = simulate_to(&a.scene, &a.output, &opts)?;
     println!(
-        "{}: {} points, {} poses ({:.0} s of walk), doors walked: {}; {:.1} s",
+        "{}: {} points, {} poses ({:.0} s of walk), doors walked: {}; {:.1} s ({:.2} M rays/s)",
         a.output.display(),
         r.points,
         r.poses,
         r.seconds,
         r.walked_doors.join(" "),
-        r.elapsed
+        r.elapsed,
+        r.rays_per_second / 1e6
     );
     Ok(ExitCode::SUCCESS)
 }

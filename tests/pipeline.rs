@@ -40,6 +40,13 @@ fn score(db: &ScratchDb, truth: &Path, dataset: &str) -> HashMap<String, f64> {
         .collect()
 }
 
+/// Validate an IndoorGML file against the offline OGC schemas.
+fn validate_gml(gml: &Path) {
+    let xsd = shared().join("schemas/schemas.opengis.net/indoorgml/1.0/indoorgmlnavi.xsd");
+    let v = Command::new("xmllint").args(["--nonet", "--noout", "--schema"]).arg(&xsd).arg(gml).output().expect("xmllint runs");
+    assert!(v.status.success(), "{}: {}", gml.display(), String::from_utf8_lossy(&v.stderr));
+}
+
 fn simulate(scene: &str, tag: &str) -> PathBuf {
     let dir = temp_dir(tag);
     ok(&run("", &["simulate", scene, "-o", dir.to_str().unwrap()]));
@@ -104,6 +111,16 @@ fn tiny_scene_end_to_end() {
     // Costs are the geometry's length.
     assert_eq!(db.scalar("SELECT count(*) FROM indoor.edge WHERE abs(cost - ST_3DLength(geom)) > 1e-6 OR cost <> reverse_cost"), "0");
 
+    // The Subspaces view (§5.2.8): every subspace node belongs to a space and has neighbours.
+    assert_ne!(db.scalar("SELECT count(*) FROM indoor.subspace"), "0");
+    assert_eq!(db.scalar("SELECT count(*) FROM indoor.subspace WHERE space_id IS NULL OR cardinality(neighbours) = 0"), "0");
+
+    // The analyst's rebuild gives the same connectivity graph.
+    let before = db.query("SELECT source, target, round(cost::numeric, 6) FROM indoor.edge WHERE graph = 'connectivity' ORDER BY 1, 2");
+    assert_eq!(db.scalar("SELECT indoor.rebuild_connectivity('tiny')"), before.len().to_string());
+    assert_eq!(db.query("SELECT source, target, round(cost::numeric, 6) FROM indoor.edge WHERE graph = 'connectivity' ORDER BY 1, 2"), before);
+    assert_eq!(db.scalar("SELECT indoor.rebuild_connectivity('nope') IS NULL"), "t");
+
     // Against the ground truth.
     let s = score(&db, &dir.join("truth.json"), "tiny");
     assert_eq!(s["door_recall"], 1.0, "{s:?}");
@@ -116,9 +133,7 @@ fn tiny_scene_end_to_end() {
     // IndoorGML export validates against the OGC schemas.
     let gml = dir.join("tiny.gml");
     ok(&run(&db.url, &["export", "--dataset", "tiny", "--format", "indoorgml", "-o", gml.to_str().unwrap()]));
-    let xsd = shared().join("schemas/schemas.opengis.net/indoorgml/1.0/indoorgmlnavi.xsd");
-    let v = Command::new("xmllint").args(["--nonet", "--noout", "--schema"]).arg(&xsd).arg(&gml).output().expect("xmllint runs");
-    assert!(v.status.success(), "{}", String::from_utf8_lossy(&v.stderr));
+    validate_gml(&gml);
     let text = std::fs::read_to_string(&gml).unwrap();
     let doors: usize = db.scalar("SELECT count(*) FROM indoor.door").parse().unwrap();
     assert!(text.matches("<core:CellSpace ").count() + text.matches("<navi:").count() > doors);
@@ -179,7 +194,8 @@ fn demo_runs_the_two_storey_building_with_the_hard_cases() {
     let dir = temp_dir("demo");
     let out = ok(&run(&db.url, &["demo", "-o", dir.to_str().unwrap()]));
     assert!(out.contains("IndoorGML"), "{out}");
-    assert!(dir.join("demo.gml").exists() && dir.join("demo.geojson").exists());
+    assert!(dir.join("demo.geojson").exists());
+    validate_gml(&dir.join("demo.gml"));
     // Open leaves hiding walls, a full-height door, a thin partition, a diagonal wall, a ramp and a stair.
     let s = score(&db, &dir.join("truth.json"), "demo");
     assert_eq!(s["door_recall"], 1.0, "{s:?}");
@@ -227,4 +243,7 @@ fn office_floor_scores() {
     assert_eq!(s["conn_edge_recall"], 1.0, "{s:?}");
     assert_eq!(s["wall_crossing_edges"], 0.0, "{s:?}");
     assert!(s["route_ratio_p90"] < 1.3, "{s:?}");
+    let gml = dir.join("office.gml");
+    ok(&run(&db.url, &["export", "--dataset", "office", "--format", "indoorgml", "-o", gml.to_str().unwrap()]));
+    validate_gml(&gml);
 }

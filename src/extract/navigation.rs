@@ -179,6 +179,8 @@ pub async fn build_navigation(tx: &Transaction<'_>, input: &Input, config: &Conf
                 *p = [p[0] + o[0], p[1] + o[1]];
             }
         }
+        let extra = shortcuts(&g, &s.polygon);
+        g.edges.extend(extra);
         let mut ids = Vec::with_capacity(g.nodes.len());
         // The portal's own position where its graph starts at an approach point.
         let mut lead: HashMap<i32, [f64; 3]> = HashMap::new();
@@ -255,6 +257,60 @@ pub async fn build_navigation(tx: &Transaction<'_>, input: &Input, config: &Conf
     }
     what(w.finish().await, "COPY navigation edges")?;
     Ok((nodes.len(), edges.len()))
+}
+
+/// A shortcut must be this much shorter than the way along the graph.
+const SHORTCUT_GAIN: f64 = 0.9;
+/// Spaces with more graph nodes than this get no shortcuts (the all-pairs search is quadratic).
+const SHORTCUT_MAX_NODES: usize = 80;
+
+/// Straight shortcuts between nodes of one space's graph (Liu and
+/// Zlatanova's visibility idea, thesis §7.4): where the segment between two
+/// nodes stays inside the space's polygon and is at least 10 % shorter than
+/// the way along the medial axis, it becomes an edge of its own, so a walk
+/// across a room is not forced round the axis.
+fn shortcuts(g: &subspace::SubspaceGraph, poly: &geo::MultiPolygon<f64>) -> Vec<subspace::SubEdge> {
+    use geo::Contains;
+    let n = g.nodes.len();
+    if n < 3 || n > SHORTCUT_MAX_NODES {
+        return Vec::new();
+    }
+    let d2 = |a: [f64; 2], b: [f64; 2]| ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt();
+    let mut d = vec![vec![f64::INFINITY; n]; n];
+    for (i, row) in d.iter_mut().enumerate() {
+        row[i] = 0.0;
+    }
+    for e in &g.edges {
+        let len: f64 = e.line.windows(2).map(|w| d2(w[0], w[1])).sum();
+        if len < d[e.a][e.b] {
+            d[e.a][e.b] = len;
+            d[e.b][e.a] = len;
+        }
+    }
+    for k in 0..n {
+        for i in 0..n {
+            for j in 0..n {
+                if d[i][k] + d[k][j] < d[i][j] {
+                    d[i][j] = d[i][k] + d[k][j];
+                }
+            }
+        }
+    }
+    let mut out = Vec::new();
+    for i in 0..n {
+        for j in i + 1..n {
+            let (a, b) = (g.nodes[i].pos, g.nodes[j].pos);
+            let straight = d2(a, b);
+            if straight < 1e-6 || !(straight < SHORTCUT_GAIN * d[i][j]) {
+                continue;
+            }
+            let seg = geo::LineString::from(vec![(a[0], a[1]), (b[0], b[1])]);
+            if poly.contains(&seg) {
+                out.push(subspace::SubEdge { a: i, b: j, line: vec![a, b] });
+            }
+        }
+    }
+    out
 }
 
 fn dist2(a: [f64; 3], b: [f64; 3]) -> f64 {
