@@ -223,7 +223,7 @@ fn ctrl_c_midway_leaves_no_partial_dataset() {
     let big = dir.join("big.las");
     let pts: Vec<[f64; 4]> = (0..3_000_000).map(|i| [(i % 2000) as f64 * 0.01, (i / 2000) as f64 * 0.01, 0.0, 1.0 + i as f64 * 1e-5]).collect();
     write_las(&big, &pts);
-    let mut child = std::process::Command::new(bin())
+    let child = std::process::Command::new(bin())
         .env("DATABASE_URL", &db.url)
         .args(["ingest", big.to_str().unwrap(), "--load-only", "--dataset", "big"])
         .stderr(std::process::Stdio::piped())
