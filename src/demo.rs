@@ -58,13 +58,20 @@ pub async fn demo_cmd(url: &str, a: DemoArgs) -> Result<ExitCode> {
     let sim = simulate_to(&a.scene, &a.output, &SimOptions::default())?;
     let sim_s = t0.elapsed().as_secs_f64();
     println!("  simulated {} points along {} poses in {sim_s:.1} s", sim.points, sim.poses);
+    // The scene's CRS (truth.json "srid"; the simulated LAZ carries no CRS record).
+    let srid = std::fs::read_to_string(&sim.truth)
+        .ok()
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+        .and_then(|v| v["srid"].as_i64())
+        .filter(|s| *s > 0)
+        .map(|s| s as i32);
     let outcome = crate::commands::ingest_cmd(
         url,
         IngestArgs {
             cloud: sim.cloud.clone(),
             trajectory: Some(sim.trajectory.clone()),
             dataset: Some(a.dataset.clone()),
-            srid: None,
+            srid,
             config: None,
             voxel_size: None,
             min_points_per_voxel: None,

@@ -84,3 +84,54 @@ fn qgis_opens_styles_and_renders_every_layer() {
         .expect("nonblank_pixels reported");
     assert!(nonblank > 2000, "{nonblank} non-background pixels");
 }
+
+/// The demo building through the whole pipeline, then every one of its
+/// published layers in real QGIS: the counts QGIS sees through the
+/// `postgres` provider must equal what SQL counts in the views.
+#[test]
+fn qgis_opens_and_renders_every_layer_of_the_demo_dataset() {
+    if let Some(reason) = qgis_missing() {
+        println!("SKIPPED: {reason}");
+        eprintln!("SKIPPED: {reason}");
+        return;
+    }
+    let db = ScratchDb::new("qgisdemo");
+    let dir = temp_dir("qgisdemo");
+    let out = run(&db.url, &["demo", "-o", dir.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let schema = "ds_demo";
+    let expect: serde_json::Map<String, serde_json::Value> = EXAMPLE_LAYERS
+        .iter()
+        .map(|(l, _, t, r)| {
+            let n: usize = db.scalar(&format!("SELECT count(*) FROM {schema}.{l}")).parse().unwrap();
+            (l.to_string(), serde_json::json!({"count": n, "type": t, "renderer": r}))
+        })
+        .collect();
+    for l in ["spaces", "doors", "stair_nodes", "navigation_edges", "walkable_voxels"] {
+        assert!(expect[l]["count"].as_u64().unwrap() > 0, "{l} is empty");
+    }
+    let expect_path = dir.join("expect.json");
+    std::fs::write(&expect_path, serde_json::to_string_pretty(&expect).unwrap()).unwrap();
+    let png = dir.join("demo.png");
+    let t0 = Instant::now();
+    let out = Command::new(python())
+        .arg(root().join("tests/qgis/check_layers.py"))
+        .args(["--dbname", &db.name, "--schema", schema, "--srid", "28992"])
+        .arg("--expect")
+        .arg(&expect_path)
+        .arg("--png")
+        .arg(&png)
+        .env("QT_QPA_PLATFORM", "offscreen")
+        .env("XDG_RUNTIME_DIR", &dir)
+        .output()
+        .expect("python runs");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    println!("{stdout}\n(check_layers.py took {:.1} s)", t0.elapsed().as_secs_f64());
+    assert!(out.status.success(), "check_layers.py failed:\n{stdout}\n{}", String::from_utf8_lossy(&out.stderr));
+    assert!(!stdout.contains("FAIL"), "{stdout}");
+    for (layer, v) in &expect {
+        assert!(stdout.contains(&format!("ok   {layer}: {} features", v["count"])), "{layer} not checked:\n{stdout}");
+    }
+    let bytes = std::fs::read(&png).expect("the PNG was written");
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "not a PNG");
+}

@@ -200,9 +200,10 @@ fn stream_points(
             if t.is_finite() { buf.f64(t) } else { buf.null() }
             buf.i32(i32::from(batch.intensity[i]));
             buf.i16(i16::from(batch.classification[i]));
-        }
-        if let Some(chunk) = buf.take_full() {
-            send(&txs[turn], chunk)?;
+            // Hand over ~1 MiB at a time: what waits for the COPY stays a few MiB.
+            if let Some(chunk) = buf.take_full() {
+                send(&txs[turn], chunk)?;
+            }
         }
         turn = (turn + 1) % txs.len();
         n += batch.len() as u64;
