@@ -92,6 +92,7 @@ fn phase(which: &str, file: &Path) {
                     ignore_time: false,
                     config: Config::default(),
                     thin_to: None,
+                    transform: None,
                 };
                 let l = ingest::load(&url, &c, &req).await.unwrap();
                 ingest::publish_loaded(&mut c, &l).await.unwrap();

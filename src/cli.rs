@@ -66,6 +66,11 @@ pub struct IngestArgs {
     /// Noise filter: minimum points per voxel (overrides the config).
     #[arg(long)]
     pub min_points_per_voxel: Option<u32>,
+    /// Georeference a scan made in a local frame: "tx,ty,tz,rotation_degrees"
+    /// (about the vertical axis, then the translation) or the 16 numbers of a
+    /// 4×4 matrix, applied to points and trajectory; give the target CRS with --srid.
+    #[arg(long, allow_hyphen_values = true)]
+    pub transform: Option<String>,
     /// Only load and voxelise; no extraction.
     #[arg(long)]
     pub load_only: bool,

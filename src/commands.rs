@@ -84,6 +84,7 @@ pub async fn ingest_cmd(url: &str, a: IngestArgs) -> Result<IngestOutcome> {
         ignore_time: a.ignore_time,
         config: config.clone(),
         thin_to,
+        transform: a.transform.as_deref().map(str::parse::<crate::ingest::georef::Georef>).transpose()?,
     };
     // Check the files before touching the database.
     ingest::read_inputs(&req).context("ingest")?;

@@ -75,6 +75,7 @@ pub async fn demo_cmd(url: &str, a: DemoArgs) -> Result<ExitCode> {
             config: None,
             voxel_size: None,
             min_points_per_voxel: None,
+            transform: None,
             load_only: false,
             ignore_time: false,
         },

@@ -247,3 +247,29 @@ fn ctrl_c_midway_leaves_no_partial_dataset() {
     assert_eq!(db.scalar("SELECT count(*) FROM indoor.dataset"), "0");
     assert_eq!(db.scalar("SELECT count(*) FROM pg_tables WHERE schemaname = 'indoor' AND tablename ~ '_p[0-9]+$'"), "0");
 }
+
+#[test]
+fn a_local_scan_is_georeferenced_by_transform() {
+    let db = ScratchDb::new("georef");
+    let dir = temp_dir("georef");
+    let (cloud, traj, n) = small_scan(&dir, [0.0, 0.0]);
+    // Rotate 90° about z, then move to RD coordinates.
+    let out = run(
+        &db.url,
+        &["ingest", cloud.to_str().unwrap(), "--trajectory", traj.to_str().unwrap(), "--dataset", "geo", "--load-only", "--srid", "28992", "--transform", "85000,446000,10,90"],
+    );
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(db.scalar("SELECT srid FROM indoor.dataset WHERE name = 'geo'"), "28992");
+    assert_eq!(db.scalar("SELECT count(*) FROM indoor.point"), n.to_string());
+    // The local point (x, y, z) lands at (85000 - y, 446000 + x, z + 10).
+    let b = db.scalar("SELECT round(min(ST_X(geom))::numeric, 3) || ' ' || round(max(ST_X(geom))::numeric, 3) || ' ' || round(min(ST_Y(geom))::numeric, 3) || ' ' || round(min(ST_Z(geom))::numeric, 3) FROM indoor.point");
+    assert_eq!(b, "84997.000 85000.000 446000.000 10.000");
+    // The trajectory moved with it: its first sample was (0.5, 1.5, 1.3).
+    let t = db.scalar("SELECT round(ST_X(geom)::numeric, 3) || ' ' || round(ST_Y(geom)::numeric, 3) || ' ' || round(ST_Z(geom)::numeric, 3) FROM indoor.trajectory WHERE seq = 0");
+    assert_eq!(t, "84998.500 446000.500 11.300");
+    assert_eq!(db.scalar("SELECT ST_SRID(geom) FROM indoor.point LIMIT 1"), "28992");
+    // A transform that is not one is named.
+    let out = run(&db.url, &["ingest", cloud.to_str().unwrap(), "--dataset", "geo2", "--load-only", "--transform", "1,2,3"]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--transform \"1,2,3\": 3 numbers"), "{}", String::from_utf8_lossy(&out.stderr));
+}

@@ -8,6 +8,7 @@
 //! ~1.3 M logged rows/s, one ~0.9 M). Memory: the batch buffers, a few 1 MiB
 //! chunks in flight, and the voxel map (independent of the number of points).
 
+pub mod georef;
 pub mod las;
 pub mod trajectory;
 
@@ -57,6 +58,8 @@ pub struct IngestRequest {
     /// Voxel size for the thinned copy of the cloud kept in memory for the MAT
     /// (`None`: keep none).
     pub thin_to: Option<f64>,
+    /// Georeferencing applied to points and trajectory as they are read.
+    pub transform: Option<georef::Georef>,
 }
 
 /// An ingest that cannot proceed.
@@ -162,6 +165,7 @@ fn stream_points(
     srid: i32,
     id: i32,
     thin_to: Option<f64>,
+    transform: Option<georef::Georef>,
     txs: Vec<mpsc::Sender<Bytes>>,
 ) -> Result<StreamResult, IngestError> {
     let mut reader = CloudReader::open(&path)?;
@@ -184,6 +188,7 @@ fn stream_points(
         let times = batch.gps_time.as_deref();
         for i in 0..batch.len() {
             let p = [batch.x[i], batch.y[i], batch.z[i]];
+            let p = transform.as_ref().map_or(p, |g| g.apply(p));
             let t = times.map_or(f64::NAN, |t| t[i]);
             if t.is_finite() {
                 tmin = tmin.min(t);
@@ -280,10 +285,22 @@ pub fn read_inputs(req: &IngestRequest) -> Result<(CloudInfo, Vec<Sample>), Inge
         return Err(IngestError::EmptyCloud { path: req.cloud.clone() });
     }
     let traj = match &req.trajectory {
-        Some(p) => trajectory::read_path(p)?,
+        Some(p) => {
+            let mut t = trajectory::read_path(p)?;
+            if let Some(g) = &req.transform {
+                for s in &mut t {
+                    s.p = g.apply(s.p);
+                }
+            }
+            t
+        }
         None => Vec::new(),
     };
-    Ok((reader.info().clone(), traj))
+    let mut info = reader.info().clone();
+    if let Some(g) = &req.transform {
+        (info.min, info.max) = g.bounds(info.min, info.max);
+    }
+    Ok((info, traj))
 }
 
 fn check_time_overlap(req: &IngestRequest, range: Option<(f64, f64)>, traj: &[Sample]) -> Result<(), IngestError> {
@@ -310,7 +327,9 @@ fn check_time_overlap(req: &IngestRequest, range: Option<(f64, f64)>, traj: &[Sa
 pub async fn load(url: &str, client: &Client, req: &IngestRequest) -> Result<Loaded, IngestError> {
     db::check_name(&req.dataset)?;
     let (info, traj) = read_inputs(req)?;
-    let srid = req.srid.or(info.epsg).unwrap_or(dataset::LOCAL_SRID);
+    // A georeferenced scan is in the target CRS (--srid), no longer in the file's.
+    let file_crs = if req.transform.is_some() { None } else { info.epsg };
+    let srid = req.srid.or(file_crs).unwrap_or(dataset::LOCAL_SRID);
     if let Err(e) = dataset::ensure_srid(client, srid).await {
         return Err(match (e, req.srid) {
             (DbError::Crs { srid, message }, None) => IngestError::FileCrs { path: req.cloud.clone(), srid, message },
@@ -367,8 +386,9 @@ async fn load_into(
         }));
     }
     let thin_to = req.thin_to;
+    let transform = req.transform;
     let path = req.cloud.clone();
-    let worker = tokio::task::spawn_blocking(move || stream_points(path, grid, srid, id, thin_to, txs));
+    let worker = tokio::task::spawn_blocking(move || stream_points(path, grid, srid, id, thin_to, transform, txs));
     let streamed = worker.await.map_err(|e| IngestError::Las(LasError::Decode {
         path: req.cloud.clone(),
         first: 0,
