@@ -35,6 +35,33 @@ fn qgis_missing() -> Option<String> {
     }
 }
 
+/// Run tests/qgis/check_layers.py headless on `schema` with the expectations
+/// `expect`; returns its stdout (the test fails if the script does) and the PNG.
+fn check_layers(db: &ScratchDb, dir: &std::path::Path, schema: &str, expect: &serde_json::Map<String, serde_json::Value>) -> (String, Vec<u8>) {
+    let expect_path = dir.join("expect.json");
+    std::fs::write(&expect_path, serde_json::to_string_pretty(expect).unwrap()).unwrap();
+    let png = dir.join(format!("{schema}.png"));
+    let t0 = Instant::now();
+    let out = Command::new(python())
+        .arg(root().join("tests/qgis/check_layers.py"))
+        .args(["--dbname", &db.name, "--schema", schema, "--srid", "28992"])
+        .arg("--expect")
+        .arg(&expect_path)
+        .arg("--png")
+        .arg(&png)
+        .env("QT_QPA_PLATFORM", "offscreen")
+        .env("XDG_RUNTIME_DIR", dir)
+        .output()
+        .expect("python runs");
+    let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
+    println!("{stdout}\n(check_layers.py took {:.1} s)", t0.elapsed().as_secs_f64());
+    assert!(out.status.success(), "check_layers.py failed:\n{stdout}\n{}", String::from_utf8_lossy(&out.stderr));
+    assert!(!stdout.contains("FAIL"), "{stdout}");
+    let bytes = std::fs::read(&png).expect("the PNG was written");
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "not a PNG");
+    (stdout, bytes)
+}
+
 #[test]
 fn qgis_opens_styles_and_renders_every_layer() {
     if let Some(reason) = qgis_missing() {
@@ -49,33 +76,12 @@ fn qgis_opens_styles_and_renders_every_layer() {
         .iter()
         .map(|(l, n, t, r)| (l.to_string(), serde_json::json!({"count": n, "type": t, "renderer": r})))
         .collect();
-    let expect_path = dir.join("expect.json");
-    std::fs::write(&expect_path, serde_json::to_string_pretty(&expect).unwrap()).unwrap();
-    let png = dir.join("example.png");
-    let t0 = Instant::now();
-    let out = Command::new(python())
-        .arg(root().join("tests/qgis/check_layers.py"))
-        .args(["--dbname", &db.name, "--schema", EXAMPLE_SCHEMA, "--srid", "28992"])
-        .arg("--expect")
-        .arg(&expect_path)
-        .arg("--png")
-        .arg(&png)
-        .env("QT_QPA_PLATFORM", "offscreen")
-        .env("XDG_RUNTIME_DIR", &dir)
-        .output()
-        .expect("python runs");
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    println!("{stdout}\n(check_layers.py took {:.1} s)", t0.elapsed().as_secs_f64());
-    assert!(out.status.success(), "check_layers.py failed:\n{stdout}\n{}", String::from_utf8_lossy(&out.stderr));
-    // Every layer was checked, none failed.
-    assert!(!stdout.contains("FAIL"), "{stdout}");
+    let (stdout, bytes) = check_layers(&db, &dir, EXAMPLE_SCHEMA, &expect);
     for (layer, n, _, _) in EXAMPLE_LAYERS {
         assert!(stdout.contains(&format!("ok   {layer}: {n} features")), "{layer} not checked:\n{stdout}");
     }
     assert!(stdout.contains("ok   doors: symbol colour"), "{stdout}");
-    // The PNG exists, is a PNG, and is not blank.
-    let bytes = std::fs::read(&png).expect("the PNG was written");
-    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "not a PNG");
+    // The PNG is not blank.
     assert!(bytes.len() > 5_000, "PNG of {} bytes looks blank", bytes.len());
     let nonblank: usize = stdout
         .split_whitespace()
@@ -110,28 +116,8 @@ fn qgis_opens_and_renders_every_layer_of_the_demo_dataset() {
     for l in ["spaces", "doors", "stair_nodes", "navigation_edges", "walkable_voxels"] {
         assert!(expect[l]["count"].as_u64().unwrap() > 0, "{l} is empty");
     }
-    let expect_path = dir.join("expect.json");
-    std::fs::write(&expect_path, serde_json::to_string_pretty(&expect).unwrap()).unwrap();
-    let png = dir.join("demo.png");
-    let t0 = Instant::now();
-    let out = Command::new(python())
-        .arg(root().join("tests/qgis/check_layers.py"))
-        .args(["--dbname", &db.name, "--schema", schema, "--srid", "28992"])
-        .arg("--expect")
-        .arg(&expect_path)
-        .arg("--png")
-        .arg(&png)
-        .env("QT_QPA_PLATFORM", "offscreen")
-        .env("XDG_RUNTIME_DIR", &dir)
-        .output()
-        .expect("python runs");
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    println!("{stdout}\n(check_layers.py took {:.1} s)", t0.elapsed().as_secs_f64());
-    assert!(out.status.success(), "check_layers.py failed:\n{stdout}\n{}", String::from_utf8_lossy(&out.stderr));
-    assert!(!stdout.contains("FAIL"), "{stdout}");
+    let (stdout, _) = check_layers(&db, &dir, schema, &expect);
     for (layer, v) in &expect {
         assert!(stdout.contains(&format!("ok   {layer}: {} features", v["count"])), "{layer} not checked:\n{stdout}");
     }
-    let bytes = std::fs::read(&png).expect("the PNG was written");
-    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "not a PNG");
 }
