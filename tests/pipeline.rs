@@ -151,6 +151,12 @@ fn tiny_scene_end_to_end() {
     let f: serde_json::Value = serde_json::from_str(back.trim()).unwrap();
     assert!((f["properties"]["length_m"].as_f64().unwrap() - len).abs() < 0.01, "{there} / {back}");
     assert_eq!(f["geometry"]["type"], "LineString");
+
+    // Dropping the dataset drops its QGIS layers too.
+    assert_eq!(db.scalar("SELECT count(*) FROM information_schema.views WHERE table_schema = 'ds_tiny'"), "11");
+    ok(&run(&db.url, &["datasets", "drop", "tiny"]));
+    assert_eq!(db.scalar("SELECT count(*) FROM information_schema.schemata WHERE schema_name = 'ds_tiny'"), "0");
+    assert_eq!(db.scalar("SELECT count(*) FROM indoor.node"), "0");
 }
 
 #[test]

@@ -245,6 +245,8 @@ pub async fn find<C: GenericClient>(client: &C, name: &str) -> Result<DatasetRef
 pub async fn drop(client: &mut Client, name: &str) -> Result<(), DbError> {
     let d = find(&*client, name).await?;
     let tx = client.transaction().await.what("begin")?;
+    // Its QGIS layers and styles go with it (the schema ds_<name>).
+    super::layers::drop_layers(&tx, d.id).await?;
     remove(&tx, d.id).await?;
     tx.commit().await.what("commit")?;
     Ok(())
