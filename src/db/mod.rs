@@ -183,7 +183,20 @@ pub async fn migrate(client: &mut Client) -> Result<(), DbError> {
     client.execute("SELECT pg_advisory_lock($1, $2)", &[&LOCK_NS, &LOCK_MIGRATE]).await.what("locking for migration")?;
     let r = embedded::migrations::runner().set_abort_divergent(true).run_async(client).await;
     client.execute("SELECT pg_advisory_unlock($1, $2)", &[&LOCK_NS, &LOCK_MIGRATE]).await.what("unlocking after migration")?;
-    r.map(|_| ()).map_err(|e| DbError::Migrate { message: e.to_string() })
+    r.map(|_| ()).map_err(|e| DbError::Migrate { message: migrate_advice(&e.to_string()) })
+}
+
+/// refinery's message, with what to do when the database was migrated by a
+/// development build whose migration text differs from this one's.
+fn migrate_advice(message: &str) -> String {
+    if message.contains("different than filesystem") {
+        format!(
+            "{message}: this database was set up by another build of indoorload; \
+             use a new database (--database) or drop this one and load the scans again"
+        )
+    } else {
+        message.to_string()
+    }
 }
 
 /// Connect, migrate and clean up loads that died midway.
@@ -219,6 +232,13 @@ pub fn name_from_stem(stem: &str) -> String {
 
 #[cfg(test)]
 mod test {
+    #[test]
+    fn a_divergent_migration_says_what_to_do() {
+        let m = super::migrate_advice("applied migration V2__x is different than filesystem one V2__x");
+        assert!(m.contains("use a new database"), "{m}");
+        assert_eq!(super::migrate_advice("other"), "other");
+    }
+
     use super::*;
 
     #[test]
