@@ -31,7 +31,7 @@ use serde::{Deserialize, Serialize};
 use crate::config::{ParamError, check_range};
 use crate::grid::{Grid, VoxelKey};
 use crate::ingest::trajectory::Sample;
-use crate::walkable::Occupancy;
+use crate::walkable::{Occupancy, hdist, top_in_column};
 
 /// Parameters of door detection.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -203,22 +203,18 @@ fn norm2(v: [f64; 2]) -> [f64; 2] {
 fn walk_dir(samples: &[Sample], i: usize, half: f64) -> [f64; 2] {
     let p = samples[i].p;
     let mut a = i;
-    while a > 0 && hd(samples[a].p, p) < half {
+    while a > 0 && hdist(samples[a].p, p) < half {
         a -= 1;
     }
     let mut b = i;
-    while b + 1 < samples.len() && hd(samples[b].p, p) < half {
+    while b + 1 < samples.len() && hdist(samples[b].p, p) < half {
         b += 1;
     }
     norm2([samples[b].p[0] - samples[a].p[0], samples[b].p[1] - samples[a].p[1]])
 }
 
-fn hd(a: [f64; 3], b: [f64; 3]) -> f64 {
-    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt()
-}
-
 fn path_len(samples: &[Sample], a: usize, b: usize) -> f64 {
-    (a..b).map(|i| hd(samples[i].p, samples[i + 1].p)).sum()
+    (a..b).map(|i| hdist(samples[i].p, samples[i + 1].p)).sum()
 }
 
 /// Runs of flagged samples: (first, last) index, split where the flag is off
@@ -286,7 +282,7 @@ fn floor_k(grid: &Grid, occ: &Occupancy, xy: [f64; 2], k_from: i32, dk: i32) -> 
     let mut best: Option<i32> = None;
     for di in -1..=1 {
         for dj in -1..=1 {
-            if let Some(k) = (k_from - dk..=k_from).rev().find(|&k| occ.is_top((c.0 + di, c.1 + dj, k))) {
+            if let Some((_, _, k)) = top_in_column(occ, c.0 + di, c.1 + dj, k_from, k_from - dk) {
                 best = Some(best.map_or(k, |b: i32| b.max(k)));
             }
         }
@@ -321,7 +317,7 @@ pub fn fallback_crossings(grid: &Grid, occ: &Occupancy, samples: &[Sample], p: &
     // Width across the walk at ~1 m above the floor, every few centimetres of walk.
     let mut idx = vec![0usize];
     for i in 1..samples.len() {
-        if hd(samples[i].p, samples[*idx.last().unwrap()].p) >= grid.size / 2.0 {
+        if hdist(samples[i].p, samples[*idx.last().unwrap()].p) >= grid.size / 2.0 {
             idx.push(i);
         }
     }
@@ -352,7 +348,7 @@ pub fn fallback_crossings(grid: &Grid, occ: &Occupancy, samples: &[Sample], p: &
             let mut prev: Option<usize> = None;
             for i in range {
                 if let Some(q) = prev {
-                    d += hd(sub[q].p, sub[i].p);
+                    d += hdist(sub[q].p, sub[i].p);
                 }
                 prev = Some(i);
                 if d > 1.0 {
@@ -397,7 +393,7 @@ fn wall_direction(grid: &Grid, wall: &HashSet<VoxelKey>, at: [f64; 2], z: f64, r
             for dk in -5..=grid.voxels(2.0) {
                 if wall.contains(&(c.0 + di, c.1 + dj, c.2 + dk)) {
                     let w = grid.center((c.0 + di, c.1 + dj, c.2 + dk));
-                    if hd(w, [at[0], at[1], 0.0]) <= r {
+                    if hdist(w, [at[0], at[1], 0.0]) <= r {
                         pts.push([w[0], w[1]]);
                     }
                 }
@@ -420,7 +416,7 @@ fn wall_direction(grid: &Grid, wall: &HashSet<VoxelKey>, at: [f64; 2], z: f64, r
 }
 
 /// Measure a passage (step 4). `None` when the opening is not door-sized.
-pub fn measure(grid: &Grid, occ: &Occupancy, wall: &HashSet<VoxelKey>, samples: &[Sample], c: &Crossing, p: &DoorParams, seed_max: f64) -> Option<DoorFound> {
+pub fn measure(grid: &Grid, occ: &Occupancy, wall: &HashSet<VoxelKey>, c: &Crossing, p: &DoorParams, seed_max: f64) -> Option<DoorFound> {
     let ks = grid.key([c.at[0], c.at[1], c.scanner_z]).2;
     let fk = floor_k(grid, occ, c.at, ks - 1, grid.voxels(seed_max))?;
     let floor_z = grid.center((0, 0, fk))[2];
@@ -472,7 +468,6 @@ pub fn measure(grid: &Grid, occ: &Occupancy, wall: &HashSet<VoxelKey>, samples: 
         return None;
     }
     let height = median(&mut heights);
-    let _ = samples;
     Some(DoorFound { center: [centre[0], centre[1], floor_z], normal, width, height, method: c.method, crossings: 1 })
 }
 
@@ -598,7 +593,7 @@ pub fn merge(doors: Vec<DoorFound>, p: &DoorParams) -> Vec<DoorFound> {
     for d in doors {
         let g = groups.iter_mut().find(|g| {
             let c = g[0].center;
-            hd(c, d.center) < p.merge_distance && (c[2] - d.center[2]).abs() < 0.5
+            hdist(c, d.center) < p.merge_distance && (c[2] - d.center[2]).abs() < 0.5
         });
         match g {
             Some(g) => g.push(d),
@@ -676,7 +671,7 @@ mod test {
         let p = DoorParams::default();
         let cs = fallback_crossings(&g, &occ, &walk(), &p, wp.seed_max);
         assert_eq!(cs.len(), 1, "{cs:?}");
-        let d = measure(&g, &occ, &HashSet::new(), &walk(), &cs[0], &p, wp.seed_max).unwrap();
+        let d = measure(&g, &occ, &HashSet::new(), &cs[0], &p, wp.seed_max).unwrap();
         assert!((d.center[0] - 2.1).abs() < 0.2, "{d:?}");
         assert!((d.center[1] - 2.95).abs() < 0.08, "{d:?}");
         assert!((d.width - 0.9).abs() < 0.08, "{d:?}");

@@ -190,10 +190,9 @@ pub async fn run(tx: &Transaction<'_>, input: &Input, config: &Config, from: Sta
     // Doorways are walked on a floor: a flight passing under the storey above is not one.
     passages.retain(|c| surfaces[(c.seq.0 + c.seq.1) / 2] == Surface::Floor);
     let found: Vec<DoorFound> =
-        passages.iter().filter_map(|c| doors::measure(grid, &occ, &wall, &input.trajectory, c, dp, wp.seed_max)).collect();
+        passages.iter().filter_map(|c| doors::measure(grid, &occ, &wall, c, dp, wp.seed_max)).collect();
     // Measured again on the thinned points (world frame), finer than the voxels.
-    let o = grid.origin;
-    let world: Vec<[f64; 3]> = input.thinned.iter().map(|q| [q[0] + o[0], q[1] + o[1], q[2] + o[2]]).collect();
+    let world: Vec<[f64; 3]> = input.thinned.iter().map(|q| grid.to_world(*q)).collect();
     let index = doors::PointIndex::new(&world, 0.25);
     drop(world);
     let found: Vec<DoorFound> = if index.is_empty() { found } else { found.iter().map(|d| doors::refine(d, &index, dp)).collect() };
@@ -217,7 +216,7 @@ pub async fn run(tx: &Transaction<'_>, input: &Input, config: &Config, from: Sta
     .map(|r| (r.get(0), r.get(1), r.get(2)))
     .collect();
     let clusters = walkable::clusters(grid, &walk, &door_vox, wp);
-    write_walkable(tx, id, &walk, &clusters, &dynamic, &input.trajectory, &surfaces).await?;
+    write_walkable(tx, id, &walk, &clusters, &dynamic, &surfaces).await?;
     let rounds: i32 = what(tx.query_one("SELECT indoor.merge_clusters($1)", &[&id]).await, "indoor.merge_clusters")?.get(0);
     tracing::debug!("{marked} door voxels; clusters merged in {rounds} rounds");
     stats.record("clusters", t.elapsed().as_secs_f64(), walk.len() as u64, clusters.values().collect::<HashSet<_>>().len() as u64);
@@ -340,7 +339,6 @@ async fn write_walkable(
     walk: &walkable::Walkable,
     clusters: &HashMap<VoxelKey, i32>,
     dynamic: &HashSet<VoxelKey>,
-    traj: &[Sample],
     surfaces: &[Surface],
 ) -> Result<(), ExtractError> {
     what(
@@ -391,7 +389,6 @@ async fn write_walkable(
         what(w.maybe_flush().await, "COPY trajectory surfaces")?;
     }
     what(w.finish().await, "COPY trajectory surfaces")?;
-    let _ = traj;
     what(
         tx.execute(
             "UPDATE indoor.trajectory t SET surface = s.surface FROM _il_trajsurf s WHERE t.dataset_id = $1 AND t.seq = s.seq AND t.surface IS DISTINCT FROM s.surface",
@@ -438,8 +435,8 @@ pub fn stair_ends(grid: &Grid, occ: &Occupancy, traj: &[Sample], surfaces: &[Sur
         let (lo, hi) = if a.0[2] <= b.0[2] { (a, b) } else { (b, a) };
         for ((p, q), top) in [(lo, false), (hi, true)] {
             let k = grid.key(p);
-            let fk = (k.2 - grid.voxels(seed_max)..=k.2 - 1).rev().find(|&kk| occ.is_top((k.0, k.1, kk)));
-            let z = fk.map(|kk| grid.center((0, 0, kk))[2]).unwrap_or(p[2] - 1.3);
+            let fk = walkable::top_in_column(occ, k.0, k.1, k.2 - 1, k.2 - grid.voxels(seed_max));
+            let z = fk.map(|v| grid.center(v)[2]).unwrap_or(p[2] - 1.3);
             raw.push(StairEnd { at: [p[0], p[1], z], approach: [q[0], q[1], z], top, surface: s, n: 1 });
         }
         i = j + 1;
@@ -470,7 +467,7 @@ fn beyond(traj: &[Sample], i: usize, forward: bool) -> [f64; 3] {
         if next >= traj.len() || d >= 0.5 {
             return traj[k].p;
         }
-        d += ((traj[next].p[0] - traj[k].p[0]).powi(2) + (traj[next].p[1] - traj[k].p[1]).powi(2)).sqrt();
+        d += walkable::hdist(traj[next].p, traj[k].p);
         k = next;
     }
 }

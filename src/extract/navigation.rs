@@ -78,10 +78,6 @@ struct NavEdge {
     line: Vec<[f64; 3]>,
 }
 
-fn length(line: &[[f64; 3]]) -> f64 {
-    line.windows(2).map(|w| ((w[1][0] - w[0][0]).powi(2) + (w[1][1] - w[0][1]).powi(2) + (w[1][2] - w[0][2]).powi(2)).sqrt()).sum()
-}
-
 /// Build and write the navigation graph; returns (nodes, edges).
 pub async fn build_navigation(tx: &Transaction<'_>, input: &Input, config: &Config, spaces: &[SpaceOut]) -> Result<(usize, usize), ExtractError> {
     let id = input.id;
@@ -241,7 +237,7 @@ pub async fn build_navigation(tx: &Transaction<'_>, input: &Input, config: &Conf
     let cols = ["dataset_id", "id", "graph", "source", "target", "cost", "reverse_cost", "wheelchair", "geom"];
     let mut w = what(CopyWriter::start(tx, "indoor.edge", &cols).await, "COPY navigation edges")?;
     for (n, e) in edges.iter().enumerate() {
-        let len = length(&e.line);
+        let len = crate::model::polyline_length(&e.line);
         w.row(9);
         w.i32(id);
         w.i32(EDGE_BASE + n as i32);

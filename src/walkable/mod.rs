@@ -206,7 +206,8 @@ pub fn classify_trajectory(samples: &[Sample], p: &WalkableParams) -> Vec<Surfac
     out
 }
 
-fn hdist(a: [f64; 3], b: [f64; 3]) -> f64 {
+/// Horizontal (xy) distance between two points.
+pub(crate) fn hdist(a: [f64; 3], b: [f64; 3]) -> f64 {
     ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt()
 }
 
@@ -313,7 +314,7 @@ impl Occupancy {
 }
 
 /// The highest top voxel in column (i, j) between heights `k_hi` (incl.) and `k_lo` (incl.).
-fn top_in_column(occ: &Occupancy, i: i32, j: i32, k_hi: i32, k_lo: i32) -> Option<VoxelKey> {
+pub fn top_in_column(occ: &Occupancy, i: i32, j: i32, k_hi: i32, k_lo: i32) -> Option<VoxelKey> {
     (k_lo..=k_hi).rev().map(|k| (i, j, k)).find(|&v| occ.is_top(v))
 }
 
