@@ -216,10 +216,18 @@ pub async fn run(tx: &Transaction<'_>, input: &Input, config: &Config, from: Sta
     .map(|r| (r.get(0), r.get(1), r.get(2)))
     .collect();
     let clusters = walkable::clusters(grid, &walk, &door_vox, wp);
+    stats.record("clusters", t.elapsed().as_secs_f64(), walk.len() as u64, clusters.values().collect::<HashSet<_>>().len() as u64);
+
+    // --- leaks: gaps no walk went through separate spaces (beyond §4.3.1, see walkable::leaks).
+    let t = Instant::now();
+    let (clusters, leaks) = walkable::leaks::cut_leaks(grid, &walk, &clusters, &door_vox, &input.trajectory, wp);
+    tracing::debug!("leaks: {leaks:?}");
+    stats.record("leaks", t.elapsed().as_secs_f64(), leaks.regions as u64, leaks.cuts as u64);
+    let t = Instant::now();
     write_walkable(tx, id, &walk, &clusters, &dynamic, &surfaces).await?;
     let rounds: i32 = what(tx.query_one("SELECT indoor.merge_clusters($1)", &[&id]).await, "indoor.merge_clusters")?.get(0);
     tracing::debug!("{marked} door voxels; clusters merged in {rounds} rounds");
-    stats.record("clusters", t.elapsed().as_secs_f64(), walk.len() as u64, clusters.values().collect::<HashSet<_>>().len() as u64);
+    stats.record("merge", t.elapsed().as_secs_f64(), walk.len() as u64, clusters.values().collect::<HashSet<_>>().len() as u64);
 
     // --- spaces (§4.3.3): polygons, kinds, interior points; the doors' spaces.
     let t = Instant::now();

@@ -31,6 +31,8 @@ use crate::grid::{Grid, VoxelKey};
 use crate::ingest::trajectory::Sample;
 use crate::voxel::VoxelStat;
 
+pub mod leaks;
+
 /// What a walker stands on.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -98,6 +100,17 @@ pub struct WalkableParams {
     pub dynamic_range: f64,
     /// Smallest cluster kept as its own space, m².
     pub min_cluster_area: f64,
+    /// Half-width of the walked band that a leak cut may not cross, m (the
+    /// walker's path; [`leaks`]).
+    pub leak_walk_radius: f64,
+    /// Runs of the walk in one cluster closer than this over its floor are
+    /// one walked region, m ([`leaks`]).
+    pub leak_join: f64,
+    /// Widest unwalked gap between two walked regions that is cut as a wall
+    /// gap, m: the widest glass pane or unwalked doorway (doors here are
+    /// 0.8–1.6 m, [`crate::doors::DoorParams::max_width`]); a wider cross-section is one open
+    /// space entered twice ([`leaks`]).
+    pub leak_max_gap: f64,
 }
 
 impl Default for WalkableParams {
@@ -120,6 +133,9 @@ impl Default for WalkableParams {
             dynamic_gap: 10.0,
             dynamic_range: 6.0,
             min_cluster_area: 0.6,
+            leak_walk_radius: 0.2,
+            leak_join: 0.6,
+            leak_max_gap: 1.8,
         }
     }
 }
@@ -146,6 +162,9 @@ impl WalkableParams {
         check_range("walkable.dynamic_gap", self.dynamic_gap, 0.0, 1e6)?;
         check_range("walkable.dynamic_range", self.dynamic_range, 0.0, 100.0)?;
         check_range("walkable.min_cluster_area", self.min_cluster_area, 0.0, 1e6)?;
+        check_range("walkable.leak_walk_radius", self.leak_walk_radius, 0.0, 2.0)?;
+        check_range("walkable.leak_join", self.leak_join, 0.0, 10.0)?;
+        check_range("walkable.leak_max_gap", self.leak_max_gap, 0.0, 20.0)?;
         Ok(())
     }
 }
@@ -382,33 +401,62 @@ pub fn grow(grid: &Grid, occ: &Occupancy, seeds: &[(VoxelKey, Surface)], p: &Wal
     out
 }
 
-/// Connected parts of the walkable floor, door voxels excluded, one surface
-/// each; small parts merged into the neighbour they touch most. Returns
-/// voxel → cluster id (1-based, ordered by size, largest first).
-pub fn clusters(grid: &Grid, walk: &Walkable, doors: &HashSet<VoxelKey>, p: &WalkableParams) -> HashMap<VoxelKey, i32> {
-    let step = ((p.max_step / grid.size).round() as i32).max(1);
-    // Column index for neighbour lookups.
-    let mut by_col: HashMap<(i32, i32), Vec<i32>> = HashMap::new();
-    for k in walk.keys() {
-        by_col.entry((k.0, k.1)).or_default().push(k.2);
+/// The walkable floor as a graph: voxels joined to their xy neighbours
+/// (4- or 8-connected) that differ by at most one voxel in height on a floor
+/// (a floor is level: a raised stage beside it is another space) and by up
+/// to a step on stairs and slopes.
+#[derive(Debug, Clone)]
+pub struct FloorGraph<'a> {
+    walk: &'a Walkable,
+    by_col: HashMap<(i32, i32), Vec<i32>>,
+    step: i32,
+    connectivity: u8,
+}
+
+impl<'a> FloorGraph<'a> {
+    /// Index the walkable voxels by column.
+    pub fn new(grid: &Grid, walk: &'a Walkable, p: &WalkableParams) -> Self {
+        let mut by_col: HashMap<(i32, i32), Vec<i32>> = HashMap::new();
+        for k in walk.keys() {
+            by_col.entry((k.0, k.1)).or_default().push(k.2);
+        }
+        for ks in by_col.values_mut() {
+            ks.sort_unstable();
+        }
+        Self { walk, by_col, step: ((p.max_step / grid.size).round() as i32).max(1), connectivity: p.connectivity }
     }
-    // Neighbours on a floor differ by at most one voxel in height (a floor is
-    // level: a raised stage beside it is another space); on stairs and
-    // slopes by up to a step.
-    let nb = |v: VoxelKey| -> Vec<VoxelKey> {
-        let lim = if walk[&v] == Surface::Floor { 1 } else { step };
+
+    /// Heights of the walkable voxels in column (i, j), lowest first.
+    pub fn column(&self, i: i32, j: i32) -> &[i32] {
+        self.by_col.get(&(i, j)).map_or(&[], Vec::as_slice)
+    }
+
+    /// The highest walkable voxel in column (i, j) with height in `lo..=hi`.
+    pub fn floor_in_column(&self, i: i32, j: i32, lo: i32, hi: i32) -> Option<VoxelKey> {
+        self.column(i, j).iter().rev().find(|&&k| k >= lo && k <= hi).map(|&k| (i, j, k))
+    }
+
+    /// Walkable neighbours of walkable voxel `v`.
+    pub fn neighbours(&self, v: VoxelKey) -> Vec<VoxelKey> {
+        let lim = if self.walk[&v] == Surface::Floor { 1 } else { self.step };
         let mut r = Vec::new();
-        for &(di, dj) in neighbours(p.connectivity) {
-            if let Some(ks) = by_col.get(&(v.0 + di, v.1 + dj)) {
-                for &k in ks {
-                    if (k - v.2).abs() <= lim {
-                        r.push((v.0 + di, v.1 + dj, k));
-                    }
+        for &(di, dj) in neighbours(self.connectivity) {
+            for &k in self.column(v.0 + di, v.1 + dj) {
+                if (k - v.2).abs() <= lim {
+                    r.push((v.0 + di, v.1 + dj, k));
                 }
             }
         }
         r
-    };
+    }
+}
+
+/// Connected parts of the walkable floor, door voxels excluded, one surface
+/// each; small parts merged into the neighbour they touch most. Returns
+/// voxel → cluster id (1-based, ordered by size, largest first).
+pub fn clusters(grid: &Grid, walk: &Walkable, doors: &HashSet<VoxelKey>, p: &WalkableParams) -> HashMap<VoxelKey, i32> {
+    let graph = FloorGraph::new(grid, walk, p);
+    let nb = |v: VoxelKey| graph.neighbours(v);
     let mut label: HashMap<VoxelKey, i32> = HashMap::new();
     let mut sizes: Vec<usize> = vec![0];
     let mut keys: Vec<&VoxelKey> = walk.keys().collect();

@@ -1,0 +1,499 @@
+//! Passages only where the walk went: cutting the leaks between spaces
+//! (beyond the thesis; its §6.2 and §7.4 list rooms that merged).
+//!
+//! # Why
+//! Region growing from the trajectory with the doors as barriers (§4.3.1)
+//! joins two rooms whenever *any* gap connects their floors: a glass pane
+//! that reaches the floor (no returns, the floor runs on under it), an open
+//! doorway that was never walked, a gap behind a cabinet, or the part of a
+//! walked opening that the door barrier did not cover (an opening up to the
+//! ceiling, a leaf flat against the wall). The thesis's own premise says
+//! what such a gap is: a door is an opening the trajectory passes through,
+//! so a gap that no walk went through separates spaces.
+//!
+//! # Method
+//! 1. [`walk_regions`]: the trajectory is cut into *runs* at every door it
+//!    crosses (a sample standing on a door voxel); each run lies in one
+//!    cluster. Runs of one cluster that come within `leak_join` metres of
+//!    each other over that cluster's own floor (the straight line between
+//!    the two samples never leaves it) are one *walked region*: the walker
+//!    was in one room. A correct room or corridor has one walked region; a
+//!    cluster with two is two rooms joined by a gap, or one room entered
+//!    twice along different paths.
+//! 2. [`cut_leaks`]: between two walked regions of one cluster, the
+//!    narrowest unwalked cross-section (a minimum vertex cut on the
+//!    cluster's floor voxels, by augmenting paths; voxels within
+//!    `leak_walk_radius` of the walk cannot be cut) is the gap. If it is at
+//!    most `leak_max_gap` metres wide, it is a wall gap: its voxels leave the
+//!    cluster, which falls apart into the rooms. If it is wider, the two
+//!    regions are one open space entered twice, and they are joined.
+//!    Repeated until no cluster holds two walked regions.
+//!
+//! Parts of a cluster that no walked region reaches after the cuts (the
+//! floor seen through a gap) leave the cluster too: a space is visited.
+
+use std::collections::{HashMap, HashSet, VecDeque};
+
+use crate::grid::{Grid, VoxelKey};
+use crate::ingest::trajectory::Sample;
+
+use super::{FloorGraph, Walkable, WalkableParams};
+
+/// What the leak cutting did, for the stage's stats and the log.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct LeakReport {
+    /// Walked regions found over all clusters before cutting.
+    pub regions: usize,
+    /// Gaps cut (each a minimum cut of at most `leak_max_gap`).
+    pub cuts: usize,
+    /// Voxels removed from their cluster by the cuts.
+    pub cut_voxels: usize,
+    /// Voxels removed because no walked region reaches them any more.
+    pub unvisited_voxels: usize,
+    /// Pairs of regions found to be one open space (cut wider than `leak_max_gap`).
+    pub joined: usize,
+}
+
+/// The walked regions of each cluster: cluster id → regions, each the list
+/// of trajectory positions (world xy) of its runs.
+pub fn walk_regions(
+    grid: &Grid,
+    graph: &FloorGraph,
+    labels: &HashMap<VoxelKey, i32>,
+    doors: &HashSet<VoxelKey>,
+    samples: &[Sample],
+    p: &WalkableParams,
+) -> HashMap<i32, Vec<Vec<[f64; 2]>>> {
+    let (dmin, dmax) = (grid.voxels(p.seed_min), grid.voxels(p.seed_max));
+    // 1. Runs: consecutive samples over one cluster, cut at door voxels.
+    let mut runs: Vec<(i32, Vec<[f64; 2]>)> = Vec::new();
+    let mut open: Option<usize> = None;
+    let mut last_pos: Option<[f64; 2]> = None;
+    for s in samples {
+        let k = grid.key(s.p);
+        let floor = graph.floor_in_column(k.0, k.1, k.2 - dmax, k.2 - dmin);
+        let on_door = floor.is_some_and(|f| doors.contains(&f))
+            || (k.2 - dmax..=k.2 - dmin).any(|kk| doors.contains(&(k.0, k.1, kk)));
+        if on_door {
+            open = None;
+            continue;
+        }
+        let Some(c) = floor.and_then(|f| labels.get(&f).copied()) else { continue };
+        let xy = [s.p[0], s.p[1]];
+        match open {
+            Some(r) if runs[r].0 == c => {
+                // Thin the run to one position per half voxel of walk.
+                if last_pos.is_none_or(|q| dist2(q, xy) > (grid.size / 2.0).powi(2)) {
+                    runs[r].1.push(xy);
+                    last_pos = Some(xy);
+                }
+            }
+            _ => {
+                runs.push((c, vec![xy]));
+                open = Some(runs.len() - 1);
+                last_pos = Some(xy);
+            }
+        }
+    }
+    // 2. Runs of one cluster that meet over its floor are one region.
+    let mut uf = UnionFind::new(runs.len());
+    let cell = p.leak_join.max(grid.size);
+    let mut hash: HashMap<(i32, i64, i64), Vec<(usize, [f64; 2])>> = HashMap::new();
+    for (r, (c, pts)) in runs.iter().enumerate() {
+        for q in pts {
+            hash.entry((*c, (q[0] / cell).floor() as i64, (q[1] / cell).floor() as i64)).or_default().push((r, *q));
+        }
+    }
+    let k_of_cluster = cluster_levels(labels);
+    for (r, (c, pts)) in runs.iter().enumerate() {
+        for q in pts {
+            let (ci, cj) = ((q[0] / cell).floor() as i64, (q[1] / cell).floor() as i64);
+            for di in -1..=1 {
+                for dj in -1..=1 {
+                    let Some(list) = hash.get(&(*c, ci + di, cj + dj)) else { continue };
+                    for &(o, w) in list {
+                        if o == r || uf.find(o) == uf.find(r) || dist2(*q, w) > p.leak_join * p.leak_join {
+                            continue;
+                        }
+                        if segment_over_cluster(grid, graph, labels, *c, &k_of_cluster, *q, w) {
+                            uf.union(o, r);
+                        }
+                    }
+                }
+            }
+        }
+    }
+    let mut groups: HashMap<usize, (i32, Vec<[f64; 2]>)> = HashMap::new();
+    for (r, (c, pts)) in runs.into_iter().enumerate() {
+        let g = groups.entry(uf.find(r)).or_insert_with(|| (c, Vec::new()));
+        g.1.extend(pts);
+    }
+    let mut out: HashMap<i32, Vec<Vec<[f64; 2]>>> = HashMap::new();
+    let mut keys: Vec<usize> = groups.keys().copied().collect();
+    keys.sort_unstable();
+    for g in keys {
+        let (c, pts) = groups.remove(&g).expect("key");
+        out.entry(c).or_default().push(pts);
+    }
+    out
+}
+
+/// Cut the leaks (see the module docs): returns the new labels (voxel →
+/// cluster, renumbered 1.. by size, largest first) and what was done.
+pub fn cut_leaks(
+    grid: &Grid,
+    walk: &Walkable,
+    labels: &HashMap<VoxelKey, i32>,
+    doors: &HashSet<VoxelKey>,
+    samples: &[Sample],
+    p: &WalkableParams,
+) -> (HashMap<VoxelKey, i32>, LeakReport) {
+    let graph = FloorGraph::new(grid, walk, p);
+    let mut labels = labels.clone();
+    let mut report = LeakReport::default();
+    let max_cut = (p.leak_max_gap / grid.size).floor() as usize;
+    let radius = (p.leak_walk_radius / grid.size).ceil() as i32;
+    let regions = walk_regions(grid, &graph, &labels, doors, samples, p);
+    report.regions = regions.values().map(Vec::len).sum();
+    let mut next_label = labels.values().copied().max().unwrap_or(0) + 1;
+    // Work list: (cluster, its walked regions).
+    let mut work: Vec<(i32, Vec<Vec<[f64; 2]>>)> = regions.into_iter().filter(|(_, r)| r.len() > 1).collect();
+    work.sort_by_key(|(c, _)| *c);
+    while let Some((c, mut regs)) = work.pop() {
+        let members: Vec<VoxelKey> = {
+            let mut m: Vec<VoxelKey> = labels.iter().filter(|(_, l)| **l == c).map(|(k, _)| *k).collect();
+            m.sort_unstable();
+            m
+        };
+        let index: HashMap<VoxelKey, usize> = members.iter().enumerate().map(|(n, k)| (*k, n)).collect();
+        // Each region's walked voxels (within the radius of its positions, in this cluster).
+        let walked: Vec<Vec<usize>> = regs.iter().map(|pts| walked_voxels(grid, &graph, &index, pts, radius)).collect();
+        let mut protected = vec![false; members.len()];
+        for w in &walked {
+            for &v in w {
+                protected[v] = true;
+            }
+        }
+        // Regions by size, largest first; the first against each of the others.
+        let mut order: Vec<usize> = (0..regs.len()).filter(|&r| !walked[r].is_empty()).collect();
+        order.sort_by_key(|&r| std::cmp::Reverse(walked[r].len()));
+        if order.len() < 2 {
+            continue;
+        }
+        let (a, b) = (order[0], order[1]);
+        let nbrs = |v: usize| -> Vec<usize> { graph.neighbours(members[v]).into_iter().filter_map(|w| index.get(&w).copied()).collect() };
+        match min_vertex_cut(members.len(), &nbrs, &walked[a], &walked[b], &protected, max_cut) {
+            Some(cut) => {
+                report.cuts += 1;
+                report.cut_voxels += cut.len();
+                let cut: HashSet<usize> = cut.into_iter().collect();
+                for &v in &cut {
+                    labels.remove(&members[v]);
+                }
+                // The cluster falls apart: its components, each with the regions it holds.
+                let comps = components(members.len(), &nbrs, &cut);
+                let mut by_comp: HashMap<usize, Vec<usize>> = HashMap::new();
+                for (r, w) in walked.iter().enumerate() {
+                    if let Some(&v) = w.iter().find(|v| !cut.contains(v)) {
+                        by_comp.entry(comps[v]).or_default().push(r);
+                    }
+                }
+                let n_comps = comps.iter().filter(|&&x| x != usize::MAX).max().map_or(0, |m| m + 1);
+                let mut comp_label = vec![None; n_comps];
+                let mut first = true;
+                let mut keys: Vec<usize> = by_comp.keys().copied().collect();
+                keys.sort_unstable();
+                for comp in keys {
+                    let l = if first { c } else { next_label };
+                    if !first {
+                        next_label += 1;
+                    }
+                    first = false;
+                    comp_label[comp] = Some(l);
+                    let rs: Vec<Vec<[f64; 2]>> = by_comp[&comp].iter().map(|&r| std::mem::take(&mut regs[r])).collect();
+                    if rs.len() > 1 {
+                        work.push((l, rs));
+                    }
+                }
+                for (v, &comp) in comps.iter().enumerate() {
+                    if comp == usize::MAX {
+                        continue;
+                    }
+                    match comp_label[comp] {
+                        Some(l) => {
+                            labels.insert(members[v], l);
+                        }
+                        None => {
+                            labels.remove(&members[v]);
+                            report.unvisited_voxels += 1;
+                        }
+                    }
+                }
+            }
+            None => {
+                // One open space entered twice: join the two regions and go on.
+                report.joined += 1;
+                let mut merged = std::mem::take(&mut regs[a]);
+                merged.extend(std::mem::take(&mut regs[b]));
+                let rest: Vec<Vec<[f64; 2]>> =
+                    regs.into_iter().enumerate().filter(|(r, _)| *r != a && *r != b).map(|(_, x)| x).collect();
+                let mut next = vec![merged];
+                next.extend(rest);
+                if next.len() > 1 {
+                    work.push((c, next));
+                }
+            }
+        }
+    }
+    (renumber(labels), report)
+}
+
+/// Voxels of the cluster (`index`) within `radius` voxels (xy) of the positions.
+fn walked_voxels(grid: &Grid, graph: &FloorGraph, index: &HashMap<VoxelKey, usize>, pts: &[[f64; 2]], radius: i32) -> Vec<usize> {
+    let mut out = HashSet::new();
+    for q in pts {
+        let k = grid.key([q[0], q[1], grid.origin[2]]);
+        for di in -radius..=radius {
+            for dj in -radius..=radius {
+                if di * di + dj * dj > radius * radius {
+                    continue;
+                }
+                for kk in graph.column(k.0 + di, k.1 + dj) {
+                    if let Some(&v) = index.get(&(k.0 + di, k.1 + dj, *kk)) {
+                        out.insert(v);
+                    }
+                }
+            }
+        }
+    }
+    let mut v: Vec<usize> = out.into_iter().collect();
+    v.sort_unstable();
+    v
+}
+
+/// Does the straight line between two positions stay over cluster `c`'s floor?
+fn segment_over_cluster(
+    grid: &Grid,
+    graph: &FloorGraph,
+    labels: &HashMap<VoxelKey, i32>,
+    c: i32,
+    levels: &HashMap<i32, (i32, i32)>,
+    a: [f64; 2],
+    b: [f64; 2],
+) -> bool {
+    let Some(&(klo, khi)) = levels.get(&c) else { return false };
+    let n = ((dist2(a, b).sqrt() / (grid.size / 2.0)).ceil() as usize).max(1);
+    (0..=n).all(|s| {
+        let f = s as f64 / n as f64;
+        let k = grid.key([a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1]), grid.origin[2]]);
+        graph.column(k.0, k.1).iter().any(|&kk| kk >= klo && kk <= khi && labels.get(&(k.0, k.1, kk)) == Some(&c))
+    })
+}
+
+/// Lowest and highest voxel layer of each cluster.
+fn cluster_levels(labels: &HashMap<VoxelKey, i32>) -> HashMap<i32, (i32, i32)> {
+    let mut out: HashMap<i32, (i32, i32)> = HashMap::new();
+    for (k, &c) in labels {
+        let e = out.entry(c).or_insert((k.2, k.2));
+        e.0 = e.0.min(k.2);
+        e.1 = e.1.max(k.2);
+    }
+    out
+}
+
+/// Connected components of the graph without the `removed` vertices
+/// (`usize::MAX` for those).
+fn components(n: usize, nbrs: &dyn Fn(usize) -> Vec<usize>, removed: &HashSet<usize>) -> Vec<usize> {
+    let mut comp = vec![usize::MAX; n];
+    let mut next = 0;
+    for s in 0..n {
+        if comp[s] != usize::MAX || removed.contains(&s) {
+            continue;
+        }
+        comp[s] = next;
+        let mut q = VecDeque::from([s]);
+        while let Some(v) = q.pop_front() {
+            for w in nbrs(v) {
+                if comp[w] == usize::MAX && !removed.contains(&w) {
+                    comp[w] = next;
+                    q.push_back(w);
+                }
+            }
+        }
+        next += 1;
+    }
+    comp
+}
+
+/// A minimum vertex cut between the `source` and `sink` vertex sets of a
+/// graph, where `protected` vertices cannot be cut: `Some(cut)` when one of at
+/// most `limit` vertices exists, else `None`. Augmenting paths (Edmonds–Karp)
+/// on the split graph (each vertex an in→out arc of capacity 1, or unbounded
+/// when protected), stopped as soon as the flow exceeds `limit`.
+///
+/// # Examples
+/// ```
+/// use indoorload::walkable::leaks::min_vertex_cut;
+/// // a path 0-1-2-3-4: one vertex separates 0 from 4.
+/// let nb = |v: usize| -> Vec<usize> { [v.wrapping_sub(1), v + 1].into_iter().filter(|&w| w < 5).collect() };
+/// let cut = min_vertex_cut(5, &nb, &[0], &[4], &[true, false, true, false, true], 3).unwrap();
+/// assert_eq!(cut.len(), 1);
+/// assert!(cut[0] == 1 || cut[0] == 3);
+/// ```
+pub fn min_vertex_cut(
+    n: usize,
+    nbrs: &dyn Fn(usize) -> Vec<usize>,
+    source: &[usize],
+    sink: &[usize],
+    protected: &[bool],
+    limit: usize,
+) -> Option<Vec<usize>> {
+    const INF: i32 = i32::MAX / 4;
+    let is_sink: HashSet<usize> = sink.iter().copied().collect();
+    if source.iter().any(|s| is_sink.contains(s)) {
+        return None;
+    }
+    // Nodes: 2v = v_in, 2v+1 = v_out, 2n = S, 2n+1 = T.
+    let (s_node, t_node) = (2 * n, 2 * n + 1);
+    let mut g = FlowGraph::new(2 * n + 2);
+    for v in 0..n {
+        g.add(2 * v, 2 * v + 1, if protected[v] { INF } else { 1 });
+        for w in nbrs(v) {
+            g.add(2 * v + 1, 2 * w, INF);
+        }
+    }
+    for &s in source {
+        g.add(s_node, 2 * s, INF);
+    }
+    for &t in sink {
+        g.add(2 * t + 1, t_node, INF);
+    }
+    let mut flow = 0usize;
+    while g.augment(s_node, t_node) {
+        flow += 1;
+        if flow > limit {
+            return None;
+        }
+    }
+    // The cut: vertices whose in-node is reachable in the residual graph and whose out-node is not.
+    let reach = g.reachable(s_node);
+    let cut: Vec<usize> = (0..n).filter(|&v| reach[2 * v] && !reach[2 * v + 1]).collect();
+    Some(cut)
+}
+
+/// A residual graph for unit augmenting paths.
+struct FlowGraph {
+    head: Vec<usize>,
+    to: Vec<usize>,
+    cap: Vec<i32>,
+    next: Vec<usize>,
+}
+
+impl FlowGraph {
+    const NONE: usize = usize::MAX;
+
+    fn new(n: usize) -> Self {
+        Self { head: vec![Self::NONE; n], to: Vec::new(), cap: Vec::new(), next: Vec::new() }
+    }
+
+    fn add(&mut self, a: usize, b: usize, c: i32) {
+        for (x, y, cc) in [(a, b, c), (b, a, 0)] {
+            self.to.push(y);
+            self.cap.push(cc);
+            self.next.push(self.head[x]);
+            self.head[x] = self.to.len() - 1;
+        }
+    }
+
+    /// Push one unit along a shortest path with spare capacity; false when none.
+    fn augment(&mut self, s: usize, t: usize) -> bool {
+        let mut via = vec![Self::NONE; self.head.len()];
+        let mut seen = vec![false; self.head.len()];
+        seen[s] = true;
+        let mut q = VecDeque::from([s]);
+        while let Some(x) = q.pop_front() {
+            if x == t {
+                break;
+            }
+            let mut e = self.head[x];
+            while e != Self::NONE {
+                let y = self.to[e];
+                if self.cap[e] > 0 && !seen[y] {
+                    seen[y] = true;
+                    via[y] = e;
+                    q.push_back(y);
+                }
+                e = self.next[e];
+            }
+        }
+        if !seen[t] {
+            return false;
+        }
+        let mut x = t;
+        while x != s {
+            let e = via[x];
+            self.cap[e] -= 1;
+            self.cap[e ^ 1] += 1;
+            x = self.to[e ^ 1];
+        }
+        true
+    }
+
+    fn reachable(&self, s: usize) -> Vec<bool> {
+        let mut seen = vec![false; self.head.len()];
+        seen[s] = true;
+        let mut q = VecDeque::from([s]);
+        while let Some(x) = q.pop_front() {
+            let mut e = self.head[x];
+            while e != Self::NONE {
+                let y = self.to[e];
+                if self.cap[e] > 0 && !seen[y] {
+                    seen[y] = true;
+                    q.push_back(y);
+                }
+                e = self.next[e];
+            }
+        }
+        seen
+    }
+}
+
+/// Labels renumbered 1.. by size (largest first, ties by old label).
+fn renumber(labels: HashMap<VoxelKey, i32>) -> HashMap<VoxelKey, i32> {
+    let mut size: HashMap<i32, usize> = HashMap::new();
+    for &c in labels.values() {
+        *size.entry(c).or_default() += 1;
+    }
+    let mut live: Vec<i32> = size.keys().copied().collect();
+    live.sort_by_key(|&c| (std::cmp::Reverse(size[&c]), c));
+    let renum: HashMap<i32, i32> = live.iter().enumerate().map(|(n, &c)| (c, n as i32 + 1)).collect();
+    labels.into_iter().map(|(k, c)| (k, renum[&c])).collect()
+}
+
+fn dist2(a: [f64; 2], b: [f64; 2]) -> f64 {
+    (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)
+}
+
+/// Disjoint sets over 0..n.
+struct UnionFind(Vec<usize>);
+
+impl UnionFind {
+    fn new(n: usize) -> Self {
+        Self((0..n).collect())
+    }
+
+    fn find(&mut self, mut x: usize) -> usize {
+        while self.0[x] != x {
+            self.0[x] = self.0[self.0[x]];
+            x = self.0[x];
+        }
+        x
+    }
+
+    fn union(&mut self, a: usize, b: usize) {
+        let (ra, rb) = (self.find(a), self.find(b));
+        if ra != rb {
+            self.0[ra.max(rb)] = ra.min(rb);
+        }
+    }
+}
