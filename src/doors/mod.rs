@@ -65,6 +65,20 @@ pub struct DoorParams {
     pub measure_low: f64,
     /// Upper end of the width measurement band, m.
     pub measure_high: f64,
+    /// A fallback door's lintel must be at least this far below the ceiling
+    /// beside the door, m: without a wall sheet, a narrow stretch of corridor
+    /// (a leaf open into it, two doors facing each other) would otherwise
+    /// pass, and it is open up to the ceiling (measured on simscan seeds:
+    /// every false fallback door had the ceiling as its "lintel").
+    pub fallback_lintel: f64,
+    /// How far on either side of a fallback door the ceiling is probed, m.
+    pub fallback_lintel_probe: f64,
+    /// A fallback door open to the ceiling must lie in a wall: along the door
+    /// line beyond each jamb, up to this far, and within this far across it,
+    /// the wall's faces are seen, m.
+    pub fallback_wall_probe: f64,
+    /// Share of the positions beyond each jamb where the wall is seen.
+    pub fallback_wall_share: f64,
     /// Doors closer than this are one door crossed again, m.
     pub merge_distance: f64,
     /// Half depth of the door frame marked as barrier, m (SQL `mark_door_voxels`).
@@ -90,6 +104,10 @@ impl Default for DoorParams {
             fallback_widening: 0.5,
             measure_low: 0.4,
             measure_high: 1.8,
+            fallback_lintel: 0.1,
+            fallback_lintel_probe: 0.8,
+            fallback_wall_probe: 0.5,
+            fallback_wall_share: 0.6,
             merge_distance: 0.6,
             frame_depth: 0.25,
             frame_margin: 0.15,
@@ -112,6 +130,10 @@ impl DoorParams {
         check_range("doors.max_width", self.max_width, self.min_width, 10.0)?;
         check_range("doors.measure_high", self.measure_high, self.measure_low, 5.0)?;
         check_range("doors.merge_distance", self.merge_distance, 0.0, 5.0)?;
+        check_range("doors.fallback_lintel", self.fallback_lintel, 0.0, 2.0)?;
+        check_range("doors.fallback_lintel_probe", self.fallback_lintel_probe, 0.1, 5.0)?;
+        check_range("doors.fallback_wall_probe", self.fallback_wall_probe, 0.15, 5.0)?;
+        check_range("doors.fallback_wall_share", self.fallback_wall_share, 0.0, 1.0)?;
         check_range("doors.frame_depth", self.frame_depth, 0.0, 2.0)?;
         check_range("doors.frame_margin", self.frame_margin, 0.0, 2.0)?;
         Ok(())
@@ -468,7 +490,92 @@ pub fn measure(grid: &Grid, occ: &Occupancy, wall: &HashSet<VoxelKey>, c: &Cross
         return None;
     }
     let height = median(&mut heights);
+    // A fallback door has a lintel or lies in a wall: a narrow stretch of
+    // corridor between two openings in its side walls (a pier between a door
+    // and a glass pane) is open up to the ceiling and has no wall beyond its
+    // "jambs" along the door line.
+    if c.method == Method::Fallback {
+        let ceiling = ceiling_beside(grid, occ, centre, normal, fk, p.fallback_lintel_probe)?;
+        let lintel = height <= ceiling - p.fallback_lintel;
+        let in_wall = [1.0, -1.0].iter().all(|&sign| {
+            wall_beyond(grid, occ, centre, [u[0] * sign, u[1] * sign], width / 2.0, fk, p) >= p.fallback_wall_share
+        });
+        let alongside = [1.0, -1.0].iter().any(|&sign| wall_alongside(grid, wall, centre, c.dir, [-c.dir[1] * sign, c.dir[0] * sign], width / 2.0, fk));
+        tracing::debug!("fallback door at {centre:?}: width {width:.2}, lintel {lintel}, in wall {in_wall}, sheet alongside {alongside}");
+        if !lintel && (!in_wall || alongside) {
+            return None;
+        }
+    }
     Some(DoorFound { center: [centre[0], centre[1], floor_z], normal, width, height, method: c.method, crossings: 1 })
+}
+
+/// Does a wall sheet run along the walk beside the opening (on side
+/// `side`, from 0.15 m inside to 0.4 m beyond the jamb at `half` metres,
+/// at 4 of 5 positions from 0.6 m before to 0.6 m after the centre)? Then the
+/// "jamb" is a corridor wall seen along its length, not a wall's end.
+fn wall_alongside(grid: &Grid, wall: &HashSet<VoxelKey>, centre: [f64; 2], dir: [f64; 2], side: [f64; 2], half: f64, fk: i32) -> bool {
+    let (klo, khi) = (fk + grid.voxels(0.3), fk + grid.voxels(2.0));
+    let hits = [-0.6, -0.3, 0.0, 0.3, 0.6]
+        .iter()
+        .filter(|&&t| {
+            let mut s = half - 0.15;
+            while s <= half + 0.4 {
+                let q = [centre[0] + dir[0] * t + side[0] * s, centre[1] + dir[1] * t + side[1] * s];
+                let key = grid.key([q[0], q[1], 0.0]);
+                if (klo..=khi).any(|k| wall.contains(&(key.0, key.1, k))) {
+                    return true;
+                }
+                s += grid.size / 2.0;
+            }
+            false
+        })
+        .count();
+    hits >= 4
+}
+
+/// Share of the positions from 0.1 m to `fallback_wall_probe` beyond a jamb
+/// (at `half` metres from the door centre along `dir`) where something
+/// stands 1.0–1.8 m above the floor within `fallback_wall_probe` of the door
+/// line: a wall continuing beyond the jamb shows its faces there, a corridor
+/// wall seen end-on has a room or the outside behind it.
+fn wall_beyond(grid: &Grid, occ: &Occupancy, centre: [f64; 2], dir: [f64; 2], half: f64, fk: i32, p: &DoorParams) -> f64 {
+    let n = [-dir[1], dir[0]];
+    let (klo, khi) = (fk + grid.voxels(1.0), fk + grid.voxels(1.8));
+    let steps = ((p.fallback_wall_probe - 0.1) / grid.size).ceil().max(1.0) as usize;
+    let across = (p.fallback_wall_probe / grid.size).ceil() as i32;
+    let hit = (0..steps)
+        .filter(|&st| {
+            let s = half + 0.1 + st as f64 * grid.size;
+            (-across..=across).any(|o| {
+                let o = o as f64 * grid.size;
+                let key = grid.key([centre[0] + dir[0] * s + n[0] * o, centre[1] + dir[1] * s + n[1] * o, 0.0]);
+                (klo..=khi).any(|k| occ.occupied((key.0, key.1, k)))
+            })
+        })
+        .count();
+    hit as f64 / steps as f64
+}
+
+/// The lower of the two ceiling heights (above floor layer `fk`) at
+/// `probe` metres on either side of a door centre along its normal: the
+/// lowest occupied voxel from 1.2 m up, the median of the columns within a
+/// voxel of each probe point.
+fn ceiling_beside(grid: &Grid, occ: &Occupancy, centre: [f64; 2], normal: [f64; 2], fk: i32, probe: f64) -> Option<f64> {
+    let floor_z = grid.center((0, 0, fk))[2];
+    let side = |sign: f64| -> Option<f64> {
+        let q = [centre[0] + normal[0] * sign * probe, centre[1] + normal[1] * sign * probe];
+        let key = grid.key([q[0], q[1], 0.0]);
+        let mut hs: Vec<f64> = (-1..=1)
+            .flat_map(|di| (-1..=1).map(move |dj| (key.0 + di, key.1 + dj)))
+            .filter_map(|(i, j)| (fk + grid.voxels(1.2)..=fk + grid.voxels(6.0)).find(|&k| occ.occupied((i, j, k))))
+            .map(|k| grid.z_bottom(k) - floor_z)
+            .collect();
+        if hs.is_empty() { None } else { Some(median(&mut hs)) }
+    };
+    match (side(1.0), side(-1.0)) {
+        (Some(a), Some(b)) => Some(a.min(b)),
+        (a, b) => a.or(b),
+    }
 }
 
 /// Points indexed by 2D cell, for measuring openings on the points (finer

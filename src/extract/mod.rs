@@ -232,7 +232,8 @@ pub async fn run(tx: &Transaction<'_>, input: &Input, config: &Config, from: Sta
     // --- spaces (§4.3.3): polygons, kinds, interior points; the doors' spaces.
     let t = Instant::now();
     what(tx.query_one("SELECT indoor.assign_door_spaces($1, $2)", &[&id, &(dp.frame_depth + 0.4)]).await, "indoor.assign_door_spaces")?;
-    let spaces = spaces::build_spaces(tx, input, config).await?;
+    let barriers: HashSet<VoxelKey> = walk.keys().filter(|k| !clusters.contains_key(k)).copied().collect();
+    let spaces = spaces::build_spaces(tx, input, config, occ.set(), &barriers).await?;
     summary.spaces = spaces.len();
     stats.record("spaces", t.elapsed().as_secs_f64(), walk.len() as u64, spaces.len() as u64);
 

@@ -14,7 +14,7 @@ use crate::config::Config;
 use crate::db::ewkb;
 use crate::grid::VoxelKey;
 use crate::model::SpaceKind;
-use crate::spaces::{alpha, partition, pole};
+use crate::spaces::{alpha, footprint, partition, pole};
 
 /// One merged cluster's voxels.
 #[derive(Debug, Default, Clone)]
@@ -47,7 +47,17 @@ pub fn kind_of(polygon: &MultiPolygon<f64>, n_doors: usize) -> SpaceKind {
 }
 
 /// Build and write the spaces of dataset `input.id`.
-pub async fn build_spaces(tx: &Transaction<'_>, input: &Input, config: &Config) -> Result<Vec<SpaceOut>, ExtractError> {
+///
+/// `occupied` are the occupied voxels without moving objects; `barriers` the
+/// walkable voxels in no space (door frames, cut leaks), which no footprint
+/// takes.
+pub async fn build_spaces(
+    tx: &Transaction<'_>,
+    input: &Input,
+    config: &Config,
+    occupied: &HashSet<VoxelKey>,
+    barriers: &HashSet<VoxelKey>,
+) -> Result<Vec<SpaceOut>, ExtractError> {
     let id = input.id;
     let grid = &input.grid;
     let rows = what(
@@ -64,7 +74,7 @@ pub async fn build_spaces(tx: &Transaction<'_>, input: &Input, config: &Config) 
             _ => {}
         }
     }
-    let occupied: HashSet<VoxelKey> = input.voxels.iter().map(|(k, _)| *k).collect();
+    let all_voxels: HashSet<VoxelKey> = input.voxels.iter().map(|(k, _)| *k).collect();
     let doors = what(
         tx.query("SELECT ST_X(geom), ST_Y(geom), ST_Z(geom), width_m, space_a, space_b FROM indoor.door WHERE dataset_id = $1", &[&id]).await,
         "reading doors",
@@ -81,12 +91,23 @@ pub async fn build_spaces(tx: &Transaction<'_>, input: &Input, config: &Config) 
     let mut meta: HashMap<i64, (SpaceKind, f64, f64, usize)> = HashMap::new();
     let mut ids: Vec<i32> = clusters.keys().copied().collect();
     ids.sort_unstable();
+    // Footprints grown to the walls (under furniture, along the walls); stairs and ramps keep their voxels.
+    let is_vertical = |c: &Cluster| c.stair * 2 > c.cells.len() || c.slope * 2 > c.cells.len();
+    let cells: Vec<footprint::SpaceCells> = ids
+        .iter()
+        .map(|&cid| footprint::SpaceCells { id: cid as i64, cells: clusters[&cid].cells.clone(), keep: is_vertical(&clusters[&cid]) })
+        .collect();
+    let filled = footprint::fill_footprints(occupied, &cells, barriers, &config.spaces.fill_rule(grid.size));
     for cid in ids {
         let c = &clusters[&cid];
-        let pts: Vec<[f64; 2]> = c.cells.iter().map(|k| {
-            let l = grid.to_local(grid.center(*k));
+        let centre = |i: i32, j: i32, k: i32| {
+            let l = grid.to_local(grid.center((i, j, k)));
             [l[0], l[1]]
-        }).collect();
+        };
+        let pts: Vec<[f64; 2]> = match filled.get(&(cid as i64)) {
+            Some(cols) if !cols.is_empty() => cols.iter().map(|&(i, j)| centre(i, j, 0)).collect(),
+            _ => c.cells.iter().map(|k| centre(k.0, k.1, k.2)).collect(),
+        };
         let shape = match alpha::alpha_shape(&pts, grid.size, &config.spaces) {
             Ok(s) => s,
             Err(e) => {
@@ -97,7 +118,7 @@ pub async fn build_spaces(tx: &Transaction<'_>, input: &Input, config: &Config) 
         let mut zs: Vec<f64> = c.cells.iter().map(|k| grid.center(*k)[2]).collect();
         zs.sort_by(f64::total_cmp);
         let floor_z = zs[zs.len() / 2];
-        let height = clear_height(&occupied, &c.cells, grid.size);
+        let height = clear_height(&all_voxels, &c.cells, grid.size);
         let surface_kind = if c.stair * 2 > c.cells.len() {
             Some(SpaceKind::Stair)
         } else if c.slope * 2 > c.cells.len() {
@@ -186,7 +207,7 @@ fn partition_by_level(
     doors: &[([f64; 2], f64, i64, i64)],
     config: &Config,
 ) -> Vec<(i64, MultiPolygon<f64>)> {
-    let level_gap = 0.6;
+    let level_gap = config.spaces.level_gap;
     let mut floors: Vec<(f64, i64)> = polys
         .iter()
         .filter(|(id, _)| !matches!(meta[id].0, SpaceKind::Stair | SpaceKind::Slope))

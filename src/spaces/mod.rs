@@ -31,6 +31,7 @@ use serde::{Deserialize, Serialize};
 use crate::config::{ParamError, check_range};
 
 pub mod alpha;
+pub mod footprint;
 pub mod partition;
 pub mod pole;
 
@@ -117,6 +118,23 @@ pub struct SpaceParams {
     /// the door voxels removed around the opening; interior walls are
     /// 0.1-0.3 m).
     pub door_max_gap: f64,
+    /// Farthest the footprint grows beyond a space's walkable voxels (under
+    /// furniture, along the walls), m ([`footprint`]; a cabinet or desk is up
+    /// to 0.9 m deep).
+    pub fill_distance: f64,
+    /// Lowest height above the floor of the wall test, m (over desks and
+    /// table tops, which are 0.7–0.8 m).
+    pub wall_low: f64,
+    /// Highest height of the wall test, m (under door heads and lamps).
+    pub wall_high: f64,
+    /// Share of the voxels from `wall_low` to `wall_high` that makes a
+    /// column a wall (a wall or door leaf fills all of them, a chair or a
+    /// table none).
+    pub wall_fill: f64,
+    /// Floors closer in height than this are one level, m: their spaces
+    /// share walls and are made non-overlapping together (a floor is level
+    /// to a voxel; a raised stage is 0.3 m up).
+    pub level_gap: f64,
 }
 
 impl Default for SpaceParams {
@@ -133,6 +151,11 @@ impl Default for SpaceParams {
             pole_precision: 0.01,
             door_width: 0.9,
             door_max_gap: 0.6,
+            fill_distance: 1.0,
+            wall_low: 0.5,
+            wall_high: 1.8,
+            wall_fill: 0.5,
+            level_gap: 0.6,
         }
     }
 }
@@ -166,7 +189,24 @@ impl SpaceParams {
         check_nonneg("spaces.boundary_offset_voxels", self.boundary_offset_voxels, 5.0)?;
         check_range("spaces.pole_precision", self.pole_precision, 0.0, 10.0)?;
         check_range("spaces.door_width", self.door_width, 0.0, 20.0)?;
-        check_nonneg("spaces.door_max_gap", self.door_max_gap, 10.0)
+        check_nonneg("spaces.door_max_gap", self.door_max_gap, 10.0)?;
+        check_nonneg("spaces.fill_distance", self.fill_distance, 10.0)?;
+        check_nonneg("spaces.wall_low", self.wall_low, 5.0)?;
+        check_range("spaces.wall_high", self.wall_high, self.wall_low, 5.0)?;
+        check_range("spaces.wall_fill", self.wall_fill, 0.0, 1.0)?;
+        check_nonneg("spaces.level_gap", self.level_gap, 10.0)
+    }
+
+    /// The footprint rule ([`footprint::FillRule`]) on a grid of `voxel` metres.
+    pub fn fill_rule(&self, voxel: f64) -> footprint::FillRule {
+        let v = |m: f64| (m / voxel).round() as i32;
+        footprint::FillRule {
+            wall_low: v(self.wall_low),
+            wall_high: v(self.wall_high),
+            wall_fill: self.wall_fill,
+            max_steps: (self.fill_distance / voxel).round() as u32,
+            level_gap: v(self.level_gap).max(1),
+        }
     }
 }
 
