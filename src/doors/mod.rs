@@ -53,7 +53,7 @@ pub struct DoorParams {
     pub run_gap: f64,
     /// Use the fallback test (no wall sheet needed; both sides must be walls up to 2.2 m).
     pub fallback: bool,
-    /// Widest opening called a door, m.
+    /// Widest opening called a door, m (a double door of two 0.9 m leaves is 1.8 m).
     pub max_width: f64,
     /// Narrowest opening called a door, m.
     pub min_width: f64,
@@ -98,7 +98,7 @@ impl Default for DoorParams {
             max_run: 2.0,
             run_gap: 0.3,
             fallback: true,
-            max_width: 1.6,
+            max_width: 1.8,
             min_width: 0.5,
             max_fallback_run: 0.9,
             fallback_widening: 0.5,
@@ -324,8 +324,14 @@ fn across(grid: &Grid, occ: &Occupancy, at: [f64; 2], dir: [f64; 2], k: i32, max
 fn sides_are_walls(grid: &Grid, occ: &Occupancy, at: [f64; 2], dir: [f64; 2], fk: i32, max: f64) -> bool {
     const WALL_PROBES: [f64; 3] = [1.0, 1.6, 2.2];
     let (l0, r0) = across(grid, occ, at, dir, fk + grid.voxels(WALL_PROBES[0]), max);
+    // Higher up, the nearest side over the wall's thickness: a thick wall's
+    // (or lintel's) points lie on its faces, its inside is empty.
+    const ALONG: [f64; 5] = [-0.2, -0.1, 0.0, 0.1, 0.2];
     WALL_PROBES[1..].iter().all(|h| {
-        let (l, r) = across(grid, occ, at, dir, fk + grid.voxels(*h), max);
+        let (l, r) = ALONG
+            .iter()
+            .map(|o| across(grid, occ, [at[0] + dir[0] * o, at[1] + dir[1] * o], dir, fk + grid.voxels(*h), max))
+            .fold((f64::INFINITY, f64::INFINITY), |(a, b), (l, r)| (a.min(l), b.min(r)));
         l <= l0 + 0.2 && r <= r0 + 0.2
     })
 }
@@ -360,6 +366,7 @@ pub fn fallback_crossings(grid: &Grid, occ: &Occupancy, samples: &[Sample], p: &
     let mut out = Vec::new();
     for (a, b) in runs(&sub, &narrow, 0.2) {
         let len = path_len(&sub, a, b);
+        tracing::trace!("fallback run at {:?}: {len:.2} m", sub[(a + b) / 2].p);
         if len > p.max_fallback_run {
             continue;
         }
@@ -383,6 +390,7 @@ pub fn fallback_crossings(grid: &Grid, occ: &Occupancy, samples: &[Sample], p: &
             false
         };
         if !(wider(Box::new((0..a).rev())) && wider(Box::new(b + 1..sub.len()))) {
+            tracing::trace!("fallback run at {:?}: not wider before and after", sub[(a + b) / 2].p);
             continue;
         }
         let mid = (a + b) / 2;
@@ -392,6 +400,7 @@ pub fn fallback_crossings(grid: &Grid, occ: &Occupancy, samples: &[Sample], p: &
         // 1.0, 1.6 and 2.2 m above the floor (a leaf ends near 2.05 m).
         let dir = walk_dir(samples, idx[mid], 0.3);
         if !sides_are_walls(grid, occ, [s.p[0], s.p[1]], dir, fk, p.max_width) {
+            tracing::trace!("fallback run at {:?}: sides are not walls", s.p);
             continue;
         }
         out.push(Crossing {
