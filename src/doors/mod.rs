@@ -57,10 +57,22 @@ pub struct DoorParams {
     pub max_width: f64,
     /// Narrowest opening called a door, m.
     pub min_width: f64,
+    /// Widest passage the fallback calls narrow, m: below `max_width`, since
+    /// a corridor narrower than this is one long narrow stretch in which a
+    /// partition's door cannot be told.
+    pub fallback_max_width: f64,
     /// Longest narrow stretch the fallback accepts, m of walk.
     pub max_fallback_run: f64,
     /// How much wider the passage must be before and after the fallback's narrow stretch, m.
     pub fallback_widening: f64,
+    /// Largest turn of the walk through a fallback passage, degrees (between
+    /// its direction over `fallback_turn_reach` before and after).
+    pub fallback_max_turn_deg: f64,
+    /// Walk over which the turn is measured on each side, m.
+    pub fallback_turn_reach: f64,
+    /// How much wider on each side of the walk at once the passage must be,
+    /// before or after the fallback's narrow stretch, m.
+    pub fallback_side_widening: f64,
     /// Height above the floor where widths are measured, m (low: under door handles, over skirting).
     pub measure_low: f64,
     /// Upper end of the width measurement band, m.
@@ -100,8 +112,12 @@ impl Default for DoorParams {
             fallback: true,
             max_width: 1.8,
             min_width: 0.5,
+            fallback_max_width: 1.65,
             max_fallback_run: 0.9,
             fallback_widening: 0.5,
+            fallback_side_widening: 0.15,
+            fallback_max_turn_deg: 45.0,
+            fallback_turn_reach: 0.4,
             measure_low: 0.4,
             measure_high: 1.8,
             fallback_lintel: 0.1,
@@ -128,10 +144,13 @@ impl DoorParams {
         check_range("doors.max_run", self.max_run, 0.0, 20.0)?;
         check_range("doors.min_width", self.min_width, 0.1, 5.0)?;
         check_range("doors.max_width", self.max_width, self.min_width, 10.0)?;
+        check_range("doors.fallback_max_width", self.fallback_max_width, self.min_width, self.max_width)?;
         check_range("doors.measure_high", self.measure_high, self.measure_low, 5.0)?;
         check_range("doors.merge_distance", self.merge_distance, 0.0, 5.0)?;
         check_range("doors.fallback_lintel", self.fallback_lintel, 0.0, 2.0)?;
         check_range("doors.fallback_lintel_probe", self.fallback_lintel_probe, 0.1, 5.0)?;
+        check_range("doors.fallback_max_turn_deg", self.fallback_max_turn_deg, 0.0, 180.0)?;
+        check_range("doors.fallback_turn_reach", self.fallback_turn_reach, 0.05, 5.0)?;
         check_range("doors.fallback_wall_probe", self.fallback_wall_probe, 0.15, 5.0)?;
         check_range("doors.fallback_wall_share", self.fallback_wall_share, 0.0, 1.0)?;
         check_range("doors.frame_depth", self.frame_depth, 0.0, 2.0)?;
@@ -233,6 +252,23 @@ fn walk_dir(samples: &[Sample], i: usize, half: f64) -> [f64; 2] {
         b += 1;
     }
     norm2([samples[b].p[0] - samples[a].p[0], samples[b].p[1] - samples[a].p[1]])
+}
+
+/// Angle between the walk's direction over the `reach` metres before
+/// sample `i` and over the `reach` metres after it, radians.
+fn turn_angle(samples: &[Sample], i: usize, reach: f64) -> f64 {
+    let p = samples[i].p;
+    let mut a = i;
+    while a > 0 && hdist(samples[a].p, p) < reach {
+        a -= 1;
+    }
+    let mut b = i;
+    while b + 1 < samples.len() && hdist(samples[b].p, p) < reach {
+        b += 1;
+    }
+    let d0 = norm2([p[0] - samples[a].p[0], p[1] - samples[a].p[1]]);
+    let d1 = norm2([samples[b].p[0] - p[0], samples[b].p[1] - p[1]]);
+    (d0[0] * d1[0] + d0[1] * d1[1]).clamp(-1.0, 1.0).acos()
 }
 
 fn path_len(samples: &[Sample], a: usize, b: usize) -> f64 {
@@ -349,7 +385,7 @@ pub fn fallback_crossings(grid: &Grid, occ: &Occupancy, samples: &[Sample], p: &
             idx.push(i);
         }
     }
-    let info: Vec<Option<(f64, i32)>> = idx
+    let info: Vec<Option<(f64, i32, f64, f64)>> = idx
         .iter()
         .map(|&i| {
             let s = samples[i];
@@ -358,10 +394,10 @@ pub fn fallback_crossings(grid: &Grid, occ: &Occupancy, samples: &[Sample], p: &
             let k = fk + grid.voxels(1.0);
             let dir = walk_dir(samples, i, 0.3);
             let (l, r) = across(grid, occ, [s.p[0], s.p[1]], dir, k, probe);
-            Some((l + r, fk))
+            Some((l + r, fk, l, r))
         })
         .collect();
-    let narrow: Vec<bool> = info.iter().map(|x| x.is_some_and(|(w, _)| w < p.max_width && w >= p.min_width * 0.8)).collect();
+    let narrow: Vec<bool> = info.iter().map(|x| x.is_some_and(|(w, ..)| w < p.fallback_max_width && w >= p.min_width * 0.8)).collect();
     let sub: Vec<Sample> = idx.iter().map(|&i| samples[i]).collect();
     let mut out = Vec::new();
     for (a, b) in runs(&sub, &narrow, 0.2) {
@@ -371,10 +407,13 @@ pub fn fallback_crossings(grid: &Grid, occ: &Occupancy, samples: &[Sample], p: &
             continue;
         }
         let w_in = (a..=b).filter_map(|i| info[i].map(|x| x.0)).fold(f64::INFINITY, f64::min);
-        // Wider before and after, within 1 m of walk.
+        let l_in = (a..=b).filter_map(|i| info[i].map(|x| x.2)).fold(f64::INFINITY, f64::min);
+        let r_in = (a..=b).filter_map(|i| info[i].map(|x| x.3)).fold(f64::INFINITY, f64::min);
+        // Wider before and after, within 1 m of walk: (in total, on both sides at once).
         let wider = |range: Box<dyn Iterator<Item = usize>>| {
             let mut d = 0.0;
             let mut prev: Option<usize> = None;
+            let (mut total, mut both) = (false, false);
             for i in range {
                 if let Some(q) = prev {
                     d += hdist(sub[q].p, sub[i].p);
@@ -383,19 +422,31 @@ pub fn fallback_crossings(grid: &Grid, occ: &Occupancy, samples: &[Sample], p: &
                 if d > 1.0 {
                     break;
                 }
-                if info[i].is_some_and(|(w, _)| w > w_in + p.fallback_widening) {
-                    return true;
+                if let Some((w, _, l, r)) = info[i] {
+                    total |= w > w_in + p.fallback_widening;
+                    both |= l > l_in + p.fallback_side_widening && r > r_in + p.fallback_side_widening;
                 }
             }
-            false
+            (total, both)
         };
-        if !(wider(Box::new((0..a).rev())) && wider(Box::new(b + 1..sub.len()))) {
+        let (before, after) = (wider(Box::new((0..a).rev())), wider(Box::new(b + 1..sub.len())));
+        // A doorway opens out on both sides of the walk at least on one side
+        // of the wall; a stretch of corridor between two openings in its side
+        // walls widens on one side only, before and after.
+        if !(before.0 && after.0 && (before.1 || after.1)) {
             tracing::trace!("fallback run at {:?}: not wider before and after", sub[(a + b) / 2].p);
             continue;
         }
         let mid = (a + b) / 2;
         let s = sub[mid];
-        let Some((_, fk)) = info[mid] else { continue };
+        let Some((_, fk, ..)) = info[mid] else { continue };
+        // A doorway is walked straight through; where the walk turns (into
+        // a door beside it, round a corner) the width across it shrinks and
+        // grows with the turn, not with the walls.
+        if turn_angle(samples, idx[mid], p.fallback_turn_reach) > p.fallback_max_turn_deg.to_radians() {
+            tracing::trace!("fallback run at {:?}: the walk turns", s.p);
+            continue;
+        }
         // Both sides are walls, not furniture or a door leaf: still there at
         // 1.0, 1.6 and 2.2 m above the floor (a leaf ends near 2.05 m).
         let dir = walk_dir(samples, idx[mid], 0.3);
