@@ -22,6 +22,10 @@ pub struct RunStats {
     pub stages: BTreeMap<String, StageStat>,
     /// Peak resident memory of the process (VmHWM), bytes.
     pub peak_rss_bytes: u64,
+    /// What the leak cutting did and the doors that still join a space to
+    /// itself ([`crate::walkable::leaks`]); absent for a load without extraction.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub leaks: Option<crate::walkable::leaks::LeakReport>,
 }
 
 impl RunStats {

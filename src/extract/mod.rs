@@ -220,7 +220,7 @@ pub async fn run(tx: &Transaction<'_>, input: &Input, config: &Config, from: Sta
 
     // --- leaks: gaps no walk went through separate spaces (beyond §4.3.1, see walkable::leaks).
     let t = Instant::now();
-    let (clusters, leaks) = walkable::leaks::cut_leaks(grid, &walk, &clusters, &door_vox, &input.trajectory, wp);
+    let (clusters, mut leaks) = walkable::leaks::cut_leaks(grid, &walk, &clusters, &door_vox, &input.trajectory, wp);
     tracing::debug!("leaks: {leaks:?}");
     stats.record("leaks", t.elapsed().as_secs_f64(), leaks.regions as u64, leaks.cuts as u64);
     let t = Instant::now();
@@ -235,6 +235,23 @@ pub async fn run(tx: &Transaction<'_>, input: &Input, config: &Config, from: Sta
     let barriers: HashSet<VoxelKey> = walk.keys().filter(|k| !clusters.contains_key(k)).copied().collect();
     let spaces = spaces::build_spaces(tx, input, config, occ.set(), &barriers).await?;
     summary.spaces = spaces.len();
+    // A leak that is left: a walked door whose two sides are one space.
+    leaks.suspect_door_ids = what(
+        tx.query("SELECT id FROM indoor.door WHERE dataset_id = $1 AND space_a = space_b ORDER BY id", &[&id]).await,
+        "checking doors for leaks",
+    )?
+    .iter()
+    .map(|r| r.get(0))
+    .collect();
+    leaks.suspect_doors = leaks.suspect_door_ids.len();
+    if leaks.suspect_doors > 0 {
+        tracing::warn!(
+            "{} door(s) join a space to itself (ids {:?}): the rooms on their two sides leak into each other elsewhere",
+            leaks.suspect_doors,
+            leaks.suspect_door_ids
+        );
+    }
+    stats.leaks = Some(leaks);
     stats.record("spaces", t.elapsed().as_secs_f64(), walk.len() as u64, spaces.len() as u64);
 
     // --- graph (§4.3.2, §4.4.2): stair ends, connectivity graph.

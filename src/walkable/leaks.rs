@@ -39,8 +39,9 @@ use crate::ingest::trajectory::Sample;
 
 use super::{FloorGraph, Walkable, WalkableParams};
 
-/// What the leak cutting did, for the stage's stats and the log.
-#[derive(Debug, Clone, Default, PartialEq)]
+/// What the leak cutting did, and what still looks like a leak afterwards:
+/// written to `indoor.dataset.stats` as `leaks`.
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct LeakReport {
     /// Walked regions found over all clusters before cutting.
     pub regions: usize,
@@ -52,6 +53,11 @@ pub struct LeakReport {
     pub unvisited_voxels: usize,
     /// Pairs of regions found to be one open space (cut wider than `leak_max_gap`).
     pub joined: usize,
+    /// Doors whose two sides ended in one space: the rooms leak around
+    /// them (set after the spaces are built; a warning is logged).
+    pub suspect_doors: usize,
+    /// Their ids in `indoor.door`.
+    pub suspect_door_ids: Vec<i32>,
 }
 
 /// The walked regions of each cluster: cluster id → regions, each the list
@@ -495,5 +501,105 @@ impl UnionFind {
         if ra != rb {
             self.0[ra.max(rb)] = ra.min(rb);
         }
+    }
+}
+
+#[cfg(test)]
+mod test {
+    use super::*;
+    use crate::walkable::Surface;
+
+    fn grid() -> Grid {
+        Grid::new([0.0; 3], 0.1)
+    }
+
+    /// Two 3 m rooms side by side (i < 30 and i > 30), a wall at i = 30 with
+    /// a walked door at j in 10..19 and an unwalked 1 m gap (glass) at j in 30..40,
+    /// floor continuous under both; the door's voxels are barriers.
+    fn two_rooms() -> (Walkable, HashSet<VoxelKey>) {
+        let mut walk = Walkable::new();
+        for i in 0..61 {
+            for j in 0..50 {
+                if i == 30 && !(10..19).contains(&j) && !(30..40).contains(&j) {
+                    continue;
+                }
+                walk.insert((i, j, 0), Surface::Floor);
+            }
+        }
+        let doors: HashSet<VoxelKey> = (28..33).flat_map(|i| (9..20).map(move |j| (i, j, 0))).collect();
+        (walk, doors)
+    }
+
+    /// A walk along `pts` (x, y) at 1.3 m, a sample every 2 cm.
+    fn walk_along(pts: &[[f64; 2]]) -> Vec<Sample> {
+        let mut out = Vec::new();
+        for w in pts.windows(2) {
+            let n = ((w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]) / 0.02).ceil() as usize;
+            for s in 0..n {
+                let f = s as f64 / n as f64;
+                let t = out.len() as f64 * 0.02;
+                out.push(Sample { t, p: [w[0][0] + f * (w[1][0] - w[0][0]), w[0][1] + f * (w[1][1] - w[0][1]), 1.3] });
+            }
+        }
+        out
+    }
+
+    fn labels_without(walk: &Walkable, doors: &HashSet<VoxelKey>) -> HashMap<VoxelKey, i32> {
+        walk.keys().filter(|k| !doors.contains(k)).map(|k| (*k, 1)).collect()
+    }
+
+    #[test]
+    fn an_unwalked_gap_between_two_walked_rooms_is_cut_and_the_door_stays_the_only_passage() {
+        let (walk, doors) = two_rooms();
+        let labels = labels_without(&walk, &doors);
+        // Loop in room A, through the door, loop in room B (never near the gap).
+        let traj = walk_along(&[[1.0, 1.0], [2.0, 4.0], [1.0, 2.0], [1.5, 1.45], [4.5, 1.45], [5.0, 4.0], [4.0, 2.5]]);
+        let p = WalkableParams::default();
+        let (out, report) = cut_leaks(&grid(), &walk, &labels, &doors, &traj, &p);
+        assert_eq!(report.regions, 2);
+        assert_eq!(report.cuts, 1);
+        assert!(report.cut_voxels >= 10 && report.cut_voxels <= 12, "{report:?}");
+        assert_ne!(out[&(5, 5, 0)], out[&(55, 5, 0)], "the rooms are apart");
+        // The cut lies in the gap.
+        let cut: Vec<&VoxelKey> = labels.keys().filter(|k| !out.contains_key(*k)).collect();
+        assert!(cut.iter().all(|k| (28..=32).contains(&k.0) && (30..40).contains(&k.1)), "{cut:?}");
+    }
+
+    #[test]
+    fn a_room_entered_twice_along_paths_that_never_meet_stays_one_space() {
+        // One open 6 × 5 m room, no wall; two walks 3 m apart that never meet.
+        let mut walk = Walkable::new();
+        for i in 0..61 {
+            for j in 0..50 {
+                walk.insert((i, j, 0), Surface::Floor);
+            }
+        }
+        let labels: HashMap<VoxelKey, i32> = walk.keys().map(|k| (*k, 1)).collect();
+        let mut traj = walk_along(&[[1.0, 1.0], [1.0, 4.0]]);
+        // The scanner leaves the floor (no floor under it) and comes back elsewhere.
+        traj.push(Sample { t: 100.0, p: [20.0, 20.0, 1.3] });
+        traj.extend(walk_along(&[[4.5, 1.0], [4.5, 4.0]]).into_iter().map(|s| Sample { t: s.t + 200.0, ..s }));
+        let (out, report) = cut_leaks(&grid(), &walk, &labels, &HashSet::new(), &traj, &WalkableParams::default());
+        assert_eq!(report.regions, 2);
+        assert_eq!((report.cuts, report.joined), (0, 1));
+        assert_eq!(out.len(), walk.len());
+        assert_eq!(out.values().collect::<HashSet<_>>().len(), 1);
+    }
+
+    #[test]
+    fn the_walked_band_is_never_cut() {
+        // A 1 m wide corridor (narrower than leak_max_gap) walked end to end in one run: nothing to cut.
+        let mut walk = Walkable::new();
+        for i in 0..100 {
+            for j in 0..10 {
+                walk.insert((i, j, 0), Surface::Floor);
+            }
+        }
+        let labels: HashMap<VoxelKey, i32> = walk.keys().map(|k| (*k, 1)).collect();
+        let traj = walk_along(&[[0.5, 0.5], [9.5, 0.5]]);
+        let (out, report) = cut_leaks(&grid(), &walk, &labels, &HashSet::new(), &traj, &WalkableParams::default());
+        assert_eq!(report.regions, 1);
+        assert_eq!(report.cuts, 0);
+        assert_eq!(out.len(), walk.len());
     }
 }

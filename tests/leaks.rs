@@ -1,0 +1,95 @@
+//! Regression tests for rooms leaking into each other (issue 10), on
+//! buildings of the second, independent scanner model
+//! (`../shared/bench/simscan.py --scene R`), each chosen for the kinds of
+//! opening that merged rooms before:
+//!
+//! | seed | kinds |
+//! |---|---|
+//! | 3 | an opening up to the ceiling (walked), a floor-to-door-height glass pane beside a door, a door in a 6 cm partition across the corridor with its leaf at 90° |
+//! | 14 | a 1.4 m door whose leaf stands flat against the corridor wall, a glass pane |
+//!
+//! Each is scanned, ingested with the full extraction and scored: no space
+//! may hold two rooms (`undersegmented = 0`), none may be split, every
+//! walked door joins its two rooms in the connectivity graph, and the floor
+//! polygons are the rooms (mean IoU ≥ 0.9).
+
+mod common;
+
+use common::*;
+use std::collections::HashMap;
+use std::path::Path;
+use std::process::Command;
+
+fn py() -> std::path::PathBuf {
+    let py = root().join(".venv-score/bin/python");
+    assert!(py.exists(), "{} is missing: run `bash scripts/setup-scorer.sh` (scripts/test.sh does)", py.display());
+    py
+}
+
+fn ok(out: &std::process::Output) -> String {
+    assert!(out.status.success(), "failed ({}):\n{}\n{}", out.status, String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+/// The scorer's SUMMARY line as key → value.
+fn score(db: &ScratchDb, truth: &Path, dataset: &str) -> HashMap<String, f64> {
+    let out = Command::new(py())
+        .arg(shared().join("bench/score.py"))
+        .args(["--truth", truth.to_str().unwrap(), "--dataset", dataset, "--database", &db.url])
+        .output()
+        .expect("score.py runs");
+    let text = ok(&out);
+    let line = text.lines().rev().find(|l| l.starts_with("SUMMARY")).expect("a SUMMARY line");
+    println!("{dataset}: {line}");
+    line.split_whitespace()
+        .skip(1)
+        .filter_map(|kv| kv.split_once('='))
+        .map(|(k, v)| (k.to_string(), v.parse::<f64>().unwrap_or(f64::NAN)))
+        .collect()
+}
+
+fn scan_and_score(seed: u32) -> (ScratchDb, HashMap<String, f64>) {
+    let dir = temp_dir(&format!("simscan{seed}"));
+    ok(&Command::new(py())
+        .arg(shared().join("bench/simscan.py"))
+        .args(["--scene", "R", "--seed", &seed.to_string(), "-o", dir.to_str().unwrap(), "--quiet"])
+        .output()
+        .expect("simscan.py runs"));
+    let cloud = ["cloud.las", "cloud.laz"].iter().map(|f| dir.join(f)).find(|p| p.exists()).expect("simscan wrote a cloud");
+    let db = ScratchDb::new(&format!("leak{seed}"));
+    let name = format!("r{seed}");
+    ok(&run(
+        &db.url,
+        &["ingest", cloud.to_str().unwrap(), "--trajectory", dir.join("trajectory.txt").to_str().unwrap(), "--dataset", &name],
+    ));
+    let s = score(&db, &dir.join("truth.json"), &name);
+    (db, s)
+}
+
+fn assert_rooms_apart(seed: u32) {
+    let (db, s) = scan_and_score(seed);
+    assert_eq!(s["undersegmented"], 0.0, "seed {seed}: a space holds two rooms");
+    assert_eq!(s["oversegmented"], 0.0, "seed {seed}: a room is split");
+    assert_eq!(s["space_recall"], 1.0, "seed {seed}");
+    assert_eq!(s["conn_edge_recall"], 1.0, "seed {seed}: a walked door does not join its two rooms");
+    assert_eq!(s["wall_crossing_edges"], 0.0, "seed {seed}");
+    assert!(s["space_iou_mean"] >= 0.9, "seed {seed}: space IoU {}", s["space_iou_mean"]);
+    // No door joins a space to itself, and the run reports no suspected leak.
+    let name = format!("r{seed}");
+    let self_joined = db.scalar(&format!(
+        "SELECT count(*) FROM indoor.door d JOIN indoor.dataset s ON s.id = d.dataset_id WHERE s.name = '{name}' AND d.space_a = d.space_b"
+    ));
+    assert_eq!(self_joined, "0");
+    let flagged = db.scalar(&format!("SELECT coalesce(stats->'leaks'->>'suspect_doors', 'missing') FROM indoor.dataset WHERE name = '{name}'"));
+    assert_eq!(flagged, "0", "seed {seed}: stats.leaks.suspect_doors");
+}
+
+#[test]
+fn full_height_opening_glass_beside_a_door_and_a_thin_partition_with_its_leaf_at_90_degrees() {
+    assert_rooms_apart(3);
+}
+
+#[test]
+fn a_wide_door_with_its_leaf_flat_against_the_corridor_wall() {
+    assert_rooms_apart(14);
+}
