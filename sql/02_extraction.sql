@@ -8,24 +8,10 @@
 -- parameters to see what changes. Voxel keys (i, j, k) are integer indices
 -- on the dataset's grid (indoor.dataset.origin_*, voxel_size).
 
--- Schema additions of the extraction stages.
--- The interior point of each space (pole of inaccessibility, §4.3.3 / Figure
--- 4.13) where its connectivity node goes.
-ALTER TABLE indoor.space ADD COLUMN node_geom geometry(PointZ);
--- Ends of stair and slope flights (§4.4.2): where the walk changes between a
--- floor and a stair/slope, at the floor level of that place.
-CREATE TABLE indoor.stair_end (
-    dataset_id  integer NOT NULL,
-    id          integer NOT NULL,
-    stair_space integer NOT NULL,
-    floor_space integer,
-    "end"       text NOT NULL CHECK ("end" IN ('bottom', 'top')),
-    geom        geometry(PointZ) NOT NULL,
-    approach    geometry(PointZ),
-    PRIMARY KEY (dataset_id, id)
-);
-COMMENT ON TABLE indoor.stair_end IS 'Bottom and top of each stair or slope flight at floor level (§4.4.2), with the stair space and the floor space it leads to; approach = where the walk continues on that floor, 0.5 m on.';
-CREATE INDEX stair_end_geom ON indoor.stair_end USING gist (geom);
+-- The tables of the extraction stages (indoor.space.node_geom, indoor.stair_end)
+-- were created by migration V2 (migrations/V2__extraction.sql). This file holds
+-- functions and views only: src/db/install.rs installs it again whenever its
+-- text changes; tables change only through a new migration (migrations/README.md).
 
 -- Door candidates, both variants of §4.2.2, as one set of trajectory voxels.
 --   'above':  a wall-sheet voxel lies above the trajectory voxel (±1 voxel in

@@ -7,15 +7,42 @@ use std::path::PathBuf;
 #[derive(Debug, Parser)]
 #[command(name = "indoorload", version, about, long_about = None)]
 pub struct Cli {
-    /// PostgreSQL/PostGIS URL.
-    #[arg(long, global = true, env = "DATABASE_URL", default_value = crate::db::DEFAULT_URL, hide_env_values = true)]
-    pub database: String,
+    /// PostgreSQL/PostGIS URL or libpq `key=value` words (sslmode, sslrootcert, …);
+    /// what it leaves out comes from PGHOST, PGPORT, PGUSER, PGPASSWORD, PGDATABASE,
+    /// PGSSLMODE, PGSSLROOTCERT…, then from postgres://postgres@127.0.0.1:5432/indoorload.
+    #[arg(long, global = true, env = "DATABASE_URL", hide_env_values = true)]
+    pub database: Option<String>,
+    /// Session statement_timeout (PostgreSQL duration: 500ms, 30s, 5min, 1h; 0 = off).
+    #[arg(long, global = true, default_value = "1h")]
+    pub statement_timeout: String,
+    /// Session lock_timeout: how long a step waits for another session's lock.
+    #[arg(long, global = true, default_value = "1min")]
+    pub lock_timeout: String,
+    /// Session idle_in_transaction_session_timeout.
+    #[arg(long, global = true, default_value = "30min")]
+    pub idle_in_transaction_timeout: String,
     /// Only warnings and errors.
     #[arg(long, short, global = true)]
     pub quiet: bool,
     /// What to do.
     #[command(subcommand)]
     pub command: Command,
+}
+
+impl Cli {
+    /// The connection string as given (empty: all from the environment and the defaults).
+    pub fn database_url(&self) -> String {
+        self.database.clone().unwrap_or_default()
+    }
+
+    /// The per-session limits of the flags.
+    pub fn session(&self) -> crate::db::SessionSettings {
+        crate::db::SessionSettings {
+            statement_timeout: self.statement_timeout.clone(),
+            lock_timeout: self.lock_timeout.clone(),
+            idle_in_transaction_timeout: self.idle_in_transaction_timeout.clone(),
+        }
+    }
 }
 
 /// The subcommands (contract: "Command line").

@@ -28,15 +28,20 @@ pub fn resolve_config(file: Option<&std::path::Path>, voxel_size: Option<f64>, m
 
 /// Run one parsed command line.
 pub async fn run(cli: Cli) -> Result<ExitCode> {
+    let session = cli.session();
+    session.validate().map_err(anyhow::Error::msg)?;
+    db::set_session(session);
+    let url = cli.database_url();
+    let url = &url;
     match cli.command {
-        Command::Ingest(a) => ingest_cmd(&cli.database, a).await.map(|_| ExitCode::SUCCESS),
-        Command::Process(a) => process_cmd(&cli.database, a).await,
-        Command::Export(a) => export_cmd(&cli.database, a).await,
-        Command::Route(a) => route_cmd(&cli.database, a).await,
-        Command::Plot(a) => plot_cmd(&cli.database, a).await,
+        Command::Ingest(a) => ingest_cmd(url, a).await.map(|_| ExitCode::SUCCESS),
+        Command::Process(a) => process_cmd(url, a).await,
+        Command::Export(a) => export_cmd(url, a).await,
+        Command::Route(a) => route_cmd(url, a).await,
+        Command::Plot(a) => plot_cmd(url, a).await,
         Command::Simulate(a) => crate::demo::simulate_cmd(a),
-        Command::Demo(a) => crate::demo::demo_cmd(&cli.database, a).await,
-        Command::Datasets { action } => datasets_cmd(&cli.database, action.unwrap_or(DatasetsAction::List)).await,
+        Command::Demo(a) => crate::demo::demo_cmd(url, a).await,
+        Command::Datasets { action } => datasets_cmd(url, action.unwrap_or(DatasetsAction::List)).await,
     }
 }
 

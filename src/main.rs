@@ -16,7 +16,7 @@ fn main() -> ExitCode {
             return ExitCode::FAILURE;
         }
     };
-    let url = cli.database.clone();
+    let url = cli.database_url();
     rt.block_on(async move {
         tokio::select! {
             r = indoorload::commands::run(cli) => match r {

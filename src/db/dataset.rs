@@ -75,6 +75,7 @@ pub struct NewDataset {
 /// Insert the loading row and lock it; returns the new id.
 pub async fn begin(client: &Client, d: &NewDataset) -> Result<i32, DbError> {
     super::check_name(&d.name)?;
+    check_case(client, &d.name).await?;
     let row = client
         .query_one(
             "INSERT INTO indoor.dataset (pending_name, srid, voxel_size, origin_x, origin_y, origin_z, params, status, source_cloud, source_trajectory)
@@ -86,6 +87,23 @@ pub async fn begin(client: &Client, d: &NewDataset) -> Result<i32, DbError> {
     let id: i32 = row.get(0);
     client.execute("SELECT pg_advisory_lock($1, $2)", &[&LOCK_NS, &id]).await.what("locking the new dataset")?;
     Ok(id)
+}
+
+/// Refuse `name` when a dataset's name differs from it only by case (the same
+/// rule as the unique index `indoor.dataset_name_ci`, said before any work).
+pub async fn check_case<C: GenericClient>(client: &C, name: &str) -> Result<(), DbError> {
+    let other = client
+        .query_opt(
+            "SELECT coalesce(name, pending_name) FROM indoor.dataset
+             WHERE lower(coalesce(name, pending_name)) = lower($1) AND coalesce(name, pending_name) <> $1 AND name IS NOT NULL LIMIT 1",
+            &[&name],
+        )
+        .await
+        .what("checking the dataset name")?;
+    match other {
+        Some(r) => Err(DbError::NameCase { name: name.into(), existing: r.get(0), lower: name.to_lowercase() }),
+        None => Ok(()),
+    }
 }
 
 /// Create standalone partition tables for `tables` of dataset `id`.
@@ -134,8 +152,9 @@ pub async fn remove<C: GenericClient>(client: &C, id: i32) -> Result<(), DbError
 /// Inside the final transaction: replace any dataset called `name` by the
 /// loading dataset `id`, attach its raw partitions and mark it `status`.
 pub async fn publish<C: GenericClient>(tx: &C, id: i32, name: &str, status: &str, attach: &[&str]) -> Result<(), DbError> {
-    // Serialise publishers of the same name.
-    tx.execute("SELECT pg_advisory_xact_lock($1, hashtext($2))", &[&LOCK_NS, &name]).await.what("locking the name")?;
+    // Serialise publishers of the same name in any case (names are unique regardless of case).
+    tx.execute("SELECT pg_advisory_xact_lock($1, hashtext(lower($2)))", &[&LOCK_NS, &name]).await.what("locking the name")?;
+    check_case(tx, name).await?;
     if let Some(old) = tx.query_opt("SELECT id FROM indoor.dataset WHERE name = $1", &[&name]).await.what("finding the old dataset")? {
         let old: i32 = old.get(0);
         remove(tx, old).await?;

@@ -1,15 +1,21 @@
 //! PostGIS access: connection, migrations, binary COPY, EWKB, datasets.
 //!
 //! SQL here is only table plumbing; the method's set-based steps are the
-//! functions in `sql/` (installed by the migrations).
+//! functions in `sql/`. Tables come from frozen migrations (`migrations/`),
+//! functions and views from [`install`], after the migrations, whenever their
+//! text changed.
 
+pub mod conninfo;
 pub mod copy;
 pub mod dataset;
 pub mod ewkb;
+pub mod install;
 pub mod layers;
 pub mod read;
 
-use tokio_postgres::{Client, Config, NoTls};
+use tokio_postgres::{Client, Config};
+
+pub use conninfo::{ConnInfo, SessionSettings};
 
 /// The default database (contract: "Database").
 pub const DEFAULT_URL: &str = "postgres://postgres@127.0.0.1:5432/indoorload";
@@ -19,21 +25,16 @@ pub const DEFAULT_URL: &str = "postgres://postgres@127.0.0.1:5432/indoorload";
 #[non_exhaustive]
 pub enum DbError {
     /// Cannot reach or log into the server.
-    #[error("cannot connect to the database at {target}: {message}. Is PostgreSQL running? Set --database or DATABASE_URL (default {DEFAULT_URL})")]
+    #[error("cannot connect to the database at {target}: {message}. Is PostgreSQL running? Set --database, DATABASE_URL or the PG* variables (default {DEFAULT_URL})")]
     Connect {
         /// host:port/dbname.
         target: String,
         /// What the client said.
         message: String,
     },
-    /// The URL cannot be parsed.
-    #[error("bad database URL {url:?}: {message}")]
-    Url {
-        /// The URL as given.
-        url: String,
-        /// Why.
-        message: String,
-    },
+    /// The URL or its TLS settings cannot be used (never shows the password).
+    #[error(transparent)]
+    Url(#[from] conninfo::ConnError),
     /// PostGIS is missing on the server.
     #[error("PostGIS is not installed on the server ({message}); install it (Debian: apt-get install postgresql-15-postgis-3) or use docker-compose.yml")]
     NoPostgis {
@@ -59,6 +60,16 @@ pub enum DbError {
     BadName {
         /// The name.
         name: String,
+    },
+    /// A name that differs only by case from an existing dataset's.
+    #[error("dataset name {name:?} differs only by case from the existing dataset {existing:?}: names are unique regardless of case (both would be the QGIS schema ds_{lower}); use {existing:?} to replace that dataset, or another name")]
+    NameCase {
+        /// The name asked for.
+        name: String,
+        /// The dataset that has it in another case.
+        existing: String,
+        /// The lower-cased name.
+        lower: String,
     },
     /// No such dataset.
     #[error("dataset {name:?} not found (see `indoorload datasets list`)")]
@@ -110,22 +121,25 @@ pub fn pg_message(e: &tokio_postgres::Error) -> String {
     }
 }
 
-fn target_of(cfg: &Config) -> String {
-    let host = cfg
-        .get_hosts()
-        .first()
-        .map(|h| match h {
-            tokio_postgres::config::Host::Tcp(s) => s.clone(),
-            #[cfg(unix)]
-            tokio_postgres::config::Host::Unix(p) => p.display().to_string(),
-        })
-        .unwrap_or_else(|| "localhost".into());
-    let port = cfg.get_ports().first().copied().unwrap_or(5432);
-    format!("{host}:{port}/{}", cfg.get_dbname().unwrap_or("postgres"))
+static SESSION: std::sync::OnceLock<SessionSettings> = std::sync::OnceLock::new();
+
+/// Set the per-session limits of every later connection (once, from the
+/// command line; later calls are ignored). Unset: [`SessionSettings::default`].
+pub fn set_session(settings: SessionSettings) {
+    let _ = SESSION.set(settings);
 }
 
-async fn connect_cfg(cfg: &Config) -> Result<Client, tokio_postgres::Error> {
-    let (client, conn) = cfg.connect(NoTls).await?;
+fn session() -> SessionSettings {
+    SESSION.get().cloned().unwrap_or_default()
+}
+
+/// The connection parameters of `url` completed from the `PG*` environment.
+pub fn conninfo(url: &str) -> Result<ConnInfo, DbError> {
+    Ok(ConnInfo::parse(url)?.with_env(|k| std::env::var(k).ok())?)
+}
+
+async fn connect_cfg(cfg: &Config, tls: &postgres_native_tls::MakeTlsConnector) -> Result<Client, tokio_postgres::Error> {
+    let (client, conn) = cfg.connect(tls.clone()).await?;
     tokio::spawn(async move {
         if let Err(e) = conn.await {
             tracing::debug!("database connection closed: {e}");
@@ -134,30 +148,31 @@ async fn connect_cfg(cfg: &Config) -> Result<Client, tokio_postgres::Error> {
     Ok(client)
 }
 
-/// Connect to `url`; when the database does not exist yet, create it (so any
-/// command works against a fresh server).
+/// Connect to `url` (a libpq URL or `key=value` words, completed from the
+/// `PG*` environment; TLS per `sslmode`, see [`conninfo`]); when the database
+/// does not exist yet, create it (so any command works against a fresh server).
 pub async fn connect(url: &str) -> Result<Client, DbError> {
-    let cfg: Config = url.parse().map_err(|e: tokio_postgres::Error| DbError::Url { url: url.into(), message: e.to_string() })?;
-    let mut cfg = cfg;
-    cfg.connect_timeout(std::time::Duration::from_secs(10));
-    cfg.application_name("indoorload");
-    match connect_cfg(&cfg).await {
+    let info = conninfo(url)?;
+    let tls = info.tls()?;
+    let cfg = info.to_config(&session());
+    let target = info.redacted();
+    match connect_cfg(&cfg, &tls).await {
         Ok(c) => Ok(c),
         Err(e) if e.code() == Some(&tokio_postgres::error::SqlState::INVALID_CATALOG_NAME) => {
             let name = cfg.get_dbname().unwrap_or("indoorload").to_string();
             let mut admin = cfg.clone();
             admin.dbname("postgres");
-            let a = connect_cfg(&admin).await.map_err(|e| DbError::Connect { target: target_of(&admin), message: pg_message(&e) })?;
+            let a = connect_cfg(&admin, &tls).await.map_err(|e| DbError::Connect { target: target.clone(), message: pg_message(&e) })?;
             let q = format!("CREATE DATABASE \"{}\"", name.replace('"', "\"\""));
             if let Err(e) = a.batch_execute(&q).await
                 && e.code() != Some(&tokio_postgres::error::SqlState::DUPLICATE_DATABASE)
             {
-                return Err(DbError::Connect { target: target_of(&cfg), message: format!("database does not exist and cannot be created: {}", pg_message(&e)) });
+                return Err(DbError::Connect { target, message: format!("database does not exist and cannot be created: {}", pg_message(&e)) });
             }
             tracing::info!("created database {name}");
-            connect_cfg(&cfg).await.map_err(|e| DbError::Connect { target: target_of(&cfg), message: pg_message(&e) })
+            connect_cfg(&cfg, &tls).await.map_err(|e| DbError::Connect { target, message: pg_message(&e) })
         }
-        Err(e) => Err(DbError::Connect { target: target_of(&cfg), message: pg_message(&e) }),
+        Err(e) => Err(DbError::Connect { target, message: pg_message(&e) }),
     }
 }
 
@@ -169,7 +184,8 @@ mod embedded {
 pub const LOCK_NS: i32 = 0x1d00;
 const LOCK_MIGRATE: i32 = 0;
 
-/// Bring the schema up to date (a no-op when it is). Serialised across
+/// Bring the schema up to date (a no-op when it is): the migrations, then this
+/// build's functions and views ([`install::install`]). Serialised across
 /// processes with an advisory lock.
 pub async fn migrate(client: &mut Client) -> Result<(), DbError> {
     let has_postgis = client
@@ -181,9 +197,12 @@ pub async fn migrate(client: &mut Client) -> Result<(), DbError> {
         return Err(DbError::NoPostgis { message: "extension postgis is not available".into() });
     }
     client.execute("SELECT pg_advisory_lock($1, $2)", &[&LOCK_NS, &LOCK_MIGRATE]).await.what("locking for migration")?;
-    let r = embedded::migrations::runner().set_abort_divergent(true).run_async(client).await;
+    let r = match embedded::migrations::runner().set_abort_divergent(true).run_async(client).await {
+        Ok(_) => install::install(client).await.map(|_| ()),
+        Err(e) => Err(DbError::Migrate { message: migrate_advice(&e.to_string()) }),
+    };
     client.execute("SELECT pg_advisory_unlock($1, $2)", &[&LOCK_NS, &LOCK_MIGRATE]).await.what("unlocking after migration")?;
-    r.map(|_| ()).map_err(|e| DbError::Migrate { message: migrate_advice(&e.to_string()) })
+    r
 }
 
 /// refinery's message, with what to do when the database was migrated by a
@@ -191,7 +210,8 @@ pub async fn migrate(client: &mut Client) -> Result<(), DbError> {
 fn migrate_advice(message: &str) -> String {
     if message.contains("different than filesystem") {
         format!(
-            "{message}: this database was set up by another build of indoorload; \
+            "{message}: this database was set up by a development build of indoorload whose \
+             migrations differ from this build's (released migrations are frozen, see migrations/README.md); \
              use a new database (--database) or drop this one and load the scans again"
         )
     } else {
@@ -208,7 +228,10 @@ pub async fn open(url: &str) -> Result<Client, DbError> {
 }
 
 /// A dataset name must be a plain identifier (it names a QGIS schema later and
-/// is never interpolated into SQL).
+/// is never interpolated into SQL): an ASCII letter or `_`, then letters,
+/// digits or `_`, at most 63 characters. The same rule is the CHECK
+/// `dataset_name_rule` of migration V7, and names are unique regardless of
+/// case (index `dataset_name_ci`; [`dataset::begin`] says so before a load).
 pub fn check_name(name: &str) -> Result<(), DbError> {
     let mut ch = name.chars();
     let ok = match ch.next() {

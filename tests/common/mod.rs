@@ -144,3 +144,80 @@ pub fn small_scan(dir: &Path, origin: [f64; 2]) -> (PathBuf, PathBuf, usize) {
     write_trajectory(&traj, &samples);
     (cloud, traj, pts.len())
 }
+
+/// Is this a CI run (`CI=true`, as GitHub/GitLab and `.ci/run` set it)?
+pub fn in_ci() -> bool {
+    std::env::var("CI").is_ok_and(|v| matches!(v.to_ascii_lowercase().as_str(), "true" | "1" | "yes"))
+}
+
+/// A test that cannot run on this machine. Under CI (`CI=true`) that is a
+/// failure (CI installs what the suite needs); locally the test prints
+/// `SKIPPED test: reason`, records the line in `target/test-skips.txt`
+/// (scripts/test.sh counts them) and returns.
+pub fn skip(test: &str, reason: &str) {
+    if in_ci() {
+        panic!("{test} cannot run in CI: {reason}");
+    }
+    println!("SKIPPED {test}: {reason}");
+    eprintln!("SKIPPED {test}: {reason}");
+    use std::io::Write;
+    let path = root().join("target/test-skips.txt");
+    if let Ok(mut f) = std::fs::OpenOptions::new().create(true).append(true).open(path) {
+        let _ = writeln!(f, "{test}: {reason}");
+    }
+}
+
+/// The release whose databases the current build must upgrade.
+pub const OLD_RELEASE: &str = "3bfa16b";
+
+/// The `indoorload` binary of commit [`OLD_RELEASE`], built once from git
+/// history (`git archive` into `target/old-3bfa16b/src`, `cargo build
+/// --release` with its own target directory) and cached at
+/// `target/old-3bfa16b/indoorload`.
+pub fn old_release() -> Result<PathBuf, String> {
+    let base = root().join(format!("target/old-{OLD_RELEASE}"));
+    let cached = base.join("indoorload");
+    if cached.exists() {
+        return Ok(cached);
+    }
+    let built = base.join("target/release/indoorload");
+    let src = base.join("src");
+    if !src.join("Cargo.toml").exists() {
+        std::fs::create_dir_all(&src).map_err(|e| e.to_string())?;
+        let archive = Command::new("git")
+            .args(["-C", &root().display().to_string(), "archive", "--format=tar", OLD_RELEASE])
+            .output()
+            .map_err(|e| format!("git: {e}"))?;
+        if !archive.status.success() {
+            let _ = std::fs::remove_dir_all(&src);
+            return Err(format!("git archive {OLD_RELEASE}: {} (a checkout with history is needed)", String::from_utf8_lossy(&archive.stderr).trim()));
+        }
+        let mut tar = Command::new("tar")
+            .args(["-x", "-C"])
+            .arg(&src)
+            .stdin(std::process::Stdio::piped())
+            .spawn()
+            .map_err(|e| format!("tar: {e}"))?;
+        use std::io::Write;
+        tar.stdin.take().unwrap().write_all(&archive.stdout).map_err(|e| e.to_string())?;
+        if !tar.wait().map_err(|e| e.to_string())?.success() {
+            return Err("tar -x of the old release failed".into());
+        }
+    }
+    let out = Command::new("cargo")
+        .args(["build", "--release", "--bin", "indoorload", "--target-dir"])
+        .arg(base.join("target"))
+        .current_dir(&src)
+        .output()
+        .map_err(|e| format!("cargo: {e}"))?;
+    if !out.status.success() || !built.exists() {
+        return Err(format!("building {OLD_RELEASE}: {}", String::from_utf8_lossy(&out.stderr)));
+    }
+    std::fs::copy(&built, &cached).map_err(|e| e.to_string())?;
+    Ok(cached)
+}
+
+/// Run `exe` with `DATABASE_URL = db`.
+pub fn run_exe(exe: &Path, db: &str, args: &[&str]) -> Output {
+    Command::new(exe).env("DATABASE_URL", db).env("NO_COLOR", "1").args(args).output().expect("binary runs")
+}

@@ -1,0 +1,135 @@
+//! Upgrades (issue 11): a database made and loaded by the release at commit
+//! 3bfa16b works with this build — data intact, every command works on the old
+//! dataset — and this build's functions and views are installed again whenever
+//! their text changes, without losing the QGIS layer schemas.
+
+mod common;
+mod support;
+
+use common::{ScratchDb, run, run_exe, temp_dir};
+
+fn ok(out: &std::process::Output, what: &str) -> String {
+    assert!(out.status.success(), "{what}: {}\n{}", String::from_utf8_lossy(&out.stderr), String::from_utf8_lossy(&out.stdout));
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+/// Row counts of one dataset in every table, as one comparable line.
+fn counts(db: &ScratchDb, name: &str) -> String {
+    db.scalar(&format!(
+        "SELECT concat_ws(' ', d.n_points, (SELECT count(*) FROM indoor.point p WHERE p.dataset_id = d.id),
+            (SELECT count(*) FROM indoor.trajectory t WHERE t.dataset_id = d.id),
+            (SELECT count(*) FROM indoor.voxel v WHERE v.dataset_id = d.id),
+            (SELECT count(*) FROM indoor.wall_voxel v WHERE v.dataset_id = d.id),
+            (SELECT count(*) FROM indoor.door x WHERE x.dataset_id = d.id),
+            (SELECT count(*) FROM indoor.space x WHERE x.dataset_id = d.id),
+            (SELECT count(*) FROM indoor.node x WHERE x.dataset_id = d.id),
+            (SELECT count(*) FROM indoor.edge x WHERE x.dataset_id = d.id),
+            (SELECT md5(string_agg(ST_AsEWKT(p.geom) || p.gps_time, ',' ORDER BY p.id)) FROM indoor.point p WHERE p.dataset_id = d.id))
+         FROM indoor.dataset d WHERE d.name = '{name}'"
+    ))
+}
+
+#[test]
+fn a_database_of_release_3bfa16b_upgrades_and_every_command_works() {
+    let old = match common::old_release() {
+        Ok(p) => p,
+        Err(e) => return common::skip("upgrade", &format!("cannot build release {}: {e}", common::OLD_RELEASE)),
+    };
+    let db = ScratchDb::new("upgrade");
+    let dir = temp_dir("upgrade");
+    let d = dir.display().to_string();
+    ok(&run_exe(&old, &db.url, &["simulate", "tiny", "-o", &d]), "old simulate");
+    ok(
+        &run_exe(&old, &db.url, &["ingest", &format!("{d}/cloud.laz"), "--trajectory", &format!("{d}/trajectory.txt"), "--dataset", "old_scan"]),
+        "old ingest",
+    );
+    assert_eq!(db.scalar("SELECT count(*) FROM refinery_schema_history"), "5");
+    let before = counts(&db, "old_scan");
+    let doors_before: i64 = db.scalar("SELECT count(*) FROM indoor.door").parse().unwrap();
+    assert!(doors_before > 0, "the old release found doors: {before}");
+
+    // The current build migrates (V6…) and installs its functions; nothing of the data changes.
+    let list = ok(&run(&db.url, &["datasets", "list"]), "datasets list");
+    assert!(list.contains("old_scan"), "{list}");
+    assert_eq!(counts(&db, "old_scan"), before, "data intact after the upgrade");
+    assert!(db.scalar("SELECT count(*) FROM refinery_schema_history").parse::<i64>().unwrap() >= 6);
+    assert_eq!(db.scalar("SELECT count(*) FROM indoor.sql_version"), "4");
+    // The QGIS layers were re-published and answer.
+    assert_eq!(db.scalar("SELECT count(*) FROM ds_old_scan.doors"), doors_before.to_string());
+    assert!(db.scalar("SELECT count(*) FROM public.layer_styles WHERE f_table_schema = 'ds_old_scan'").parse::<i64>().unwrap() >= 11);
+
+    // Every command on the old dataset.
+    let gml = dir.join("old.gml");
+    ok(&run(&db.url, &["export", "--dataset", "old_scan", "--format", "indoorgml", "-o", &gml.display().to_string()]), "export indoorgml");
+    let text = std::fs::read_to_string(&gml).unwrap();
+    assert!(text.contains("IndoorFeatures") && text.contains("Transition"), "an IndoorGML document");
+    let gj = dir.join("old.geojson");
+    ok(&run(&db.url, &["export", "--dataset", "old_scan", "--format", "geojson", "-o", &gj.display().to_string()]), "export geojson");
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&gj).unwrap()).unwrap();
+    assert!(v["features"].as_array().unwrap().len() as i64 > doors_before);
+    let png = dir.join("old.png");
+    ok(&run(&db.url, &["plot", "--dataset", "old_scan", "-o", &png.display().to_string()]), "plot");
+    assert!(std::fs::metadata(&png).unwrap().len() > 1000);
+    let ends = db.query(
+        "SELECT n.id FROM indoor.node n JOIN indoor.dataset d ON d.id = n.dataset_id
+         WHERE d.name = 'old_scan' AND n.graph = 'navigation' AND n.kind = 'space' ORDER BY n.id",
+    );
+    assert!(ends.len() >= 2, "two rooms: {ends:?}");
+    let route = ok(&run(&db.url, &["route", "--dataset", "old_scan", "--from", &ends[0], "--to", &ends[ends.len() - 1]]), "route");
+    assert!(route.contains(" m over "), "{route}");
+    // SQL API of the new build on the old data.
+    let n: i64 = db.scalar(&format!("SELECT count(*) FROM indoor.route('old_scan', {}, {})", ends[0], ends[ends.len() - 1])).parse().unwrap();
+    assert!(n >= 1);
+    let processed = ok(&run(&db.url, &["process", "--dataset", "old_scan"]), "process");
+    assert!(processed.contains("doors"), "{processed}");
+    assert_eq!(db.scalar("SELECT count(*) FROM indoor.door").parse::<i64>().unwrap(), doors_before, "the same doors after re-processing");
+    ok(&run(&db.url, &["ingest", &format!("{d}/cloud.laz"), "--trajectory", &format!("{d}/trajectory.txt"), "--dataset", "new_scan"]), "new ingest");
+
+    // The old binary refuses the upgraded database with a clear message and changes nothing
+    // (refinery 0.10 aborts on applied migrations it does not know): no silent downgrade.
+    let before_old = counts(&db, "old_scan");
+    let out = run_exe(&old, &db.url, &["datasets", "list"]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("missing from the filesystem"), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(counts(&db, "old_scan"), before_old);
+    let list = ok(&run(&db.url, &["datasets", "list"]), "datasets list");
+    assert!(list.contains("old_scan") && list.contains("new_scan"), "{list}");
+
+    ok(&run(&db.url, &["datasets", "drop", "old_scan"]), "drop");
+    assert_eq!(db.scalar("SELECT count(*) FROM pg_namespace WHERE nspname = 'ds_old_scan'"), "0");
+    assert_eq!(db.scalar("SELECT count(*) FROM pg_tables WHERE schemaname = 'indoor' AND tablename ~ '_p[0-9]+$'"), "6", "only new_scan's partitions");
+}
+
+#[test]
+fn changed_functions_are_reinstalled_and_layers_survive() {
+    let db = support::example_db("reinstall");
+    support::publish_with_library(&db);
+    assert_eq!(db.scalar("SELECT count(*) FROM ds_example.doors"), "3");
+    // Pretend the installed text of two files is another build's.
+    db.query("UPDATE indoor.sql_version SET hash = 'other' WHERE file IN ('30_layers.sql', '32_api.sql')");
+    // Its function had another return type (CREATE OR REPLACE alone cannot change that).
+    db.query("DROP FUNCTION indoor.doors_narrower_than(text, double precision)");
+    db.query("CREATE FUNCTION indoor.doors_narrower_than(dataset text, w double precision) RETURNS integer LANGUAGE sql AS 'SELECT 0'");
+    let err = run(&db.url, &["datasets", "list"]);
+    assert!(err.status.success(), "{}", String::from_utf8_lossy(&err.stderr));
+    assert!(String::from_utf8_lossy(&err.stderr).contains("installed the SQL functions"), "{}", String::from_utf8_lossy(&err.stderr));
+    assert_eq!(db.scalar("SELECT count(*) FROM indoor.sql_version WHERE hash = 'other'"), "0");
+    // The real function is back, the layer schema is there again.
+    assert_eq!(db.scalar("SELECT count(*) FROM indoor.doors_narrower_than('example', 5)"), "3");
+    assert_eq!(db.scalar("SELECT count(*) FROM ds_example.doors"), "3");
+    // Nothing to do the next time.
+    let again = run(&db.url, &["datasets", "list"]);
+    assert!(!String::from_utf8_lossy(&again.stderr).contains("installed the SQL functions"));
+
+    // A user's view over an indoorload view stops the upgrade with a clear message and nothing changes.
+    db.query("CREATE VIEW public.my_subspaces AS SELECT * FROM indoor.subspace");
+    db.query("UPDATE indoor.sql_version SET hash = 'other' WHERE file = '02_extraction.sql'");
+    let out = run(&db.url, &["datasets", "list"]);
+    assert!(!out.status.success());
+    let msg = String::from_utf8_lossy(&out.stderr);
+    assert!(msg.contains("my_subspaces") && msg.contains("depend on them"), "{msg}");
+    assert_eq!(db.scalar("SELECT count(*) FROM ds_example.doors"), "3", "rolled back: the layers are still there");
+    db.query("DROP VIEW public.my_subspaces");
+    let out = run(&db.url, &["datasets", "list"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+}
