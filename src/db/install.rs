@@ -183,6 +183,7 @@ mod test {
             (m!("V4__styles.sql"), "3300307baef25cf6"),
             (m!("V5__api.sql"), "b53bd095d87849b9"),
             (m!("V6__sql_version.sql"), "a9b718bc94dfa1a7"),
+            (m!("V7__dataset_names.sql"), "12b133aa2ccdc637"),
         ];
         for ((file, text), hash) in frozen {
             assert_eq!(fingerprint(text), hash, "migrations/{file} changed after its release: revert it and write a new migration");
