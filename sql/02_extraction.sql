@@ -27,7 +27,7 @@
 CREATE OR REPLACE FUNCTION indoor.door_candidates(
     ds         integer,                      -- dataset id
     above_min  double precision DEFAULT 0.3, -- m above the scanner where a lintel may start
-    above_max  double precision DEFAULT 2.0, -- m above the scanner where the search stops
+    above_max  double precision DEFAULT 1.6, -- m above the scanner where the search stops
     radius     double precision DEFAULT 0.7, -- m around the scanner for door jambs
     sectors    integer DEFAULT 16            -- azimuth bins for the opposite-sides test
 ) RETURNS TABLE (i integer, j integer, k integer, method text)
@@ -84,8 +84,8 @@ COMMENT ON FUNCTION indoor.door_candidates(integer, double precision, double pre
 -- side, from 0.3 m under to 0.3 m over the door's floor.
 CREATE OR REPLACE FUNCTION indoor.mark_door_voxels(
     ds     integer,                       -- dataset id
-    depth  double precision DEFAULT 0.2,  -- m on each side of the wall line
-    margin double precision DEFAULT 0.1   -- m added at each end of the opening
+    depth  double precision DEFAULT 0.25, -- m on each side of the wall line
+    margin double precision DEFAULT 0.15  -- m added at each end of the opening
 ) RETURNS integer
 LANGUAGE plpgsql AS $$
 DECLARE
@@ -173,7 +173,7 @@ COMMENT ON FUNCTION indoor.merge_clusters(integer) IS
 -- door centre.
 CREATE OR REPLACE FUNCTION indoor.assign_door_spaces(
     ds    integer,                      -- dataset id
-    reach double precision DEFAULT 0.6  -- m from the door centre
+    reach double precision DEFAULT 0.65 -- m from the door centre
 ) RETURNS integer
 LANGUAGE plpgsql AS $$
 DECLARE

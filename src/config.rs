@@ -126,7 +126,43 @@ pub struct Config {
     pub access: AccessParams,
 }
 
+/// One SQL function parameter whose `DEFAULT` (sql/02_extraction.sql) must be
+/// the pipeline's value of a Rust parameter, so an analyst's by-hand call
+/// (`SELECT * FROM indoor.door_candidates(1)`) finds what `ingest` finds.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SqlDefault {
+    /// Function, e.g. `indoor.door_candidates`.
+    pub function: &'static str,
+    /// Its parameter.
+    pub parameter: &'static str,
+    /// The value the pipeline passes by default (from [`Config::default`]).
+    pub value: f64,
+    /// The Rust parameter it comes from.
+    pub from: &'static str,
+}
+
 impl Config {
+    /// Every SQL function default that mirrors a parameter of this
+    /// configuration, with the value the pipeline passes (the one source:
+    /// `tests/sql_defaults.rs` checks the SQL `DEFAULT` clauses against it).
+    pub fn sql_defaults(&self) -> Vec<SqlDefault> {
+        let d = &self.doors;
+        let a = &self.access;
+        let f = |function, parameter, value, from| SqlDefault { function, parameter, value, from };
+        vec![
+            f("indoor.door_candidates", "above_min", d.above_min, "doors.above_min"),
+            f("indoor.door_candidates", "above_max", d.above_max, "doors.above_max"),
+            f("indoor.door_candidates", "radius", d.around_radius, "doors.around_radius"),
+            f("indoor.door_candidates", "sectors", f64::from(d.sectors), "doors.sectors"),
+            f("indoor.mark_door_voxels", "depth", d.frame_depth, "doors.frame_depth"),
+            f("indoor.mark_door_voxels", "margin", d.frame_margin, "doors.frame_margin"),
+            // The pipeline reaches 0.4 m past the marked frame (src/extract: frame_depth + 0.4).
+            f("indoor.assign_door_spaces", "reach", d.frame_depth + 0.4, "doors.frame_depth + 0.4"),
+            f("indoor.build_connectivity", "min_width", a.min_door_width, "access.min_door_width"),
+            f("indoor.build_connectivity", "min_height", a.min_door_height, "access.min_door_height"),
+        ]
+    }
+
     /// Read a `params.toml`; missing keys keep their defaults.
     pub fn from_toml_file(path: &Path) -> Result<Self, ConfigFileError> {
         let text = std::fs::read_to_string(path)
