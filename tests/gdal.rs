@@ -1,6 +1,6 @@
 //! GDAL reads the published layers like tables: ogr2ogr copies views of the example
 //! dataset into a GeoPackage and ogrinfo finds the right counts, geometry types and CRS.
-//! Without ogr2ogr the test prints `SKIPPED: <reason>` and returns.
+//! Without ogr2ogr the test fails under `CI=true`; elsewhere it prints `SKIPPED gdal: <reason>` and returns (`common::skip`).
 
 mod common;
 mod support;
@@ -20,9 +20,7 @@ fn tool_missing(tool: &str) -> Option<String> {
 #[test]
 fn ogr2ogr_exports_the_layers_to_geopackage() {
     if let Some(reason) = tool_missing("ogr2ogr").or_else(|| tool_missing("ogrinfo")) {
-        println!("SKIPPED: {reason}");
-        eprintln!("SKIPPED: {reason}");
-        return;
+        return common::skip("gdal", &reason);
     }
     let db = example_db("gdal");
     publish_with_library(&db);

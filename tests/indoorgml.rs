@@ -8,6 +8,8 @@
 //! the strict GML 3.2.1 rule (gml:id required on every GML object), then
 //! parsed back and checked against the model.
 
+mod common;
+
 use std::collections::{BTreeMap, BTreeSet, HashMap};
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -218,7 +220,7 @@ fn have_xmllint() -> bool {
     match Command::new("xmllint").arg("--version").output() {
         Ok(_) => true,
         Err(e) => {
-            eprintln!("SKIPPED schema validation: cannot run xmllint ({e}); install libxml2-utils (apt-get install -y libxml2-utils)");
+            common::skip("indoorgml schema validation", &format!("cannot run xmllint ({e}); install libxml2-utils (apt-get install -y libxml2-utils)"));
             false
         }
     }

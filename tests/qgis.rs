@@ -3,7 +3,7 @@
 //! provider, checks validity, feature counts, geometry types, CRS and that the
 //! default styles from public.layer_styles were applied, and renders a PNG.
 //! Without QGIS (`/usr/bin/python3 -c "import qgis"` fails) the test prints
-//! `SKIPPED: <reason>` and returns (scripts/setup-qgis.sh installs it).
+//! `SKIPPED qgis: <reason>` and returns, or fails under `CI=true` (`common::skip`; scripts/setup-qgis.sh installs it).
 
 mod common;
 mod support;
@@ -65,9 +65,7 @@ fn check_layers(db: &ScratchDb, dir: &std::path::Path, schema: &str, expect: &se
 #[test]
 fn qgis_opens_styles_and_renders_every_layer() {
     if let Some(reason) = qgis_missing() {
-        println!("SKIPPED: {reason}");
-        eprintln!("SKIPPED: {reason}");
-        return;
+        return common::skip("qgis", &reason);
     }
     let db = example_db("qgis");
     publish_with_library(&db);
@@ -97,9 +95,7 @@ fn qgis_opens_styles_and_renders_every_layer() {
 #[test]
 fn qgis_opens_and_renders_every_layer_of_the_demo_dataset() {
     if let Some(reason) = qgis_missing() {
-        println!("SKIPPED: {reason}");
-        eprintln!("SKIPPED: {reason}");
-        return;
+        return common::skip("qgis", &reason);
     }
     let db = ScratchDb::new("qgisdemo");
     let dir = temp_dir("qgisdemo");

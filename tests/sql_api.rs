@@ -132,8 +132,7 @@ fn wheelchair_route_avoids_the_stair_and_narrow_door_and_is_longer() {
 fn pgrouting_and_the_plpgsql_fallback_agree_on_every_pair() {
     let db = example_db("fallback");
     if db.scalar("SELECT count(*) FROM pg_proc WHERE proname = 'pgr_dijkstra'") == "0" {
-        println!("SKIPPED: pgRouting is not installed on this server; only the fallback is in use");
-        return;
+        return common::skip("pgrouting", "pgRouting is not installed on this server; only the fallback is in use (Debian: apt-get install postgresql-15-pgrouting)");
     }
     let differ = "SELECT count(*) FROM
         (SELECT a.id AS f, b.id AS t FROM indoor.node a, indoor.node b WHERE a.graph = 'navigation' AND b.graph = 'navigation') p,

@@ -161,7 +161,7 @@ pub fn skip(test: &str, reason: &str) {
     println!("SKIPPED {test}: {reason}");
     eprintln!("SKIPPED {test}: {reason}");
     use std::io::Write;
-    let path = root().join("target/test-skips.txt");
+    let path = std::env::var_os("INDOORLOAD_SKIP_FILE").map(PathBuf::from).unwrap_or_else(|| root().join("target/test-skips.txt"));
     if let Ok(mut f) = std::fs::OpenOptions::new().create(true).append(true).open(path) {
         let _ = writeln!(f, "{test}: {reason}");
     }
