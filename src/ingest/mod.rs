@@ -108,6 +108,40 @@ pub enum IngestError {
         /// Why it cannot be used.
         message: String,
     },
+    /// The header's bounds are not finite numbers (a NaN minimum would put every point in one voxel).
+    #[error("{path}: the header's bounds are not usable (min {min:?}, max {max:?}): every bound must be a finite number and min ≤ max; repair the header (e.g. `pdal translate` or `las2las -repair_bb`)")]
+    BadBounds {
+        /// The file.
+        path: PathBuf,
+        /// Header minimum.
+        min: [f64; 3],
+        /// Header maximum.
+        max: [f64; 3],
+    },
+    /// A trajectory sample lies far outside the cloud (another frame or CRS, or a stray sample).
+    #[error("{traj}: trajectory sample {seq} (t = {t:.3} s) at ({x:.3}, {y:.3}, {z:.3}) lies {distance:.1} m outside the cloud's bounds {min:?}..{max:?} (at most {margin} m allowed): is the trajectory in another frame or CRS than the cloud (see --transform), or is that sample broken?")]
+    TrajectoryOutside {
+        /// Trajectory file.
+        traj: PathBuf,
+        /// Sample index (0-based).
+        seq: usize,
+        /// Its time.
+        t: f64,
+        /// Its position.
+        x: f64,
+        /// y.
+        y: f64,
+        /// z.
+        z: f64,
+        /// How far outside, m.
+        distance: f64,
+        /// The cloud's minimum.
+        min: [f64; 3],
+        /// The cloud's maximum.
+        max: [f64; 3],
+        /// The allowed margin, m.
+        margin: f64,
+    },
     /// The configuration is invalid.
     #[error(transparent)]
     Param(#[from] crate::config::ParamError),
@@ -297,10 +331,54 @@ pub fn read_inputs(req: &IngestRequest) -> Result<(CloudInfo, Vec<Sample>), Inge
         None => Vec::new(),
     };
     let mut info = reader.info().clone();
+    if info.n_points > 0 && !bounds_ok(info.min, info.max) {
+        return Err(IngestError::BadBounds { path: req.cloud.clone(), min: info.min, max: info.max });
+    }
     if let Some(g) = &req.transform {
         (info.min, info.max) = g.bounds(info.min, info.max);
     }
+    if info.n_points > 0 {
+        check_trajectory_inside(req, &info, &traj)?;
+    }
     Ok((info, traj))
+}
+
+/// Finite header bounds with min ≤ max on every axis.
+fn bounds_ok(min: [f64; 3], max: [f64; 3]) -> bool {
+    (0..3).all(|a| min[a].is_finite() && max[a].is_finite() && min[a] <= max[a])
+}
+
+/// How far a trajectory sample may lie outside the cloud's bounds, m: the
+/// scanner sees what is around it, so its path stays within the cloud; this
+/// leaves room for a walk started in a doorway or on a stair the scan clipped.
+/// It also bounds the trajectory densification (no voxels far from the cloud).
+pub const TRAJECTORY_MARGIN_M: f64 = 5.0;
+
+/// Every trajectory sample within [`TRAJECTORY_MARGIN_M`] of the cloud's
+/// header bounds (checked before anything is written).
+fn check_trajectory_inside(req: &IngestRequest, info: &CloudInfo, traj: &[Sample]) -> Result<(), IngestError> {
+    for (seq, s) in traj.iter().enumerate() {
+        let d: f64 = (0..3)
+            .map(|a| (info.min[a] - s.p[a]).max(s.p[a] - info.max[a]).max(0.0))
+            .map(|v| v * v)
+            .sum::<f64>()
+            .sqrt();
+        if !(d <= TRAJECTORY_MARGIN_M) {
+            return Err(IngestError::TrajectoryOutside {
+                traj: req.trajectory.clone().unwrap_or_default(),
+                seq,
+                t: s.t,
+                x: s.p[0],
+                y: s.p[1],
+                z: s.p[2],
+                distance: d,
+                min: info.min,
+                max: info.max,
+                margin: TRAJECTORY_MARGIN_M,
+            });
+        }
+    }
+    Ok(())
 }
 
 fn check_time_overlap(req: &IngestRequest, range: Option<(f64, f64)>, traj: &[Sample]) -> Result<(), IngestError> {

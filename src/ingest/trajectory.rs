@@ -171,7 +171,8 @@ pub fn read(input: impl BufRead, name: &str) -> Result<Vec<Sample>, TrajectoryEr
     for (ln, line) in input.lines().enumerate() {
         let line = line.map_err(|e| TrajectoryError::Io { path: name.to_string(), source: e })?;
         let lineno = ln + 1;
-        let trimmed = line.trim();
+        // A UTF-8 byte-order mark (Windows editors) is not part of the header.
+        let trimmed = if ln == 0 { line.trim_start_matches('\u{feff}') } else { line.as_str() }.trim();
         if trimmed.is_empty() {
             continue;
         }
