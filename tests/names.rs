@@ -87,3 +87,45 @@ fn an_old_database_with_case_twins_upgrades() {
     assert_eq!(names, format!("scan,Scan_{second},other"), "the older keeps its name");
     assert_eq!(db.scalar("SELECT count(*) FROM pg_indexes WHERE indexname = 'dataset_name_ci'"), "1");
 }
+
+/// The gap between a load's INSERT and its advisory lock (issue 11): a sweep
+/// of orphans running at the same time never removes a live load.
+#[test]
+fn an_orphan_sweep_never_removes_a_load_that_just_began() {
+    let db = ScratchDb::new("sweepgap");
+    assert!(run(&db.url, &["datasets", "list"]).status.success());
+    let rt = tokio::runtime::Builder::new_multi_thread().worker_threads(2).enable_all().build().unwrap();
+    rt.block_on(async {
+        let loader = indoorload::db::connect(&db.url).await.unwrap();
+        let sweeper = indoorload::db::connect(&db.url).await.unwrap();
+        let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+        let s2 = stop.clone();
+        let sweep = tokio::spawn(async move {
+            let mut n = 0;
+            while !s2.load(std::sync::atomic::Ordering::SeqCst) {
+                indoorload::db::dataset::collect_orphans(&sweeper).await.unwrap();
+                // The sweep takes the free locks it probes; give them back.
+                sweeper.batch_execute("SELECT pg_advisory_unlock_all()").await.unwrap();
+                n += 1;
+            }
+            n
+        });
+        for i in 0..150 {
+            let d = indoorload::db::dataset::NewDataset {
+                name: format!("live_{i}"),
+                srid: 0,
+                grid: indoorload::grid::Grid::new([0.0; 3], 0.07),
+                params: serde_json::json!({}),
+                source_cloud: None,
+                source_trajectory: None,
+            };
+            let id = indoorload::db::dataset::begin(&loader, &d).await.unwrap();
+            tokio::task::yield_now().await;
+            let n: i64 = loader.query_one("SELECT count(*) FROM indoor.dataset WHERE id = $1", &[&id]).await.unwrap().get(0);
+            assert_eq!(n, 1, "load {i} (id {id}) was swept while alive");
+        }
+        stop.store(true, std::sync::atomic::Ordering::SeqCst);
+        let sweeps = sweep.await.unwrap();
+        assert!(sweeps > 10, "the sweep ran alongside ({sweeps} times)");
+    });
+}

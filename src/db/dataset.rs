@@ -76,16 +76,20 @@ pub struct NewDataset {
 pub async fn begin(client: &Client, d: &NewDataset) -> Result<i32, DbError> {
     super::check_name(&d.name)?;
     check_case(client, &d.name).await?;
+    // The lock is taken in the INSERT's own statement: the row becomes visible
+    // to other sessions (and to their orphan sweep) only when it commits, and
+    // by then its lock is held — no gap in which a sweep could remove a live load.
     let row = client
         .query_one(
-            "INSERT INTO indoor.dataset (pending_name, srid, voxel_size, origin_x, origin_y, origin_z, params, status, source_cloud, source_trajectory)
-             VALUES ($1, $2, $3, $4, $5, $6, $7, 'loading', $8, $9) RETURNING id",
-            &[&d.name, &d.srid, &d.grid.size, &d.grid.origin[0], &d.grid.origin[1], &d.grid.origin[2], &d.params, &d.source_cloud, &d.source_trajectory],
+            "WITH ins AS (
+               INSERT INTO indoor.dataset (pending_name, srid, voxel_size, origin_x, origin_y, origin_z, params, status, source_cloud, source_trajectory)
+               VALUES ($1, $2, $3, $4, $5, $6, $7, 'loading', $8, $9) RETURNING id)
+             SELECT ins.id FROM ins, LATERAL (SELECT pg_advisory_lock($10, ins.id)) l",
+            &[&d.name, &d.srid, &d.grid.size, &d.grid.origin[0], &d.grid.origin[1], &d.grid.origin[2], &d.params, &d.source_cloud, &d.source_trajectory, &LOCK_NS],
         )
         .await
-        .what("registering the dataset")?;
+        .what("registering and locking the dataset")?;
     let id: i32 = row.get(0);
-    client.execute("SELECT pg_advisory_lock($1, $2)", &[&LOCK_NS, &id]).await.what("locking the new dataset")?;
     Ok(id)
 }
 
