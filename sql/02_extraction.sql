@@ -8,24 +8,10 @@
 -- parameters to see what changes. Voxel keys (i, j, k) are integer indices
 -- on the dataset's grid (indoor.dataset.origin_*, voxel_size).
 
--- Schema additions of the extraction stages.
--- The interior point of each space (pole of inaccessibility, §4.3.3 / Figure
--- 4.13) where its connectivity node goes.
-ALTER TABLE indoor.space ADD COLUMN node_geom geometry(PointZ);
--- Ends of stair and slope flights (§4.4.2): where the walk changes between a
--- floor and a stair/slope, at the floor level of that place.
-CREATE TABLE indoor.stair_end (
-    dataset_id  integer NOT NULL,
-    id          integer NOT NULL,
-    stair_space integer NOT NULL,
-    floor_space integer,
-    "end"       text NOT NULL CHECK ("end" IN ('bottom', 'top')),
-    geom        geometry(PointZ) NOT NULL,
-    approach    geometry(PointZ),
-    PRIMARY KEY (dataset_id, id)
-);
-COMMENT ON TABLE indoor.stair_end IS 'Bottom and top of each stair or slope flight at floor level (§4.4.2), with the stair space and the floor space it leads to; approach = where the walk continues on that floor, 0.5 m on.';
-CREATE INDEX stair_end_geom ON indoor.stair_end USING gist (geom);
+-- The tables of the extraction stages (indoor.space.node_geom, indoor.stair_end)
+-- were created by migration V2 (migrations/V2__extraction.sql). This file holds
+-- functions and views only: src/db/install.rs installs it again whenever its
+-- text changes; tables change only through a new migration (migrations/README.md).
 
 -- Door candidates, both variants of §4.2.2, as one set of trajectory voxels.
 --   'above':  a wall-sheet voxel lies above the trajectory voxel (±1 voxel in
@@ -41,7 +27,7 @@ CREATE INDEX stair_end_geom ON indoor.stair_end USING gist (geom);
 CREATE OR REPLACE FUNCTION indoor.door_candidates(
     ds         integer,                      -- dataset id
     above_min  double precision DEFAULT 0.3, -- m above the scanner where a lintel may start
-    above_max  double precision DEFAULT 2.0, -- m above the scanner where the search stops
+    above_max  double precision DEFAULT 1.6, -- m above the scanner where the search stops
     radius     double precision DEFAULT 0.7, -- m around the scanner for door jambs
     sectors    integer DEFAULT 16            -- azimuth bins for the opposite-sides test
 ) RETURNS TABLE (i integer, j integer, k integer, method text)
@@ -98,8 +84,8 @@ COMMENT ON FUNCTION indoor.door_candidates(integer, double precision, double pre
 -- side, from 0.3 m under to 0.3 m over the door's floor.
 CREATE OR REPLACE FUNCTION indoor.mark_door_voxels(
     ds     integer,                       -- dataset id
-    depth  double precision DEFAULT 0.2,  -- m on each side of the wall line
-    margin double precision DEFAULT 0.1   -- m added at each end of the opening
+    depth  double precision DEFAULT 0.25, -- m on each side of the wall line
+    margin double precision DEFAULT 0.15  -- m added at each end of the opening
 ) RETURNS integer
 LANGUAGE plpgsql AS $$
 DECLARE
@@ -187,7 +173,7 @@ COMMENT ON FUNCTION indoor.merge_clusters(integer) IS
 -- door centre.
 CREATE OR REPLACE FUNCTION indoor.assign_door_spaces(
     ds    integer,                      -- dataset id
-    reach double precision DEFAULT 0.6  -- m from the door centre
+    reach double precision DEFAULT 0.65 -- m from the door centre
 ) RETURNS integer
 LANGUAGE plpgsql AS $$
 DECLARE
