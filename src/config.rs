@@ -124,6 +124,8 @@ pub struct Config {
     pub subspace: SubspaceParams,
     /// Accessibility.
     pub access: AccessParams,
+    /// How the raw points are stored (pgpointcloud patches).
+    pub points: crate::ingest::patches::PointParams,
 }
 
 impl Config {
@@ -148,6 +150,7 @@ impl Config {
         self.doors.validate()?;
         self.spaces.validate()?;
         self.subspace.validate()?;
+        self.points.validate()?;
         self.access.validate()
     }
 

@@ -73,7 +73,8 @@ fn rerun_replaces_the_dataset_atomically_and_migration_is_a_noop() {
     assert_eq!(db.scalar("SELECT string_agg(name || ':' || n_points, ',' ORDER BY name) FROM indoor.dataset"), "a:1000,s:500");
     ok(&run(&db.url, &["datasets", "drop", "a"]));
     assert_eq!(db.scalar("SELECT count(*) FROM indoor.point"), "500");
-    assert_eq!(db.scalar("SELECT count(*) FROM refinery_schema_history"), db.scalar("SELECT max(version) FROM refinery_schema_history"));
+    // Each migration ran once (versions have gaps where other branches' migrations go).
+    assert_eq!(db.scalar("SELECT count(*) FROM refinery_schema_history"), db.scalar("SELECT count(DISTINCT version) FROM refinery_schema_history"));
     let listed = String::from_utf8_lossy(&run(&db.url, &["datasets", "list"]).stdout).into_owned();
     assert!(listed.contains("s ") && !listed.contains("\na "), "{listed}");
 }

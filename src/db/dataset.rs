@@ -23,9 +23,9 @@ use super::{DbError, LOCK_NS, QueryContext};
 use crate::grid::Grid;
 
 /// The LIST-partitioned tables, one partition per dataset.
-pub const PARTITIONED: &[&str] = &["point", "trajectory", "voxel", "trajectory_voxel", "mat_point", "wall_voxel"];
+pub const PARTITIONED: &[&str] = &["point_patch", "trajectory", "voxel", "trajectory_voxel", "mat_point", "wall_voxel"];
 /// The tables loaded by ingest (the rest are derived by processing).
-pub const RAW: &[&str] = &["point", "trajectory", "voxel", "trajectory_voxel"];
+pub const RAW: &[&str] = &["point_patch", "trajectory", "voxel", "trajectory_voxel"];
 /// Derived partitioned tables, rebuilt by processing.
 pub const DERIVED_PARTITIONED: &[&str] = &["mat_point", "wall_voxel"];
 /// Plain tables holding rows of many datasets.
@@ -42,7 +42,8 @@ pub fn partition(table: &str, id: i32) -> String {
 fn index_sql(table: &str, id: i32) -> Vec<String> {
     let p = partition(table, id);
     let (key, geom_method) = match table {
-        "point" => ("dataset_id, id", "brin"),
+        // pgpointcloud-PostGIS envelope index (sql/10_point_patches.sql).
+        "point_patch" => ("dataset_id, id", "gist-envelope"),
         "trajectory" => ("dataset_id, seq", "gist"),
         "voxel" | "trajectory_voxel" | "wall_voxel" => ("dataset_id, i, j, k", "gist"),
         "mat_point" => ("dataset_id, id", "brin"),
@@ -50,7 +51,11 @@ fn index_sql(table: &str, id: i32) -> Vec<String> {
     };
     vec![
         format!("ALTER TABLE {p} ADD PRIMARY KEY ({key})"),
-        format!("CREATE INDEX ON {p} USING {geom_method} (geom)"),
+        if geom_method == "gist-envelope" {
+            format!("CREATE INDEX ON {p} USING gist (PC_EnvelopeGeometry(pa))")
+        } else {
+            format!("CREATE INDEX ON {p} USING {geom_method} (geom)")
+        },
         format!("ALTER TABLE {p} ADD CONSTRAINT {table}_p{id}_ds CHECK (dataset_id = {id})"),
     ]
 }

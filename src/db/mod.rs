@@ -7,6 +7,8 @@ pub mod copy;
 pub mod dataset;
 pub mod ewkb;
 pub mod layers;
+pub mod pcpatch;
+pub mod points;
 pub mod read;
 
 use tokio_postgres::{Client, Config, NoTls};
@@ -38,6 +40,20 @@ pub enum DbError {
     #[error("PostGIS is not installed on the server ({message}); install it (Debian: apt-get install postgresql-15-postgis-3) or use docker-compose.yml")]
     NoPostgis {
         /// What the server said.
+        message: String,
+    },
+    /// pgpointcloud is missing on the server (the raw points are stored as its patches).
+    #[error("the pointcloud extension (pgpointcloud) is not installed on the server ({message}); the points are stored as its patches: install it (Debian: apt-get install postgresql-15-pointcloud, or run scripts/setup-postgis.sh) or use docker-compose.yml, whose image has it")]
+    NoPointcloud {
+        /// What the server said.
+        message: String,
+    },
+    /// A stored point patch cannot be read.
+    #[error("dataset id {dataset}: a point patch cannot be read: {message}")]
+    Patch {
+        /// Dataset id.
+        dataset: i32,
+        /// What is wrong.
         message: String,
     },
     /// Migrations failed.
@@ -180,10 +196,22 @@ pub async fn migrate(client: &mut Client) -> Result<(), DbError> {
     if has_postgis == 0 {
         return Err(DbError::NoPostgis { message: "extension postgis is not available".into() });
     }
+    points::check_extension(client).await?;
     client.execute("SELECT pg_advisory_lock($1, $2)", &[&LOCK_NS, &LOCK_MIGRATE]).await.what("locking for migration")?;
     let r = embedded::migrations::runner().set_abort_divergent(true).run_async(client).await;
     client.execute("SELECT pg_advisory_unlock($1, $2)", &[&LOCK_NS, &LOCK_MIGRATE]).await.what("unlocking after migration")?;
     r.map(|_| ()).map_err(|e| DbError::Migrate { message: migrate_advice(&e.to_string()) })
+}
+
+/// Apply the migrations up to and including version `last` only (tests of a
+/// migration start from the schema before it).
+pub async fn migrate_until(client: &mut Client, last: i32) -> Result<(), DbError> {
+    embedded::migrations::runner()
+        .set_target(refinery::Target::Version(last))
+        .run_async(client)
+        .await
+        .map(|_| ())
+        .map_err(|e| DbError::Migrate { message: e.to_string() })
 }
 
 /// refinery's message, with what to do when the database was migrated by a

@@ -1,7 +1,6 @@
 //! Reading a dataset back: the navigation model (for export, plot, route)
 //! and the extraction input (for `process`).
 
-use futures_util::{TryStreamExt, pin_mut};
 use tokio_postgres::GenericClient;
 
 use super::ewkb::{self, Geometry};
@@ -177,14 +176,7 @@ pub async fn extraction_input(
     let mut thinned = Vec::new();
     if let Some(s) = thin_to {
         let mut acc = CentroidAccumulator::new(Grid::new(d.grid.origin, s));
-        let stream = c
-            .query_raw("SELECT ST_X(geom), ST_Y(geom), ST_Z(geom) FROM indoor.point WHERE dataset_id = $1", [&id])
-            .await
-            .what("reading points")?;
-        pin_mut!(stream);
-        while let Some(r) = stream.try_next().await.what("reading points")? {
-            acc.add([r.get(0), r.get(1), r.get(2)]);
-        }
+        super::points::for_each_point(c, id, |p| acc.add(p)).await?;
         thinned = acc.finish_local();
     }
     Ok(crate::extract::Input { id, srid: d.srid, grid: d.grid, voxels, trajectory, thinned })

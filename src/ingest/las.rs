@@ -116,6 +116,10 @@ pub struct CloudInfo {
     pub max: [f64; 3],
     /// Points carry GPS time.
     pub has_gps_time: bool,
+    /// Scale of the stored integer coordinates x, y, z (header).
+    pub scale: [f64; 3],
+    /// Offset of the stored integer coordinates x, y, z (header).
+    pub offset: [f64; 3],
     /// EPSG code from the GeoTIFF keys or WKT VLR, when one is present.
     pub epsg: Option<i32>,
     /// Warnings about repaired header fields.
@@ -295,6 +299,8 @@ impl CloudReader {
             min: [b.min.x, b.min.y, b.min.z],
             max: [b.max.x, b.max.y, b.max.z],
             has_gps_time: fmt.has_gps_time,
+            scale: [h.transforms().x.scale, h.transforms().y.scale, h.transforms().z.scale],
+            offset: [h.transforms().x.offset, h.transforms().y.offset, h.transforms().z.offset],
             epsg,
             warnings,
         };

@@ -10,6 +10,7 @@
 
 pub mod georef;
 pub mod las;
+pub mod patches;
 pub mod trajectory;
 
 use bytes::Bytes;
@@ -19,7 +20,9 @@ use tokio::sync::mpsc;
 use tokio_postgres::Client;
 
 use crate::config::Config;
-use crate::db::copy::{CopyBuf, CopyWriter, copy_chunks, copy_sql};
+use crate::db::copy::{CopyWriter, copy_chunks};
+use crate::db::pcpatch::PatchFormat;
+use crate::db::points;
 use crate::db::dataset::{self, NewDataset, RAW};
 use crate::db::{self, DbError, QueryContext};
 use crate::grid::{Grid, VoxelKey};
@@ -27,6 +30,7 @@ use crate::pipeline::RunStats;
 use crate::progress::Progress;
 use crate::voxel::{CentroidAccumulator, TrajectoryVoxel, VoxelAccumulator, VoxelStat, voxelise_trajectory};
 use las::{Batch, CloudInfo, CloudReader, LasError};
+use patches::PatchWriter;
 use trajectory::{Sample, TrajectoryError};
 
 /// Session setting for the index builds after a load (sorting 20 M keys in
@@ -155,17 +159,19 @@ struct StreamResult {
     voxels: VoxelAccumulator,
     thin: Option<CentroidAccumulator>,
     n_points: u64,
+    n_patches: u64,
+    patch_bytes: u64,
     time_range: Option<(f64, f64)>,
 }
 
-/// Read, voxelise and encode on the calling (blocking) thread; chunks go to `txs` in turn.
+/// Read, voxelise and group into patches on the calling (blocking) thread;
+/// COPY chunks (whole rows) go to `txs` in turn.
 fn stream_points(
     path: PathBuf,
     grid: Grid,
-    srid: i32,
-    id: i32,
     thin_to: Option<f64>,
     transform: Option<georef::Georef>,
+    mut patches: PatchWriter,
     txs: Vec<mpsc::Sender<Bytes>>,
 ) -> Result<StreamResult, IngestError> {
     let mut reader = CloudReader::open(&path)?;
@@ -173,7 +179,6 @@ fn stream_points(
     let mut progress = Progress::new("read", Some(n_total), "points");
     let mut vox = VoxelAccumulator::new(grid);
     let mut thin = thin_to.map(|s| CentroidAccumulator::new(Grid::new(grid.origin, s)));
-    let mut bufs: Vec<CopyBuf> = txs.iter().map(|_| CopyBuf::new()).collect();
     let mut batch = Batch::default();
     let mut tmin = f64::INFINITY;
     let mut tmax = f64::NEG_INFINITY;
@@ -184,7 +189,6 @@ fn stream_points(
         if crate::interrupt::cancelled() {
             return Err(IngestError::Interrupted);
         }
-        let buf = &mut bufs[turn];
         let times = batch.gps_time.as_deref();
         for i in 0..batch.len() {
             let p = [batch.x[i], batch.y[i], batch.z[i]];
@@ -198,27 +202,28 @@ fn stream_points(
             if let Some(th) = thin.as_mut() {
                 th.add(p);
             }
-            buf.row(6);
-            buf.i32(id);
-            buf.i64((batch.first + i as u64) as i64);
-            buf.point_z(srid, p);
-            if t.is_finite() { buf.f64(t) } else { buf.null() }
-            buf.i32(i32::from(batch.intensity[i]));
-            buf.i16(i16::from(batch.classification[i]));
-            // Hand over ~1 MiB at a time: what waits for the COPY stays a few MiB.
-            if let Some(chunk) = buf.take_full() {
+            // Hand over ~1 MiB of whole rows at a time, to each connection in turn.
+            if let Some(chunk) = patches.add(p, t, batch.intensity[i], batch.classification[i]) {
                 send(&txs[turn], chunk)?;
+                turn = (turn + 1) % txs.len();
             }
         }
-        turn = (turn + 1) % txs.len();
         n += batch.len() as u64;
         progress.inc(batch.len() as u64);
     }
-    for (b, tx) in bufs.iter_mut().zip(&txs) {
-        send(tx, b.take_last())?;
+    let last = patches.finish();
+    if !last.is_empty() {
+        send(&txs[turn], last)?;
     }
     progress.finish();
-    Ok(StreamResult { voxels: vox, thin, n_points: n, time_range: (tmin <= tmax).then_some((tmin, tmax)) })
+    Ok(StreamResult {
+        voxels: vox,
+        thin,
+        n_points: n,
+        n_patches: patches.patches(),
+        patch_bytes: patches.wkb_bytes(),
+        time_range: (tmin <= tmax).then_some((tmin, tmax)),
+    })
 }
 
 async fn copy_trajectory(c: &Client, id: i32, srid: i32, samples: &[Sample], tvox: &[TrajectoryVoxel], grid: &Grid) -> Result<(), tokio_postgres::Error> {
@@ -269,6 +274,14 @@ async fn copy_voxels(c: &Client, id: i32, srid: i32, grid: &Grid, voxels: &[(Vox
     }
     w.finish().await?;
     Ok(())
+}
+
+/// The stored format of a cloud's points: the file's scale and offset, so the
+/// file's integers are stored as they are; a cloud georeferenced on load keeps
+/// the scale and is offset from its grid origin.
+pub fn patch_format(info: &CloudInfo, transformed: bool, grid: Grid) -> PatchFormat {
+    let scale = info.scale.map(|s| if s.is_finite() && s > 0.0 { s } else { 0.001 });
+    PatchFormat { scale, offset: if transformed { grid.origin } else { info.offset } }
 }
 
 /// Check inputs that need no database, before anything is written.
@@ -372,7 +385,11 @@ async fn load_into(
     let mut stats = RunStats::default();
     dataset::create_partitions(client, id, RAW).await?;
     let t0 = Instant::now();
-    let sql = copy_sql(&dataset::partition("point", id), &["dataset_id", "id", "geom", "gps_time", "intensity", "classification"]);
+    let format = patch_format(&info, req.transform.is_some(), grid);
+    let pcid = points::register_format(client, srid, &format).await?;
+    let writer = PatchWriter::new(format, pcid, id, req.config.points.clone(), grid.origin);
+    // Text COPY: pcpatch has no binary input (see `patches`).
+    let sql = format!("COPY {} ({}) FROM STDIN", dataset::partition("point_patch", id), patches::COPY_COLUMNS.join(", "));
     let mut txs = Vec::new();
     let mut tasks = Vec::new();
     for _ in 0..2 {
@@ -388,7 +405,7 @@ async fn load_into(
     let thin_to = req.thin_to;
     let transform = req.transform;
     let path = req.cloud.clone();
-    let worker = tokio::task::spawn_blocking(move || stream_points(path, grid, srid, id, thin_to, transform, txs));
+    let worker = tokio::task::spawn_blocking(move || stream_points(path, grid, thin_to, transform, writer, txs));
     let streamed = worker.await.map_err(|e| IngestError::Las(LasError::Decode {
         path: req.cloud.clone(),
         first: 0,
@@ -408,14 +425,19 @@ async fn load_into(
     let streamed = match (streamed?, copy_err) {
         (Ok(r), None) => r,
         (Err(IngestError::Interrupted), Some(e)) | (Ok(_), Some(e)) => {
-            return Err(DbError::Query { what: "COPY into indoor.point".into(), error: e }.into());
+            return Err(DbError::Query { what: "COPY into indoor.point_patch".into(), error: e }.into());
         }
         (Err(e), _) => return Err(e),
     };
     check_time_overlap(req, streamed.time_range, &traj)?;
     let n_points = streamed.n_points;
     let read_s = t0.elapsed().as_secs_f64();
-    stats.record("ingest", read_s, n_points, n_points);
+    stats.record("ingest", read_s, n_points, streamed.n_patches);
+    tracing::info!(
+        "{n_points} points in {} patches, {:.2} bytes a point as patch WKB",
+        streamed.n_patches,
+        streamed.patch_bytes as f64 / n_points.max(1) as f64
+    );
 
     // Three connections at once: the points' indexes, the voxels (COPY then
     // indexes), the trajectory (COPY then indexes).
@@ -427,7 +449,7 @@ async fn load_into(
         c.batch_execute(INDEX_SESSION).await.what("index settings")?;
     }
     let (r1, r2, r3) = tokio::join!(
-        dataset::index_partitions(a, id, &["point"]),
+        dataset::index_partitions(a, id, &["point_patch"]),
         async {
             copy_voxels(b, id, srid, &grid, &voxels).await.what("COPY into indoor.voxel")?;
             let copied = t1.elapsed().as_secs_f64();

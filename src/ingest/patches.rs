@@ -1,0 +1,302 @@
+//! Grouping the streamed points into pgpointcloud patches and encoding them
+//! as rows of a text COPY into `indoor.point_patch` (see [`crate::db::pcpatch`]).
+//!
+//! # Layouts
+//! * [`PatchLayout::Block`] (default): a patch holds the points of one cube of
+//!   `block` metres, in file order, and is written when it holds
+//!   `max_points` (a cube seen again later gets another patch). Patches are
+//!   spatially compact, so the envelope index answers "the points near here"
+//!   by reading few patches, and the coordinates pack into few bits.
+//! * [`PatchLayout::Time`]: `max_points` consecutive points of the file per
+//!   patch (a slice of the walk). Cheapest to build, smallest GPS times, but a
+//!   slice of a rotating scanner's sweep spans metres.
+//!
+//! `examples/ingest_bench.rs` measures both (bytes per point, load rate, how
+//! many patches a 1 m box query reads).
+//!
+//! # Why text COPY
+//! `pcpatch` has no binary receive function (pointcloud 1.2.4 leaves
+//! `send`/`receive` out of `CREATE TYPE pcpatch`), so a binary COPY cannot
+//! carry it; its text input is the hex of the patch WKB, which is what is
+//! written here (the rows are otherwise a handful of integers).
+//!
+//! Memory: the open blocks' points (23 bytes a point in columns, at most
+//! `max_points` per block) and a few 1 MiB COPY chunks; when more than
+//! [`MAX_BUFFERED`] points wait in open blocks, the fullest half is written.
+
+use bytes::{BufMut, Bytes, BytesMut};
+use serde::{Deserialize, Serialize};
+use std::collections::HashMap;
+
+use crate::config::{ParamError, check_range};
+use crate::db::pcpatch::{self, PatchColumns, PatchFormat};
+
+/// Points waiting in open blocks before the fullest are written early.
+pub const MAX_BUFFERED: usize = 8 << 20;
+/// A COPY chunk is handed over at about this size.
+const CHUNK: usize = 1 << 20;
+
+/// Which points share a patch.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum PatchLayout {
+    /// The points of one cube of `block` metres (up to `max_points` a patch).
+    Block,
+    /// `max_points` consecutive points of the file.
+    Time,
+}
+
+/// How the raw cloud is stored (`[points]` in params.toml).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct PointParams {
+    /// Patch layout: `block` (default) or `time`.
+    pub layout: PatchLayout,
+    /// Edge of a block, metres (layout `block`). 1 m: a patch is a piece of
+    /// one or two surfaces, ~10 bits per coordinate at 1 mm.
+    pub block: f64,
+    /// Points per patch (at most; the last patch of a block or the file has
+    /// fewer). pgpointcloud suggests a few hundred to a few thousand.
+    pub max_points: u32,
+}
+
+impl Default for PointParams {
+    fn default() -> Self {
+        Self { layout: PatchLayout::Block, block: 1.0, max_points: 2000 }
+    }
+}
+
+impl PointParams {
+    /// Cross-field checks.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        check_range("points.block", self.block, 0.05, 100.0)?;
+        if !(16..=65_535).contains(&self.max_points) {
+            return Err(ParamError::new("points.max_points", self.max_points, "must be in [16, 65535]"));
+        }
+        Ok(())
+    }
+}
+
+/// Columns of the COPY into `indoor.point_patch`.
+pub const COPY_COLUMNS: [&str; 5] = ["dataset_id", "id", "first_point", "n_points", "pa"];
+
+/// Builds patches from points and encodes them as text COPY rows.
+pub struct PatchWriter {
+    format: PatchFormat,
+    pcid: u32,
+    dataset: i32,
+    params: PointParams,
+    origin: [f64; 3],
+    next_id: i64,
+    next_point: i64,
+    slice: PatchColumns,
+    blocks: HashMap<(i32, i32, i32), PatchColumns>,
+    buffered: usize,
+    wkb: Vec<u8>,
+    hex: Vec<u8>,
+    out: BytesMut,
+    patches: u64,
+    wkb_bytes: u64,
+}
+
+impl PatchWriter {
+    /// A writer for dataset `dataset` in format `pcid`; blocks are counted
+    /// from `origin`.
+    pub fn new(format: PatchFormat, pcid: u32, dataset: i32, params: PointParams, origin: [f64; 3]) -> Self {
+        Self {
+            format,
+            pcid,
+            dataset,
+            params,
+            origin,
+            next_id: 0,
+            next_point: 0,
+            slice: PatchColumns::default(),
+            blocks: HashMap::new(),
+            buffered: 0,
+            wkb: Vec::new(),
+            hex: Vec::new(),
+            out: BytesMut::with_capacity(CHUNK + (1 << 16)),
+            patches: 0,
+            wkb_bytes: 0,
+        }
+    }
+
+    /// Add a point (world coordinates); returns a COPY chunk when ~1 MiB is ready.
+    #[inline]
+    pub fn add(&mut self, p: [f64; 3], t: f64, intensity: u16, class: u8) -> Option<Bytes> {
+        let q = self.format.quantize(p);
+        let max = self.params.max_points as usize;
+        match self.params.layout {
+            PatchLayout::Time => {
+                self.slice.push(q, t, intensity, class);
+                if self.slice.len() >= max {
+                    let c = std::mem::take(&mut self.slice);
+                    self.write(&c);
+                    self.slice = c;
+                    self.slice.clear();
+                }
+            }
+            PatchLayout::Block => {
+                let s = self.params.block;
+                let key = (
+                    ((p[0] - self.origin[0]) / s).floor() as i32,
+                    ((p[1] - self.origin[1]) / s).floor() as i32,
+                    ((p[2] - self.origin[2]) / s).floor() as i32,
+                );
+                let b = self.blocks.entry(key).or_default();
+                b.push(q, t, intensity, class);
+                self.buffered += 1;
+                if b.len() >= max {
+                    let mut c = std::mem::take(b);
+                    self.buffered -= c.len();
+                    self.write(&c);
+                    c.clear();
+                    *self.blocks.get_mut(&key).expect("present") = c;
+                }
+                if self.buffered > MAX_BUFFERED {
+                    self.flush_fullest();
+                }
+            }
+        }
+        (self.out.len() >= CHUNK).then(|| self.out.split().freeze())
+    }
+
+    /// Write the fuller half of the open blocks (memory bound).
+    fn flush_fullest(&mut self) {
+        let mut sizes: Vec<usize> = self.blocks.values().map(|b| b.len()).filter(|&n| n > 0).collect();
+        sizes.sort_unstable();
+        let cut = sizes.get(sizes.len() / 2).copied().unwrap_or(0).max(1);
+        let keys: Vec<_> = self.blocks.iter().filter(|(_, b)| b.len() >= cut).map(|(k, _)| *k).collect();
+        for k in keys {
+            let c = self.blocks.remove(&k).expect("present");
+            self.buffered -= c.len();
+            self.write(&c);
+        }
+    }
+
+    /// Encode one patch as a COPY row.
+    fn write(&mut self, c: &PatchColumns) {
+        if c.is_empty() {
+            return;
+        }
+        self.wkb.clear();
+        pcpatch::encode_dimensional(self.pcid, c, &mut self.wkb);
+        self.hex.clear();
+        pcpatch::push_hex(&mut self.hex, &self.wkb);
+        let row = format!("{}\t{}\t{}\t{}\t", self.dataset, self.next_id, self.next_point, c.len());
+        self.out.reserve(row.len() + self.hex.len() + 1);
+        self.out.put_slice(row.as_bytes());
+        self.out.put_slice(&self.hex);
+        self.out.put_u8(b'\n');
+        self.next_id += 1;
+        self.next_point += c.len() as i64;
+        self.patches += 1;
+        self.wkb_bytes += self.wkb.len() as u64;
+    }
+
+    /// Write what is still open; the last rows.
+    pub fn finish(&mut self) -> Bytes {
+        let c = std::mem::take(&mut self.slice);
+        self.write(&c);
+        let mut keys: Vec<_> = self.blocks.keys().copied().collect();
+        keys.sort_unstable();
+        for k in keys {
+            let c = self.blocks.remove(&k).expect("present");
+            self.write(&c);
+        }
+        self.buffered = 0;
+        self.out.split().freeze()
+    }
+
+    /// Patches written so far.
+    pub fn patches(&self) -> u64 {
+        self.patches
+    }
+
+    /// Bytes of patch WKB written so far.
+    pub fn wkb_bytes(&self) -> u64 {
+        self.wkb_bytes
+    }
+}
+
+#[cfg(test)]
+mod test {
+    use super::*;
+
+    fn rows(b: &[u8]) -> Vec<(i64, i64, usize, PatchColumns)> {
+        std::str::from_utf8(b)
+            .unwrap()
+            .lines()
+            .map(|l| {
+                let f: Vec<&str> = l.split('\t').collect();
+                assert_eq!(f.len(), 5);
+                assert_eq!(f[0], "4");
+                let mut wkb = Vec::new();
+                pcpatch::parse_hex(f[4].as_bytes(), &mut wkb).unwrap();
+                let (pcid, c) = pcpatch::decode(&wkb).unwrap();
+                assert_eq!(pcid, 9);
+                (f[1].parse().unwrap(), f[2].parse().unwrap(), f[3].parse().unwrap(), c)
+            })
+            .collect()
+    }
+
+    fn run(layout: PatchLayout) -> (Vec<(i64, i64, usize, PatchColumns)>, Vec<[f64; 3]>) {
+        let f = PatchFormat { scale: [0.001; 3], offset: [100.0, 200.0, 0.0] };
+        let params = PointParams { layout, block: 1.0, max_points: 100 };
+        let mut w = PatchWriter::new(f, 9, 4, params, [100.0, 200.0, 0.0]);
+        let mut out = Vec::new();
+        let mut pts = Vec::new();
+        for i in 0..1000 {
+            // A walk along x that comes back: blocks are revisited.
+            let u = (i % 500) as f64 * 0.01;
+            let p = [100.0 + u, 200.0 + (i % 7) as f64 * 0.3, 1.0 + (i % 3) as f64 * 0.1];
+            pts.push(p);
+            if let Some(b) = w.add(p, i as f64, i as u16, (i % 2) as u8) {
+                out.extend_from_slice(&b);
+            }
+        }
+        out.extend_from_slice(&w.finish());
+        assert_eq!(w.patches() as usize, rows(&out).len());
+        (rows(&out), pts)
+    }
+
+    #[test]
+    fn time_slices_keep_file_order_and_dense_ids() {
+        let (r, pts) = run(PatchLayout::Time);
+        assert_eq!(r.len(), 10);
+        for (k, (id, first, n, c)) in r.iter().enumerate() {
+            assert_eq!((*id, *first, *n), (k as i64, k as i64 * 100, 100));
+            let f = PatchFormat { scale: [0.001; 3], offset: [100.0, 200.0, 0.0] };
+            for i in 0..*n {
+                let j = *first as usize + i;
+                assert_eq!(c.t[i], j as f64);
+                let w = f.world(c.xyz(i));
+                assert!((0..3).all(|a| (w[a] - pts[j][a]).abs() < 5e-4));
+            }
+        }
+    }
+
+    #[test]
+    fn blocks_hold_one_cube_each_and_every_point_once() {
+        let (r, _) = run(PatchLayout::Block);
+        let mut seen = vec![false; 1000];
+        let mut next = 0i64;
+        for (k, (id, first, n, c)) in r.iter().enumerate() {
+            assert_eq!((*id, *first), (k as i64, next));
+            next += *n as i64;
+            assert!(*n <= 100);
+            // One cube: the integer block index of every point is the same.
+            let cube = |i: usize| (c.x[i].div_euclid(1000), c.y[i].div_euclid(1000), c.z[i].div_euclid(1000));
+            assert!((0..*n).all(|i| cube(i) == cube(0)), "patch {k} spans cubes");
+            // File order inside a patch.
+            assert!(c.t.windows(2).all(|w| w[0] < w[1]));
+            for &t in &c.t {
+                assert!(!seen[t as usize]);
+                seen[t as usize] = true;
+            }
+        }
+        assert!(seen.iter().all(|&s| s));
+        assert_eq!(next, 1000);
+    }
+}
