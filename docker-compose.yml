@@ -1,9 +1,12 @@
 # PostGIS for users without a local PostgreSQL: `docker compose up -d`, then
 # DATABASE_URL=postgres://postgres:indoorload@127.0.0.1:5432/indoorload
-# The image matches Debian 12's PostgreSQL 15 / PostGIS 3.3 / pgRouting 3.4.
+# The image matches Debian 12's PostgreSQL 15 / PostGIS 3.3 / pgRouting 3.4,
+# with pgpointcloud added (docker/Dockerfile): `docker compose up -d --wait --build`.
 services:
   postgis:
-    image: pgrouting/pgrouting:15-3.3-3.4
+    build:
+      context: docker
+    image: indoorload/postgis-pointcloud:15-3.3-3.4
     environment:
       POSTGRES_USER: postgres
       POSTGRES_PASSWORD: indoorload

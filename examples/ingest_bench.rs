@@ -1,16 +1,28 @@
-//! Ingest benchmark (issue "Foundation"): points/s for read-only, read+voxelise
-//! and the whole ingest (read, voxelise, binary COPY on two connections,
-//! indexes, publish) of a generated LAS and LAZ file, plus peak RSS of each.
+//! Ingest benchmark (issues "Foundation" and 13): points/s for read-only,
+//! read+voxelise and the whole `--load-only` ingest (read, voxelise, patches,
+//! COPY on two connections, indexes, publish) of a generated LAS and LAZ
+//! file, peak RSS of each, and the storage of the points in bytes per point
+//! (`pg_total_relation_size` of the dataset's `indoor.point_patch` partition
+//! over its point count), for both patch layouts (block, time) with the
+//! patches a 1 m × 1 m box query reads through the envelope index.
 //!
 //! ```sh
-//! cargo run --release --example ingest_bench -- [POINTS]   # default 5000000
+//! cargo run --release --example ingest_bench -- [POINTS]        # default 5000000
+//! cargo run --release --example ingest_bench -- --scan PPS      # two_storey at PPS points/s, end to end + scorer
 //! ```
+//! `--scan` simulates `two_storey` at PPS points per second (300000: ~100 M
+//! points) into `target/bench/scan_PPS`, runs `target/release/indoorload
+//! ingest` on it with the full extraction, and prints wall time, peak RSS
+//! (`indoor.dataset.stats`), bytes per point and the scorer's SUMMARY
+//! (`../shared/bench/score.py` with `.venv-score/bin/python`).
+//!
 //! Uses `DATABASE_URL` (default `postgres://postgres@127.0.0.1:5432/indoorload_bench`).
 //! Each phase runs in a fresh child process so that its peak RSS is its own.
 
 use indoorload::config::Config;
 use indoorload::grid::Grid;
 use indoorload::ingest::las::{Batch, CloudReader};
+use indoorload::ingest::patches::{PatchLayout, PatchWriter, PointParams};
 use indoorload::ingest::{self, IngestRequest};
 use indoorload::voxel::VoxelAccumulator;
 use std::path::{Path, PathBuf};
@@ -57,40 +69,81 @@ fn vm_hwm() -> u64 {
     indoorload::pipeline::peak_rss_bytes()
 }
 
+fn url() -> String {
+    std::env::var("DATABASE_URL").unwrap_or_else(|_| "postgres://postgres@127.0.0.1:5432/indoorload_bench".into())
+}
+
+/// Bytes per point of dataset `name` and the mean patch count a 1 m box query
+/// reads (over 20 boxes centred on points of the cloud).
+async fn storage(c: &tokio_postgres::Client, name: &str) -> (f64, f64) {
+    let r = c
+        .query_one(
+            "SELECT pg_total_relation_size(format('indoor.point_patch_p%s', id)::regclass)::float8 / n_points, id FROM indoor.dataset WHERE name = $1",
+            &[&name],
+        )
+        .await
+        .unwrap();
+    let id: i32 = r.get(1);
+    let q = c
+        .query_one(
+            "WITH b AS (SELECT ST_Expand(ST_Centroid(PC_EnvelopeGeometry(pa)), 0.5) AS box FROM indoor.point_patch WHERE dataset_id = $1 ORDER BY id LIMIT 20)
+             SELECT avg((SELECT count(*) FROM indoor.point_patch p WHERE p.dataset_id = $1 AND PC_EnvelopeGeometry(p.pa) && b.box))::float8 FROM b",
+            &[&id],
+        )
+        .await
+        .unwrap();
+    (r.get(0), q.get(0))
+}
+
 fn phase(which: &str, file: &Path) {
-    let t0 = Instant::now();
+    let mut t0 = Instant::now();
     let mut n = 0u64;
     let mut voxels = 0usize;
+    let mut secs = None;
+    let mut extra: Option<(f64, f64)> = None;
     match which {
-        "read" | "voxelise" => {
+        "read" | "voxelise" | "patches" => {
             let mut r = CloudReader::open(file).unwrap();
             let info = r.info().clone();
-            let mut acc = VoxelAccumulator::new(Grid::snapped(info.min, 0.07));
+            let grid = Grid::snapped(info.min, 0.07);
+            let mut acc = VoxelAccumulator::new(grid);
+            let mut pw = PatchWriter::new(ingest::patch_format(&info, false, grid), 1, 1, PointParams::default(), grid.origin);
             let mut b = Batch::default();
             while r.next_batch(1 << 18, &mut b).unwrap() {
-                if which == "voxelise" {
+                if which != "read" {
                     let t = b.gps_time.as_deref().unwrap();
                     for i in 0..b.len() {
                         acc.add([b.x[i], b.y[i], b.z[i]], t[i]);
+                        if which == "patches" {
+                            std::hint::black_box(pw.add([b.x[i], b.y[i], b.z[i]], t[i], b.intensity[i], b.classification[i]));
+                        }
                     }
                 }
                 n += b.len() as u64;
             }
             voxels = acc.finish(2).len();
         }
-        "ingest" => {
-            let url = std::env::var("DATABASE_URL").unwrap_or_else(|_| "postgres://postgres@127.0.0.1:5432/indoorload_bench".into());
+        "ingest" | "ingest-time" => {
+            let url = url();
             let rt = tokio::runtime::Builder::new_multi_thread().enable_all().build().unwrap();
+            let mut config = Config::default();
+            if which == "ingest-time" {
+                config.points.layout = PatchLayout::Time;
+            }
+            let name = format!("bench_{}", which.replace('-', "_"));
             rt.block_on(async {
+                // Connect and migrate outside the timing (a first run migrates).
+                drop(indoorload::db::open(&url).await.unwrap());
+                t0 = Instant::now();
                 let mut c = indoorload::db::open(&url).await.unwrap();
                 let req = IngestRequest {
                     cloud: file.to_path_buf(),
                     trajectory: None,
-                    dataset: "bench".into(),
+                    dataset: name.clone(),
                     srid: Some(28992),
                     load_only: true,
                     ignore_time: false,
-                    config: Config::default(),
+                    config,
                     thin_to: None,
                     transform: None,
                 };
@@ -98,12 +151,60 @@ fn phase(which: &str, file: &Path) {
                 ingest::publish_loaded(&mut c, &l).await.unwrap();
                 n = l.n_points;
                 voxels = l.voxels.len();
+                secs = Some(t0.elapsed().as_secs_f64());
+                extra = Some(storage(&c, &name).await);
             });
         }
         _ => unreachable!(),
     }
-    let s = t0.elapsed().as_secs_f64();
-    println!("RESULT {which} {n} {s:.3} {} {voxels}", vm_hwm());
+    let s = secs.unwrap_or_else(|| t0.elapsed().as_secs_f64());
+    let (bpp, q) = extra.unwrap_or((f64::NAN, f64::NAN));
+    println!("RESULT {which} {n} {s:.3} {} {voxels} {bpp:.2} {q:.1}", vm_hwm());
+}
+
+/// `--scan PPS`: two_storey at PPS points/s, end to end, then the scorer.
+fn scan(pps: u64) {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let bin = root.join("target/release/indoorload");
+    let dir = root.join(format!("target/bench/scan_{pps}"));
+    let url = url();
+    if !dir.join("truth.json").exists() {
+        let t = Instant::now();
+        let st = std::process::Command::new(&bin)
+            .args(["-q", "simulate", "two_storey", "-o", dir.to_str().unwrap(), "--points-per-second", &pps.to_string()])
+            .status()
+            .unwrap();
+        assert!(st.success(), "simulate failed");
+        eprintln!("simulated {} in {:.1} s", dir.display(), t.elapsed().as_secs_f64());
+    }
+    let name = format!("scan_{pps}");
+    let t = Instant::now();
+    let st = std::process::Command::new(&bin)
+        .env("DATABASE_URL", &url)
+        .args(["-q", "ingest", dir.join("cloud.laz").to_str().unwrap(), "--trajectory", dir.join("trajectory.txt").to_str().unwrap(), "--dataset", &name])
+        .status()
+        .unwrap();
+    assert!(st.success(), "ingest failed");
+    let wall = t.elapsed().as_secs_f64();
+    let rt = tokio::runtime::Builder::new_multi_thread().enable_all().build().unwrap();
+    let (n, rss, bpp, q) = rt.block_on(async {
+        let c = indoorload::db::open(&url).await.unwrap();
+        let r = c
+            .query_one("SELECT n_points, (stats->>'peak_rss_bytes')::float8 FROM indoor.dataset WHERE name = $1", &[&name])
+            .await
+            .unwrap();
+        let (bpp, q) = storage(&c, &name).await;
+        (r.get::<_, i64>(0), r.get::<_, f64>(1), bpp, q)
+    });
+    println!("scan two_storey at {pps} points/s: {n} points, end to end {wall:.1} s ({:.2} M points/s), peak RSS {:.0} MiB, {bpp:.2} bytes/point, {q:.1} patches per 1 m box", n as f64 / wall / 1e6, rss / 1048576.0);
+    let py = root.join(".venv-score/bin/python");
+    let out = std::process::Command::new(py)
+        .env("DATABASE_URL", &url)
+        .args([root.join("../shared/bench/score.py").to_str().unwrap(), "--truth", dir.join("truth.json").to_str().unwrap(), "--dataset", &name])
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    println!("{}", text.lines().last().unwrap_or("scorer printed nothing"));
 }
 
 fn main() {
@@ -112,11 +213,18 @@ fn main() {
         phase(&args[2], Path::new(&args[3]));
         return;
     }
+    if args.len() == 3 && args[1] == "--scan" {
+        scan(args[2].parse().expect("--scan POINTS_PER_SECOND"));
+        return;
+    }
     let n: u64 = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(5_000_000);
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target/bench");
     std::fs::create_dir_all(&dir).unwrap();
     println!("ingest benchmark, {n} points, {} cores", std::thread::available_parallelism().map(|v| v.get()).unwrap_or(1));
-    println!("{:<5} {:<9} {:>12} {:>9} {:>12} {:>11} {:>10}", "file", "phase", "points", "seconds", "points/s", "peak MiB", "voxels");
+    println!(
+        "{:<5} {:<11} {:>12} {:>9} {:>12} {:>11} {:>10} {:>8} {:>12}",
+        "file", "phase", "points", "seconds", "points/s", "peak MiB", "voxels", "B/point", "patches/box"
+    );
     for ext in ["las", "laz"] {
         let f = dir.join(format!("bench_{n}.{ext}"));
         if !f.exists() {
@@ -124,7 +232,7 @@ fn main() {
             generate(&f, n, ext == "laz");
             eprintln!("generated {} in {:.1} s", f.display(), t.elapsed().as_secs_f64());
         }
-        for ph in ["read", "voxelise", "ingest"] {
+        for ph in ["read", "voxelise", "patches", "ingest", "ingest-time"] {
             let out = std::process::Command::new(&args[0]).args(["--phase", ph, f.to_str().unwrap()]).output().unwrap();
             let text = String::from_utf8_lossy(&out.stdout);
             let Some(line) = text.lines().find(|l| l.starts_with("RESULT")) else {
@@ -133,7 +241,8 @@ fn main() {
             };
             let v: Vec<&str> = line.split_whitespace().collect();
             let (pts, secs, rss, vox): (f64, f64, f64, &str) = (v[2].parse().unwrap(), v[3].parse().unwrap(), v[4].parse().unwrap(), v[5]);
-            println!("{ext:<5} {ph:<9} {pts:>12} {secs:>9.2} {:>12.0} {:>11.1} {vox:>10}", pts / secs, rss / 1048576.0);
+            let (bpp, q) = (v[6], v[7]);
+            println!("{ext:<5} {ph:<11} {pts:>12} {secs:>9.2} {:>12.0} {:>11.1} {vox:>10} {bpp:>8} {q:>12}", pts / secs, rss / 1048576.0);
         }
     }
 }

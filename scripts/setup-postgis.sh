@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Make sure a local PostgreSQL with PostGIS (and pgRouting, xmllint, GDAL) is
+# Make sure a local PostgreSQL with PostGIS, pgpointcloud (and pgRouting, xmllint, GDAL) is
 # installed and running on this Debian machine. Idempotent; needs root (or sudo).
 # Users without a local PostgreSQL can use docker-compose.yml instead (README).
 set -euo pipefail
@@ -26,6 +26,14 @@ fi
 need=()
 dpkg -s "postgresql-$V-postgis-3" >/dev/null 2>&1 || need+=("postgresql-$V-postgis-3")
 dpkg -s "postgresql-$V-pgrouting" >/dev/null 2>&1 || need+=("postgresql-$V-pgrouting")
+# pgpointcloud: the raw points are stored as its patches. Debian 12 ships the
+# pointcloud_postgis extension in the same package; where a distribution has
+# a separate postgresql-$V-pointcloud-postgis, install that too.
+dpkg -s "postgresql-$V-pointcloud" >/dev/null 2>&1 || need+=("postgresql-$V-pointcloud")
+if ! dpkg -s "postgresql-$V-pointcloud-postgis" >/dev/null 2>&1 \
+   && apt-cache show "postgresql-$V-pointcloud-postgis" >/dev/null 2>&1; then
+  need+=("postgresql-$V-pointcloud-postgis")
+fi
 command -v xmllint >/dev/null 2>&1 || need+=(libxml2-utils)
 command -v ogr2ogr >/dev/null 2>&1 || need+=(gdal-bin)
 command -v psql >/dev/null 2>&1 || need+=("postgresql-client-$V")
@@ -45,4 +53,8 @@ for _ in $(seq 1 60); do
   sleep 1
 done
 pg_isready -h 127.0.0.1 -p 5432 -q || { echo "setup-postgis: PostgreSQL did not come up on 127.0.0.1:5432" >&2; exit 1; }
-echo "setup-postgis: PostgreSQL $V with PostGIS is ready on 127.0.0.1:5432" >&2
+if [ ! -f "/usr/share/postgresql/$V/extension/pointcloud_postgis.control" ]; then
+  echo "setup-postgis: the pointcloud_postgis extension is missing after installing postgresql-$V-pointcloud" >&2
+  exit 1
+fi
+echo "setup-postgis: PostgreSQL $V with PostGIS and pgpointcloud is ready on 127.0.0.1:5432" >&2

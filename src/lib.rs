@@ -33,6 +33,7 @@ pub mod grid;
 pub mod indoorgml;
 pub mod interrupt;
 pub mod ingest;
+pub mod keyhash;
 pub mod mat;
 pub mod model;
 pub mod pipeline;

@@ -26,10 +26,10 @@
 
 use bytes::{BufMut, Bytes, BytesMut};
 use serde::{Deserialize, Serialize};
-use std::collections::HashMap;
 
 use crate::config::{ParamError, check_range};
 use crate::db::pcpatch::{self, PatchColumns, PatchFormat};
+use crate::keyhash::KeyMap;
 
 /// Points waiting in open blocks before the fullest are written early.
 pub const MAX_BUFFERED: usize = 8 << 20;
@@ -90,7 +90,7 @@ pub struct PatchWriter {
     next_id: i64,
     next_point: i64,
     slice: PatchColumns,
-    blocks: HashMap<(i32, i32, i32), PatchColumns>,
+    blocks: KeyMap<(i32, i32, i32), PatchColumns>,
     buffered: usize,
     wkb: Vec<u8>,
     hex: Vec<u8>,
@@ -112,7 +112,7 @@ impl PatchWriter {
             next_id: 0,
             next_point: 0,
             slice: PatchColumns::default(),
-            blocks: HashMap::new(),
+            blocks: KeyMap::default(),
             buffered: 0,
             wkb: Vec::new(),
             hex: Vec::new(),

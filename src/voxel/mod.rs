@@ -13,6 +13,8 @@
 
 use std::collections::HashMap;
 
+use crate::keyhash::KeyMap;
+
 use crate::grid::{Grid, VoxelKey};
 use crate::ingest::trajectory::Sample;
 
@@ -31,13 +33,13 @@ pub struct VoxelStat {
 #[derive(Debug, Clone)]
 pub struct VoxelAccumulator {
     grid: Grid,
-    map: HashMap<VoxelKey, VoxelStat>,
+    map: KeyMap<VoxelKey, VoxelStat>,
 }
 
 impl VoxelAccumulator {
     /// An empty accumulator on `grid`.
     pub fn new(grid: Grid) -> Self {
-        Self { grid, map: HashMap::new() }
+        Self { grid, map: KeyMap::default() }
     }
 
     /// Add one point (world coordinates) with its GPS time (NaN if none).
@@ -78,13 +80,13 @@ impl VoxelAccumulator {
 #[derive(Debug, Clone)]
 pub struct CentroidAccumulator {
     grid: Grid,
-    map: HashMap<VoxelKey, ([f64; 3], u32)>,
+    map: KeyMap<VoxelKey, ([f64; 3], u32)>,
 }
 
 impl CentroidAccumulator {
     /// An empty accumulator on `grid`.
     pub fn new(grid: Grid) -> Self {
-        Self { grid, map: HashMap::new() }
+        Self { grid, map: KeyMap::default() }
     }
 
     /// Add a world point.
