@@ -2,17 +2,20 @@
 //! as rows of a text COPY into `indoor.point_patch` (see [`crate::db::pcpatch`]).
 //!
 //! # Layouts
-//! * [`PatchLayout::Block`] (default): a patch holds the points of one cube of
-//!   `block` metres, in file order, and is written when it holds
-//!   `max_points` (a cube seen again later gets another patch). Patches are
-//!   spatially compact, so the envelope index answers "the points near here"
-//!   by reading few patches, and the coordinates pack into few bits.
-//! * [`PatchLayout::Time`]: `max_points` consecutive points of the file per
-//!   patch (a slice of the walk). Cheapest to build, smallest GPS times, but a
-//!   slice of a rotating scanner's sweep spans metres.
+//! * [`PatchLayout::Time`] (default): `max_points` consecutive points of the
+//!   file per patch, a slice of the walk (2000 points: 28 ms of a 72 kHz
+//!   scanner, a part of one sweep). Cheapest to build (no map, nothing
+//!   buffered) and its GPS times pack into few bits; a slice spans metres.
+//! * [`PatchLayout::Block`]: a patch holds the points of one cube of `block`
+//!   metres, in file order, and is written when it holds `max_points` (a cube
+//!   seen again later gets another patch). Envelopes of at most a cube, so a
+//!   box query reads fewer patches, but every point costs a map lookup and
+//!   the open cubes are buffered.
 //!
-//! `examples/ingest_bench.rs` measures both (bytes per point, load rate, how
-//! many patches a 1 m box query reads).
+//! Measured (`examples/ingest_bench.rs`, README "Performance"): on the
+//! 10 M-point two-storey scan 11.54 (time) vs 11.61 (block) bytes a point and
+//! 11.3 vs 17.1 s for the load; on the 5 M-point bench cloud a 1 m box query
+//! reads 63 vs 28 patches. The extraction reads every point either way.
 //!
 //! # Why text COPY
 //! `pcpatch` has no binary receive function (pointcloud 1.2.4 leaves
@@ -50,7 +53,7 @@ pub enum PatchLayout {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct PointParams {
-    /// Patch layout: `block` (default) or `time`.
+    /// Patch layout: `time` (default) or `block`.
     pub layout: PatchLayout,
     /// Edge of a block, metres (layout `block`). 1 m: a patch is a piece of
     /// one or two surfaces, ~10 bits per coordinate at 1 mm.
@@ -62,7 +65,7 @@ pub struct PointParams {
 
 impl Default for PointParams {
     fn default() -> Self {
-        Self { layout: PatchLayout::Block, block: 1.0, max_points: 2000 }
+        Self { layout: PatchLayout::Time, block: 1.0, max_points: 2000 }
     }
 }
 
