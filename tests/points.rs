@@ -63,10 +63,8 @@ fn points_load_as_patches_that_pgpointcloud_reads_exactly() {
     let pts = scan(20_000);
     let las = dir.join("walk.las");
     write_las6(&las, &pts);
-    // The block layout (the default, time slices, is covered by every other ingest).
-    let cfg = dir.join("block.toml");
-    std::fs::write(&cfg, "[points]\nlayout = \"block\"\n").unwrap();
-    ok(&run(&db.url, &["ingest", las.to_str().unwrap(), "--dataset", "walk", "--srid", "28992", "--load-only", "--config", cfg.to_str().unwrap()]));
+    // The block layout (the default).
+    ok(&run(&db.url, &["ingest", las.to_str().unwrap(), "--dataset", "walk", "--srid", "28992", "--load-only"]));
 
     // Patches, each a dimensional pcpatch of the dataset's format, covering every point once.
     assert_eq!(db.scalar("SELECT params->'points'->>'layout' FROM indoor.dataset"), "block");
@@ -126,8 +124,10 @@ fn points_load_as_patches_that_pgpointcloud_reads_exactly() {
     assert_eq!(db.scalar("SELECT count(*) FROM indoor.point_patch"), "0");
     assert_eq!(db.scalar("SELECT count(*) FROM pg_tables WHERE tablename LIKE 'point_patch_p%'"), "0");
 
-    // Time slices (the default): 2000 consecutive points a patch, ids in file order.
-    ok(&run(&db.url, &["ingest", las.to_str().unwrap(), "--dataset", "walk", "--srid", "28992", "--load-only"]));
+    // Time slices: 2000 consecutive points a patch, ids in file order.
+    let cfg = dir.join("time.toml");
+    std::fs::write(&cfg, "[points]\nlayout = \"time\"\n").unwrap();
+    ok(&run(&db.url, &["ingest", las.to_str().unwrap(), "--dataset", "walk", "--srid", "28992", "--load-only", "--config", cfg.to_str().unwrap()]));
     assert_eq!(db.scalar("SELECT string_agg(n_points::text, ',' ORDER BY id) FROM indoor.point_patch"), vec!["2000"; 10].join(","));
     let first = db.scalar("SELECT gps_time FROM indoor.point WHERE id = 4321");
     assert_eq!(first.parse::<f64>().unwrap(), pts[4321].1);

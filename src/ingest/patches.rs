@@ -2,21 +2,23 @@
 //! as rows of a text COPY into `indoor.point_patch` (see [`crate::db::pcpatch`]).
 //!
 //! # Layouts
-//! * [`PatchLayout::Time`] (default): `max_points` consecutive points of the
-//!   file per patch, a slice of the walk (2000 points: 28 ms of a 72 kHz
-//!   scanner, a part of one sweep). Cheapest to build (no map, nothing
-//!   buffered) and its GPS times pack into few bits; a slice spans metres.
-//! * [`PatchLayout::Block`]: a patch holds the points of one cube of `block`
-//!   metres, in file order, and is written when it holds `max_points` (a cube
-//!   seen again later gets another patch). Envelopes of at most a cube, so a
-//!   box query reads fewer patches, but every point costs a map lookup and
-//!   the open cubes are buffered.
+//! * [`PatchLayout::Block`] (default): a patch holds the points of one cube
+//!   of `block` metres, in file order, and is written when it holds
+//!   `max_points` (a cube seen again later gets another patch). Envelopes of
+//!   at most a cube, so the envelope index answers "the points near here" by
+//!   reading few patches; every point costs a (small) map lookup and the open
+//!   cubes are buffered.
+//! * [`PatchLayout::Time`]: `max_points` consecutive points of the file per
+//!   patch, a slice of the walk (2000 points: 28 ms of a 72 kHz scanner, a
+//!   part of one sweep, spanning the room). Cheapest to build, nothing
+//!   buffered, GPS times pack into few bits.
 //!
-//! Measured (`examples/ingest_bench.rs`, README "Performance"): on the
-//! 10 M-point two-storey scan 11.54 (time) vs 11.61 (block) bytes a point and
-//! 11.3 vs 17.1 s for the load; on the 5 M-point bench cloud a 1 m box query
-//! reads 63 vs 28 patches. The extraction reads every point either way.
-//!
+//! Measured (`examples/ingest_bench.rs`, README "Performance") on the
+//! 10 M-point two-storey scan: 11.61 (block) vs 11.53 (time) bytes a point;
+//! load stage 17.1 vs 12.8 s; peak RSS of the whole run 605 vs 489 MiB; a
+//! 1 m × 1 m box query reads 196 vs 1509 patches (0.4 M vs 3 M points). The
+//! extraction reads every point either way; analysts' spatial queries decide.
+
 //! # Why text COPY
 //! `pcpatch` has no binary receive function (pointcloud 1.2.4 leaves
 //! `send`/`receive` out of `CREATE TYPE pcpatch`), so a binary COPY cannot
@@ -53,7 +55,7 @@ pub enum PatchLayout {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct PointParams {
-    /// Patch layout: `time` (default) or `block`.
+    /// Patch layout: `block` (default) or `time`.
     pub layout: PatchLayout,
     /// Edge of a block, metres (layout `block`). 1 m: a patch is a piece of
     /// one or two surfaces, ~10 bits per coordinate at 1 mm.
@@ -65,7 +67,7 @@ pub struct PointParams {
 
 impl Default for PointParams {
     fn default() -> Self {
-        Self { layout: PatchLayout::Time, block: 1.0, max_points: 2000 }
+        Self { layout: PatchLayout::Block, block: 1.0, max_points: 2000 }
     }
 }
 
