@@ -233,7 +233,7 @@ fn ctrl_c_midway_leaves_no_partial_dataset() {
     // Wait until the load has registered itself, then interrupt.
     let started = Instant::now();
     loop {
-        let n = db.query("SELECT count(*) FROM pg_tables WHERE schemaname = 'indoor' AND tablename LIKE 'point_p%'");
+        let n = db.query("SELECT count(*) FROM pg_tables WHERE schemaname = 'indoor' AND tablename LIKE 'point_patch_p%'");
         if n.first().map(|s| s != "0").unwrap_or(false) {
             break;
         }

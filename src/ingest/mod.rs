@@ -3,10 +3,12 @@
 //!
 //! # Data flow
 //! A blocking worker thread reads the cloud in batches, voxelises each point,
-//! and encodes the `indoor.point` rows as binary COPY; the encoded chunks go to
-//! two database connections in turn (FINDINGS: two connections reach
-//! ~1.3 M logged rows/s, one ~0.9 M). Memory: the batch buffers, a few 1 MiB
-//! chunks in flight, and the voxel map (independent of the number of points).
+//! and groups the points into pgpointcloud patches ([`patches`]: one 1 m
+//! cube, up to 2000 points, each patch's WKB written by [`crate::db::pcpatch`]);
+//! the encoded COPY chunks (whole rows of `indoor.point_patch`) go to two
+//! database connections in turn. Memory: the batch buffers, the open patches,
+//! a few 1 MiB chunks in flight, and the voxel map (independent of the
+//! number of points).
 
 pub mod georef;
 pub mod las;
