@@ -48,8 +48,9 @@
 //! let mut wkb = Vec::new();
 //! encode_dimensional(7, &c, &mut wkb);
 //! let (pcid, back) = decode(&wkb).unwrap();
-//! assert_eq!((pcid, back), (7, c.clone()));
-//! assert_eq!(f.world(back.xyz(1)), [85001.236, 446002.5, 1.3]);
+//! assert_eq!((pcid, &back), (7, &c));
+//! let w = f.world(back.xyz(1));
+//! assert!((w[0] - 85001.236).abs() < 1e-9 && w[1] == 446002.5 && (w[2] - 1.3).abs() < 1e-9);
 //! ```
 
 /// Patch compression 0 (pgpointcloud `PC_NONE`).
