@@ -42,7 +42,7 @@ pub fn partition(table: &str, id: i32) -> String {
 fn index_sql(table: &str, id: i32) -> Vec<String> {
     let p = partition(table, id);
     let (key, geom_method) = match table {
-        // pgpointcloud-PostGIS envelope index (sql/10_point_patches.sql).
+        // pgpointcloud-PostGIS envelope index (migrations/V10__point_patches.sql).
         "point_patch" => ("dataset_id, id", "gist-envelope"),
         "trajectory" => ("dataset_id, seq", "gist"),
         "voxel" | "trajectory_voxel" | "wall_voxel" => ("dataset_id, i, j, k", "gist"),

@@ -34,8 +34,13 @@ macro_rules! sql_file {
 }
 
 /// The function/view files of `sql/`, in installation order (file name, text).
-pub const ROUTINES: &[(&str, &str)] =
-    &[sql_file!("02_extraction.sql"), sql_file!("30_layers.sql"), sql_file!("31_styles.sql"), sql_file!("32_api.sql")];
+pub const ROUTINES: &[(&str, &str)] = &[
+    sql_file!("02_extraction.sql"),
+    sql_file!("30_layers.sql"),
+    sql_file!("31_styles.sql"),
+    sql_file!("32_api.sql"),
+    sql_file!("33_points.sql"),
+];
 
 /// FNV-1a (64 bit) of `text`, as 16 hex digits: a stable fingerprint of a file
 /// (not a security measure; the files come with the binary).
