@@ -14,6 +14,10 @@
 -- connectivity NRG §4.3.2, the subspaced navigation graph §4.4):
 --   spaces, doors, stair_nodes, nodes, edges, connectivity_nodes, connectivity_edges,
 --   navigation_nodes, navigation_edges, wall_voxels, walkable_voxels.
+-- Every view carries `storey` (indoor.storey id: filter on it, e.g. "storey" = 1 in
+-- QGIS) and `level` (the storey's floor number); spaces and edges also `storey_to`,
+-- the storey of the top of a stair or ramp (= storey elsewhere), so a stair shows
+-- on both storeys it joins with "storey" <= N AND "storey_to" >= N (issue 15).
 
 -- The schema name of a dataset's layers: `ds_` + the name, lower-cased, anything but
 -- [a-z0-9_] replaced by `_`, cut to 63 bytes (PostgreSQL's identifier limit).
@@ -103,34 +107,45 @@ BEGIN
   EXECUTE format($v$
     CREATE VIEW %I.spaces AS
     SELECT s.id, s.kind, s.class, s.floor_z, s.height_m, s.area_m2, s.n_voxels,
+           s.storey, s.storey_to, st.level, st.name AS storey_name,
            s.geom::geometry(MultiPolygonZ, %s) AS geom
-    FROM indoor.space s WHERE s.dataset_id = %s$v$, sch, ds.srid, ds.id);
+    FROM indoor.space s
+    LEFT JOIN indoor.storey st ON st.dataset_id = s.dataset_id AND st.id = s.storey
+    WHERE s.dataset_id = %s$v$, sch, ds.srid, ds.id);
 
   -- Doorways walked through (§4.2.2) with their clear width and height (§4.3.4).
   EXECUTE format($v$
     CREATE VIEW %I.doors AS
     SELECT d.id, d.width_m, d.height_m, d.method, d.space_a, d.space_b, d.n_crossings,
-           d.geom::geometry(PointZ, %s) AS geom
-    FROM indoor.door d WHERE d.dataset_id = %s$v$, sch, ds.srid, ds.id);
+           d.storey, st.level, d.geom::geometry(PointZ, %s) AS geom
+    FROM indoor.door d
+    LEFT JOIN indoor.storey st ON st.dataset_id = d.dataset_id AND st.id = d.storey
+    WHERE d.dataset_id = %s$v$, sch, ds.srid, ds.id);
 
   -- Stair top and bottom nodes of both graphs (§4.3.2: stairs are their own nodes).
   EXECUTE format($v$
     CREATE VIEW %I.stair_nodes AS
-    SELECT n.id, n.graph, n.space_id, n.geom::geometry(PointZ, %s) AS geom
-    FROM indoor.node n WHERE n.dataset_id = %s AND n.kind = 'stair'$v$, sch, ds.srid, ds.id);
+    SELECT n.id, n.graph, n.space_id, n.storey, st.level, n.geom::geometry(PointZ, %s) AS geom
+    FROM indoor.node n
+    LEFT JOIN indoor.storey st ON st.dataset_id = n.dataset_id AND st.id = n.storey
+    WHERE n.dataset_id = %s AND n.kind = 'stair'$v$, sch, ds.srid, ds.id);
 
   -- Every node of both graphs; node ids are unique within a dataset.
   EXECUTE format($v$
     CREATE VIEW %I.nodes AS
-    SELECT n.id, n.graph, n.kind, n.space_id, n.door_id, n.geom::geometry(PointZ, %s) AS geom
-    FROM indoor.node n WHERE n.dataset_id = %s$v$, sch, ds.srid, ds.id);
+    SELECT n.id, n.graph, n.kind, n.space_id, n.door_id, n.storey, st.level, n.geom::geometry(PointZ, %s) AS geom
+    FROM indoor.node n
+    LEFT JOIN indoor.storey st ON st.dataset_id = n.dataset_id AND st.id = n.storey
+    WHERE n.dataset_id = %s$v$, sch, ds.srid, ds.id);
 
   -- Every edge of both graphs, pgRouting-shaped; edge ids are unique within a dataset.
   EXECUTE format($v$
     CREATE VIEW %I.edges AS
     SELECT e.id, e.graph, e.source, e.target, e.cost, e.reverse_cost, e.wheelchair,
-           e.geom::geometry(LineStringZ, %s) AS geom
-    FROM indoor.edge e WHERE e.dataset_id = %s$v$, sch, ds.srid, ds.id);
+           e.storey, e.storey_to, st.level, e.geom::geometry(LineStringZ, %s) AS geom
+    FROM indoor.edge e
+    LEFT JOIN indoor.storey st ON st.dataset_id = e.dataset_id AND st.id = e.storey
+    WHERE e.dataset_id = %s$v$, sch, ds.srid, ds.id);
 
   -- One node and one edge layer per graph: the connectivity NRG (§4.3.2) and the
   -- subspaced navigation graph (§4.4).
@@ -157,15 +172,19 @@ BEGIN
   -- Wall-sheet voxels (§4.2.2 input): where the MAT found walls scanned from both sides.
   EXECUTE format($v$
     CREATE VIEW %I.wall_voxels AS
-    SELECT %s AS id, w.i, w.j, w.k, w.sheet_id, w.geom::geometry(PointZ, %s) AS geom
-    FROM indoor.wall_voxel w WHERE w.dataset_id = %s$v$, sch, vkey, ds.srid, ds.id);
+    SELECT %s AS id, w.i, w.j, w.k, w.sheet_id, st.id AS storey, st.level, w.geom::geometry(PointZ, %s) AS geom
+    FROM indoor.wall_voxel w
+    LEFT JOIN indoor.storey st ON st.dataset_id = w.dataset_id AND ST_Z(w.geom) >= st.z_min AND ST_Z(w.geom) < st.z_max
+    WHERE w.dataset_id = %s$v$, sch, vkey, ds.srid, ds.id);
 
   -- Walkable voxels (§2.2.2) with the space they were clustered into (§4.3.1).
   EXECUTE format($v$
     CREATE VIEW %I.walkable_voxels AS
     SELECT %s AS id, v.i, v.j, v.k, v.surface, v.in_door, v.cluster_id, v.space_id,
-           v.geom::geometry(PointZ, %s) AS geom
-    FROM indoor.voxel v WHERE v.dataset_id = %s AND v.walkable$v$, sch, vkey, ds.srid, ds.id);
+           st.id AS storey, st.level, v.geom::geometry(PointZ, %s) AS geom
+    FROM indoor.voxel v
+    LEFT JOIN indoor.storey st ON st.dataset_id = v.dataset_id AND ST_Z(v.geom) >= st.z_min AND ST_Z(v.geom) < st.z_max
+    WHERE v.dataset_id = %s AND v.walkable$v$, sch, vkey, ds.srid, ds.id);
 
   -- Say on each view which column QGIS should use as its key.
   EXECUTE format($v$

@@ -194,18 +194,23 @@ $$;
 COMMENT ON FUNCTION indoor.route(text, integer, integer, boolean) IS
   'route(dataset, from_node, to_node, wheelchair = false) -> (seq, node, edge, cost, agg_cost, geom): shortest walk on the navigation graph (thesis §4.4) between two node ids, pgr_dijkstra-shaped (last row edge = -1; geom = the edge in walking direction). wheelchair = true closes edges with wheelchair = false (stairs, narrow doors; thesis §4.3.4, contract "Tables"). Uses pgRouting pgr_dijkstra when installed, else a PL/pgSQL Dijkstra. Docs: docs/sql.md.';
 
--- Doors narrower than w metres (thesis §4.3.4: door width decides accessibility).
-CREATE OR REPLACE FUNCTION indoor.doors_narrower_than(dataset text, w double precision)
-RETURNS TABLE (id integer, width_m double precision, height_m double precision, space_a integer, space_b integer, geom geometry)
-LANGUAGE sql STABLE STRICT
+-- Doors narrower than w metres (thesis §4.3.4: door width decides accessibility), with their storey.
+-- PL/pgSQL: the storey column comes with a later migration (sql/12_storeys.sql).
+DROP FUNCTION IF EXISTS indoor.doors_narrower_than(text, double precision);
+CREATE FUNCTION indoor.doors_narrower_than(dataset text, w double precision)
+RETURNS TABLE (id integer, width_m double precision, height_m double precision, space_a integer, space_b integer, storey integer, geom geometry)
+LANGUAGE plpgsql STABLE STRICT
 AS $$
-  SELECT d.id, d.width_m, d.height_m, d.space_a, d.space_b, d.geom
+BEGIN
+  RETURN QUERY
+  SELECT d.id, d.width_m, d.height_m, d.space_a, d.space_b, d.storey, d.geom
   FROM indoor.door d
   WHERE d.dataset_id = indoor._il_dataset_id(doors_narrower_than.dataset) AND d.width_m < doors_narrower_than.w
-  ORDER BY d.width_m, d.id
+  ORDER BY d.width_m, d.id;
+END
 $$;
 COMMENT ON FUNCTION indoor.doors_narrower_than(text, double precision) IS
-  'doors_narrower_than(dataset, w) -> (id, width_m, height_m, space_a, space_b, geom): doors whose clear width (thesis §4.3.4) is below w metres, narrowest first. Docs: docs/sql.md.';
+  'doors_narrower_than(dataset, w) -> (id, width_m, height_m, space_a, space_b, storey, geom): doors whose clear width (thesis §4.3.4) is below w metres, narrowest first, with their indoor.storey id. Docs: docs/sql.md.';
 
 -- Nodes of the navigation graph reachable from a node without climbing a stair.
 -- An edge climbs a stair when both its ends are stair nodes or lie in stair spaces, so
@@ -244,25 +249,51 @@ $$;
 COMMENT ON FUNCTION indoor.reachable_without_stairs(text, integer) IS
   'reachable_without_stairs(dataset, from_node) -> (node, kind, space_id, geom): navigation-graph nodes (thesis §4.4) reachable from from_node without an edge between two stair nodes/stair-space nodes (§4.3.2 stairs); ramps and narrow doors count as passable. Docs: docs/sql.md.';
 
--- Floor area per storey: spaces grouped into storeys by floor height.
-CREATE OR REPLACE FUNCTION indoor.floor_area_per_storey(dataset text, storey_gap double precision DEFAULT 1.5)
-RETURNS TABLE (storey integer, floor_z double precision, n_spaces integer, area_m2 double precision)
-LANGUAGE sql STABLE STRICT
+-- The storeys of a dataset (indoor.storey, derived by the pipeline: src/storeys) with
+-- what each holds. A stair or ramp counts on every storey it joins.
+-- PL/pgSQL: indoor.storey comes with a later migration (sql/12_storeys.sql).
+DROP FUNCTION IF EXISTS indoor.storeys(text);
+CREATE FUNCTION indoor.storeys(dataset text)
+RETURNS TABLE (storey integer, level integer, name text, floor_z double precision, ceiling_z double precision,
+               n_spaces integer, n_doors integer, n_nodes integer, n_edges integer)
+LANGUAGE plpgsql STABLE STRICT
 AS $$
-  WITH
-  -- Rooms, corridors and halls (stairs and slopes join storeys, they belong to none).
-  s AS (
-    SELECT x.id, x.floor_z AS z, coalesce(x.area_m2, ST_Area(x.geom)) AS a
-    FROM indoor.space x
-    WHERE x.dataset_id = indoor._il_dataset_id(floor_area_per_storey.dataset) AND x.kind NOT IN ('stair', 'slope')),
-  -- A new storey starts where the next floor height is more than storey_gap above the previous.
-  b AS (
-    SELECT s.*, CASE WHEN s.z - lag(s.z) OVER (ORDER BY s.z, s.id) > floor_area_per_storey.storey_gap THEN 1 ELSE 0 END AS brk
-    FROM s),
-  g AS (
-    SELECT b.*, sum(b.brk) OVER (ORDER BY b.z, b.id ROWS UNBOUNDED PRECEDING) AS st FROM b)
-  SELECT g.st::integer, min(g.z), count(*)::integer, sum(g.a)
-  FROM g GROUP BY g.st ORDER BY g.st
+DECLARE
+  ds integer := indoor._il_dataset_id(dataset);
+BEGIN
+  RETURN QUERY
+  SELECT st.id, st.level, st.name, st.floor_z, st.ceiling_z,
+         (SELECT count(*) FROM indoor.space x WHERE x.dataset_id = ds AND st.id BETWEEN x.storey AND x.storey_to)::integer,
+         (SELECT count(*) FROM indoor.door x WHERE x.dataset_id = ds AND x.storey = st.id)::integer,
+         (SELECT count(*) FROM indoor.node x WHERE x.dataset_id = ds AND x.storey = st.id)::integer,
+         (SELECT count(*) FROM indoor.edge x WHERE x.dataset_id = ds AND st.id BETWEEN x.storey AND x.storey_to)::integer
+  FROM indoor.storey st WHERE st.dataset_id = ds ORDER BY st.id;
+END
 $$;
-COMMENT ON FUNCTION indoor.floor_area_per_storey(text, double precision) IS
-  'floor_area_per_storey(dataset, storey_gap = 1.5) -> (storey, floor_z, n_spaces, area_m2): rooms/corridors/halls (thesis §4.3.3 polygons; area_m2, else the polygon area) grouped into storeys numbered from 0 at the lowest, a new storey where floor heights jump by more than storey_gap metres. Stairs and slopes are left out. Docs: docs/sql.md.';
+COMMENT ON FUNCTION indoor.storeys(text) IS
+  'storeys(dataset) -> (storey, level, name, floor_z, ceiling_z, n_spaces, n_doors, n_nodes, n_edges): the storeys of indoor.storey (issue 15) with the spaces, doors, nodes and edges of both graphs on each (stairs and ramps count on every storey they join). Docs: docs/sql.md.';
+
+-- Floor area per storey: the rooms, corridors and halls of each storey of indoor.storey.
+-- (Before issue 15 this took a storey_gap of its own, 1.5 m; the one rule is now the
+-- pipeline's, parameters storeys.gap and storeys.min_height.)
+DROP FUNCTION IF EXISTS indoor.floor_area_per_storey(text, double precision);
+DROP FUNCTION IF EXISTS indoor.floor_area_per_storey(text);
+CREATE FUNCTION indoor.floor_area_per_storey(dataset text)
+RETURNS TABLE (storey integer, name text, floor_z double precision, n_spaces integer, area_m2 double precision)
+LANGUAGE plpgsql STABLE STRICT
+AS $$
+DECLARE
+  ds integer := indoor._il_dataset_id(dataset);
+BEGIN
+  RETURN QUERY
+  -- Stairs and slopes join storeys and belong to none; area_m2 is the space's own, else its polygon's.
+  SELECT st.id, st.name, st.floor_z, count(x.id)::integer, sum(coalesce(x.area_m2, ST_Area(x.geom)))
+  FROM indoor.storey st
+  JOIN indoor.space x ON x.dataset_id = ds AND x.storey = st.id AND x.kind NOT IN ('stair', 'slope')
+  WHERE st.dataset_id = ds
+  GROUP BY st.id, st.name, st.floor_z
+  ORDER BY st.id;
+END
+$$;
+COMMENT ON FUNCTION indoor.floor_area_per_storey(text) IS
+  'floor_area_per_storey(dataset) -> (storey, name, floor_z, n_spaces, area_m2): rooms/corridors/halls (thesis §4.3.3 polygons; area_m2, else the polygon area) of each storey of indoor.storey (issue 15). Stairs and slopes are left out. Docs: docs/sql.md.';

@@ -225,38 +225,48 @@ async fn export_cmd(url: &str, a: ExportArgs) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// Floor levels of a model: the lowest floor_z of each group of non-stair
-/// spaces whose floors lie within 1 m of each other.
-pub fn storey_levels(model: &crate::model::NavModel) -> Vec<f64> {
+/// The storeys of dataset `dataset_id` from `indoor.storey`; for a dataset
+/// processed before storeys existed, derived from its spaces by the same
+/// rule ([`crate::storeys::derive`], default parameters).
+pub async fn storeys_of(client: &tokio_postgres::Client, dataset_id: i32, model: &crate::model::NavModel) -> Result<Vec<crate::storeys::Storey>> {
     use crate::model::SpaceKind;
-    let mut z: Vec<f64> =
-        model.spaces.iter().filter(|s| !matches!(s.kind, SpaceKind::Stair | SpaceKind::Slope)).map(|s| s.floor_z).collect();
-    z.sort_by(f64::total_cmp);
-    let mut levels: Vec<f64> = Vec::new();
-    for v in z {
-        if levels.last().is_none_or(|l| v - l > 1.0) {
-            levels.push(v);
-        }
+    let s = crate::storeys::db::read(client, dataset_id).await?;
+    if !s.is_empty() {
+        return Ok(s);
     }
-    levels
+    let floors: Vec<crate::storeys::Floor> = model
+        .spaces
+        .iter()
+        .filter(|s| !matches!(s.kind, SpaceKind::Stair | SpaceKind::Slope))
+        .map(|s| crate::storeys::Floor { z: s.floor_z, height: s.height_m })
+        .collect();
+    Ok(crate::storeys::derive(&floors, &crate::storeys::StoreyParams::default()))
 }
 
-/// Render dataset `dataset` (one storey or all) to `path` (.png/.svg).
+/// Plot title: `demo, storey 1 (floor 3.00 m)`, `demo, half-level +0.5 m (floor 0.50 m)`, `demo, all storeys`.
+pub fn plot_title(dataset: &str, storey: Option<&crate::storeys::Storey>) -> String {
+    match storey {
+        Some(s) if s.half_level => format!("{dataset}, {} (floor {:.2} m)", s.name, s.floor_z),
+        Some(s) => format!("{dataset}, storey {} (floor {:.2} m)", s.name, s.floor_z),
+        None => format!("{dataset}, all storeys"),
+    }
+}
+
+/// Render dataset `dataset` (one storey of `indoor.storey`, or all) to `path` (.png/.svg).
 pub async fn plot_to(client: &tokio_postgres::Client, dataset: &str, storey: Option<usize>, path: &std::path::Path, size: (u32, u32)) -> Result<()> {
     use crate::db::QueryContext;
     let format = crate::plot::PlotFormat::from_path(path).with_context(|| format!("{}: the picture must be .png or .svg", path.display()))?;
     let model = crate::db::read::model(client, dataset).await?;
     let d = crate::db::read::grid(client, dataset).await?;
-    let levels = storey_levels(&model);
-    let range = match storey {
+    let storeys = storeys_of(client, d.id, &model).await?;
+    let chosen = match storey {
         None => None,
-        Some(n) => {
-            let lo = *levels.get(n).with_context(|| format!("--storey {n}: dataset {dataset} has {} storeys (0..{})", levels.len(), levels.len().saturating_sub(1)))?;
-            let hi = levels.get(n + 1).copied().unwrap_or(f64::INFINITY);
-            Some((lo - 0.5)..(hi - 0.5))
-        }
+        Some(n) => Some(storeys.get(n).with_context(|| format!("--storey {n}: dataset {dataset} has {} storeys (0..{})", storeys.len(), storeys.len().saturating_sub(1)))?),
     };
+    // The storey's band of floor-level heights (indoor.storey z_min..z_max).
+    let range = chosen.map(|s| s.z_min..s.z_max);
     let mut scene = crate::plot::PlotScene::from_model(&model, range.clone(), d.grid.size);
+    scene.title = plot_title(dataset, chosen);
     let inside = |z: f64| range.as_ref().is_none_or(|r| r.contains(&z));
     for r in client
         .query("SELECT ST_X(geom), ST_Y(geom), ST_Z(geom), space_id FROM indoor.voxel WHERE dataset_id = $1 AND walkable", &[&d.id])
@@ -272,9 +282,9 @@ pub async fn plot_to(client: &tokio_postgres::Client, dataset: &str, storey: Opt
         .await
         .what("reading wall voxels")?
     {
-        // Wall sheets of this storey: from 0.8 to 2.7 m above its floor (not the storey below's).
+        // Wall sheets of this storey: from 0.3 to 2.2 m above its floor, inside its band (not the storey below's).
         let z: f64 = r.get(2);
-        if range.as_ref().is_none_or(|r| z >= r.start + 0.8 && z < r.start + 2.7) {
+        if chosen.is_none_or(|s| z >= s.floor_z + 0.3 && z < (s.floor_z + 2.2).min(s.z_max)) {
             scene.wall_voxels.push([r.get(0), r.get(1)]);
         }
     }

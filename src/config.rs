@@ -20,6 +20,7 @@ use std::path::Path;
 use crate::doors::DoorParams;
 use crate::mat::MatParams;
 use crate::spaces::SpaceParams;
+use crate::storeys::StoreyParams;
 use crate::subspace::SubspaceParams;
 use crate::walkable::WalkableParams;
 
@@ -122,6 +123,8 @@ pub struct Config {
     pub spaces: SpaceParams,
     /// Subspacing and navigation graph.
     pub subspace: SubspaceParams,
+    /// Storeys from floor heights (one rule for the whole tool).
+    pub storeys: StoreyParams,
     /// Accessibility.
     pub access: AccessParams,
 }
@@ -148,6 +151,7 @@ impl Config {
         self.doors.validate()?;
         self.spaces.validate()?;
         self.subspace.validate()?;
+        self.storeys.validate()?;
         self.access.validate()
     }
 

@@ -16,6 +16,7 @@
 //! | doorways above/around the trajectory | [`doors`] | §4.2.2, §5.2.3 |
 //! | clusters, α-shapes, space nodes, connectivity | [`spaces`] | §4.3 |
 //! | 2D medial axis, subspacing, navigation graph | [`subspace`] | §4.4 |
+//! | storeys, and the storey of every space, door, node, edge | [`storeys`] | §4.3.2 |
 //! | IndoorGML and GeoJSON | [`indoorgml`] | §2.1 |
 //! | floor-plan SVG/PNG | [`plot`] | |
 //! | synthetic scans with ground truth | [`simulate`] | §5.1.2 |
@@ -41,6 +42,7 @@ pub mod progress;
 pub mod route;
 pub mod simulate;
 pub mod spaces;
+pub mod storeys;
 pub mod subspace;
 pub mod voxel;
 pub mod walkable;

@@ -179,8 +179,23 @@ fn accessibility_queries() {
         db.query("SELECT storey, floor_z, n_spaces, area_m2 FROM indoor.floor_area_per_storey('example')"),
         vec!["0|0|3|60".to_string(), "1|3|2|36".to_string()]
     );
-    // A gap threshold above the storey height merges them.
-    assert_eq!(db.scalar("SELECT count(*) FROM indoor.floor_area_per_storey('example', 5.0)"), "1");
+    // Per storey: the stair and the ramp (and their edges) count on both storeys they join.
+    assert_eq!(
+        db.query("SELECT storey, level, name, n_spaces, n_doors, n_nodes, n_edges FROM indoor.storeys('example')"),
+        vec!["0|0|0|5|2|15|17".to_string(), "1|1|1|4|1|9|11".to_string()]
+    );
+    // Every space, door, stair node, node and edge has a storey.
+    for t in ["space", "door", "node", "edge"] {
+        assert_eq!(db.scalar(&format!("SELECT count(*) FROM indoor.{t} WHERE dataset_id = 7 AND storey IS NULL")), "0", "{t}");
+    }
+    // The storeys come from indoor.storey, nowhere else: one storey for everything, and the API follows.
+    db.query("DELETE FROM indoor.storey WHERE dataset_id = 7 AND id = 1");
+    db.query("UPDATE indoor.storey SET z_max = 'Infinity' WHERE dataset_id = 7");
+    db.query("SELECT indoor.assign_storeys(7)");
+    assert_eq!(db.query("SELECT storey, n_spaces FROM indoor.floor_area_per_storey('example')"), vec!["0|5".to_string()]);
+    assert_eq!(db.scalar("SELECT count(*) FROM indoor.edge WHERE dataset_id = 7 AND storey_to <> 0"), "0");
+    // The old two-argument form with its own gap rule is gone.
+    assert!(psql_error(&db, "SELECT * FROM indoor.floor_area_per_storey('example', 5.0)").contains("does not exist"));
 }
 
 #[test]

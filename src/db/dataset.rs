@@ -29,7 +29,7 @@ pub const RAW: &[&str] = &["point", "trajectory", "voxel", "trajectory_voxel"];
 /// Derived partitioned tables, rebuilt by processing.
 pub const DERIVED_PARTITIONED: &[&str] = &["mat_point", "wall_voxel"];
 /// Plain tables holding rows of many datasets.
-pub const PLAIN: &[&str] = &["mat_sheet", "door", "space", "node", "edge", "stair_end"];
+pub const PLAIN: &[&str] = &["mat_sheet", "door", "space", "node", "edge", "stair_end", "storey"];
 
 /// The partition of `table` for dataset `id` (trusted: built from constants).
 pub fn partition(table: &str, id: i32) -> String {

@@ -248,6 +248,9 @@ pub async fn run(tx: &Transaction<'_>, input: &Input, config: &Config, from: Sta
     let (nn, ne) = navigation::build_navigation(tx, input, config, &spaces).await?;
     stats.record("subspace", t.elapsed().as_secs_f64(), spaces.len() as u64, ne as u64);
 
+    // --- storeys (issue 15): indoor.storey and every row's storey.
+    crate::storeys::db::assign(tx, id, &config.storeys).await?;
+
     let counts = what(
         tx.query_one(
             "SELECT (SELECT count(*) FROM indoor.node WHERE dataset_id = $1), (SELECT count(*) FROM indoor.edge WHERE dataset_id = $1)",

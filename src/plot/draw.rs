@@ -155,11 +155,11 @@ fn node_style(graph: GraphKind, kind: NodeKind) -> (Style, f64) {
     (s, r)
 }
 
-/// Door width label: `0.90 m`, or `? m` when not measured.
+/// Door width label in whole centimetres (`90 cm`), or `? cm` when not measured.
 pub(crate) fn door_label(width: Option<f64>) -> String {
     match width {
-        Some(w) if w.is_finite() => format!("{w:.2} m"),
-        _ => "? m".to_string(),
+        Some(w) if w.is_finite() => format!("{:.0} cm", w * 100.0),
+        _ => "? cm".to_string(),
     }
 }
 

@@ -11,7 +11,7 @@
 //! | spaces (§4.3.3) | outlines of their α-shape polygons |
 //! | connectivity edges (§4.3.2) | thin purple lines |
 //! | navigation edges (§4.4) | blue lines; dashed when not wheelchair-accessible |
-//! | doors (§4.2.2) | red bar across the opening, width label (`0.90 m`, `? m` unmeasured) |
+//! | doors (§4.2.2) | red bar across the opening, width label in cm (`90 cm`, `? cm` unmeasured) |
 //! | nodes | door red, stair orange, space dark blue, subspace white with black outline; connectivity nodes smaller |
 //! | legend, scale bar, north arrow, title | outside / on top of the map |
 //!
@@ -84,7 +84,7 @@ impl PlotScene {
         let nodes: Vec<Node> = model.nodes.iter().filter(|n| keep(n.pos[2])).cloned().collect();
         let ids: std::collections::HashSet<i64> = nodes.iter().map(|n| n.id).collect();
         let title = match &z {
-            Some(r) => format!("{} (z {}..{} m)", model.dataset, r.start, r.end),
+            Some(r) => format!("{}, z {}", model.dataset, z_range_label(r)),
             None => model.dataset.clone(),
         };
         PlotScene {
@@ -97,6 +97,17 @@ impl PlotScene {
             edges: model.edges.iter().filter(|e| ids.contains(&e.source) || ids.contains(&e.target)).cloned().collect(),
             nodes,
         }
+    }
+}
+
+/// A height range for people: `-0.54..2.55 m`, `from 2.70 m`, `below 2.70 m`
+/// (2 decimals; open ends are infinite).
+pub fn z_range_label(r: &std::ops::Range<f64>) -> String {
+    match (r.start.is_finite(), r.end.is_finite()) {
+        (true, true) => format!("{:.2}..{:.2} m", r.start, r.end),
+        (true, false) => format!("from {:.2} m", r.start),
+        (false, true) => format!("below {:.2} m", r.end),
+        (false, false) => "all heights".to_string(),
     }
 }
 
@@ -284,7 +295,7 @@ mod test {
         // door labels: measured widths and the unmeasured one
         let mut labels: Vec<&str> = with_class(&doc, &["door-label"]).iter().map(|n| n.text().unwrap()).collect();
         labels.sort();
-        assert_eq!(labels, vec!["0.70 m", "0.90 m", "1.20 m", "? m"]);
+        assert_eq!(labels, vec!["120 cm", "70 cm", "90 cm", "? cm"]);
         // one walkable path per space colour (plus the door openings without space), walls present
         assert_eq!(count(&["walkable"]), scene.spaces.len() + 1);
         assert_eq!(count(&["wall"]), 1);
@@ -405,6 +416,17 @@ mod test {
         assert_eq!(PlotFormat::from_path(Path::new("a/b.PNG")), Some(PlotFormat::Png));
         assert_eq!(PlotFormat::from_path(Path::new("plan.svg")), Some(PlotFormat::Svg));
         assert_eq!(PlotFormat::from_path(Path::new("plan.pdf")), None);
+    }
+
+    #[test]
+    fn heights_and_titles_are_formatted_for_people() {
+        assert_eq!(z_range_label(&(-0.535..2.545000000000004)), "-0.54..2.55 m");
+        assert_eq!(z_range_label(&(2.7..f64::INFINITY)), "from 2.70 m");
+        assert_eq!(z_range_label(&(f64::NEG_INFINITY..2.7)), "below 2.70 m");
+        assert_eq!(draw::door_label(Some(0.906)), "91 cm");
+        assert_eq!(draw::door_label(None), "? cm");
+        let scene = PlotScene::from_model(&NavModel { dataset: "demo".into(), ..Default::default() }, Some(-0.535..2.545000000000004), 0.07);
+        assert_eq!(scene.title, "demo, z -0.54..2.55 m");
     }
 
     #[test]
