@@ -68,10 +68,14 @@ BEGIN
   IF to_regclass('public.layer_styles') IS NOT NULL THEN
     DELETE FROM public.layer_styles s WHERE s.f_table_catalog = current_database() AND s.f_table_schema = sch;
   END IF;
+  -- The dataset's QGIS project (src/project), when the QGIS project table exists.
+  IF to_regclass('public.qgis_projects') IS NOT NULL THEN
+    DELETE FROM public.qgis_projects p WHERE p.name = ds_name;
+  END IF;
 END
 $$;
 COMMENT ON FUNCTION indoor.drop_layers(integer) IS
-  'Drop the QGIS layer schema ds_<name> of a dataset and its rows in public.layer_styles. See indoor.publish_layers.';
+  'Drop the QGIS layer schema ds_<name> of a dataset, its rows in public.layer_styles and its project in public.qgis_projects. See indoor.publish_layers.';
 
 -- Create (or recreate) the layer schema of one dataset.
 CREATE OR REPLACE FUNCTION indoor.publish_layers(dataset_id integer)

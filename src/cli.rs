@@ -112,6 +112,8 @@ pub enum ExportFormat {
     Indoorgml,
     /// GeoJSON FeatureCollection of spaces, doors, nodes and edges.
     Geojson,
+    /// GeoPackage (through GDAL's ogr2ogr): the QGIS project's layers per storey, with their styles in `layer_styles`.
+    Gpkg,
 }
 
 /// `indoorload export`.

@@ -121,7 +121,7 @@ pub async fn ingest_cmd(url: &str, a: IngestArgs) -> Result<IngestOutcome> {
         trajectory: loaded.trajectory,
         thinned: loaded.thinned,
     };
-    let r = publish_extracted(&mut client, &input, &name, &config, &mut stats).await;
+    let r = publish_extracted(&mut client, url, &input, &name, &config, &mut stats).await;
     drop(input);
     match r {
         Ok(summary) => {
@@ -138,13 +138,15 @@ pub async fn ingest_cmd(url: &str, a: IngestArgs) -> Result<IngestOutcome> {
 }
 
 /// One transaction: replace the old dataset of that name, attach the raw
-/// partitions, write everything derived, mark the dataset ready.
-async fn publish_extracted(client: &mut tokio_postgres::Client, input: &extract::Input, name: &str, config: &Config, stats: &mut RunStats) -> Result<extract::Summary> {
+/// partitions, write everything derived, publish the layers and the QGIS
+/// project (connecting as `url` does), mark the dataset ready.
+async fn publish_extracted(client: &mut tokio_postgres::Client, url: &str, input: &extract::Input, name: &str, config: &Config, stats: &mut RunStats) -> Result<extract::Summary> {
     use crate::db::QueryContext;
     let tx = client.transaction().await.what("begin").context("ingest")?;
     crate::db::dataset::publish(&tx, input.id, name, "ready", crate::db::dataset::RAW).await.context("ingest")?;
     let summary = extract::run(&tx, input, config, Stage::Mat, stats).await.context("extraction")?;
     crate::db::layers::publish_layers(&tx, input.id).await.context("QGIS layers")?;
+    crate::project::db::store(&tx, input.id, &crate::project::Connection::from_url(url)?).await.context("QGIS project")?;
     tx.execute("UPDATE indoor.dataset SET stats = $2, updated_at = now() WHERE id = $1", &[&input.id, &stats.to_json()])
         .await
         .what("recording stats")
@@ -183,6 +185,7 @@ async fn process_cmd(url: &str, a: ProcessArgs) -> Result<ExitCode> {
     extract::clear_derived(&tx, d.id, a.from > Stage::Mat).await.context("process")?;
     let summary = extract::run(&tx, &input, &config, a.from, &mut stats).await.context("process")?;
     crate::db::layers::publish_layers(&tx, d.id).await.context("QGIS layers")?;
+    crate::project::db::store(&tx, d.id, &crate::project::Connection::from_url(url)?).await.context("QGIS project")?;
     tx.execute(
         "UPDATE indoor.dataset SET status = 'ready', params = $2, stats = stats || $3, updated_at = now() WHERE id = $1",
         &[&d.id, &config.to_json(), &stats.to_json()],
@@ -213,6 +216,7 @@ pub async fn export_to(client: &tokio_postgres::Client, dataset: &str, format: E
     match format {
         ExportFormat::Indoorgml => crate::indoorgml::write_indoorgml(&model, &crate::indoorgml::GmlOptions::default(), &mut buf)?,
         ExportFormat::Geojson => crate::indoorgml::write_geojson(&model, &mut buf)?,
+        ExportFormat::Gpkg => anyhow::bail!("--format gpkg is written by `indoorload export` through ogr2ogr, not to a buffer"),
     }
     write_atomic(path, &buf)?;
     Ok(model)
@@ -220,6 +224,16 @@ pub async fn export_to(client: &tokio_postgres::Client, dataset: &str, format: E
 
 async fn export_cmd(url: &str, a: ExportArgs) -> Result<ExitCode> {
     let client = db::open(url).await.context("database")?;
+    if a.format == ExportFormat::Gpkg {
+        let d = crate::db::read::grid(&client, &a.dataset).await?;
+        let schema: String = client.query_one("SELECT indoor._il_layer_schema($1)", &[&a.dataset]).await.map_err(|e| crate::db::DbError::Query { what: "layer schema".into(), error: e })?.get(0);
+        let storeys = crate::storeys::db::read(&client, d.id).await?;
+        let tmp = a.output.with_extension("partial.gpkg");
+        let names = crate::project::gpkg::export(url, &schema, &a.dataset, &storeys, &tmp).context("export")?;
+        std::fs::rename(&tmp, &a.output).with_context(|| format!("renaming to {}", a.output.display()))?;
+        println!("{}: {} layers ({} storeys) with their styles", a.output.display(), names.len(), storeys.len());
+        return Ok(ExitCode::SUCCESS);
+    }
     let m = export_to(&client, &a.dataset, a.format, &a.output).await.context("export")?;
     println!("{}: {} spaces, {} doors, {} nodes, {} edges", a.output.display(), m.spaces.len(), m.doors.len(), m.nodes.len(), m.edges.len());
     Ok(ExitCode::SUCCESS)

@@ -19,6 +19,7 @@
 //! | storeys, and the storey of every space, door, node, edge | [`storeys`] | §4.3.2 |
 //! | IndoorGML and GeoJSON | [`indoorgml`] | §2.1 |
 //! | floor-plan SVG/PNG | [`plot`] | |
+//! | QGIS project per dataset, stored in the database | [`project`] | |
 //! | synthetic scans with ground truth | [`simulate`] | §5.1.2 |
 #![warn(missing_docs)]
 
@@ -39,6 +40,7 @@ pub mod model;
 pub mod pipeline;
 pub mod plot;
 pub mod progress;
+pub mod project;
 pub mod route;
 pub mod simulate;
 pub mod spaces;

@@ -2,8 +2,11 @@
 //! headless) opens every view of the example dataset through the `postgres`
 //! provider, checks validity, feature counts, geometry types, CRS and that the
 //! default styles from public.layer_styles were applied, and renders a PNG.
-//! Without QGIS (`/usr/bin/python3 -c "import qgis"` fails) the test prints
-//! `SKIPPED: <reason>` and returns (scripts/setup-qgis.sh installs it).
+//! tests/qgis/check_project.py opens the QGIS project that `demo` stored in
+//! `public.qgis_projects` and checks it storey by storey against SQL's counts.
+//! Without QGIS (`/usr/bin/python3 -c "import qgis"` fails) the tests fail
+//! with the reason (scripts/setup-qgis.sh installs it); set
+//! `INDOORLOAD_ALLOW_NO_QGIS=1` to let them pass with `SKIPPED: <reason>` instead.
 
 mod common;
 mod support;
@@ -35,6 +38,18 @@ fn qgis_missing() -> Option<String> {
     }
 }
 
+/// True (after saying why) when QGIS is missing and `INDOORLOAD_ALLOW_NO_QGIS` is set;
+/// a test that cannot run fails otherwise.
+fn skip_without_qgis() -> bool {
+    let Some(reason) = qgis_missing() else { return false };
+    if std::env::var_os("INDOORLOAD_ALLOW_NO_QGIS").is_some() {
+        println!("SKIPPED: {reason}");
+        eprintln!("SKIPPED: {reason}");
+        return true;
+    }
+    panic!("QGIS is needed for this test: {reason} (INDOORLOAD_ALLOW_NO_QGIS=1 skips it)");
+}
+
 /// Run tests/qgis/check_layers.py headless on `schema` with the expectations
 /// `expect`; returns its stdout (the test fails if the script does) and the PNG.
 fn check_layers(db: &ScratchDb, dir: &std::path::Path, schema: &str, expect: &serde_json::Map<String, serde_json::Value>) -> (String, Vec<u8>) {
@@ -64,9 +79,7 @@ fn check_layers(db: &ScratchDb, dir: &std::path::Path, schema: &str, expect: &se
 
 #[test]
 fn qgis_opens_styles_and_renders_every_layer() {
-    if let Some(reason) = qgis_missing() {
-        println!("SKIPPED: {reason}");
-        eprintln!("SKIPPED: {reason}");
+    if skip_without_qgis() {
         return;
     }
     let db = example_db("qgis");
@@ -96,9 +109,7 @@ fn qgis_opens_styles_and_renders_every_layer() {
 /// `postgres` provider must equal what SQL counts in the views.
 #[test]
 fn qgis_opens_and_renders_every_layer_of_the_demo_dataset() {
-    if let Some(reason) = qgis_missing() {
-        println!("SKIPPED: {reason}");
-        eprintln!("SKIPPED: {reason}");
+    if skip_without_qgis() {
         return;
     }
     let db = ScratchDb::new("qgisdemo");
@@ -120,4 +131,70 @@ fn qgis_opens_and_renders_every_layer_of_the_demo_dataset() {
     for (layer, v) in &expect {
         assert!(stdout.contains(&format!("ok   {layer}: {} features", v["count"])), "{layer} not checked:\n{stdout}");
     }
+
+    // The stored project: a group per storey, every layer's count per storey equal to SQL's.
+    let groups = project_expectation(&db, "demo");
+    assert_eq!(groups.keys().cloned().collect::<Vec<_>>(), ["Storey 0", "Storey 1"], "the demo has two storeys");
+    let expect = serde_json::json!({"srid": 28992, "groups": groups});
+    let stdout = check_project(&db, &dir, "demo", &expect);
+    for (group, layers) in &groups {
+        for (layer, n) in layers.as_object().unwrap() {
+            assert!(stdout.contains(&format!("ok   {group}/{layer}: {n} features (SQL: {n})")), "{group}/{layer} not checked:\n{stdout}");
+        }
+    }
+    for k in 0..2 {
+        let png = std::fs::read(dir.join(format!("storey{k}.png"))).expect("one PNG per storey");
+        assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+        assert!(png.len() > 20_000, "storey {k}: PNG of {} bytes looks blank", png.len());
+    }
+    // Dropping the dataset drops its project.
+    assert_eq!(db.scalar("SELECT count(*) FROM public.qgis_projects WHERE name = 'demo'"), "1");
+    let out = run(&db.url, &["datasets", "drop", "demo"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(db.scalar("SELECT count(*) FROM public.qgis_projects WHERE name = 'demo'"), "0");
+}
+
+/// Per storey group of the stored project (`indoorload::project`), every
+/// layer's feature count by SQL with the project's own filter.
+fn project_expectation(db: &ScratchDb, dataset: &str) -> serde_json::Map<String, serde_json::Value> {
+    let rt = tokio::runtime::Builder::new_current_thread().enable_all().build().unwrap();
+    let storeys = rt.block_on(async {
+        let client = indoorload::db::connect(&db.url).await.expect("connect");
+        let d = indoorload::db::read::grid(&client, dataset).await.expect("dataset");
+        indoorload::storeys::db::read(&client, d.id).await.expect("storeys")
+    });
+    let schema = db.scalar(&format!("SELECT indoor._il_layer_schema('{dataset}')"));
+    let mut groups = serde_json::Map::new();
+    for s in &storeys {
+        let mut layers = serde_json::Map::new();
+        for l in indoorload::project::LAYERS {
+            let n: u64 = db.scalar(&format!("SELECT count(*) FROM {schema}.{} WHERE {}", l.view, indoorload::project::filter(l, s.id))).parse().unwrap();
+            layers.insert(l.name.to_string(), n.into());
+        }
+        groups.insert(indoorload::project::group_name(s), layers.into());
+    }
+    groups
+}
+
+/// Run tests/qgis/check_project.py on the stored project `project`; returns its stdout
+/// (the test fails if the script does). PNGs: `dir/storey<n>.png`.
+fn check_project(db: &ScratchDb, dir: &std::path::Path, project: &str, expect: &serde_json::Value) -> String {
+    let expect_path = dir.join("project-expect.json");
+    std::fs::write(&expect_path, serde_json::to_string_pretty(expect).unwrap()).unwrap();
+    let t0 = Instant::now();
+    let out = Command::new(python())
+        .arg(root().join("tests/qgis/check_project.py"))
+        .args(["--dbname", &db.name, "--project", project, "--expect"])
+        .arg(&expect_path)
+        .arg("--png-prefix")
+        .arg(dir.join("storey"))
+        .env("QT_QPA_PLATFORM", "offscreen")
+        .env("XDG_RUNTIME_DIR", dir)
+        .output()
+        .expect("python runs");
+    let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
+    println!("{stdout}\n(check_project.py took {:.1} s)", t0.elapsed().as_secs_f64());
+    assert!(out.status.success(), "check_project.py failed:\n{stdout}\n{}", String::from_utf8_lossy(&out.stderr));
+    assert!(!stdout.contains("FAIL"), "{stdout}");
+    stdout
 }
