@@ -68,3 +68,66 @@ fn ogr2ogr_exports_the_layers_to_geopackage() {
     assert!(text.contains("id (Integer) = 2"), "{text}");
     assert_eq!(text.matches("OGRFeature").count(), 1, "{text}");
 }
+
+/// `indoorload export --format gpkg`: every layer of the stored QGIS project, per
+/// storey, read back with ogrinfo: the counts SQL gives with the project's filter,
+/// the geometry types, the CRS, and one default style per layer in `layer_styles`
+/// (with the door-width labels). Fails when GDAL is missing (a test that cannot run fails).
+#[test]
+fn export_gpkg_writes_every_layer_per_storey_with_styles() {
+    if let Some(reason) = tool_missing("ogr2ogr").or_else(|| tool_missing("ogrinfo")) {
+        panic!("GDAL is needed: {reason}");
+    }
+    let db = example_db("gpkg");
+    publish_with_library(&db);
+    let dir = temp_dir("gpkg");
+    let gpkg = dir.join("example.gpkg");
+    let out = run(&db.url, &["export", "--dataset", "example", "--format", "gpkg", "-o", gpkg.to_str().unwrap()]);
+    assert!(out.status.success(), "export: {}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("20 layers (2 storeys)"), "{}", String::from_utf8_lossy(&out.stdout));
+    let listing = Command::new("ogrinfo").args(["-q", gpkg.to_str().unwrap()]).output().expect("ogrinfo runs");
+    let listing = String::from_utf8_lossy(&listing.stdout).into_owned();
+    let mut total = 0;
+    for storey in [0, 1] {
+        for l in indoorload::project::LAYERS {
+            let name = indoorload::project::gpkg::layer_name(l, storey);
+            assert!(listing.lines().any(|x| x.ends_with(&format!(": {name}")) || x.contains(&format!(": {name} ("))), "{name} missing:\n{listing}");
+            let want: usize = db
+                .scalar(&format!("SELECT count(*) FROM {EXAMPLE_SCHEMA}.{} WHERE {}", l.view, indoorload::project::filter(l, storey)))
+                .parse()
+                .unwrap();
+            let info = Command::new("ogrinfo").args(["-so", gpkg.to_str().unwrap(), &name]).output().expect("ogrinfo runs");
+            let info = String::from_utf8_lossy(&info.stdout);
+            assert!(info.contains(&format!("Feature Count: {want}\n")), "{name}: expected {want} features:\n{info}");
+            let geometry = match l.wkb {
+                "PointZ" => "3D Point",
+                "LineStringZ" => "3D Line String",
+                _ => "3D Multi Polygon",
+            };
+            assert!(info.contains(&format!("Geometry: {geometry}\n")), "{name}: expected {geometry}:\n{info}");
+            assert!(info.contains("ID[\"EPSG\",28992]]"), "{name}: CRS EPSG:28992 expected:\n{info}");
+            assert!(info.contains("storey: Integer"), "{name}: storey attribute missing:\n{info}");
+            total += want;
+        }
+    }
+    assert!(total > 250, "{total} features in all");
+    // The upper storey's edges include the top of the stair and of the ramp (storey 0 -> 1).
+    let q = Command::new("ogrinfo")
+        .args(["-q", gpkg.to_str().unwrap(), "-sql", "SELECT id FROM storey1_navigation_edges WHERE storey_to > storey ORDER BY id"])
+        .output()
+        .expect("ogrinfo runs");
+    let text = String::from_utf8_lossy(&q.stdout);
+    assert!(text.contains("id (Integer) = 7") && text.contains("id (Integer) = 10"), "{text}");
+    // One default style per layer, as QGIS looks them up in a GeoPackage.
+    let q = Command::new("ogrinfo")
+        .args(["-q", gpkg.to_str().unwrap(), "-sql", "SELECT count(*) AS n FROM layer_styles WHERE f_table_schema = '' AND useAsDefault AND f_geometry_column = 'geom'"])
+        .output()
+        .expect("ogrinfo runs");
+    assert!(String::from_utf8_lossy(&q.stdout).contains("n (Integer) = 20"), "{}", String::from_utf8_lossy(&q.stdout));
+    let q = Command::new("ogrinfo")
+        .args(["-q", gpkg.to_str().unwrap(), "-sql", "SELECT styleQML FROM layer_styles WHERE f_table_name = 'storey0_doors'"])
+        .output()
+        .expect("ogrinfo runs");
+    let qml = String::from_utf8_lossy(&q.stdout);
+    assert!(qml.contains("renderer-v2") && qml.contains("labelsEnabled=\"1\"") && qml.contains(" cm"), "{qml}");
+}

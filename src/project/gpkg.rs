@@ -90,7 +90,9 @@ pub fn export(url: &str, schema: &str, dataset: &str, storeys: &[Storey], path: 
             if !names.is_empty() {
                 args.push("-update".into());
             }
-            args.extend([out.clone(), pg.clone(), "-sql".into(), sql, "-nln".into(), name.clone(), "-lco".into(), "GEOMETRY_NAME=geom".into()]);
+            // The geometry type of the view (ogr2ogr cannot tell it from a -sql layer, so an empty one would be "Unknown").
+            args.extend([out.clone(), pg.clone(), "-sql".into(), sql, "-nln".into(), name.clone(), "-nlt".into(), l.wkb.to_uppercase()]);
+            args.extend(["-lco".into(), "GEOMETRY_NAME=geom".into()]);
             ogr2ogr(&args, password.as_deref(), &name)?;
             names.push(name);
         }
