@@ -235,6 +235,20 @@ fn demo_runs_the_two_storey_building_with_the_hard_cases() {
     }
     let out = run(&db.url, &["plot", "--dataset", "demo", "--storey", "5", "-o", dir.join("x.png").to_str().unwrap()]);
     assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("--storey 5"));
+    // Storeys (issue 15): two, "0" and "1", and every space, door, stair end, node and edge has one;
+    // the stair joins them.
+    assert_eq!(db.query("SELECT id, level, name FROM indoor.storey ORDER BY id"), ["0|0|0", "1|1|1"]);
+    for t in ["space", "door", "stair_end", "node", "edge"] {
+        assert_eq!(db.scalar(&format!("SELECT count(*) FROM indoor.{t} WHERE storey IS NULL")), "0", "{t} without storey");
+    }
+    assert_eq!(db.scalar("SELECT string_agg(storey || '-' || storey_to, ',') FROM indoor.space WHERE kind = 'stair'"), "0-1");
+    // The plan's title names the dataset and the storey, heights with 2 decimals, doors in cm.
+    let svg = dir.join("plan1.svg");
+    ok(&run(&db.url, &["plot", "--dataset", "demo", "--storey", "1", "-o", svg.to_str().unwrap()]));
+    let text = std::fs::read_to_string(&svg).unwrap();
+    let floor = db.scalar("SELECT to_char(floor_z, 'FM990.00') FROM indoor.storey WHERE id = 1");
+    assert!(text.contains(&format!("demo, storey 1 (floor {floor} m)")), "title:\n{}", &text[..text.len().min(3000)]);
+    assert!(text.contains(" cm</text>"), "door widths in cm");
 }
 
 #[test]
