@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Storeys check (issue 15) on simulated buildings: ingest each scan directory
-# (cloud.laz + trajectory.txt), then check that every space, door, node and edge
+# (cloud.laz or cloud.las + trajectory.txt), then check that every space, door, node and edge
 # has a storey and that the stored QGIS project, opened in real QGIS, shows per
 # storey exactly the feature counts SQL gives (tests/qgis/check_project.py).
 #   bash scripts/check-storeys.sh [DIR ...]     (default /work/sim/r1 .. r10)
@@ -17,7 +17,8 @@ fail=0
 for d in "${dirs[@]}"; do
   name="$(basename "$d")"
   out="out/check-storeys/$name"; mkdir -p "$out"
-  if ! ./target/release/indoorload -q ingest "$d/cloud.laz" --trajectory "$d/trajectory.txt" --dataset "$name" > "$out/ingest.log" 2>&1; then
+  cloud="$d/cloud.laz"; [ -f "$cloud" ] || cloud="$d/cloud.las"
+  if ! ./target/release/indoorload -q ingest "$cloud" --trajectory "$d/trajectory.txt" --dataset "$name" > "$out/ingest.log" 2>&1; then
     echo "$name: FAIL ingest (see $out/ingest.log)"; fail=1; continue
   fi
   nulls="$(psql "$DATABASE_URL" -qAtX -c "
