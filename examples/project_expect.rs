@@ -32,5 +32,6 @@ async fn expect_json(client: &tokio_postgres::Client, dataset: &str) -> anyhow::
         }
         groups.insert(group_name(s), layers.into());
     }
-    Ok(serde_json::json!({"srid": d.srid, "groups": groups}))
+    let order: Vec<String> = storeys.iter().map(group_name).collect();
+    Ok(serde_json::json!({"srid": d.srid, "groups": groups, "order": order}))
 }

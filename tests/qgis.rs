@@ -135,7 +135,7 @@ fn qgis_opens_and_renders_every_layer_of_the_demo_dataset() {
     // The stored project: a group per storey, every layer's count per storey equal to SQL's.
     let groups = project_expectation(&db, "demo");
     assert_eq!(groups.keys().cloned().collect::<Vec<_>>(), ["Storey 0", "Storey 1"], "the demo has two storeys");
-    let expect = serde_json::json!({"srid": 28992, "groups": groups});
+    let expect = serde_json::json!({"srid": 28992, "groups": groups, "order": ["Storey 0", "Storey 1"]});
     let stdout = check_project(&db, &dir, "demo", &expect);
     for (group, layers) in &groups {
         for (layer, n) in layers.as_object().unwrap() {

@@ -6,8 +6,8 @@ Usage:
     QT_QPA_PLATFORM=offscreen /usr/bin/python3 tests/qgis/check_project.py \
         --dbname DB --project demo --expect expect.json --png-prefix out/storey
 
-`expect.json`: {"groups": {"Storey 0": {"doors": 4, ...}, ...}, "srid": 28992}:
-the layer-tree groups in order and, per group, every layer with the feature
+`expect.json`: {"groups": {"Storey 0": {"doors": 4, ...}, ...}, "order": ["Storey 0", ...], "srid": 28992}:
+the layer-tree groups in order (lowest storey first) and, per group, every layer with the feature
 count SQL gives for that storey. The script asserts that the project opens from
 the database, has exactly those groups and layers, that every layer is valid
 (postgres provider, key id, the expected CRS) with that feature count, that the
@@ -84,7 +84,8 @@ def main():
     root = project.layerTreeRoot()
     groups = [n for n in root.children() if isinstance(n, QgsLayerTreeGroup)]
     names = [g.name() for g in groups]
-    check(names == list(expect["groups"].keys()), "groups %s (expected %s)" % (names, list(expect["groups"].keys())))
+    order = expect.get("order", list(expect["groups"].keys()))
+    check(names == order, "groups %s (expected %s)" % (names, order))
     check(len([n for n in root.children() if isinstance(n, QgsLayerTreeLayer)]) == 0, "every layer sits in a storey group")
 
     for g in groups:
