@@ -73,7 +73,10 @@ fn rerun_replaces_the_dataset_atomically_and_migration_is_a_noop() {
     assert_eq!(db.scalar("SELECT string_agg(name || ':' || n_points, ',' ORDER BY name) FROM indoor.dataset"), "a:1000,s:500");
     ok(&run(&db.url, &["datasets", "drop", "a"]));
     assert_eq!(db.scalar("SELECT count(*) FROM indoor.point"), "500");
-    assert_eq!(db.scalar("SELECT count(*) FROM refinery_schema_history"), db.scalar("SELECT max(version) FROM refinery_schema_history"));
+    // Every migration ran once (numbers may have gaps: V6..V11 are reserved for other branches).
+    let files = std::fs::read_dir(root().join("migrations")).unwrap().filter(|e| e.as_ref().unwrap().file_name().to_string_lossy().starts_with('V')).count();
+    assert_eq!(db.scalar("SELECT count(*) FROM refinery_schema_history"), files.to_string());
+    assert_eq!(db.scalar("SELECT count(DISTINCT version) FROM refinery_schema_history"), files.to_string());
     let listed = String::from_utf8_lossy(&run(&db.url, &["datasets", "list"]).stdout).into_owned();
     assert!(listed.contains("s ") && !listed.contains("\na "), "{listed}");
 }
