@@ -16,8 +16,10 @@
 //! | doorways above/around the trajectory | [`doors`] | §4.2.2, §5.2.3 |
 //! | clusters, α-shapes, space nodes, connectivity | [`spaces`] | §4.3 |
 //! | 2D medial axis, subspacing, navigation graph | [`subspace`] | §4.4 |
+//! | storeys, and the storey of every space, door, node, edge | [`storeys`] | §4.3.2 |
 //! | IndoorGML and GeoJSON | [`indoorgml`] | §2.1 |
 //! | floor-plan SVG/PNG | [`plot`] | |
+//! | QGIS project per dataset, stored in the database | [`project`] | |
 //! | synthetic scans with ground truth | [`simulate`] | §5.1.2 |
 #![warn(missing_docs)]
 
@@ -39,9 +41,11 @@ pub mod model;
 pub mod pipeline;
 pub mod plot;
 pub mod progress;
+pub mod project;
 pub mod route;
 pub mod simulate;
 pub mod spaces;
+pub mod storeys;
 pub mod subspace;
 pub mod voxel;
 pub mod walkable;

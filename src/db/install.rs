@@ -40,6 +40,7 @@ pub const ROUTINES: &[(&str, &str)] = &[
     sql_file!("31_styles.sql"),
     sql_file!("32_api.sql"),
     sql_file!("33_points.sql"),
+    sql_file!("34_storeys.sql"),
 ];
 
 /// FNV-1a (64 bit) of `text`, as 16 hex digits: a stable fingerprint of a file
