@@ -190,6 +190,9 @@ mod test {
             (m!("V5__api.sql"), "b53bd095d87849b9"),
             (m!("V6__sql_version.sql"), "a9b718bc94dfa1a7"),
             (m!("V7__dataset_names.sql"), "12b133aa2ccdc637"),
+            (m!("V10__point_patches.sql"), "a03e118a8f0783d9"),
+            (m!("V12__storeys.sql"), "c48273ff6e880c75"),
+            (m!("V13__qgis_projects.sql"), "3c550930b813f946"),
         ];
         for ((file, text), hash) in frozen {
             assert_eq!(fingerprint(text), hash, "migrations/{file} changed after its release: revert it and write a new migration");

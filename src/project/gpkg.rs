@@ -45,8 +45,7 @@ pub fn layer_name(layer: &ProjectLayer, storey: i32) -> String {
 /// that goes to ogr2ogr as `PGPASSWORD`).
 fn pg_source(url: &str) -> Result<(String, Option<String>), GpkgError> {
     let c = super::Connection::from_url(url)?;
-    let cfg: tokio_postgres::Config = url.parse().map_err(|e: tokio_postgres::Error| crate::db::DbError::Url { url: url.into(), message: e.to_string() })?;
-    let pw = cfg.get_password().map(|p| String::from_utf8_lossy(p).into_owned());
+    let pw = crate::db::conninfo(url)?.password;
     let q = |v: &str| format!("'{}'", v.replace('\\', "\\\\").replace('\'', "\\'"));
     Ok((format!("PG:dbname={} host={} port={} user={}", q(&c.dbname), q(&c.host), c.port, q(&c.user)), pw))
 }

@@ -42,22 +42,12 @@ pub struct Connection {
 impl Connection {
     /// The connection of a `postgres://` URL (or key=value string), without its password.
     pub fn from_url(url: &str) -> Result<Self, crate::db::DbError> {
-        let cfg: tokio_postgres::Config =
-            url.parse().map_err(|e: tokio_postgres::Error| crate::db::DbError::Url { url: url.into(), message: e.to_string() })?;
-        let host = cfg
-            .get_hosts()
-            .first()
-            .map(|h| match h {
-                tokio_postgres::config::Host::Tcp(s) => s.clone(),
-                #[cfg(unix)]
-                tokio_postgres::config::Host::Unix(p) => p.display().to_string(),
-            })
-            .unwrap_or_else(|| "localhost".into());
-        let user = cfg.get_user().unwrap_or("postgres").to_string();
+        let c = crate::db::conninfo(url)?;
+        let user = c.user.unwrap_or_else(|| "postgres".into());
         Ok(Connection {
-            host,
-            port: cfg.get_ports().first().copied().unwrap_or(5432),
-            dbname: cfg.get_dbname().unwrap_or(&user).to_string(),
+            host: c.host.or(c.hostaddr).unwrap_or_else(|| "localhost".into()),
+            port: c.port.unwrap_or(5432),
+            dbname: c.dbname.unwrap_or_else(|| user.clone()),
             user,
         })
     }
