@@ -220,7 +220,7 @@ pub async fn run(tx: &Transaction<'_>, input: &Input, config: &Config, from: Sta
 
     // --- leaks: gaps no walk went through separate spaces (beyond §4.3.1, see walkable::leaks).
     let t = Instant::now();
-    let (clusters, mut leaks) = walkable::leaks::cut_leaks(grid, &walk, &clusters, &door_vox, &input.trajectory, wp);
+    let (clusters, mut leaks) = walkable::leaks::cut_leaks(grid, &walk, &clusters, &door_vox, &wall, &input.trajectory, wp);
     tracing::debug!("leaks: {leaks:?}");
     stats.record("leaks", t.elapsed().as_secs_f64(), leaks.regions as u64, leaks.cuts as u64);
     let t = Instant::now();

@@ -29,6 +29,11 @@
 //!    regions are one open space entered twice, and they are joined.
 //!    Repeated until no cluster holds two walked regions.
 //!
+//!    A cut counts only where it lies in a wall line: most of its voxels
+//!    have a wall sheet over them (`leak_min_wall_share`; the lintel over a
+//!    glass pane or an unwalked doorway). A narrow stretch of open floor
+//!    walked twice (a stair landing, a hall's waist) has none and stays whole.
+//!
 //! Parts of a cluster that no walked region reaches after the cuts (the
 //! floor seen through a gap) leave the cluster too: a space is visited.
 
@@ -151,6 +156,7 @@ pub fn cut_leaks(
     walk: &Walkable,
     labels: &HashMap<VoxelKey, i32>,
     doors: &HashSet<VoxelKey>,
+    wall: &HashSet<VoxelKey>,
     samples: &[Sample],
     p: &WalkableParams,
 ) -> (HashMap<VoxelKey, i32>, LeakReport) {
@@ -188,7 +194,13 @@ pub fn cut_leaks(
         }
         let (a, b) = (order[0], order[1]);
         let nbrs = |v: usize| -> Vec<usize> { graph.neighbours(members[v]).into_iter().filter_map(|w| index.get(&w).copied()).collect() };
-        match min_vertex_cut(members.len(), &nbrs, &walked[a], &walked[b], &protected, max_cut) {
+        let cut = min_vertex_cut(members.len(), &nbrs, &walked[a], &walked[b], &protected, max_cut)
+            .filter(|cut| {
+                let share = in_wall_line(grid, wall, cut.iter().map(|&v| members[v]), p);
+                tracing::debug!("leak cut of {} voxels at {:?}: {share:.2} under a wall sheet", cut.len(), cut.first().map(|&v| grid.center(members[v])));
+                share >= p.leak_min_wall_share
+            });
+        match cut {
             Some(cut) => {
                 report.cuts += 1;
                 report.cut_voxels += cut.len();
@@ -252,6 +264,25 @@ pub fn cut_leaks(
         }
     }
     (renumber(labels), report)
+}
+
+/// Share of the cut voxels with a wall-sheet voxel over them (within
+/// `leak_wall_reach` in xy: the sheet runs along the wall's middle, the cut
+/// may follow either face; 0.3–3.5 m up): a gap in a wall has the wall's lintel or head over it
+/// (a glass pane, an unwalked doorway, the part of an opening beside a door
+/// frame); a narrow stretch of open floor (a landing, a hall's waist) has none.
+fn in_wall_line(grid: &Grid, wall: &HashSet<VoxelKey>, cut: impl Iterator<Item = VoxelKey>, p: &WalkableParams) -> f64 {
+    let (lo, hi) = (grid.voxels(0.3), grid.voxels(3.5));
+    let r = grid.voxels(p.leak_wall_reach).max(1);
+    let (mut n, mut hit) = (0usize, 0usize);
+    for v in cut {
+        n += 1;
+        let covered = (-r..=r).any(|di| (-r..=r).any(|dj| (v.2 + lo..=v.2 + hi).any(|k| wall.contains(&(v.0 + di, v.1 + dj, k)))));
+        if covered {
+            hit += 1;
+        }
+    }
+    if n == 0 { 0.0 } else { hit as f64 / n as f64 }
 }
 
 /// Voxels of the cluster (`index`) within `radius` voxels (xy) of the positions.
@@ -555,7 +586,8 @@ mod test {
         // Loop in room A, through the door, loop in room B (never near the gap).
         let traj = walk_along(&[[1.0, 1.0], [2.0, 4.0], [1.0, 2.0], [1.5, 1.45], [4.5, 1.45], [5.0, 4.0], [4.0, 2.5]]);
         let p = WalkableParams::default();
-        let (out, report) = cut_leaks(&grid(), &walk, &labels, &doors, &traj, &p);
+        let wall: HashSet<VoxelKey> = (0..50).flat_map(|j| (27..29).map(move |k| (30, j, k))).collect();
+        let (out, report) = cut_leaks(&grid(), &walk, &labels, &doors, &wall, &traj, &p);
         assert_eq!(report.regions, 2);
         assert_eq!(report.cuts, 1);
         assert!(report.cut_voxels >= 10 && report.cut_voxels <= 12, "{report:?}");
@@ -579,7 +611,7 @@ mod test {
         // The scanner leaves the floor (no floor under it) and comes back elsewhere.
         traj.push(Sample { t: 100.0, p: [20.0, 20.0, 1.3] });
         traj.extend(walk_along(&[[4.5, 1.0], [4.5, 4.0]]).into_iter().map(|s| Sample { t: s.t + 200.0, ..s }));
-        let (out, report) = cut_leaks(&grid(), &walk, &labels, &HashSet::new(), &traj, &WalkableParams::default());
+        let (out, report) = cut_leaks(&grid(), &walk, &labels, &HashSet::new(), &HashSet::new(), &traj, &WalkableParams::default());
         assert_eq!(report.regions, 2);
         assert_eq!((report.cuts, report.joined), (0, 1));
         assert_eq!(out.len(), walk.len());
@@ -597,7 +629,7 @@ mod test {
         }
         let labels: HashMap<VoxelKey, i32> = walk.keys().map(|k| (*k, 1)).collect();
         let traj = walk_along(&[[0.5, 0.5], [9.5, 0.5]]);
-        let (out, report) = cut_leaks(&grid(), &walk, &labels, &HashSet::new(), &traj, &WalkableParams::default());
+        let (out, report) = cut_leaks(&grid(), &walk, &labels, &HashSet::new(), &HashSet::new(), &traj, &WalkableParams::default());
         assert_eq!(report.regions, 1);
         assert_eq!(report.cuts, 0);
         assert_eq!(out.len(), walk.len());

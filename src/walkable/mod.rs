@@ -111,6 +111,12 @@ pub struct WalkableParams {
     /// 0.8–1.6 m, [`crate::doors::DoorParams::max_width`]); a wider cross-section is one open
     /// space entered twice ([`leaks`]).
     pub leak_max_gap: f64,
+    /// Share of a leak cut's voxels that must lie under a wall sheet (a
+    /// lintel or head over the gap) for the cut to be made ([`leaks`]).
+    pub leak_min_wall_share: f64,
+    /// How far in xy from a cut voxel that wall sheet may be, m (half the
+    /// thickest wall: the sheet is the wall's middle, the cut may run along a face).
+    pub leak_wall_reach: f64,
 }
 
 impl Default for WalkableParams {
@@ -136,6 +142,8 @@ impl Default for WalkableParams {
             leak_walk_radius: 0.2,
             leak_join: 0.6,
             leak_max_gap: 1.8,
+            leak_min_wall_share: 0.5,
+            leak_wall_reach: 0.25,
         }
     }
 }
@@ -165,6 +173,8 @@ impl WalkableParams {
         check_range("walkable.leak_walk_radius", self.leak_walk_radius, 0.0, 2.0)?;
         check_range("walkable.leak_join", self.leak_join, 0.0, 10.0)?;
         check_range("walkable.leak_max_gap", self.leak_max_gap, 0.0, 20.0)?;
+        check_range("walkable.leak_min_wall_share", self.leak_min_wall_share, 0.0, 1.0)?;
+        check_range("walkable.leak_wall_reach", self.leak_wall_reach, 0.0, 2.0)?;
         Ok(())
     }
 }
