@@ -220,7 +220,7 @@ pub async fn run(tx: &Transaction<'_>, input: &Input, config: &Config, from: Sta
 
     // --- leaks: gaps no walk went through separate spaces (beyond §4.3.1, see walkable::leaks).
     let t = Instant::now();
-    let (clusters, mut leaks) = walkable::leaks::cut_leaks(grid, &walk, &clusters, &door_vox, &wall, &input.trajectory, wp);
+    let (clusters, cut_voxels, mut leaks) = walkable::leaks::cut_leaks(grid, &walk, &clusters, &door_vox, &wall, &input.trajectory, wp);
     tracing::debug!("leaks: {leaks:?}");
     stats.record("leaks", t.elapsed().as_secs_f64(), leaks.regions as u64, leaks.cuts as u64);
     let t = Instant::now();
@@ -232,7 +232,7 @@ pub async fn run(tx: &Transaction<'_>, input: &Input, config: &Config, from: Sta
     // --- spaces (§4.3.3): polygons, kinds, interior points; the doors' spaces.
     let t = Instant::now();
     what(tx.query_one("SELECT indoor.assign_door_spaces($1, $2)", &[&id, &(dp.frame_depth + 0.4)]).await, "indoor.assign_door_spaces")?;
-    let barriers: HashSet<VoxelKey> = walk.keys().filter(|k| !clusters.contains_key(k)).copied().collect();
+    let barriers: HashSet<VoxelKey> = door_vox.union(&cut_voxels).copied().collect();
     let spaces = spaces::build_spaces(tx, input, config, occ.set(), &barriers).await?;
     summary.spaces = spaces.len();
     // A leak that is left: a walked door whose two sides are one space.

@@ -34,6 +34,9 @@
 //!    glass pane or an unwalked doorway). A narrow stretch of open floor
 //!    walked twice (a stair landing, a hall's waist) has none and stays whole.
 //!
+//! Before that, clusters of one surface that the walk steps between without
+//! crossing a door are joined: the walker went through no doorway.
+//!
 //! Parts of a cluster that no walked region reaches after the cuts (the
 //! floor seen through a gap) leave the cluster too: a space is visited.
 
@@ -42,7 +45,7 @@ use std::collections::{HashMap, HashSet, VecDeque};
 use crate::grid::{Grid, VoxelKey};
 use crate::ingest::trajectory::Sample;
 
-use super::{FloorGraph, Walkable, WalkableParams};
+use super::{FloorGraph, Surface, Walkable, WalkableParams};
 
 /// What the leak cutting did, and what still looks like a leak afterwards:
 /// written to `indoor.dataset.stats` as `leaks`.
@@ -149,8 +152,48 @@ pub fn walk_regions(
     out
 }
 
+/// Clusters of one surface that the walk steps between without crossing a
+/// door are one space (the walker went from one to the other through no
+/// doorway: a strip of floor not seen as walkable under a table or a lamp
+/// split them): their labels joined.
+fn join_walked_across(
+    grid: &Grid,
+    graph: &FloorGraph,
+    walk: &Walkable,
+    labels: &HashMap<VoxelKey, i32>,
+    doors: &HashSet<VoxelKey>,
+    samples: &[Sample],
+    p: &WalkableParams,
+) -> HashMap<VoxelKey, i32> {
+    let (dmin, dmax) = (grid.voxels(p.seed_min), grid.voxels(p.seed_max));
+    let mut ids: Vec<i32> = labels.values().copied().collect::<HashSet<_>>().into_iter().collect();
+    ids.sort_unstable();
+    let pos: HashMap<i32, usize> = ids.iter().enumerate().map(|(n, c)| (*c, n)).collect();
+    let mut uf = UnionFind::new(ids.len());
+    let mut last: Option<(i32, Surface)> = None;
+    for s in samples {
+        let k = grid.key(s.p);
+        let floor = graph.floor_in_column(k.0, k.1, k.2 - dmax, k.2 - dmin);
+        if floor.is_some_and(|f| doors.contains(&f)) || (k.2 - dmax..=k.2 - dmin).any(|kk| doors.contains(&(k.0, k.1, kk))) {
+            last = None;
+            continue;
+        }
+        let Some(f) = floor else { continue };
+        let Some(&c) = labels.get(&f) else { continue };
+        let surf = walk[&f];
+        if let Some((c0, s0)) = last {
+            if c0 != c && s0 == surf {
+                uf.union(pos[&c0], pos[&c]);
+            }
+        }
+        last = Some((c, surf));
+    }
+    labels.iter().map(|(k, c)| (*k, ids[uf.find(pos[c])])).collect()
+}
+
 /// Cut the leaks (see the module docs): returns the new labels (voxel →
-/// cluster, renumbered 1.. by size, largest first) and what was done.
+/// cluster, renumbered 1.. by size, largest first; clusters no walk went
+/// through dropped), the voxels cut, and what was done.
 pub fn cut_leaks(
     grid: &Grid,
     walk: &Walkable,
@@ -159,14 +202,17 @@ pub fn cut_leaks(
     wall: &HashSet<VoxelKey>,
     samples: &[Sample],
     p: &WalkableParams,
-) -> (HashMap<VoxelKey, i32>, LeakReport) {
+) -> (HashMap<VoxelKey, i32>, HashSet<VoxelKey>, LeakReport) {
     let graph = FloorGraph::new(grid, walk, p);
-    let mut labels = labels.clone();
+    let mut cut_set: HashSet<VoxelKey> = HashSet::new();
+    let mut labels = join_walked_across(grid, &graph, walk, labels, doors, samples, p);
     let mut report = LeakReport::default();
     let max_cut = (p.leak_max_gap / grid.size).floor() as usize;
     let radius = (p.leak_walk_radius / grid.size).ceil() as i32;
     let regions = walk_regions(grid, &graph, &labels, doors, samples, p);
     report.regions = regions.values().map(Vec::len).sum();
+    // Clusters a walk went through; the others are not spaces (floor seen through a gap, behind furniture).
+    let mut visited: HashSet<i32> = regions.keys().copied().collect();
     let mut next_label = labels.values().copied().max().unwrap_or(0) + 1;
     // Work list: (cluster, its walked regions).
     let mut work: Vec<(i32, Vec<Vec<[f64; 2]>>)> = regions.into_iter().filter(|(_, r)| r.len() > 1).collect();
@@ -207,6 +253,7 @@ pub fn cut_leaks(
                 let cut: HashSet<usize> = cut.into_iter().collect();
                 for &v in &cut {
                     labels.remove(&members[v]);
+                    cut_set.insert(members[v]);
                 }
                 // The cluster falls apart: its components, each with the regions it holds.
                 let comps = components(members.len(), &nbrs, &cut);
@@ -227,6 +274,7 @@ pub fn cut_leaks(
                         next_label += 1;
                     }
                     first = false;
+                    visited.insert(l);
                     comp_label[comp] = Some(l);
                     let rs: Vec<Vec<[f64; 2]>> = by_comp[&comp].iter().map(|&r| std::mem::take(&mut regs[r])).collect();
                     if rs.len() > 1 {
@@ -263,7 +311,10 @@ pub fn cut_leaks(
             }
         }
     }
-    (renumber(labels), report)
+    let before = labels.len();
+    labels.retain(|_, l| visited.contains(l));
+    report.unvisited_voxels += before - labels.len();
+    (renumber(labels), cut_set, report)
 }
 
 /// Share of the cut voxels with a wall-sheet voxel over them (within
@@ -538,7 +589,6 @@ impl UnionFind {
 #[cfg(test)]
 mod test {
     use super::*;
-    use crate::walkable::Surface;
 
     fn grid() -> Grid {
         Grid::new([0.0; 3], 0.1)
@@ -587,7 +637,7 @@ mod test {
         let traj = walk_along(&[[1.0, 1.0], [2.0, 4.0], [1.0, 2.0], [1.5, 1.45], [4.5, 1.45], [5.0, 4.0], [4.0, 2.5]]);
         let p = WalkableParams::default();
         let wall: HashSet<VoxelKey> = (0..50).flat_map(|j| (27..29).map(move |k| (30, j, k))).collect();
-        let (out, report) = cut_leaks(&grid(), &walk, &labels, &doors, &wall, &traj, &p);
+        let (out, _, report) = cut_leaks(&grid(), &walk, &labels, &doors, &wall, &traj, &p);
         assert_eq!(report.regions, 2);
         assert_eq!(report.cuts, 1);
         assert!(report.cut_voxels >= 10 && report.cut_voxels <= 12, "{report:?}");
@@ -611,7 +661,7 @@ mod test {
         // The scanner leaves the floor (no floor under it) and comes back elsewhere.
         traj.push(Sample { t: 100.0, p: [20.0, 20.0, 1.3] });
         traj.extend(walk_along(&[[4.5, 1.0], [4.5, 4.0]]).into_iter().map(|s| Sample { t: s.t + 200.0, ..s }));
-        let (out, report) = cut_leaks(&grid(), &walk, &labels, &HashSet::new(), &HashSet::new(), &traj, &WalkableParams::default());
+        let (out, _, report) = cut_leaks(&grid(), &walk, &labels, &HashSet::new(), &HashSet::new(), &traj, &WalkableParams::default());
         assert_eq!(report.regions, 2);
         assert_eq!((report.cuts, report.joined), (0, 1));
         assert_eq!(out.len(), walk.len());
@@ -629,7 +679,7 @@ mod test {
         }
         let labels: HashMap<VoxelKey, i32> = walk.keys().map(|k| (*k, 1)).collect();
         let traj = walk_along(&[[0.5, 0.5], [9.5, 0.5]]);
-        let (out, report) = cut_leaks(&grid(), &walk, &labels, &HashSet::new(), &HashSet::new(), &traj, &WalkableParams::default());
+        let (out, _, report) = cut_leaks(&grid(), &walk, &labels, &HashSet::new(), &HashSet::new(), &traj, &WalkableParams::default());
         assert_eq!(report.regions, 1);
         assert_eq!(report.cuts, 0);
         assert_eq!(out.len(), walk.len());
