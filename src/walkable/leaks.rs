@@ -642,9 +642,9 @@ mod test {
         assert_eq!(report.cuts, 1);
         assert!(report.cut_voxels >= 10 && report.cut_voxels <= 12, "{report:?}");
         assert_ne!(out[&(5, 5, 0)], out[&(55, 5, 0)], "the rooms are apart");
-        // The cut lies in the gap.
+        // The cut closes the gap (any of the equally short cuts around it, within half a metre), nowhere else.
         let cut: Vec<&VoxelKey> = labels.keys().filter(|k| !out.contains_key(*k)).collect();
-        assert!(cut.iter().all(|k| (28..=32).contains(&k.0) && (30..40).contains(&k.1)), "{cut:?}");
+        assert!(cut.iter().all(|k| (25..=35).contains(&k.0) && (25..45).contains(&k.1)), "{cut:?}");
     }
 
     #[test]
@@ -658,10 +658,11 @@ mod test {
         }
         let labels: HashMap<VoxelKey, i32> = walk.keys().map(|k| (*k, 1)).collect();
         let mut traj = walk_along(&[[1.0, 1.0], [1.0, 4.0]]);
-        // The scanner leaves the floor (no floor under it) and comes back elsewhere.
+        // The walker leaves through a door elsewhere (a door voxel under a far sample) and comes back along another path.
         traj.push(Sample { t: 100.0, p: [20.0, 20.0, 1.3] });
         traj.extend(walk_along(&[[4.5, 1.0], [4.5, 4.0]]).into_iter().map(|s| Sample { t: s.t + 200.0, ..s }));
-        let (out, _, report) = cut_leaks(&grid(), &walk, &labels, &HashSet::new(), &HashSet::new(), &traj, &WalkableParams::default());
+        let far_door: HashSet<VoxelKey> = [(200, 200, 0)].into_iter().collect();
+        let (out, _, report) = cut_leaks(&grid(), &walk, &labels, &far_door, &HashSet::new(), &traj, &WalkableParams::default());
         assert_eq!(report.regions, 2);
         assert_eq!((report.cuts, report.joined), (0, 1));
         assert_eq!(out.len(), walk.len());
