@@ -90,7 +90,6 @@ fn full_height_opening_glass_beside_a_door_and_a_thin_partition_with_its_leaf_at
 }
 
 #[test]
-#[ignore = "open (issue 10): with the wall-line rule on leak cuts, seed 14's glass gap has a wall sheet over less than half its cut and the corridor merges with a room again; run with --ignored"]
 fn a_wide_door_with_its_leaf_flat_against_the_corridor_wall() {
     assert_rooms_apart(14);
 }

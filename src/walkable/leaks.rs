@@ -29,13 +29,21 @@
 //!    regions are one open space entered twice, and they are joined.
 //!    Repeated until no cluster holds two walked regions.
 //!
-//!    A cut counts only where it lies in a wall line: most of its voxels
-//!    have a wall sheet over them (`leak_min_wall_share`; the lintel over a
-//!    glass pane or an unwalked doorway). A narrow stretch of open floor
-//!    walked twice (a stair landing, a hall's waist) has none and stays whole.
+//!    Two regions that the walk goes between through a door (one run ends
+//!    at a door and the next, on its other side, is in the same cluster:
+//!    [`WalkRegions::door_steps`]) are two spaces for certain, and the gap
+//!    is cut whatever is over it: that is a glass pane beside a door, a leaf
+//!    flat against the wall, the part of a full-height opening the door
+//!    barrier did not cover. Between regions with no door step (one space
+//!    entered twice, or two rooms each entered from elsewhere), a cut counts
+//!    only where it lies in a wall line: most of its voxels have a wall sheet
+//!    over them (`leak_min_wall_share`; the lintel over a glass pane or an
+//!    unwalked doorway). A narrow stretch of open floor walked twice (a stair
+//!    landing, a hall's waist) has none and stays whole.
 //!
-//! Before that, clusters of one surface that the walk steps between without
-//! crossing a door are joined: the walker went through no doorway.
+//! Before that, clusters of one main surface that the walk steps between
+//! without crossing a door (over at most `leak_join` of unknown ground) are
+//! joined: the walker went through no doorway.
 //!
 //! Parts of a cluster that no walked region reaches after the cuts (the
 //! floor seen through a gap) leave the cluster too: a space is visited.
@@ -68,8 +76,37 @@ pub struct LeakReport {
     pub suspect_door_ids: Vec<i32>,
 }
 
-/// The walked regions of each cluster: cluster id → regions, each the list
-/// of trajectory positions (world xy) of its runs.
+/// One walked region of a cluster: the trajectory positions (world xy) of
+/// its runs, and the runs' numbers in walk order.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Region {
+    /// Positions, thinned to one per half voxel of walk.
+    pub pts: Vec<[f64; 2]>,
+    /// The runs it is made of (indices in walk order).
+    pub runs: Vec<usize>,
+}
+
+/// The walked regions of every cluster, and the *door steps*: pairs of runs
+/// (earlier, later) of one cluster that follow each other across a door. Two
+/// regions joined by a door step are two spaces for certain (the walker went
+/// through a door from one into the other), so the gap between them is cut
+/// whether or not a wall sheet was found over it.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct WalkRegions {
+    /// Cluster id → its regions.
+    pub by_cluster: HashMap<i32, Vec<Region>>,
+    /// Runs of one cluster on the two sides of a door.
+    pub door_steps: HashSet<(usize, usize)>,
+}
+
+impl WalkRegions {
+    /// Do regions `a` and `b` follow each other across a door?
+    pub fn across_door(&self, a: &Region, b: &Region) -> bool {
+        a.runs.iter().any(|&x| b.runs.iter().any(|&y| self.door_steps.contains(&(x.min(y), x.max(y)))))
+    }
+}
+
+/// The walked regions of each cluster (see the module docs, step 1).
 pub fn walk_regions(
     grid: &Grid,
     graph: &FloorGraph,
@@ -77,21 +114,26 @@ pub fn walk_regions(
     doors: &HashSet<VoxelKey>,
     samples: &[Sample],
     p: &WalkableParams,
-) -> HashMap<i32, Vec<Vec<[f64; 2]>>> {
-    let (dmin, dmax) = (grid.voxels(p.seed_min), grid.voxels(p.seed_max));
+) -> WalkRegions {
     // 1. Runs: consecutive samples over one cluster, cut at door voxels.
     let mut runs: Vec<(i32, Vec<[f64; 2]>)> = Vec::new();
+    let mut door_steps: HashSet<(usize, usize)> = HashSet::new();
     let mut open: Option<usize> = None;
+    // The run before the last door crossed, while no other run has begun.
+    let mut before_door: Option<usize> = None;
     let mut last_pos: Option<[f64; 2]> = None;
     for s in samples {
-        let k = grid.key(s.p);
-        let floor = graph.floor_in_column(k.0, k.1, k.2 - dmax, k.2 - dmin);
-        let on_door = floor.is_some_and(|f| doors.contains(&f))
-            || (k.2 - dmax..=k.2 - dmin).any(|kk| doors.contains(&(k.0, k.1, kk)));
-        if on_door {
-            open = None;
-            continue;
-        }
+        let floor = match sample_floor(grid, graph, doors, s, p) {
+            Footing::Door => {
+                if open.is_some() {
+                    before_door = open;
+                }
+                open = None;
+                continue;
+            }
+            Footing::Unknown => None,
+            Footing::Floor(f) => Some(f),
+        };
         let Some(c) = floor.and_then(|f| labels.get(&f).copied()) else { continue };
         let xy = [s.p[0], s.p[1]];
         match open {
@@ -104,7 +146,13 @@ pub fn walk_regions(
             }
             _ => {
                 runs.push((c, vec![xy]));
-                open = Some(runs.len() - 1);
+                let r = runs.len() - 1;
+                if let Some(b) = before_door.take() {
+                    if runs[b].0 == c {
+                        door_steps.insert((b, r));
+                    }
+                }
+                open = Some(r);
                 last_pos = Some(xy);
             }
         }
@@ -137,25 +185,78 @@ pub fn walk_regions(
             }
         }
     }
-    let mut groups: HashMap<usize, (i32, Vec<[f64; 2]>)> = HashMap::new();
+    let mut groups: HashMap<usize, (i32, Region)> = HashMap::new();
     for (r, (c, pts)) in runs.into_iter().enumerate() {
-        let g = groups.entry(uf.find(r)).or_insert_with(|| (c, Vec::new()));
-        g.1.extend(pts);
+        let g = groups.entry(uf.find(r)).or_insert_with(|| (c, Region::default()));
+        g.1.pts.extend(pts);
+        g.1.runs.push(r);
     }
-    let mut out: HashMap<i32, Vec<Vec<[f64; 2]>>> = HashMap::new();
+    let mut by_cluster: HashMap<i32, Vec<Region>> = HashMap::new();
     let mut keys: Vec<usize> = groups.keys().copied().collect();
     keys.sort_unstable();
     for g in keys {
-        let (c, pts) = groups.remove(&g).expect("key");
-        out.entry(c).or_default().push(pts);
+        let (c, region) = groups.remove(&g).expect("key");
+        by_cluster.entry(c).or_default().push(region);
     }
-    out
+    WalkRegions { by_cluster, door_steps }
+}
+
+/// Where a trajectory sample stands ([`sample_floor`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Footing {
+    /// On (or over) a door voxel: a passage.
+    Door,
+    /// On this walkable voxel.
+    Floor(VoxelKey),
+    /// Over no walkable voxel in the seed band (a strip the growth did not reach).
+    Unknown,
+}
+
+/// The floor under a sample (the highest walkable voxel `seed_min`..`seed_max`
+/// below it), or the door it stands in.
+fn sample_floor(grid: &Grid, graph: &FloorGraph, doors: &HashSet<VoxelKey>, s: &Sample, p: &WalkableParams) -> Footing {
+    let (dmin, dmax) = (grid.voxels(p.seed_min), grid.voxels(p.seed_max));
+    let k = grid.key(s.p);
+    if on_door(graph, doors, k, dmin, dmax) {
+        return Footing::Door;
+    }
+    match graph.floor_in_column(k.0, k.1, k.2 - dmax, k.2 - dmin) {
+        Some(f) => Footing::Floor(f),
+        None => Footing::Unknown,
+    }
+}
+
+/// Is there a door voxel in the seed band under voxel `k` (or is its floor one)?
+fn on_door(graph: &FloorGraph, doors: &HashSet<VoxelKey>, k: VoxelKey, dmin: i32, dmax: i32) -> bool {
+    graph.floor_in_column(k.0, k.1, k.2 - dmax, k.2 - dmin).is_some_and(|f| doors.contains(&f))
+        || (k.2 - dmax..=k.2 - dmin).any(|kk| doors.contains(&(k.0, k.1, kk)))
+}
+
+/// The main surface of each cluster (most of its voxels): a small part of
+/// another surface merged into it ([`super::clusters`]) does not change it.
+fn cluster_surfaces(walk: &Walkable, labels: &HashMap<VoxelKey, i32>) -> HashMap<i32, Surface> {
+    let mut count: HashMap<(i32, Surface), usize> = HashMap::new();
+    for (k, &c) in labels {
+        *count.entry((c, walk[k])).or_default() += 1;
+    }
+    let mut best: HashMap<i32, (usize, Surface)> = HashMap::new();
+    let mut keys: Vec<((i32, Surface), usize)> = count.into_iter().collect();
+    keys.sort_by_key(|((c, s), n)| (*c, *n, s.as_str()));
+    for ((c, s), n) in keys {
+        best.insert(c, (n, s));
+    }
+    best.into_iter().map(|(c, (_, s))| (c, s)).collect()
 }
 
 /// Clusters of one surface that the walk steps between without crossing a
 /// door are one space (the walker went from one to the other through no
 /// doorway: a strip of floor not seen as walkable under a table or a lamp
-/// split them): their labels joined.
+/// split them): their labels joined. The step counts only when the two
+/// clusters are of the same main surface (a floor is not joined to a stair
+/// whose foot holds a scrap of floor), the walker crossed at most
+/// `leak_join` metres of unknown ground between them, and the straight line
+/// between the two samples passes no door voxel (a door the samples
+/// straddled is still a door).
 fn join_walked_across(
     grid: &Grid,
     graph: &FloorGraph,
@@ -165,30 +266,42 @@ fn join_walked_across(
     samples: &[Sample],
     p: &WalkableParams,
 ) -> HashMap<VoxelKey, i32> {
-    let (dmin, dmax) = (grid.voxels(p.seed_min), grid.voxels(p.seed_max));
     let mut ids: Vec<i32> = labels.values().copied().collect::<HashSet<_>>().into_iter().collect();
     ids.sort_unstable();
     let pos: HashMap<i32, usize> = ids.iter().enumerate().map(|(n, c)| (*c, n)).collect();
+    let surface = cluster_surfaces(walk, labels);
     let mut uf = UnionFind::new(ids.len());
-    let mut last: Option<(i32, Surface)> = None;
+    let mut last: Option<(i32, &Sample)> = None;
     for s in samples {
-        let k = grid.key(s.p);
-        let floor = graph.floor_in_column(k.0, k.1, k.2 - dmax, k.2 - dmin);
-        if floor.is_some_and(|f| doors.contains(&f)) || (k.2 - dmax..=k.2 - dmin).any(|kk| doors.contains(&(k.0, k.1, kk))) {
-            last = None;
-            continue;
-        }
-        let Some(f) = floor else { continue };
+        let f = match sample_floor(grid, graph, doors, s, p) {
+            Footing::Door => {
+                last = None;
+                continue;
+            }
+            Footing::Unknown => continue,
+            Footing::Floor(f) => f,
+        };
         let Some(&c) = labels.get(&f) else { continue };
-        let surf = walk[&f];
         if let Some((c0, s0)) = last {
-            if c0 != c && s0 == surf {
+            let near = dist2([s0.p[0], s0.p[1]], [s.p[0], s.p[1]]) <= p.leak_join * p.leak_join;
+            if c0 != c && near && surface[&c0] == surface[&c] && !passes_door(grid, graph, doors, s0, s, p) {
                 uf.union(pos[&c0], pos[&c]);
             }
         }
-        last = Some((c, surf));
+        last = Some((c, s));
     }
     labels.iter().map(|(k, c)| (*k, ids[uf.find(pos[c])])).collect()
+}
+
+/// Does the straight line between two samples pass over a door voxel?
+fn passes_door(grid: &Grid, graph: &FloorGraph, doors: &HashSet<VoxelKey>, a: &Sample, b: &Sample, p: &WalkableParams) -> bool {
+    let (dmin, dmax) = (grid.voxels(p.seed_min), grid.voxels(p.seed_max));
+    let n = ((dist2([a.p[0], a.p[1]], [b.p[0], b.p[1]]).sqrt() / (grid.size / 2.0)).ceil() as usize).max(1);
+    (0..=n).any(|t| {
+        let f = t as f64 / n as f64;
+        let q = [a.p[0] + f * (b.p[0] - a.p[0]), a.p[1] + f * (b.p[1] - a.p[1]), a.p[2] + f * (b.p[2] - a.p[2])];
+        on_door(graph, doors, grid.key(q), dmin, dmax)
+    })
 }
 
 /// Cut the leaks (see the module docs): returns the new labels (voxel →
@@ -210,12 +323,12 @@ pub fn cut_leaks(
     let max_cut = (p.leak_max_gap / grid.size).floor() as usize;
     let radius = (p.leak_walk_radius / grid.size).ceil() as i32;
     let regions = walk_regions(grid, &graph, &labels, doors, samples, p);
-    report.regions = regions.values().map(Vec::len).sum();
+    report.regions = regions.by_cluster.values().map(Vec::len).sum();
     // Clusters a walk went through; the others are not spaces (floor seen through a gap, behind furniture).
-    let mut visited: HashSet<i32> = regions.keys().copied().collect();
+    let mut visited: HashSet<i32> = regions.by_cluster.keys().copied().collect();
     let mut next_label = labels.values().copied().max().unwrap_or(0) + 1;
     // Work list: (cluster, its walked regions).
-    let mut work: Vec<(i32, Vec<Vec<[f64; 2]>>)> = regions.into_iter().filter(|(_, r)| r.len() > 1).collect();
+    let mut work: Vec<(i32, Vec<Region>)> = regions.by_cluster.iter().filter(|(_, r)| r.len() > 1).map(|(c, r)| (*c, r.clone())).collect();
     work.sort_by_key(|(c, _)| *c);
     while let Some((c, mut regs)) = work.pop() {
         let members: Vec<VoxelKey> = {
@@ -225,7 +338,7 @@ pub fn cut_leaks(
         };
         let index: HashMap<VoxelKey, usize> = members.iter().enumerate().map(|(n, k)| (*k, n)).collect();
         // Each region's walked voxels (within the radius of its positions, in this cluster).
-        let walked: Vec<Vec<usize>> = regs.iter().map(|pts| walked_voxels(grid, &graph, &index, pts, radius)).collect();
+        let walked: Vec<Vec<usize>> = regs.iter().map(|r| walked_voxels(grid, &graph, &index, &r.pts, radius)).collect();
         let mut protected = vec![false; members.len()];
         for w in &walked {
             for &v in w {
@@ -238,13 +351,17 @@ pub fn cut_leaks(
         if order.len() < 2 {
             continue;
         }
-        let (a, b) = (order[0], order[1]);
+        // Against the first, the largest region it meets across a door, else the next largest.
+        let a = order[0];
+        let across = |r: usize| regions.across_door(&regs[a], &regs[r]);
+        let b = order[1..].iter().copied().find(|&r| across(r)).unwrap_or(order[1]);
+        let door_step = across(b);
         let nbrs = |v: usize| -> Vec<usize> { graph.neighbours(members[v]).into_iter().filter_map(|w| index.get(&w).copied()).collect() };
         let cut = min_vertex_cut(members.len(), &nbrs, &walked[a], &walked[b], &protected, max_cut)
             .filter(|cut| {
                 let share = in_wall_line(grid, wall, cut.iter().map(|&v| members[v]), p);
                 tracing::debug!("leak cut of {} voxels at {:?}: {share:.2} under a wall sheet", cut.len(), cut.first().map(|&v| grid.center(members[v])));
-                share >= p.leak_min_wall_share
+                door_step || share >= p.leak_min_wall_share
             });
         match cut {
             Some(cut) => {
@@ -276,7 +393,7 @@ pub fn cut_leaks(
                     first = false;
                     visited.insert(l);
                     comp_label[comp] = Some(l);
-                    let rs: Vec<Vec<[f64; 2]>> = by_comp[&comp].iter().map(|&r| std::mem::take(&mut regs[r])).collect();
+                    let rs: Vec<Region> = by_comp[&comp].iter().map(|&r| std::mem::take(&mut regs[r])).collect();
                     if rs.len() > 1 {
                         work.push((l, rs));
                     }
@@ -300,8 +417,10 @@ pub fn cut_leaks(
                 // One open space entered twice: join the two regions and go on.
                 report.joined += 1;
                 let mut merged = std::mem::take(&mut regs[a]);
-                merged.extend(std::mem::take(&mut regs[b]));
-                let rest: Vec<Vec<[f64; 2]>> =
+                let other = std::mem::take(&mut regs[b]);
+                merged.pts.extend(other.pts);
+                merged.runs.extend(other.runs);
+                let rest: Vec<Region> =
                     regs.into_iter().enumerate().filter(|(r, _)| *r != a && *r != b).map(|(_, x)| x).collect();
                 let mut next = vec![merged];
                 next.extend(rest);
@@ -684,5 +803,85 @@ mod test {
         assert_eq!(report.regions, 1);
         assert_eq!(report.cuts, 0);
         assert_eq!(out.len(), walk.len());
+    }
+
+    #[test]
+    fn a_gap_beside_a_walked_door_is_cut_even_without_a_wall_sheet_over_it() {
+        // The two rooms of `two_rooms`, no wall sheet found anywhere (a glass
+        // pane whose head was not seen); the walk goes through the door, so
+        // the rooms on its two sides are two spaces whatever is over the gap.
+        let (walk, doors) = two_rooms();
+        let labels = labels_without(&walk, &doors);
+        let traj = walk_along(&[[1.0, 1.0], [2.0, 4.0], [1.0, 2.0], [1.5, 1.45], [4.5, 1.45], [5.0, 4.0], [4.0, 2.5]]);
+        let (out, _, report) = cut_leaks(&grid(), &walk, &labels, &doors, &HashSet::new(), &traj, &WalkableParams::default());
+        assert_eq!((report.regions, report.cuts, report.joined), (2, 1, 0), "{report:?}");
+        assert_ne!(out[&(5, 5, 0)], out[&(55, 5, 0)], "the rooms are apart");
+    }
+
+    #[test]
+    fn two_regions_walked_without_a_door_between_them_need_a_wall_sheet_to_be_cut() {
+        // The rooms of `two_rooms` joined by the gap only (the door's voxels
+        // are barriers), but the walker never goes through that door: from
+        // room A through a door far away into another space (cluster 2), and
+        // back into room B. Nothing says A and B are two rooms but the wall:
+        // without a wall sheet over the gap it is open floor, with one it is cut.
+        let (mut walk, doors) = two_rooms();
+        let mut labels = labels_without(&walk, &doors);
+        for i in 100..110 {
+            for j in 0..10 {
+                walk.insert((i, j, 0), Surface::Floor);
+                labels.insert((i, j, 0), 2);
+            }
+        }
+        let mut far_doors = doors.clone();
+        far_doors.insert((100, 20, 0));
+        let mut traj = walk_along(&[[1.0, 1.0], [2.0, 4.0]]);
+        let mut t = 100.0;
+        for p in [[10.0, 2.0], [10.5, 0.5], [10.0, 2.0]] {
+            traj.push(Sample { t, p: [p[0], p[1], 1.3] });
+            t += 1.0;
+        }
+        traj.extend(walk_along(&[[5.0, 1.0], [5.0, 4.0]]).into_iter().map(|s| Sample { t: s.t + 200.0, ..s }));
+        let p = WalkableParams::default();
+        let (out, _, report) = cut_leaks(&grid(), &walk, &labels, &far_doors, &HashSet::new(), &traj, &p);
+        assert_eq!((report.regions, report.cuts, report.joined), (3, 0, 1), "{report:?}");
+        assert_eq!(out[&(5, 5, 0)], out[&(55, 5, 0)], "one open space");
+        let wall: HashSet<VoxelKey> = (0..50).flat_map(|j| (27..29).map(move |k| (30, j, k))).collect();
+        let (out, _, report) = cut_leaks(&grid(), &walk, &labels, &far_doors, &wall, &traj, &p);
+        assert_eq!((report.regions, report.cuts, report.joined), (3, 1, 0), "{report:?}");
+        assert_ne!(out[&(5, 5, 0)], out[&(55, 5, 0)], "a gap in a wall line");
+    }
+
+    #[test]
+    fn a_floor_is_not_joined_to_a_stair_whose_foot_holds_a_scrap_of_floor() {
+        // A floor cluster (i < 20) and a stair cluster (i >= 20) whose first
+        // column is floor (merged into the stair as a small part); the walk
+        // steps from the floor onto the scrap and up the stair.
+        let mut walk = Walkable::new();
+        let mut labels = HashMap::new();
+        for i in 0..40 {
+            for j in 0..10 {
+                let (surf, c) = match i {
+                    0..20 => (Surface::Floor, 1),
+                    20 => (Surface::Floor, 2),
+                    _ => (Surface::Stair, 2),
+                };
+                walk.insert((i, j, 0), surf);
+                labels.insert((i, j, 0), c);
+            }
+        }
+        let graph = FloorGraph::new(&grid(), &walk, &WalkableParams::default());
+        let traj = walk_along(&[[0.5, 0.5], [3.5, 0.5]]);
+        let out = join_walked_across(&grid(), &graph, &walk, &labels, &HashSet::new(), &traj, &WalkableParams::default());
+        assert_ne!(out[&(5, 5, 0)], out[&(30, 5, 0)], "floor and stair stay apart");
+        // Two floor clusters the walk steps between are joined.
+        let floors: Walkable = walk.keys().map(|k| (*k, Surface::Floor)).collect();
+        let graph = FloorGraph::new(&grid(), &floors, &WalkableParams::default());
+        let out = join_walked_across(&grid(), &graph, &floors, &labels, &HashSet::new(), &traj, &WalkableParams::default());
+        assert_eq!(out[&(5, 5, 0)], out[&(30, 5, 0)]);
+        // ... but not across a door voxel the samples straddle.
+        let door: HashSet<VoxelKey> = (0..10).map(|j| (20, j, 0)).collect();
+        let out = join_walked_across(&grid(), &graph, &floors, &labels, &door, &traj, &WalkableParams::default());
+        assert_ne!(out[&(5, 5, 0)], out[&(30, 5, 0)]);
     }
 }
