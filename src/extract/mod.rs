@@ -220,7 +220,12 @@ pub async fn run(tx: &Transaction<'_>, input: &Input, config: &Config, from: Sta
 
     // --- leaks: gaps no walk went through separate spaces (beyond §4.3.1, see walkable::leaks).
     let t = Instant::now();
-    let (clusters, cut_voxels, mut leaks) = walkable::leaks::cut_leaks(grid, &walk, &clusters, &door_vox, &wall, &input.trajectory, wp);
+    let door_lines: Vec<walkable::leaks::DoorLine> = found
+        .iter()
+        .map(|d| walkable::leaks::DoorLine { center: [d.center[0], d.center[1]], normal: d.normal, half_width: d.width / 2.0 })
+        .collect();
+    let (clusters, cut_voxels, mut leaks) =
+        walkable::leaks::cut_leaks(grid, &walk, &clusters, &door_vox, &door_lines, &wall, &input.trajectory, wp);
     tracing::debug!("leaks: {leaks:?}");
     stats.record("leaks", t.elapsed().as_secs_f64(), leaks.regions as u64, leaks.cuts as u64);
     let t = Instant::now();

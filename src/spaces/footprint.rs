@@ -8,8 +8,8 @@
 //! (skirting, radiators, the wall's own noise). Its footprint is grown from
 //! those voxels, all spaces of one floor level at once (breadth first, so
 //! each cell goes to the nearest space), over columns that are *inside* (some
-//! point was seen between just under the floor and `wall_high` above it: the
-//! floor, a table, a cabinet) and not a *wall* (at least `wall_fill` of the
+//! point was seen between just under the floor and `inside_high` above it: the
+//! floor, a table, a cabinet, the ceiling) and not a *wall* (at least `wall_fill` of the
 //! voxels from `wall_low` to `wall_high` above the floor occupied: a wall or a
 //! full-height cabinet, which stop the growth), for at most `fill_distance`.
 //! Barrier columns (door frames, cut leaks) and other spaces' columns are
@@ -40,6 +40,8 @@ pub struct FillRule {
     pub wall_high: i32,
     /// Share of the layers `wall_low..=wall_high` that makes a column a wall.
     pub wall_fill: f64,
+    /// Highest layer above the floor of the inside test.
+    pub inside_high: i32,
     /// Farthest a cell may be from the space's own voxels, in steps (voxels).
     pub max_steps: u32,
     /// Floors within this many layers are one level and compete for cells.
@@ -133,10 +135,10 @@ pub fn fill_footprints(
     out
 }
 
-/// Inside (something seen from just under the floor up to `wall_high`) and
+/// Inside (something seen from just under the floor up to `inside_high`) and
 /// not a wall (less than `wall_fill` of `wall_low..=wall_high` occupied).
 fn fillable(occupied: &HashSet<VoxelKey>, (i, j): (i32, i32), kf: i32, rule: &FillRule) -> bool {
-    let inside = (kf - 2..=kf + rule.wall_high).any(|k| occupied.contains(&(i, j, k)));
+    let inside = (kf - 2..=kf + rule.inside_high).any(|k| occupied.contains(&(i, j, k)));
     if !inside {
         return false;
     }
@@ -150,7 +152,7 @@ mod test {
     use super::*;
 
     fn rule() -> FillRule {
-        FillRule { wall_low: 7, wall_high: 26, wall_fill: 0.5, max_steps: 14, level_gap: 10 }
+        FillRule { wall_low: 7, wall_high: 26, wall_fill: 0.5, inside_high: 50, max_steps: 14, level_gap: 10 }
     }
 
     /// A 20 × 10 room (floor at k = 0, walls at i = -1, 20 and j = -1, 10 up to k = 40),

@@ -131,6 +131,12 @@ pub struct SpaceParams {
     /// column a wall (a wall or door leaf fills all of them, a chair or a
     /// table none).
     pub wall_fill: f64,
+    /// Highest point above the floor that makes a column *inside*, m: the
+    /// floor, furniture or the ceiling seen over a column says it is in the
+    /// room even where the floor itself was hidden or too sparse to be
+    /// walkable (storey heights are 2.4–3.5 m; outside the building, or in a
+    /// wall's hollow core, nothing is seen that low).
+    pub inside_high: f64,
     /// Floors closer in height than this are one level, m: their spaces
     /// share walls and are made non-overlapping together (a floor is level
     /// to a voxel; a raised stage is 0.3 m up).
@@ -155,6 +161,7 @@ impl Default for SpaceParams {
             wall_low: 0.5,
             wall_high: 1.8,
             wall_fill: 0.5,
+            inside_high: 3.5,
             level_gap: 0.6,
         }
     }
@@ -194,6 +201,7 @@ impl SpaceParams {
         check_nonneg("spaces.wall_low", self.wall_low, 5.0)?;
         check_range("spaces.wall_high", self.wall_high, self.wall_low, 5.0)?;
         check_range("spaces.wall_fill", self.wall_fill, 0.0, 1.0)?;
+        check_range("spaces.inside_high", self.inside_high, self.wall_high, 20.0)?;
         check_nonneg("spaces.level_gap", self.level_gap, 10.0)
     }
 
@@ -204,6 +212,7 @@ impl SpaceParams {
             wall_low: v(self.wall_low),
             wall_high: v(self.wall_high),
             wall_fill: self.wall_fill,
+            inside_high: v(self.inside_high),
             max_steps: (self.fill_distance / voxel).round() as u32,
             level_gap: v(self.level_gap).max(1),
         }

@@ -76,6 +76,33 @@ pub struct LeakReport {
     pub suspect_door_ids: Vec<i32>,
 }
 
+/// A found door as a line on the floor plan (world xy, like the trajectory): the walker passed
+/// through it when his path crosses the line within its width.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DoorLine {
+    /// Centre of the opening, xy.
+    pub center: [f64; 2],
+    /// Unit normal of the wall (the walking direction through it).
+    pub normal: [f64; 2],
+    /// Half the opening's width, m.
+    pub half_width: f64,
+}
+
+impl DoorLine {
+    /// Does the segment a→b cross the line within the opening (plus `margin` m each side)?
+    pub fn crossed_by(&self, a: [f64; 2], b: [f64; 2], margin: f64) -> bool {
+        let side = |q: [f64; 2]| (q[0] - self.center[0]) * self.normal[0] + (q[1] - self.center[1]) * self.normal[1];
+        let (sa, sb) = (side(a), side(b));
+        if sa * sb > 0.0 || sa == sb {
+            return false;
+        }
+        let f = sa / (sa - sb);
+        let x = [a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1])];
+        let along = (x[0] - self.center[0]) * -self.normal[1] + (x[1] - self.center[1]) * self.normal[0];
+        along.abs() <= self.half_width + margin
+    }
+}
+
 /// One walked region of a cluster: the trajectory positions (world xy) of
 /// its runs, and the runs' numbers in walk order.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -87,7 +114,10 @@ pub struct Region {
 }
 
 /// The walked regions of every cluster, and the *door steps*: pairs of runs
-/// (earlier, later) of one cluster that follow each other across a door. Two
+/// (earlier, later) of one cluster that follow each other across a door (the
+/// walk from the last position of one to the first of the next crosses a
+/// [`DoorLine`]; walking along a door's voxels without going through is
+/// none). Two
 /// regions joined by a door step are two spaces for certain (the walker went
 /// through a door from one into the other), so the gap between them is cut
 /// whether or not a wall sheet was found over it.
@@ -112,6 +142,7 @@ pub fn walk_regions(
     graph: &FloorGraph,
     labels: &HashMap<VoxelKey, i32>,
     doors: &HashSet<VoxelKey>,
+    door_lines: &[DoorLine],
     samples: &[Sample],
     p: &WalkableParams,
 ) -> WalkRegions {
@@ -148,7 +179,8 @@ pub fn walk_regions(
                 runs.push((c, vec![xy]));
                 let r = runs.len() - 1;
                 if let Some(b) = before_door.take() {
-                    if runs[b].0 == c {
+                    let exit = *runs[b].1.last().expect("a run has a position");
+                    if runs[b].0 == c && door_lines.iter().any(|d| d.crossed_by(exit, xy, p.leak_walk_radius)) {
                         door_steps.insert((b, r));
                     }
                 }
@@ -312,6 +344,7 @@ pub fn cut_leaks(
     walk: &Walkable,
     labels: &HashMap<VoxelKey, i32>,
     doors: &HashSet<VoxelKey>,
+    door_lines: &[DoorLine],
     wall: &HashSet<VoxelKey>,
     samples: &[Sample],
     p: &WalkableParams,
@@ -322,7 +355,7 @@ pub fn cut_leaks(
     let mut report = LeakReport::default();
     let max_cut = (p.leak_max_gap / grid.size).floor() as usize;
     let radius = (p.leak_walk_radius / grid.size).ceil() as i32;
-    let regions = walk_regions(grid, &graph, &labels, doors, samples, p);
+    let regions = walk_regions(grid, &graph, &labels, doors, door_lines, samples, p);
     report.regions = regions.by_cluster.values().map(Vec::len).sum();
     // Clusters a walk went through; the others are not spaces (floor seen through a gap, behind furniture).
     let mut visited: HashSet<i32> = regions.by_cluster.keys().copied().collect();
@@ -730,6 +763,11 @@ mod test {
         (walk, doors)
     }
 
+    /// The door of `two_rooms` as a line: x = 3.05, y from 0.95 to 1.95.
+    fn door_line() -> DoorLine {
+        DoorLine { center: [3.05, 1.45], normal: [1.0, 0.0], half_width: 0.5 }
+    }
+
     /// A walk along `pts` (x, y) at 1.3 m, a sample every 2 cm.
     fn walk_along(pts: &[[f64; 2]]) -> Vec<Sample> {
         let mut out = Vec::new();
@@ -756,7 +794,7 @@ mod test {
         let traj = walk_along(&[[1.0, 1.0], [2.0, 4.0], [1.0, 2.0], [1.5, 1.45], [4.5, 1.45], [5.0, 4.0], [4.0, 2.5]]);
         let p = WalkableParams::default();
         let wall: HashSet<VoxelKey> = (0..50).flat_map(|j| (27..29).map(move |k| (30, j, k))).collect();
-        let (out, _, report) = cut_leaks(&grid(), &walk, &labels, &doors, &wall, &traj, &p);
+        let (out, _, report) = cut_leaks(&grid(), &walk, &labels, &doors, &[door_line()], &wall, &traj, &p);
         assert_eq!(report.regions, 2);
         assert_eq!(report.cuts, 1);
         assert!(report.cut_voxels >= 10 && report.cut_voxels <= 12, "{report:?}");
@@ -781,7 +819,7 @@ mod test {
         traj.push(Sample { t: 100.0, p: [20.0, 20.0, 1.3] });
         traj.extend(walk_along(&[[4.5, 1.0], [4.5, 4.0]]).into_iter().map(|s| Sample { t: s.t + 200.0, ..s }));
         let far_door: HashSet<VoxelKey> = [(200, 200, 0)].into_iter().collect();
-        let (out, _, report) = cut_leaks(&grid(), &walk, &labels, &far_door, &HashSet::new(), &traj, &WalkableParams::default());
+        let (out, _, report) = cut_leaks(&grid(), &walk, &labels, &far_door, &[], &HashSet::new(), &traj, &WalkableParams::default());
         assert_eq!(report.regions, 2);
         assert_eq!((report.cuts, report.joined), (0, 1));
         assert_eq!(out.len(), walk.len());
@@ -799,7 +837,7 @@ mod test {
         }
         let labels: HashMap<VoxelKey, i32> = walk.keys().map(|k| (*k, 1)).collect();
         let traj = walk_along(&[[0.5, 0.5], [9.5, 0.5]]);
-        let (out, _, report) = cut_leaks(&grid(), &walk, &labels, &HashSet::new(), &HashSet::new(), &traj, &WalkableParams::default());
+        let (out, _, report) = cut_leaks(&grid(), &walk, &labels, &HashSet::new(), &[], &HashSet::new(), &traj, &WalkableParams::default());
         assert_eq!(report.regions, 1);
         assert_eq!(report.cuts, 0);
         assert_eq!(out.len(), walk.len());
@@ -813,7 +851,7 @@ mod test {
         let (walk, doors) = two_rooms();
         let labels = labels_without(&walk, &doors);
         let traj = walk_along(&[[1.0, 1.0], [2.0, 4.0], [1.0, 2.0], [1.5, 1.45], [4.5, 1.45], [5.0, 4.0], [4.0, 2.5]]);
-        let (out, _, report) = cut_leaks(&grid(), &walk, &labels, &doors, &HashSet::new(), &traj, &WalkableParams::default());
+        let (out, _, report) = cut_leaks(&grid(), &walk, &labels, &doors, &[door_line()], &HashSet::new(), &traj, &WalkableParams::default());
         assert_eq!((report.regions, report.cuts, report.joined), (2, 1, 0), "{report:?}");
         assert_ne!(out[&(5, 5, 0)], out[&(55, 5, 0)], "the rooms are apart");
     }
@@ -843,11 +881,11 @@ mod test {
         }
         traj.extend(walk_along(&[[5.0, 1.0], [5.0, 4.0]]).into_iter().map(|s| Sample { t: s.t + 200.0, ..s }));
         let p = WalkableParams::default();
-        let (out, _, report) = cut_leaks(&grid(), &walk, &labels, &far_doors, &HashSet::new(), &traj, &p);
+        let (out, _, report) = cut_leaks(&grid(), &walk, &labels, &far_doors, &[door_line()], &HashSet::new(), &traj, &p);
         assert_eq!((report.regions, report.cuts, report.joined), (3, 0, 1), "{report:?}");
         assert_eq!(out[&(5, 5, 0)], out[&(55, 5, 0)], "one open space");
         let wall: HashSet<VoxelKey> = (0..50).flat_map(|j| (27..29).map(move |k| (30, j, k))).collect();
-        let (out, _, report) = cut_leaks(&grid(), &walk, &labels, &far_doors, &wall, &traj, &p);
+        let (out, _, report) = cut_leaks(&grid(), &walk, &labels, &far_doors, &[door_line()], &wall, &traj, &p);
         assert_eq!((report.regions, report.cuts, report.joined), (3, 1, 0), "{report:?}");
         assert_ne!(out[&(5, 5, 0)], out[&(55, 5, 0)], "a gap in a wall line");
     }
@@ -883,5 +921,31 @@ mod test {
         let door: HashSet<VoxelKey> = (0..10).map(|j| (20, j, 0)).collect();
         let out = join_walked_across(&grid(), &graph, &floors, &labels, &door, &traj, &WalkableParams::default());
         assert_ne!(out[&(5, 5, 0)], out[&(30, 5, 0)]);
+    }
+
+    #[test]
+    fn walking_along_a_door_without_going_through_it_is_no_door_step() {
+        // A 1.2 m corridor; a door in its side wall at y = 1.2 whose frame
+        // voxels reach 0.3 m into it (x 4.0–5.2). The walker goes along the
+        // corridor over those voxels and never through the door: the corridor
+        // is one space, though its two runs are 1.2 m apart.
+        let mut walk = Walkable::new();
+        for i in 0..100 {
+            for j in 0..12 {
+                walk.insert((i, j, 0), Surface::Floor);
+            }
+        }
+        let doors: HashSet<VoxelKey> = (40..52).flat_map(|i| (9..12).map(move |j| (i, j, 0))).collect();
+        let labels = labels_without(&walk, &doors);
+        let traj = walk_along(&[[0.5, 1.0], [9.5, 1.0]]);
+        let line = DoorLine { center: [4.6, 1.2], normal: [0.0, 1.0], half_width: 0.6 };
+        let (out, _, report) = cut_leaks(&grid(), &walk, &labels, &doors, &[line], &HashSet::new(), &traj, &WalkableParams::default());
+        assert_eq!((report.regions, report.cuts), (2, 0), "{report:?}");
+        assert_eq!(out.values().collect::<HashSet<_>>().len(), 1);
+        // Through the line within the opening (and its margin) is a crossing; beside it, or along it, is not.
+        assert!(line.crossed_by([4.6, 1.0], [4.6, 1.5], 0.2));
+        assert!(line.crossed_by([5.3, 1.0], [5.3, 1.5], 0.2));
+        assert!(!line.crossed_by([6.0, 1.0], [6.0, 1.5], 0.2));
+        assert!(!line.crossed_by([4.0, 1.0], [5.2, 1.0], 0.2));
     }
 }
