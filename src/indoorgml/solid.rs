@@ -95,6 +95,83 @@ pub fn normalise_polygon(p: &Polygon2) -> Result<Polygon2, DegenerateRing> {
     })
 }
 
+/// Distance from `p` to the infinite line through `a` and `b` (to `a` when
+/// `a == b`).
+fn line_distance(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
+    let ab = [b[0] - a[0], b[1] - a[1]];
+    let len = ab[0].hypot(ab[1]);
+    let ap = [p[0] - a[0], p[1] - a[1]];
+    if len == 0.0 {
+        return ap[0].hypot(ap[1]);
+    }
+    (ab[0] * ap[1] - ab[1] * ap[0]).abs() / len
+}
+
+fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {
+    (a[0] - b[0]).hypot(a[1] - b[1])
+}
+
+/// Snap a ring to a tolerance: merge consecutive corners closer than `tol`
+/// and drop every corner that lies within `tol` of the line through its two
+/// neighbours (collinear corners and zero-area spikes), until no such corner
+/// is left.
+///
+/// # Algorithm
+/// Validators of GML solids snap coordinates at a tolerance (val3dity's
+/// default `snap_tol` is 1 mm) and then see an edge shorter than it as a
+/// repeated point and a corner on a straight edge as a non-manifold or
+/// degenerate face. Both passes only remove corners, so the result's
+/// boundary stays within `tol` of the input's. The pair of passes is
+/// repeated until nothing changes (a removal can make a neighbour
+/// collinear).
+///
+/// # Returns
+/// The open ring; fewer than 3 corners when the ring collapses at `tol`.
+pub fn simplify_ring(ring: &[[f64; 2]], tol: f64) -> Vec<[f64; 2]> {
+    let mut r = clean_ring(ring);
+    loop {
+        let before = r.len();
+        // 1. merge consecutive corners closer than tol (keep the first)
+        let mut out: Vec<[f64; 2]> = Vec::with_capacity(r.len());
+        for &p in &r {
+            if out.last().is_none_or(|q| dist(*q, p) >= tol) {
+                out.push(p);
+            }
+        }
+        while out.len() > 1 && dist(out[0], out[out.len() - 1]) < tol {
+            out.pop();
+        }
+        // 2. drop corners within tol of the line through their neighbours
+        let mut i = 0;
+        while out.len() >= MIN_RING_POINTS && i < out.len() {
+            let n = out.len();
+            let (a, p, b) = (out[(i + n - 1) % n], out[i], out[(i + 1) % n]);
+            if line_distance(p, a, b) < tol || dist(a, b) < tol {
+                out.remove(i);
+                i = i.saturating_sub(1);
+            } else {
+                i += 1;
+            }
+        }
+        r = out;
+        if r.len() == before || r.len() < MIN_RING_POINTS {
+            return r;
+        }
+    }
+}
+
+/// [`simplify_ring`] on every ring of a normalised polygon, orientation kept.
+///
+/// # Returns
+/// `None` when the exterior collapses (fewer than 3 corners left, or an
+/// area below `tol²`); holes that collapse are dropped.
+pub fn simplify_polygon(p: &Polygon2, tol: f64) -> Option<Polygon2> {
+    let keep = |r: Vec<[f64; 2]>| (r.len() >= MIN_RING_POINTS && signed_area2(&r).abs() / 2.0 >= tol * tol).then_some(r);
+    let exterior = keep(simplify_ring(&p.exterior, tol))?;
+    let holes = p.holes.iter().filter_map(|h| keep(simplify_ring(h, tol))).collect();
+    Some(Polygon2 { exterior, holes })
+}
+
 fn lift(ring: &[[f64; 2]], z: f64) -> Vec<[f64; 3]> {
     ring.iter().map(|p| [p[0], p[1], z]).collect()
 }
@@ -173,6 +250,34 @@ mod test {
         let mut p = square_with_hole();
         p.holes.push(vec![[3.0, 3.0], [3.5, 3.0], [3.5, 3.0]]);
         assert_eq!(normalise_polygon(&p), Err(DegenerateRing { ring: 2, distinct: 2 }));
+    }
+
+    #[test]
+    fn simplify_merges_close_corners_and_drops_collinear_ones() {
+        // a 4 × 3 rectangle with a corner doubled 0.4 mm away, a corner on the
+        // bottom edge, one 0.2 mm off the right edge, and a zero-area spike
+        let ring = vec![
+            [0.0, 0.0],
+            [0.0004, 0.0],
+            [2.0, 0.0],
+            [4.0, 0.0],
+            [4.0002, 1.5],
+            [4.0, 3.0],
+            [2.0, 3.0],
+            [2.0, 3.5],
+            [2.0, 3.0],
+            [0.0, 3.0],
+        ];
+        let r = simplify_ring(&ring, 0.001);
+        assert_eq!(r, vec![[0.0, 0.0], [4.0, 0.0], [4.0, 3.0], [0.0, 3.0]]);
+        // at 1e-9 m only exactly collinear corners and the spike go; the
+        // 0.2 mm bend stays
+        assert_eq!(simplify_ring(&ring, 1e-9), vec![[0.0, 0.0], [4.0, 0.0], [4.0002, 1.5], [4.0, 3.0], [0.0, 3.0]]);
+        // a sliver collapses
+        let sliver = Polygon2 { exterior: vec![[0.0, 0.0], [1.0, 0.0], [1.0, 0.0005]], holes: vec![] };
+        assert_eq!(simplify_polygon(&sliver, 0.001), None);
+        let p = normalise_polygon(&square_with_hole()).unwrap();
+        assert_eq!(simplify_polygon(&p, 0.001), Some(p.clone()), "a clean polygon is unchanged");
     }
 
     #[test]
