@@ -219,7 +219,16 @@ pub async fn export_to(client: &tokio_postgres::Client, dataset: &str, format: E
     let model = crate::db::read::model(client, dataset).await?;
     let mut buf = Vec::new();
     match format {
-        ExportFormat::Indoorgml => crate::indoorgml::write_indoorgml(&model, &crate::indoorgml::GmlOptions::default(), &mut buf)?,
+        ExportFormat::Indoorgml => {
+            let report = crate::indoorgml::write_indoorgml(&model, &crate::indoorgml::GmlOptions::default(), &mut buf)?;
+            eprintln!("indoorgml: {}", report.summary());
+            for (graph, id, why) in &report.lines.refused {
+                tracing::info!("indoorgml: {} edge {id} left out ({why:?})", graph.as_str());
+            }
+            for (graph, id, outside) in &report.lines.unrepaired {
+                tracing::warn!("indoorgml: {} edge {id} written without geometry: its line runs {outside:.2} m outside its cells", graph.as_str());
+            }
+        }
         ExportFormat::Geojson => crate::indoorgml::write_geojson(&model, &mut buf)?,
         ExportFormat::Gpkg => anyhow::bail!("--format gpkg is written by `indoorload export` through ogr2ogr, not to a buffer"),
     }

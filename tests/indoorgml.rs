@@ -9,6 +9,7 @@
 //! parsed back and checked against the model.
 
 mod common;
+mod gml_checks;
 
 use std::collections::{BTreeMap, BTreeSet, HashMap};
 use std::path::{Path, PathBuf};
@@ -92,13 +93,15 @@ fn model() -> NavModel {
             }],
         ),
         space(3, SpaceKind::Corridor, 0.0, vec![Polygon2 { exterior: rect(0.0, 4.3, 10.0, 6.3), holes: vec![] }]),
-        space(4, SpaceKind::Stair, 0.0, vec![Polygon2 { exterior: rect(10.3, 4.3, 13.0, 6.3), holes: vec![] }]),
+        // the stair opens onto the corridor without a door (they touch at x = 10)
+        space(4, SpaceKind::Stair, 0.0, vec![Polygon2 { exterior: rect(10.0, 4.3, 13.0, 6.3), holes: vec![] }]),
         space(
             5,
             SpaceKind::Hall,
             3.0,
             vec![
-                Polygon2 { exterior: rect(10.3, 6.6, 16.0, 9.0), holes: vec![] },
+                // above the stair's top step (2D: touching it at y = 6.3)
+                Polygon2 { exterior: rect(10.3, 6.3, 16.0, 9.0), holes: vec![] },
                 Polygon2 { exterior: rect(16.3, 6.6, 17.0, 7.3), holes: vec![] },
             ],
         ),
@@ -370,12 +373,13 @@ fn element_counts_srid_and_wheelchair_marks() {
     // every geometry names the model's SRID, every coordinate tuple is 3D
     let mut geoms = 0;
     for g in doc.descendants().filter(|n| n.is_element() && n.attribute("srsName").is_some()) {
-        assert_eq!(g.attribute("srsName"), Some("EPSG:28992"), "{}", g.tag_name().name());
+        assert_eq!(g.attribute("srsName"), Some("urn:ogc:def:crs:EPSG::28992"), "{}", g.tag_name().name());
         assert_eq!(g.attribute("srsDimension"), Some("3"));
         geoms += 1;
     }
     // envelope + 9 solids (one composite of 2) + 30 State points + 28 Transition lines
-    assert_eq!(geoms, 1 + 8 + 30 + 28);
+    // + 7 boundary surfaces (6 door–room, 1 stair–corridor)
+    assert_eq!(geoms, 1 + 8 + 30 + 28 + 7);
     for pl in doc.descendants().filter(|n| is(n, NS_GML, "posList")) {
         let v = numbers(pl.text().unwrap());
         assert_eq!(v.len() % 3, 0);
@@ -425,7 +429,7 @@ fn ids_are_unique_hrefs_resolve_and_dualities_are_mutual() {
     assert!(hrefs > 100, "only {hrefs} hrefs");
 
     // dualities: cell -> State -> the same cell, and back
-    let cells: Vec<_> = doc.descendants().filter(|n| n.tag_name().namespace() == Some(NS_NAVI) && gml_id(*n).is_some()).collect();
+    let cells: Vec<_> = doc.descendants().filter(|n| n.is_element() && n.parent().is_some_and(|p| is(&p, NS_CORE, "cellSpaceMember"))).collect();
     assert_eq!(cells.len(), m.spaces.len() + m.doors.len());
     let mut duals = BTreeMap::new();
     for c in &cells {
@@ -502,7 +506,7 @@ fn cells_states_and_transitions_per_layer_match_the_model() {
         let pos = s.descendants().find(|n| is(n, NS_GML, "pos")).unwrap();
         assert_eq!(numbers(pos.text().unwrap()), node.pos.to_vec());
         let point = s.descendants().find(|n| is(n, NS_GML, "Point")).unwrap();
-        assert_eq!(point.attribute("srsName"), Some("EPSG:28992"));
+        assert_eq!(point.attribute("srsName"), Some("urn:ogc:def:crs:EPSG::28992"));
         assert_eq!(point.attribute("srsDimension"), Some("3"));
     }
     for t in doc.descendants().filter(|n| is(n, NS_CORE, "Transition")) {
@@ -743,4 +747,193 @@ fn geojson_has_every_row_with_its_geometry_and_columns() {
         assert_eq!(f["properties"]["cost"].as_f64().unwrap(), e.cost);
         assert_eq!(f["properties"]["wheelchair"], e.wheelchair);
     }
+}
+
+// ------------------------------------------------- issue 14: meaning, not only syntax
+
+fn validate_both(name: &str, text: &str) {
+    if have_xmllint() {
+        let file = save(name, text);
+        xmllint(&schemas_dir(), &file);
+        xmllint(strict_schemas_dir(), &file);
+    }
+}
+
+#[test]
+fn cells_are_a_partition_with_connection_boundaries_dual_to_transitions() {
+    let m = model();
+    let text = gml(&m, &GmlOptions::default());
+    let d = gml_checks::check(&text);
+    println!("{}", d.summary());
+    d.assert_clean();
+    // each of the 3 doors meets its 2 rooms; the stair meets the corridor
+    // without a door; the hall is above the stair (no shared height)
+    assert_eq!(d.connection_boundaries, 6, "{}", d.summary());
+    assert_eq!(d.transfer_boundaries, 1, "{}", d.summary());
+    assert_eq!(d.boundaries, 7);
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    // the 6 room–door connectivity Transitions (edges 1–6) and corridor–stair (7) are dual to them
+    let dual: BTreeSet<&str> = doc
+        .descendants()
+        .filter(|n| is(n, NS_CORE, "Transition") && child(*n, NS_CORE, "duality").is_some())
+        .map(|n| gml_id(n).unwrap())
+        .collect();
+    assert_eq!(dual, (1..=7).map(|i| format!("TR_con_{i}")).collect::<BTreeSet<_>>().iter().map(|s| s.as_str()).collect());
+    validate_both("indoorgml-partition.gml", &text);
+}
+
+#[test]
+fn rooms_reaching_into_the_door_are_cut_back_and_doors_fill_thick_walls() {
+    let mut m = model();
+    // room 1 reaches 0.1 m into the wall under door 1; the corridor's wall
+    // face is 0.5 m from room 2 at door 2 (a thicker wall than the 0.3 m box)
+    m.spaces[0].polygons[0].exterior = rect(0.0, 0.0, 4.0, 4.1);
+    m.spaces[2].polygons[0].exterior = rect(0.0, 4.3, 10.0, 6.3);
+    m.spaces[1].polygons[0].exterior = rect(4.3, 0.0, 10.0, 3.8);
+    let text = gml(&m, &GmlOptions::default());
+    let d = gml_checks::check(&text);
+    println!("{}", d.summary());
+    d.assert_clean();
+    assert_eq!(d.connection_boundaries, 6, "{}", d.summary());
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    let fp = gml_checks::footprints(&doc);
+    use geo::{Area, BoundingRect};
+    // door 2 spans the whole 0.5 m gap: 0.7 m × 0.5 m
+    let (d2, _, _) = &fp["CD_2"];
+    assert!((d2.unsigned_area() - 0.7 * 0.5).abs() < 1e-6, "{}", d2.unsigned_area());
+    let r = d2.bounding_rect().unwrap();
+    assert!((r.min().y - (Y0 + 3.8)).abs() < 1e-6 && (r.max().y - (Y0 + 4.3)).abs() < 1e-6, "{r:?}");
+    // door 1 keeps only the 0.2 m left of the wall gap
+    let (d1, _, _) = &fp["CD_1"];
+    assert!((d1.unsigned_area() - 0.9 * 0.2).abs() < 1e-6, "{}", d1.unsigned_area());
+    validate_both("indoorgml-thick-walls.gml", &text);
+}
+
+#[test]
+fn corners_closer_than_a_millimetre_and_collinear_corners_are_not_written() {
+    let mut m = model();
+    // room 1 with a corner doubled 0.4 mm away, a corner in the middle of an
+    // edge, one 0.1 mm off it and one doubled 1e-8 m away
+    m.spaces[0].polygons[0].exterior =
+        vec![xy(0.0, 0.0), xy(0.0003, 0.0003), xy(2.0, 0.0), xy(4.0, 0.0), xy(4.0001, 2.0), xy(4.0, 4.0), xy(0.0, 4.0), xy(0.0, 4.0 - 1e-8)];
+    let text = gml(&m, &GmlOptions::default());
+    let d = gml_checks::check(&text);
+    d.assert_clean();
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    let floor = doc.descendants().find(|n| gml_id(*n) == Some("CS_1_G_F0_R0")).expect("room 1's floor ring");
+    assert_eq!(gml_checks::points(floor).len(), 5, "4 corners and the closing point");
+    // and the unchecked input would have failed the check
+    let mut raw = m.clone();
+    raw.spaces.truncate(1);
+    let opts = GmlOptions { min_vertex_distance_m: 1e-12, ..Default::default() };
+    let d = gml_checks::check(&gml(&raw, &opts));
+    assert!(!d.short_edges.is_empty() && !d.collinear.is_empty(), "{}", d.summary());
+}
+
+#[test]
+fn self_loops_and_zero_length_edges_are_refused_and_lines_through_walls_rerouted() {
+    use GraphKind::Navigation as N;
+    let mut m = model();
+    m.nodes.push(node(32, N, NodeKind::Subspace, Some(3), None, xyz(2.0, 5.3, 0.0)));
+    m.nodes.push(node(33, N, NodeKind::Subspace, Some(2), None, xyz(9.0, 2.0, 0.0)));
+    let nodes = m.nodes.clone();
+    m.edges.push(edge(&nodes, 40, 21, 21, true, &[]));
+    m.edges.push(edge(&nodes, 41, 26, 32, true, &[]));
+    // through the column of room 2
+    m.edges.push(edge(&nodes, 42, 22, 33, true, &[]));
+    let mut out = Vec::new();
+    let report = write_indoorgml(&m, &GmlOptions::default(), &mut out).unwrap();
+    use indoorload::indoorgml::transition_lines::Refusal;
+    assert_eq!(report.lines.refused, vec![(N, 40, Refusal::SelfLoop), (N, 41, Refusal::ZeroLength)]);
+    assert_eq!(report.lines.rerouted.iter().map(|r| (r.0, r.1)).collect::<Vec<_>>(), vec![(N, 42)]);
+    assert!(report.lines.unrepaired.is_empty());
+    let text = String::from_utf8(out).unwrap();
+    let d = gml_checks::check(&text);
+    d.assert_clean();
+    for gone in ["TR_nav_40", "TR_nav_41", "TR_wch_40", "TR_wch_41"] {
+        assert!(!text.contains(&format!("gml:id=\"{gone}\"")), "{gone} written");
+    }
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    let t = doc.descendants().find(|n| gml_id(*n) == Some("TR_nav_42")).unwrap();
+    let line = gml_checks::points(t.descendants().find(|n| is(n, NS_GML, "LineString")).unwrap());
+    assert!(line.len() >= 3, "bent round the column: {line:?}");
+    let len: f64 = line.windows(2).map(|w| ((w[1][0] - w[0][0]).powi(2) + (w[1][1] - w[0][1]).powi(2)).sqrt()).sum();
+    let weight: f64 = child(t, NS_CORE, "weight").unwrap().text().unwrap().parse().unwrap();
+    assert!((weight - len).abs() < 1e-9, "weight {weight} is the rerouted length {len}");
+    assert!(len > (3.0_f64.powi(2) + 1.0).sqrt(), "longer than the straight line");
+    validate_both("indoorgml-graph-repair.gml", &text);
+}
+
+#[test]
+fn srs_names_are_ogc_urns_compound_with_a_vertical_crs_or_a_local_engineering_crs() {
+    let m = model();
+    let srs = |opts: &GmlOptions, m: &NavModel| {
+        let text = gml(m, opts);
+        let doc = roxmltree::Document::parse(&text).unwrap();
+        let names: BTreeSet<String> = doc.descendants().filter_map(|n| n.attribute("srsName").map(str::to_string)).collect();
+        (names, text)
+    };
+    let (names, _) = srs(&GmlOptions::default(), &m);
+    assert_eq!(names, ["urn:ogc:def:crs:EPSG::28992".to_string()].into());
+    let opts = GmlOptions { vertical_srid: Some(5709), ..Default::default() };
+    let (names, text) = srs(&opts, &m);
+    assert_eq!(names, ["urn:ogc:def:crs,crs:EPSG::28992,crs:EPSG::5709".to_string()].into());
+    validate_both("indoorgml-compound-crs.gml", &text);
+    let mut local = m.clone();
+    local.srid = 0;
+    let (names, _) = srs(&GmlOptions::default(), &local);
+    assert_eq!(names, ["urn:x-indoorload:crs:engineering:local:0".to_string()].into());
+}
+
+#[test]
+fn names_pos_coordinates_anchor_spaces_and_typed_accessibility_attributes() {
+    let mut m = model();
+    // door 3 made an exterior door of room 1
+    m.doors[2].space_b = None;
+    let opts = GmlOptions { coordinates: indoorload::indoorgml::CoordEncoding::Pos, ..Default::default() };
+    let text = gml(&m, &opts);
+    validate_both("indoorgml-pos.gml", &text);
+    assert!(!text.contains("gml:posList"));
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    // same coordinates as the posList document
+    let pos_count = doc.descendants().filter(|n| is(n, NS_GML, "pos")).count();
+    let list = gml(&m, &GmlOptions::default());
+    let ldoc = roxmltree::Document::parse(&list).unwrap();
+    let list_count: usize = ldoc.descendants().filter(|n| is(n, NS_GML, "posList")).map(|n| numbers(n.text().unwrap()).len() / 3).sum::<usize>()
+        + ldoc.descendants().filter(|n| is(n, NS_GML, "pos")).count();
+    assert_eq!(pos_count, list_count);
+    gml_checks::check(&text).assert_clean();
+    // every State and Transition is named
+    for n in doc.descendants().filter(|n| is(n, NS_CORE, "State") || is(n, NS_CORE, "Transition")) {
+        let name = child(n, NS_GML, "name").and_then(|c| c.text()).unwrap_or("");
+        assert!(!name.is_empty(), "{} has no gml:name", gml_id(n).unwrap());
+    }
+    let name = |id: &str| child(doc.descendants().find(|n| gml_id(*n) == Some(id)).unwrap(), NS_GML, "name").unwrap().text().unwrap().to_string();
+    assert_eq!(name("ST_con_4"), "door 1");
+    assert_eq!(name("ST_nav_26"), "space 3 subspace 26");
+    assert_eq!(name("TR_con_8"), "connectivity 8: 7 to 8");
+    // the exterior door is an AnchorSpace
+    let cd3 = doc.descendants().find(|n| gml_id(*n) == Some("CD_3")).unwrap();
+    assert!(is(&cd3, NS_NAVI, "AnchorSpace"), "{:?}", cd3.tag_name());
+    // typed attributes
+    let attrs = |id: &str| -> BTreeMap<String, String> {
+        let c = doc.descendants().find(|n| gml_id(*n) == Some(id)).unwrap();
+        children(c, NS_CORE, "externalReference")
+            .map(|r| {
+                let sys = child(r, NS_CORE, "informationSystem").unwrap().text().unwrap();
+                let key = sys.strip_prefix(indoorload::indoorgml::ACCESS_SCHEME).expect("the documented scheme").to_string();
+                let value = child(child(r, NS_CORE, "externalObject").unwrap(), NS_CORE, "name").unwrap().text().unwrap().to_string();
+                (key, value)
+            })
+            .collect()
+    };
+    let a = attrs("CD_1");
+    assert_eq!((a["clear_width_m"].as_str(), a["clear_height_m"].as_str(), a["wheelchair"].as_str()), ("0.9", "2.05", "true"));
+    assert_eq!(attrs("CD_2")["wheelchair"], "false", "0.7 m door: edges 3 and 4 are closed");
+    assert!(!attrs("CD_3").contains_key("clear_width_m"), "not measured: not written");
+    let stair = attrs("CS_4");
+    assert_eq!(stair["steps"], "true");
+    assert_eq!(stair["wheelchair"], "false");
+    let g: f64 = stair["gradient"].parse().unwrap();
+    assert!((g - 3.0 / 2.3).abs() < 1e-9, "{g}");
 }

@@ -10,6 +10,14 @@
 //! the door height. When `n` is unknown the wall direction is taken from
 //! the boundary segment of the door's spaces nearest to the centre (the
 //! door sits in that wall), and failing that the x axis.
+//!
+//! The box of `depth` is the door's *nominal* cell. The wall a door sits in
+//! may be thicker or thinner than `depth`, so the exporter also builds a
+//! *reach* box ([`door_reach_footprint`]): on each side the box reaches from
+//! the centre to where a ray along `±n` enters one of the door's spaces
+//! (within the thickest wall), plus `depth / 2` into it. The partition
+//! ([`super::partition`]) cuts the rooms out of the reach box, which leaves
+//! exactly the opening between them.
 
 use crate::model::{Door, Polygon2, Space};
 
@@ -52,6 +60,72 @@ pub fn point_segment_distance(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
     let len2 = ab[0] * ab[0] + ab[1] * ab[1];
     let t = if len2 > 0.0 { ((ap[0] * ab[0] + ap[1] * ab[1]) / len2).clamp(0.0, 1.0) } else { 0.0 };
     (ap[0] - t * ab[0]).hypot(ap[1] - t * ab[1])
+}
+
+/// Distance along the unit vector `dir` from `c` to where the ray first
+/// crosses a ring of `spaces`, if that crossing enters a polygon (the ray
+/// goes from outside to inside) and lies within `max`.
+pub fn ray_entry(c: [f64; 2], dir: [f64; 2], spaces: &[&Space], max: f64) -> Option<f64> {
+    let mut best: Option<f64> = None;
+    for p in spaces.iter().flat_map(|s| &s.polygons) {
+        for ring in std::iter::once(&p.exterior).chain(&p.holes) {
+            for i in 0..ring.len() {
+                let (a, b) = (ring[i], ring[(i + 1) % ring.len()]);
+                let e = [b[0] - a[0], b[1] - a[1]];
+                let den = dir[0] * e[1] - dir[1] * e[0];
+                if den.abs() < f64::EPSILON {
+                    continue;
+                }
+                let ac = [a[0] - c[0], a[1] - c[1]];
+                let t = (ac[0] * e[1] - ac[1] * e[0]) / den;
+                let u = (ac[0] * dir[1] - ac[1] * dir[0]) / den;
+                if t > 0.0 && t <= max && (0.0..=1.0).contains(&u) && best.is_none_or(|b| t < b) {
+                    best = Some(t);
+                }
+            }
+        }
+    }
+    let t = best?;
+    // entering: the ray is inside a polygon just past the crossing
+    let probe = t + 1e-6_f64.max(t * 1e-9);
+    let q = [c[0] + probe * dir[0], c[1] + probe * dir[1]];
+    spaces.iter().flat_map(|s| &s.polygons).any(|p| contains(p, q)).then_some(t)
+}
+
+/// Even-odd point in polygon (holes included).
+fn contains(p: &Polygon2, q: [f64; 2]) -> bool {
+    let mut inside = false;
+    for ring in std::iter::once(&p.exterior).chain(&p.holes) {
+        let n = ring.len();
+        for i in 0..n {
+            let (a, b) = (ring[i], ring[(i + 1) % n]);
+            if (a[1] > q[1]) != (b[1] > q[1]) && q[0] < a[0] + (q[1] - a[1]) / (b[1] - a[1]) * (b[0] - a[0]) {
+                inside = !inside;
+            }
+        }
+    }
+    inside
+}
+
+/// The reach box of a door (see the module doc): `width` along the wall;
+/// across it, on each side, to where the ray along `±n` from the centre
+/// enters one of the door's spaces (at most `max_wall` away) plus
+/// `depth / 2`, or `depth / 2` when no space is entered.
+pub fn door_reach_footprint(door: &Door, n: [f64; 2], width: f64, depth: f64, spaces: &[Space], max_wall: f64) -> Polygon2 {
+    let c = [door.center[0], door.center[1]];
+    let joined: Vec<&Space> = spaces.iter().filter(|s| Some(s.id) == door.space_a || Some(s.id) == door.space_b).collect();
+    let side = |dir: [f64; 2]| match ray_entry(c, dir, &joined, max_wall) {
+        Some(t) => t.max(depth / 2.0) + depth / 2.0,
+        None => depth / 2.0,
+    };
+    let (fwd, back) = (side(n), side([-n[0], -n[1]]));
+    let t = [-n[1], n[0]];
+    let hw = width / 2.0;
+    let corner = |sn: f64, st: f64| [c[0] + sn * n[0] + st * hw * t[0], c[1] + sn * n[1] + st * hw * t[1]];
+    Polygon2 {
+        exterior: vec![corner(-back, -1.0), corner(fwd, -1.0), corner(fwd, 1.0), corner(-back, 1.0)],
+        holes: Vec::new(),
+    }
 }
 
 /// The counter-clockwise rectangle `width` (along the wall) × `depth`
@@ -122,6 +196,37 @@ mod test {
         let span = |v: &[f64]| v.iter().cloned().fold(f64::MIN, f64::max) - v.iter().cloned().fold(f64::MAX, f64::min);
         assert!((span(&xs) - 0.9).abs() < 1e-12, "width along the wall");
         assert!((span(&ys) - 0.3).abs() < 1e-12, "depth across the wall");
+    }
+
+    #[test]
+    fn reach_box_spans_the_wall_gap_and_half_a_depth_into_each_room() {
+        // room 7 (y ≤ 4) and room 8 (y ≥ 4.5): a 0.5 m wall; door at y = 4.2
+        let mut d = door(Some([0.0, 1.0]));
+        d.center = [2.0, 4.2, 0.0];
+        d.space_b = Some(8);
+        let mut other = room();
+        other.id = 8;
+        other.polygons[0].exterior = vec![[0.0, 4.5], [4.0, 4.5], [4.0, 8.0], [0.0, 8.0]];
+        let f = door_reach_footprint(&d, [0.0, 1.0], 0.9, 0.3, &[room(), other.clone()], 0.8);
+        let ys: Vec<f64> = f.exterior.iter().map(|p| p[1]).collect();
+        let lo = ys.iter().cloned().fold(f64::MAX, f64::min);
+        let hi = ys.iter().cloned().fold(f64::MIN, f64::max);
+        assert!((lo - (4.0 - 0.15)).abs() < 1e-9 && (hi - (4.5 + 0.15)).abs() < 1e-9, "{lo} {hi}");
+        assert!(signed_area2(&f.exterior) > 0.0);
+        // a wall thicker than max_wall: the nominal half depth on that side
+        other.polygons[0].exterior = vec![[0.0, 5.5], [4.0, 5.5], [4.0, 8.0], [0.0, 8.0]];
+        let f = door_reach_footprint(&d, [0.0, 1.0], 0.9, 0.3, &[room(), other], 0.8);
+        let hi = f.exterior.iter().map(|p| p[1]).fold(f64::MIN, f64::max);
+        assert!((hi - 4.35).abs() < 1e-9, "{hi}");
+    }
+
+    #[test]
+    fn a_ray_leaving_a_room_is_no_entry() {
+        let r = room();
+        // from inside room 7 towards its top wall: the crossing exits the room
+        assert_eq!(ray_entry([2.0, 3.0], [0.0, 1.0], &[&r], 5.0), None);
+        assert_eq!(ray_entry([2.0, 5.0], [0.0, -1.0], &[&r], 5.0), Some(1.0));
+        assert_eq!(ray_entry([2.0, 5.0], [0.0, -1.0], &[&r], 0.5), None, "beyond max");
     }
 
     #[test]

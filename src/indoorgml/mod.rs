@@ -36,11 +36,13 @@ pub mod geojson;
 pub mod ids;
 pub mod layers;
 mod options;
+pub mod partition;
 pub mod solid;
+pub mod transition_lines;
 mod writer;
 mod xml;
 
 pub use error::GmlError;
 pub use geojson::write_geojson;
-pub use options::{CellGeometry, GmlOptions, MAX_COORD_DECIMALS};
-pub use writer::write_indoorgml;
+pub use options::{CellGeometry, CoordEncoding, GmlOptions, MAX_COORD_DECIMALS};
+pub use writer::{ACCESS_SCHEME, GmlReport, write_indoorgml};

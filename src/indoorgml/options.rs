@@ -36,7 +36,8 @@ pub struct GmlOptions {
     /// (e.g. `LOCAL_CS`) systems above that, and SRID 0 is "unknown".
     pub max_epsg_srid: i32,
     /// Prefix of the `srsName` of a local engineering CRS (SRID 0 or above
-    /// `max_epsg_srid`); the SRID is appended.
+    /// `max_epsg_srid`); the SRID is appended. The CRS it names is the
+    /// scanner's: right-handed Cartesian, metres, z up (README, "CRS").
     pub local_srs_prefix: String,
     /// Depth (across the wall) of a door's ConnectionSpace box, in metres:
     /// the model does not store wall thickness. 0.3 m: the thesis's example
@@ -52,6 +53,54 @@ pub struct GmlOptions {
     /// Round written coordinates to this many decimals; `None` writes the
     /// shortest text that reads back as the exact same `f64`.
     pub coord_decimals: Option<u32>,
+    /// Corners of a ring closer than this are merged, and corners within it
+    /// of the line through their neighbours dropped (m); boundaries and
+    /// Transitions shorter than this are degenerate. 0.001 m: the snapping
+    /// tolerance validators of GML solids apply (val3dity's default
+    /// `snap_tol`), below which an edge is a repeated point.
+    pub min_vertex_distance_m: f64,
+    /// Two cell footprints overlapping by more than this are cut apart (m²):
+    /// the overlap the partition check of issue 14 tolerates (1e-6 m², a
+    /// 1 mm × 1 mm square).
+    pub min_overlap_m2: f64,
+    /// Two footprint edges at most this angle apart can share a boundary
+    /// (rad). 0.01 rad: 1 mm (the vertex tolerance) of drift over a 10 cm
+    /// edge.
+    pub boundary_max_angle_rad: f64,
+    /// Thickest wall a door cell spans (m): the door's reach box reaches at
+    /// most this far from its centre to the rooms. 0.8 m: wall sheets have a
+    /// median medial radius below 0.4 m (thesis §5.1, Figure 5.5), i.e.
+    /// walls up to 0.8 m thick.
+    pub door_max_wall_m: f64,
+    /// Thinnest opening kept as a door cell cut out of the wall gap (m);
+    /// below it (the rooms touch at the door) the door keeps its nominal
+    /// `door_depth_m` box and the rooms are cut back instead. 0.05 m: the
+    /// thinnest common partition wall (a 50 mm stud or glass partition).
+    pub min_door_depth_m: f64,
+    /// A Transition line may run outside the cells it joins for at most
+    /// this length (m) before the exporter reroutes it (see
+    /// [`crate::indoorgml::transition_lines`]). 0.07 m: one voxel (thesis
+    /// §5.2.1), the resolution the walkable space is known at.
+    pub max_outside_m: f64,
+    /// EPSG code of the vertical CRS of the heights when the horizontal CRS
+    /// is 2D (e.g. 5709, NAP height, with 28992 RD New). With it, srsName is
+    /// the OGC compound URN `urn:ogc:def:crs,crs:EPSG::H,crs:EPSG::V`
+    /// (OGC 07-092r3 §7.5.4); without it the horizontal CRS alone is named.
+    pub vertical_srid: Option<i32>,
+    /// How coordinates are written: `poslist` (one `gml:posList` per ring or
+    /// line, default) or `pos` (one `gml:pos` per vertex, for viewers that
+    /// read only `gml:pos`).
+    pub coordinates: CoordEncoding,
+}
+
+/// How vertex coordinates are written in rings and lines.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum CoordEncoding {
+    /// One `gml:posList` per ring or line.
+    Poslist,
+    /// One `gml:pos` per vertex.
+    Pos,
 }
 
 impl Default for GmlOptions {
@@ -60,11 +109,19 @@ impl Default for GmlOptions {
             cell_geometry: CellGeometry::Solid,
             srs_name: None,
             max_epsg_srid: 32767,
-            local_srs_prefix: "urn:x-indoorload:crs:local:".to_string(),
+            local_srs_prefix: "urn:x-indoorload:crs:engineering:local:".to_string(),
             door_depth_m: 0.3,
             door_width_m: 0.9,
             door_height_m: 2.0,
             coord_decimals: None,
+            min_vertex_distance_m: 0.001,
+            min_overlap_m2: 1e-6,
+            boundary_max_angle_rad: 0.01,
+            door_max_wall_m: 0.8,
+            min_door_depth_m: 0.05,
+            max_outside_m: 0.07,
+            vertical_srid: None,
+            coordinates: CoordEncoding::Poslist,
         }
     }
 }
@@ -79,6 +136,17 @@ impl GmlOptions {
         check_range("indoorgml.door_depth_m", self.door_depth_m, 0.0, 10.0)?;
         check_range("indoorgml.door_width_m", self.door_width_m, 0.0, 50.0)?;
         check_range("indoorgml.door_height_m", self.door_height_m, 0.0, 50.0)?;
+        check_range("indoorgml.min_vertex_distance_m", self.min_vertex_distance_m, 0.0, 0.1)?;
+        check_range("indoorgml.min_overlap_m2", self.min_overlap_m2, 0.0, 1.0)?;
+        check_range("indoorgml.boundary_max_angle_rad", self.boundary_max_angle_rad, 0.0, 0.5)?;
+        check_range("indoorgml.door_max_wall_m", self.door_max_wall_m, 0.0, 5.0)?;
+        check_range("indoorgml.min_door_depth_m", self.min_door_depth_m, 0.0, 1.0)?;
+        check_range("indoorgml.max_outside_m", self.max_outside_m, 0.0, 10.0)?;
+        if let Some(v) = self.vertical_srid
+            && !(1..=self.max_epsg_srid.max(1)).contains(&v)
+        {
+            return Err(ParamError::new("indoorgml.vertical_srid", v, "must be an EPSG code of a vertical CRS (e.g. 5709)"));
+        }
         if self.max_epsg_srid < 0 {
             return Err(ParamError::new(
                 "indoorgml.max_epsg_srid",
@@ -114,12 +182,21 @@ impl GmlOptions {
         Ok(())
     }
 
-    /// The `srsName` for a model with this SRID.
+    /// The `srsName` for a model with this SRID: the given `srs_name`; for
+    /// an EPSG code the OGC URN `urn:ogc:def:crs:EPSG::N` (OGC 07-092r3,
+    /// what GDAL and QGIS resolve), or the compound
+    /// `urn:ogc:def:crs,crs:EPSG::N,crs:EPSG::V` with a `vertical_srid`;
+    /// else the local engineering CRS `local_srs_prefix` + SRID (see the
+    /// README: a right-handed Cartesian CRS in metres, z up, origin the
+    /// scan's).
     pub fn srs_name_for(&self, srid: i32) -> String {
-        match &self.srs_name {
-            Some(name) => name.clone(),
-            None if srid > 0 && srid <= self.max_epsg_srid => format!("EPSG:{srid}"),
-            None => format!("{}{srid}", self.local_srs_prefix),
+        match (&self.srs_name, self.vertical_srid) {
+            (Some(name), _) => name.clone(),
+            (None, Some(v)) if srid > 0 && srid <= self.max_epsg_srid => {
+                format!("urn:ogc:def:crs,crs:EPSG::{srid},crs:EPSG::{v}")
+            }
+            (None, None) if srid > 0 && srid <= self.max_epsg_srid => format!("urn:ogc:def:crs:EPSG::{srid}"),
+            _ => format!("{}{srid}", self.local_srs_prefix),
         }
     }
 }
@@ -132,9 +209,13 @@ mod test {
     fn defaults_validate_and_name_epsg_and_local_crs() {
         let o = GmlOptions::default();
         o.validate().unwrap();
-        assert_eq!(o.srs_name_for(28992), "EPSG:28992");
-        assert_eq!(o.srs_name_for(0), "urn:x-indoorload:crs:local:0");
-        assert_eq!(o.srs_name_for(910001), "urn:x-indoorload:crs:local:910001");
+        assert_eq!(o.srs_name_for(28992), "urn:ogc:def:crs:EPSG::28992");
+        assert_eq!(o.srs_name_for(0), "urn:x-indoorload:crs:engineering:local:0");
+        assert_eq!(o.srs_name_for(910001), "urn:x-indoorload:crs:engineering:local:910001");
+        let v = GmlOptions { vertical_srid: Some(5709), ..o.clone() };
+        v.validate().unwrap();
+        assert_eq!(v.srs_name_for(28992), "urn:ogc:def:crs,crs:EPSG::28992,crs:EPSG::5709");
+        assert_eq!(v.srs_name_for(0), "urn:x-indoorload:crs:engineering:local:0", "no compound for a local CRS");
         let o = GmlOptions { srs_name: Some("urn:ogc:def:crs:EPSG::25832".into()), ..o };
         assert_eq!(o.srs_name_for(0), "urn:ogc:def:crs:EPSG::25832");
     }
@@ -147,6 +228,10 @@ mod test {
         assert_eq!(o.validate().unwrap_err().param, "indoorgml.srs_name");
         let o = GmlOptions { coord_decimals: Some(40), ..Default::default() };
         assert_eq!(o.validate().unwrap_err().param, "indoorgml.coord_decimals");
+        let o = GmlOptions { vertical_srid: Some(0), ..Default::default() };
+        assert_eq!(o.validate().unwrap_err().param, "indoorgml.vertical_srid");
+        let o = GmlOptions { min_vertex_distance_m: -1.0, ..Default::default() };
+        assert_eq!(o.validate().unwrap_err().param, "indoorgml.min_vertex_distance_m");
     }
 
     #[test]

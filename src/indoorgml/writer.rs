@@ -22,14 +22,18 @@
 
 use std::io::{BufWriter, Write};
 
-use super::door_cell::{door_footprint, door_normal};
+use std::collections::{BTreeMap, BTreeSet, HashSet};
+
+use super::door_cell::{door_footprint, door_normal, door_reach_footprint};
 use super::ids;
 use super::layers::{CellRef, DualSpace, Layer, LayerKind, edge_line, transition_weight};
-use super::options::{CellGeometry, GmlOptions};
-use super::solid::{Face3, extrude, normalise_polygon, up_face};
+use super::options::{CellGeometry, CoordEncoding, GmlOptions};
+use super::partition::{Footprint, PartitionParams, partition, shared_boundaries};
+use super::solid::{Face3, extrude, normalise_polygon, simplify_polygon, up_face};
+use super::transition_lines::{LineParams, LineReport, check_transitions};
 use super::xml::XmlWriter;
 use super::GmlError;
-use crate::model::{Door, NavModel, Polygon2, Space, SpaceKind};
+use crate::model::{Door, Edge, GraphKind, NavModel, Node, NodeKind, Polygon2, Space, SpaceKind};
 
 const NS_CORE: &str = "http://www.opengis.net/indoorgml/1.0/core";
 const NS_NAVI: &str = "http://www.opengis.net/indoorgml/1.0/navigation";
@@ -82,13 +86,86 @@ const LAYER_CLASS: &str = "TOPOGRAPHIC";
 /// assert!(gml.contains(r#"<navi:GeneralSpace gml:id="CS_1">"#));
 /// assert!(gml.contains(r##"<core:duality xlink:href="#ST_con_1"/>"##));
 /// ```
-pub fn write_indoorgml(model: &NavModel, opts: &GmlOptions, out: impl Write) -> Result<(), GmlError> {
+pub fn write_indoorgml(model: &NavModel, opts: &GmlOptions, out: impl Write) -> Result<GmlReport, GmlError> {
     opts.validate()?;
-    let plan = Plan::new(model, opts)?;
+    let mut cells = plan_cells(model, opts)?;
+    let cuts = partition_cells(&mut cells, opts);
+    let footprints: BTreeMap<CellRef, Vec<Polygon2>> = cells.iter().map(|c| (c.cell, c.parts.clone())).collect();
+    let checked = check_transitions(
+        model,
+        &footprints,
+        &LineParams { tol: opts.min_vertex_distance_m, max_outside: opts.max_outside_m },
+    );
+    let no_geometry: HashSet<(GraphKind, i64)> =
+        checked.report.unrepaired.iter().map(|(g, id, _)| (*g, *id)).collect();
+    let clean = NavModel { edges: checked.edges, ..model.clone() };
+    let plan = Plan::new(&clean, opts, cells, no_geometry)?;
     let mut w = XmlWriter::new(BufWriter::new(out))?;
     plan.write(&mut w)?;
     w.finish()?;
-    Ok(())
+    let count = |k: BoundaryKind| plan.boundaries.iter().filter(|b| b.kind == k).count();
+    Ok(GmlReport {
+        cuts,
+        connection_boundaries: count(BoundaryKind::Connection),
+        transfer_boundaries: count(BoundaryKind::Transfer),
+        other_boundaries: count(BoundaryKind::Plain),
+        lines: checked.report,
+    })
+}
+
+/// What [`write_indoorgml`] repaired or left out, for the export's log.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct GmlReport {
+    /// Cells cut back so the cells form a partition: `(cell, cut by, overlap m²)`.
+    pub cuts: Vec<(CellRef, CellRef, f64)>,
+    /// `navi:ConnectionBoundary` surfaces written (a door meets a space).
+    pub connection_boundaries: usize,
+    /// `navi:TransferBoundary` surfaces written (two spaces joined by a
+    /// connectivity edge meet without a door).
+    pub transfer_boundaries: usize,
+    /// Plain `core:CellSpaceBoundary` surfaces (cells that touch but are not
+    /// joined in the graph).
+    pub other_boundaries: usize,
+    /// Refused, rerouted and geometry-less Transitions.
+    pub lines: LineReport,
+}
+
+impl GmlReport {
+    /// One line for the export's log.
+    pub fn summary(&self) -> String {
+        format!(
+            "{} cell cut(s) for a partition; {} ConnectionBoundary, {} TransferBoundary, {} other boundaries; {}",
+            self.cuts.len(),
+            self.connection_boundaries,
+            self.transfer_boundaries,
+            self.other_boundaries,
+            self.lines.summary()
+        )
+    }
+}
+
+/// Class of a cell boundary.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum BoundaryKind {
+    /// A door cell meets a space.
+    Connection,
+    /// Two spaces joined by a connectivity edge meet without a door.
+    Transfer,
+    /// Two cells touch but are not joined in the graph.
+    Plain,
+}
+
+/// A boundary ready to write.
+struct BoundaryPlan {
+    id: String,
+    kind: BoundaryKind,
+    a: CellRef,
+    b: CellRef,
+    line: Vec<[f64; 2]>,
+    z0: f64,
+    z1: f64,
+    /// The dual connectivity Transition (edge id).
+    dual: Option<i64>,
 }
 
 /// A cell ready to write.
@@ -98,10 +175,17 @@ struct CellPlan {
     name: String,
     description: String,
     codes: [&'static str; 3],
-    /// Normalised floor polygons (empty: no geometry).
+    /// Normalised floor polygons (empty: no geometry); after
+    /// [`partition_cells`], the cell's share of the partition.
     parts: Vec<Polygon2>,
+    /// Doors: the nominal box (see [`super::door_cell`]).
+    nominal: Vec<Polygon2>,
+    /// Doors: the least opening area kept.
+    min_area: f64,
     z0: f64,
     z1: f64,
+    /// `core:externalReference` attributes (name URI, value), see [`ACCESS_SCHEME`].
+    attributes: Vec<(String, String)>,
 }
 
 /// Everything to write, checked.
@@ -110,6 +194,13 @@ struct Plan<'a> {
     opts: &'a GmlOptions,
     srs: String,
     cells: Vec<CellPlan>,
+    boundaries: Vec<BoundaryPlan>,
+    /// Cell → ids of the boundaries that bound it.
+    cell_boundaries: BTreeMap<CellRef, Vec<String>>,
+    /// Connectivity edge id → its dual boundary's id.
+    transition_boundary: BTreeMap<i64, String>,
+    /// Edges written without geometry (their line leaves their cells).
+    no_geometry: HashSet<(GraphKind, i64)>,
     dual: DualSpace<'a>,
     bounds: Bounds,
 }
@@ -158,6 +249,21 @@ fn space_codes(kind: SpaceKind) -> (&'static str, [&'static str; 3]) {
 /// Codes of a door cell.
 const DOOR_CODES: [&str; 3] = ["door", "connection", "passage"];
 
+/// Codes of an exterior door's cell (an AnchorSpace: where the building is
+/// entered).
+const ANCHOR_CODES: [&str; 3] = ["entrance", "anchor", "passage"];
+
+/// `gml:name` of a State: what it stands for.
+fn state_name(n: &Node) -> String {
+    match (n.kind, n.space_id, n.door_id) {
+        (_, _, Some(d)) => format!("door {d}"),
+        (NodeKind::Space, Some(s), _) => format!("space {s}"),
+        (NodeKind::Stair, Some(s), _) => format!("stair {s} end {}", n.id),
+        (NodeKind::Subspace, Some(s), _) => format!("space {s} subspace {}", n.id),
+        (kind, _, _) => format!("{} {}", kind.as_str(), n.id),
+    }
+}
+
 fn opt_num(v: Option<f64>) -> String {
     v.map_or_else(|| "unknown".to_string(), |v| v.to_string())
 }
@@ -166,101 +272,317 @@ fn opt_id(v: Option<i64>) -> String {
     v.map_or_else(|| "none".to_string(), |v| v.to_string())
 }
 
+/// Scheme of the typed accessibility attributes written as
+/// `core:externalReference`s: `informationSystem` is this prefix followed by
+/// the attribute name, `externalObject/name` its value (README, "IndoorGML
+/// attributes").
+pub const ACCESS_SCHEME: &str = "urn:x-indoorload:attribute:";
+
+fn num_text(v: f64) -> String {
+    v.to_string()
+}
+
+/// Check every space and door and prepare its cell (before the partition).
+fn plan_cells(model: &NavModel, opts: &GmlOptions) -> Result<Vec<CellPlan>, GmlError> {
+    let geometry = opts.cell_geometry != CellGeometry::None;
+    let solid = opts.cell_geometry == CellGeometry::Solid;
+    let tol = opts.min_vertex_distance_m;
+    let mut cells = Vec::with_capacity(model.spaces.len() + model.doors.len());
+
+    let mut spaces: Vec<&Space> = model.spaces.iter().collect();
+    spaces.sort_by_key(|s| s.id);
+    for pair in spaces.windows(2) {
+        if pair[0].id == pair[1].id {
+            return Err(GmlError::DuplicateId { what: "space", id: pair[0].id });
+        }
+    }
+    for s in spaces {
+        finite("space", s.id, "floor_z", &[s.floor_z])?;
+        finite("space", s.id, "height_m", &[s.height_m])?;
+        let mut parts = Vec::new();
+        if geometry {
+            if solid && !s.polygons.is_empty() {
+                positive("space", s.id, "height_m", s.height_m)?;
+            }
+            for (k, p) in s.polygons.iter().enumerate() {
+                for ring in std::iter::once(&p.exterior).chain(&p.holes) {
+                    finite("space", s.id, "polygon", &ring.concat())?;
+                }
+                let p = normalise_polygon(p).map_err(|e| GmlError::DegenerateRing {
+                    space_id: s.id,
+                    polygon: k,
+                    ring: e.ring,
+                    distinct: e.distinct,
+                })?;
+                parts.extend(simplify_polygon(&p, tol));
+            }
+        }
+        let (element, codes) = space_codes(s.kind);
+        let mut attributes = Vec::new();
+        if let Some(g) = gradient(model, s) {
+            attributes.push(("gradient".to_string(), num_text(g)));
+        }
+        if matches!(s.kind, SpaceKind::Stair) {
+            attributes.push(("steps".to_string(), "true".to_string()));
+        }
+        if let Some(w) = space_wheelchair(model, s.id) {
+            attributes.push(("wheelchair".to_string(), w.to_string()));
+        }
+        cells.push(CellPlan {
+            cell: CellRef::Space(s.id),
+            element,
+            name: format!("{} {}", s.kind.as_str(), s.id),
+            description: format!(
+                "kind={} class={} floor_z={} height_m={} area_m2={}",
+                s.kind.as_str(),
+                s.kind.class(),
+                s.floor_z,
+                s.height_m,
+                s.area_m2
+            ),
+            codes,
+            parts,
+            nominal: Vec::new(),
+            min_area: 0.0,
+            z0: s.floor_z,
+            z1: s.floor_z + s.height_m,
+            attributes,
+        });
+    }
+
+    let mut doors: Vec<&Door> = model.doors.iter().collect();
+    doors.sort_by_key(|d| d.id);
+    for pair in doors.windows(2) {
+        if pair[0].id == pair[1].id {
+            return Err(GmlError::DuplicateId { what: "door", id: pair[0].id });
+        }
+    }
+    for d in doors {
+        finite("door", d.id, "center", &d.center)?;
+        let width = d.width_m.unwrap_or(opts.door_width_m);
+        let height = d.height_m.unwrap_or(opts.door_height_m);
+        finite("door", d.id, "width_m", &[width])?;
+        finite("door", d.id, "height_m", &[height])?;
+        let (mut parts, mut nominal) = (Vec::new(), Vec::new());
+        if geometry {
+            positive("door", d.id, "width_m", width)?;
+            if solid {
+                positive("door", d.id, "height_m", height)?;
+            }
+            let n = door_normal(d, &model.spaces);
+            nominal.push(door_footprint([d.center[0], d.center[1]], n, width, opts.door_depth_m));
+            parts.push(door_reach_footprint(d, n, width, opts.door_depth_m, &model.spaces, opts.door_max_wall_m));
+        }
+        // an exterior door (one space) is where the building is entered
+        let exterior = d.space_a.is_some() != d.space_b.is_some();
+        let mut attributes = Vec::new();
+        if let Some(w) = d.width_m {
+            attributes.push(("clear_width_m".to_string(), num_text(w)));
+        }
+        if let Some(h) = d.height_m {
+            attributes.push(("clear_height_m".to_string(), num_text(h)));
+        }
+        if let Some(w) = door_wheelchair(model, d.id) {
+            attributes.push(("wheelchair".to_string(), w.to_string()));
+        }
+        cells.push(CellPlan {
+            cell: CellRef::Door(d.id),
+            element: if exterior { "navi:AnchorSpace" } else { "navi:ConnectionSpace" },
+            name: format!("{} {}", if exterior { "entrance" } else { "door" }, d.id),
+            description: format!(
+                "kind=door width_m={} height_m={} method={} space_a={} space_b={}",
+                opt_num(d.width_m),
+                opt_num(d.height_m),
+                d.method,
+                opt_id(d.space_a),
+                opt_id(d.space_b)
+            ),
+            codes: if exterior { ANCHOR_CODES } else { DOOR_CODES },
+            parts,
+            nominal,
+            min_area: width * opts.min_door_depth_m,
+            z0: d.center[2],
+            z1: d.center[2] + height,
+            attributes,
+        });
+    }
+    Ok(cells)
+}
+
+/// Rise over run of a slope or stair from its lowest and highest nodes of
+/// the connectivity graph; `None` for other kinds or without two nodes.
+fn gradient(model: &NavModel, s: &Space) -> Option<f64> {
+    if !matches!(s.kind, SpaceKind::Slope | SpaceKind::Stair) {
+        return None;
+    }
+    let nodes: Vec<&Node> = model
+        .nodes
+        .iter()
+        .filter(|n| n.graph == GraphKind::Connectivity && n.space_id == Some(s.id) && n.door_id.is_none())
+        .collect();
+    let lo = nodes.iter().min_by(|a, b| a.pos[2].total_cmp(&b.pos[2]))?;
+    let hi = nodes.iter().max_by(|a, b| a.pos[2].total_cmp(&b.pos[2]))?;
+    let run = (hi.pos[0] - lo.pos[0]).hypot(hi.pos[1] - lo.pos[1]);
+    (run > 0.0 && hi.id != lo.id).then(|| (hi.pos[2] - lo.pos[2]) / run)
+}
+
+/// Wheelchair flag of the connectivity edges of `pick` nodes: true when all
+/// are accessible, `None` without edges.
+fn edges_wheelchair(model: &NavModel, pick: impl Fn(&Node) -> bool) -> Option<bool> {
+    let ids: BTreeSet<i64> = model.nodes.iter().filter(|n| n.graph == GraphKind::Connectivity && pick(n)).map(|n| n.id).collect();
+    let flags: Vec<bool> = model
+        .edges
+        .iter()
+        .filter(|e| e.graph == GraphKind::Connectivity && (ids.contains(&e.source) || ids.contains(&e.target)))
+        .map(|e| e.wheelchair)
+        .collect();
+    (!flags.is_empty()).then(|| flags.iter().all(|f| *f))
+}
+
+fn door_wheelchair(model: &NavModel, door: i64) -> Option<bool> {
+    edges_wheelchair(model, |n| n.door_id == Some(door))
+}
+
+/// A space is accessible when an accessible edge reaches it; a stair or
+/// slope when its own (in-space) edges are accessible.
+fn space_wheelchair(model: &NavModel, space: i64) -> Option<bool> {
+    let ids: BTreeSet<i64> = model
+        .nodes
+        .iter()
+        .filter(|n| n.graph == GraphKind::Connectivity && n.space_id == Some(space) && n.door_id.is_none())
+        .map(|n| n.id)
+        .collect();
+    let inner: Vec<bool> = model
+        .edges
+        .iter()
+        .filter(|e| e.graph == GraphKind::Connectivity && ids.contains(&e.source) && ids.contains(&e.target) && e.source != e.target)
+        .map(|e| e.wheelchair)
+        .collect();
+    if !inner.is_empty() {
+        return Some(inner.iter().all(|f| *f));
+    }
+    let touching: Vec<bool> = model
+        .edges
+        .iter()
+        .filter(|e| e.graph == GraphKind::Connectivity && (ids.contains(&e.source) || ids.contains(&e.target)))
+        .map(|e| e.wheelchair)
+        .collect();
+    (!touching.is_empty()).then(|| touching.iter().any(|f| *f))
+}
+
+/// Cut the cells into a partition ([`super::partition`]); no-op without
+/// geometry.
+fn partition_cells(cells: &mut [CellPlan], opts: &GmlOptions) -> Vec<(CellRef, CellRef, f64)> {
+    if opts.cell_geometry == CellGeometry::None {
+        return Vec::new();
+    }
+    let mut fps: Vec<Footprint> = cells
+        .iter()
+        .map(|c| Footprint {
+            cell: c.cell,
+            parts: c.parts.clone(),
+            z0: c.z0,
+            z1: c.z1,
+            nominal: c.nominal.clone(),
+            min_area: c.min_area,
+        })
+        .collect();
+    let cuts = partition(&mut fps, &partition_params(opts));
+    for (c, f) in cells.iter_mut().zip(fps) {
+        c.parts = f.parts;
+    }
+    cuts
+}
+
+fn partition_params(opts: &GmlOptions) -> PartitionParams {
+    PartitionParams {
+        tol: opts.min_vertex_distance_m,
+        min_overlap_m2: opts.min_overlap_m2,
+        max_angle_rad: opts.boundary_max_angle_rad,
+    }
+}
+
+/// The cell of a node for boundary duality: its door's, else its space's.
+fn node_cell(n: &Node) -> Option<CellRef> {
+    n.door_id.map(CellRef::Door).or(n.space_id.map(CellRef::Space))
+}
+
+fn boundary_tag(c: CellRef) -> String {
+    match c {
+        CellRef::Space(id) => format!("S{id}"),
+        CellRef::Door(id) => format!("D{id}"),
+    }
+}
+
+/// Boundaries between the partitioned cells, classified, with their dual
+/// connectivity Transitions (the longest boundary of a cell pair is dual to
+/// the lowest-id connectivity edge joining the pair).
+fn plan_boundaries(model: &NavModel, cells: &[CellPlan], opts: &GmlOptions) -> Vec<BoundaryPlan> {
+    if opts.cell_geometry == CellGeometry::None {
+        return Vec::new();
+    }
+    let fps: Vec<Footprint> = cells
+        .iter()
+        .map(|c| Footprint { cell: c.cell, parts: c.parts.clone(), z0: c.z0, z1: c.z1, nominal: vec![], min_area: 0.0 })
+        .collect();
+    let solid = opts.cell_geometry == CellGeometry::Solid;
+    let tol = opts.min_vertex_distance_m;
+    let by_id: BTreeMap<i64, &Node> = model.nodes.iter().map(|n| (n.id, n)).collect();
+    // cell pair → connectivity edges joining it, by id
+    let mut joined: BTreeMap<(CellRef, CellRef), Vec<i64>> = BTreeMap::new();
+    let mut con: Vec<&Edge> = model.edges.iter().filter(|e| e.graph == GraphKind::Connectivity).collect();
+    con.sort_by_key(|e| e.id);
+    for e in con {
+        let (Some(a), Some(b)) = (by_id.get(&e.source).and_then(|n| node_cell(n)), by_id.get(&e.target).and_then(|n| node_cell(n))) else {
+            continue;
+        };
+        if a != b {
+            joined.entry((a.min(b), a.max(b))).or_default().push(e.id);
+        }
+    }
+    let mut out: Vec<BoundaryPlan> = Vec::new();
+    let mut k: BTreeMap<(CellRef, CellRef), usize> = BTreeMap::new();
+    for sb in shared_boundaries(&fps, &partition_params(opts)) {
+        if solid && sb.z1 - sb.z0 < tol {
+            continue;
+        }
+        let pair = (sb.a.min(sb.b), sb.a.max(sb.b));
+        let door = matches!(sb.a, CellRef::Door(_)) || matches!(sb.b, CellRef::Door(_));
+        let kind = if door {
+            BoundaryKind::Connection
+        } else if joined.contains_key(&pair) {
+            BoundaryKind::Transfer
+        } else {
+            BoundaryKind::Plain
+        };
+        let n = k.entry(pair).or_default();
+        let id = format!("CB_{}_{}_{}", boundary_tag(sb.a), boundary_tag(sb.b), n);
+        *n += 1;
+        out.push(BoundaryPlan { id, kind, a: sb.a, b: sb.b, line: sb.line, z0: sb.z0, z1: sb.z1, dual: None });
+    }
+    // duality: the longest boundary of each joined pair ↔ its first edge
+    let length = |l: &[[f64; 2]]| l.windows(2).map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1])).sum::<f64>();
+    for (pair, edges) in &joined {
+        let best = out
+            .iter_mut()
+            .filter(|b| (b.a.min(b.b), b.a.max(b.b)) == *pair && b.kind != BoundaryKind::Plain)
+            .max_by(|x, y| length(&x.line).total_cmp(&length(&y.line)));
+        if let Some(b) = best {
+            b.dual = edges.first().copied();
+        }
+    }
+    out
+}
+
 impl<'a> Plan<'a> {
-    fn new(model: &'a NavModel, opts: &'a GmlOptions) -> Result<Self, GmlError> {
-        let geometry = opts.cell_geometry != CellGeometry::None;
+    fn new(
+        model: &'a NavModel,
+        opts: &'a GmlOptions,
+        cells: Vec<CellPlan>,
+        no_geometry: HashSet<(GraphKind, i64)>,
+    ) -> Result<Self, GmlError> {
         let solid = opts.cell_geometry == CellGeometry::Solid;
         let mut bounds = Bounds::default();
-        let mut cells = Vec::with_capacity(model.spaces.len() + model.doors.len());
-
-        let mut spaces: Vec<&Space> = model.spaces.iter().collect();
-        spaces.sort_by_key(|s| s.id);
-        for pair in spaces.windows(2) {
-            if pair[0].id == pair[1].id {
-                return Err(GmlError::DuplicateId { what: "space", id: pair[0].id });
-            }
-        }
-        for s in spaces {
-            finite("space", s.id, "floor_z", &[s.floor_z])?;
-            finite("space", s.id, "height_m", &[s.height_m])?;
-            let mut parts = Vec::new();
-            if geometry {
-                if solid && !s.polygons.is_empty() {
-                    positive("space", s.id, "height_m", s.height_m)?;
-                }
-                for (k, p) in s.polygons.iter().enumerate() {
-                    for ring in std::iter::once(&p.exterior).chain(&p.holes) {
-                        finite("space", s.id, "polygon", &ring.concat())?;
-                    }
-                    let p = normalise_polygon(p).map_err(|e| GmlError::DegenerateRing {
-                        space_id: s.id,
-                        polygon: k,
-                        ring: e.ring,
-                        distinct: e.distinct,
-                    })?;
-                    parts.push(p);
-                }
-            }
-            let (element, codes) = space_codes(s.kind);
-            cells.push(CellPlan {
-                cell: CellRef::Space(s.id),
-                element,
-                name: format!("{} {}", s.kind.as_str(), s.id),
-                description: format!(
-                    "kind={} class={} floor_z={} height_m={} area_m2={}",
-                    s.kind.as_str(),
-                    s.kind.class(),
-                    s.floor_z,
-                    s.height_m,
-                    s.area_m2
-                ),
-                codes,
-                parts,
-                z0: s.floor_z,
-                z1: s.floor_z + s.height_m,
-            });
-        }
-
-        let mut doors: Vec<&Door> = model.doors.iter().collect();
-        doors.sort_by_key(|d| d.id);
-        for pair in doors.windows(2) {
-            if pair[0].id == pair[1].id {
-                return Err(GmlError::DuplicateId { what: "door", id: pair[0].id });
-            }
-        }
-        for d in doors {
-            finite("door", d.id, "center", &d.center)?;
-            let width = d.width_m.unwrap_or(opts.door_width_m);
-            let height = d.height_m.unwrap_or(opts.door_height_m);
-            finite("door", d.id, "width_m", &[width])?;
-            finite("door", d.id, "height_m", &[height])?;
-            let mut parts = Vec::new();
-            if geometry {
-                positive("door", d.id, "width_m", width)?;
-                if solid {
-                    positive("door", d.id, "height_m", height)?;
-                }
-                let n = door_normal(d, &model.spaces);
-                parts.push(door_footprint([d.center[0], d.center[1]], n, width, opts.door_depth_m));
-            }
-            cells.push(CellPlan {
-                cell: CellRef::Door(d.id),
-                element: "navi:ConnectionSpace",
-                name: format!("door {}", d.id),
-                description: format!(
-                    "kind=door width_m={} height_m={} method={} space_a={} space_b={}",
-                    opt_num(d.width_m),
-                    opt_num(d.height_m),
-                    d.method,
-                    opt_id(d.space_a),
-                    opt_id(d.space_b)
-                ),
-                codes: DOOR_CODES,
-                parts,
-                z0: d.center[2],
-                z1: d.center[2] + height,
-            });
-        }
         for c in &cells {
             for p in &c.parts {
                 for q in &p.exterior {
@@ -271,7 +593,6 @@ impl<'a> Plan<'a> {
                 }
             }
         }
-
         for n in &model.nodes {
             finite("node", n.id, "pos", &n.pos)?;
             bounds.add(n.pos);
@@ -281,7 +602,28 @@ impl<'a> Plan<'a> {
             e.line.iter().for_each(|p| bounds.add(*p));
         }
         let dual = DualSpace::new(model)?;
-        Ok(Self { model, opts, srs: opts.srs_name_for(model.srid), cells, dual, bounds })
+        let boundaries = plan_boundaries(model, &cells, opts);
+        let mut cell_boundaries: BTreeMap<CellRef, Vec<String>> = BTreeMap::new();
+        let mut transition_boundary = BTreeMap::new();
+        for b in &boundaries {
+            cell_boundaries.entry(b.a).or_default().push(b.id.clone());
+            cell_boundaries.entry(b.b).or_default().push(b.id.clone());
+            if let Some(e) = b.dual {
+                transition_boundary.insert(e, b.id.clone());
+            }
+        }
+        Ok(Self {
+            model,
+            opts,
+            srs: opts.srs_name_for(model.srid),
+            cells,
+            boundaries,
+            cell_boundaries,
+            transition_boundary,
+            no_geometry,
+            dual,
+            bounds,
+        })
     }
 
     /// Coordinates as text, rounded when asked.
@@ -343,6 +685,9 @@ impl<'a> Plan<'a> {
         for c in &self.cells {
             self.write_cell(w, c)?;
         }
+        for b in &self.boundaries {
+            self.write_boundary(w, b)?;
+        }
         w.end()?;
         w.end()?;
         self.write_graph(w)?;
@@ -397,6 +742,17 @@ impl<'a> Plan<'a> {
         if let Some(node) = self.dual.cell_state.get(&c.cell) {
             w.empty("core:duality", &[("xlink:href", &ids::href(&ids::state(LayerKind::Connectivity, *node)))])?;
         }
+        for (name, value) in &c.attributes {
+            w.start("core:externalReference", &[])?;
+            w.text("core:informationSystem", &[], &format!("{ACCESS_SCHEME}{name}"))?;
+            w.start("core:externalObject", &[])?;
+            w.text("core:name", &[], value)?;
+            w.end()?;
+            w.end()?;
+        }
+        for b in self.cell_boundaries.get(&c.cell).into_iter().flatten() {
+            w.empty("core:partialboundedBy", &[("xlink:href", &ids::href(b))])?;
+        }
         w.text("navi:class", &[("codeSpace", CODESPACE_CLASS)], c.codes[0])?;
         w.text("navi:function", &[("codeSpace", CODESPACE_FUNCTION)], c.codes[1])?;
         w.text("navi:usage", &[("codeSpace", CODESPACE_USAGE)], c.codes[2])?;
@@ -443,10 +799,88 @@ impl<'a> Plan<'a> {
         for (r, ring) in std::iter::once(&face.exterior).chain(&face.holes).enumerate() {
             w.start(if r == 0 { "gml:exterior" } else { "gml:interior" }, &[])?;
             w.start("gml:LinearRing", &[("gml:id", &format!("{id}_R{r}"))])?;
-            w.text("gml:posList", &[], &self.coords(ring, true))?;
+            self.write_positions(w, ring, true)?;
             w.end()?;
             w.end()?;
         }
+        w.end()?;
+        Ok(())
+    }
+
+    /// A ring or line's coordinates: one `gml:posList`, or one `gml:pos`
+    /// per vertex ([`CoordEncoding`]).
+    fn write_positions<W: Write>(&self, w: &mut XmlWriter<W>, pts: &[[f64; 3]], close: bool) -> Result<(), GmlError> {
+        match self.opts.coordinates {
+            CoordEncoding::Poslist => Ok(w.text("gml:posList", &[], &self.coords(pts, close))?),
+            CoordEncoding::Pos => {
+                let first = if close { pts.first() } else { None };
+                for p in pts.iter().chain(first) {
+                    w.text("gml:pos", &[], &self.coords(&[*p], false))?;
+                }
+                Ok(())
+            }
+        }
+    }
+
+    fn write_boundary<W: Write>(&self, w: &mut XmlWriter<W>, b: &BoundaryPlan) -> Result<(), GmlError> {
+        let element = match b.kind {
+            BoundaryKind::Connection => "navi:ConnectionBoundary",
+            BoundaryKind::Transfer => "navi:TransferBoundary",
+            BoundaryKind::Plain => "core:CellSpaceBoundary",
+        };
+        w.start("core:cellSpaceBoundaryMember", &[])?;
+        w.start(element, &[("gml:id", &b.id)])?;
+        w.text(
+            "gml:description",
+            &[],
+            &format!("between={} and={} z0={} z1={}", ids::cell(b.a), ids::cell(b.b), b.z0, b.z1),
+        )?;
+        w.text("gml:name", &[], &format!("{} | {}", ids::cell(b.a), ids::cell(b.b)))?;
+        if let Some(e) = b.dual {
+            w.empty("core:duality", &[("xlink:href", &ids::href(&ids::transition(LayerKind::Connectivity, e)))])?;
+        }
+        let gid = format!("{}_G", b.id);
+        let srs: [(&str, &str); 2] = [("srsName", &self.srs), ("srsDimension", "3")];
+        w.start("core:cellSpaceBoundaryGeometry", &[])?;
+        match self.opts.cell_geometry {
+            CellGeometry::Solid => {
+                w.start("core:geometry3D", &[])?;
+                let quads: Vec<Face3> = b
+                    .line
+                    .windows(2)
+                    .map(|s| Face3 {
+                        exterior: vec![
+                            [s[0][0], s[0][1], b.z0],
+                            [s[1][0], s[1][1], b.z0],
+                            [s[1][0], s[1][1], b.z1],
+                            [s[0][0], s[0][1], b.z1],
+                        ],
+                        holes: vec![],
+                    })
+                    .collect();
+                if let [q] = quads.as_slice() {
+                    self.write_polygon(w, &gid, q, &srs)?;
+                } else {
+                    w.start("gml:CompositeSurface", &[("gml:id", &gid), srs[0], srs[1]])?;
+                    for (k, q) in quads.iter().enumerate() {
+                        w.start("gml:surfaceMember", &[])?;
+                        self.write_polygon(w, &format!("{gid}_P{k}"), q, &[])?;
+                        w.end()?;
+                    }
+                    w.end()?;
+                }
+            }
+            _ => {
+                w.start("core:geometry2D", &[])?;
+                w.start("gml:LineString", &[("gml:id", &gid), srs[0], srs[1]])?;
+                let line: Vec<[f64; 3]> = b.line.iter().map(|p| [p[0], p[1], b.z0]).collect();
+                self.write_positions(w, &line, false)?;
+                w.end()?;
+            }
+        }
+        w.end()?;
+        w.end()?;
+        w.end()?;
         w.end()?;
         Ok(())
     }
@@ -509,6 +943,7 @@ impl<'a> Plan<'a> {
                     opt_id(n.door_id)
                 ),
             )?;
+            w.text("gml:name", &[], &state_name(n))?;
             if k == LayerKind::Connectivity
                 && let Some(cell) = self.dual.state_cell.get(&n.id)
             {
@@ -543,20 +978,26 @@ impl<'a> Plan<'a> {
                         e.wheelchair
                     ),
                 )?;
+                w.text("gml:name", &[], &format!("{} {}: {} to {}", e.graph.as_str(), e.id, e.source, e.target))?;
                 if let Some(weight) = transition_weight(e) {
                     w.text("core:weight", &[], &weight.to_string())?;
                 }
                 for node in [e.source, e.target] {
                     w.empty("core:connects", &[("xlink:href", &ids::href(&ids::state(k, node)))])?;
                 }
+                if k == LayerKind::Connectivity
+                    && let Some(b) = self.transition_boundary.get(&e.id)
+                {
+                    w.empty("core:duality", &[("xlink:href", &ids::href(b))])?;
+                }
                 let line = edge_line(e, &self.dual.node_pos);
-                if line.len() >= 2 {
+                if line.len() >= 2 && !self.no_geometry.contains(&(e.graph, e.id)) {
                     w.start("core:geometry", &[])?;
                     w.start(
                         "gml:LineString",
                         &[("gml:id", &format!("{tid}_G")), ("srsName", &self.srs), ("srsDimension", "3")],
                     )?;
-                    w.text("gml:posList", &[], &self.coords(&line, false))?;
+                    self.write_positions(w, &line, false)?;
                     w.end()?;
                     w.end()?;
                 }

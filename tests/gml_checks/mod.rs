@@ -1,0 +1,269 @@
+//! Checks of an IndoorGML document's meaning (issue 14), read back from the
+//! XML alone: the cells form a partition, every surface is free of
+//! degenerate edges and collinear corners, every door has its
+//! ConnectionBoundary, boundaries and Transitions are dual both ways, and no
+//! Transition is a self-loop, has zero length, or leaves the cells it joins.
+//! Cell footprints are read from solids (the floor face `…_F0`).
+#![allow(dead_code)]
+
+use std::collections::{BTreeMap, HashMap};
+
+use geo::{Area, BooleanOps, Euclidean, Length};
+
+pub const NS_GML: &str = "http://www.opengis.net/gml/3.2";
+pub const NS_XLINK: &str = "http://www.w3.org/1999/xlink";
+pub const NS_CORE: &str = "http://www.opengis.net/indoorgml/1.0/core";
+pub const NS_NAVI: &str = "http://www.opengis.net/indoorgml/1.0/navigation";
+
+/// Tolerances of the checks (the exporter's defaults).
+pub const MIN_EDGE_M: f64 = 0.001;
+pub const MAX_OVERLAP_M2: f64 = 1e-6;
+pub const MAX_OUTSIDE_M: f64 = 0.07;
+
+/// Everything found wrong, and what was looked at.
+#[derive(Debug, Default)]
+pub struct Defects {
+    pub cells: usize,
+    pub doors: usize,
+    pub boundaries: usize,
+    pub connection_boundaries: usize,
+    pub transfer_boundaries: usize,
+    pub transitions: usize,
+    pub rings: usize,
+    /// Cell pairs whose prisms overlap: (a, b, footprint overlap m²).
+    pub overlapping: Vec<(String, String, f64)>,
+    /// Ring edges shorter than [`MIN_EDGE_M`]: (ring id, length).
+    pub short_edges: Vec<(String, f64)>,
+    /// Rings with three consecutive corners within [`MIN_EDGE_M`] of a line: (ring id, distance).
+    pub collinear: Vec<(String, f64)>,
+    pub self_loops: Vec<String>,
+    pub zero_length: Vec<String>,
+    /// Transitions whose line runs outside the cells of their States: (id, metres).
+    pub outside: Vec<(String, f64)>,
+    /// Door cells (with geometry) without a ConnectionBoundary.
+    pub doors_without_boundary: Vec<String>,
+    /// Transition ↔ boundary dualities that do not point back.
+    pub bad_duality: Vec<String>,
+}
+
+impl Defects {
+    /// The counts, for a report line.
+    pub fn summary(&self) -> String {
+        format!(
+            "cells={} doors={} boundaries={} (connection={} transfer={}) transitions={} rings={} overlapping_pairs={} short_edges={} collinear={} self_loops={} zero_length={} out_of_cell={} doors_without_boundary={} bad_duality={}",
+            self.cells,
+            self.doors,
+            self.boundaries,
+            self.connection_boundaries,
+            self.transfer_boundaries,
+            self.transitions,
+            self.rings,
+            self.overlapping.len(),
+            self.short_edges.len(),
+            self.collinear.len(),
+            self.self_loops.len(),
+            self.zero_length.len(),
+            self.outside.len(),
+            self.doors_without_boundary.len(),
+            self.bad_duality.len()
+        )
+    }
+
+    /// Assert that nothing is wrong.
+    pub fn assert_clean(&self) {
+        assert!(self.overlapping.is_empty(), "overlapping cells: {:?}", self.overlapping);
+        assert!(self.short_edges.is_empty(), "edges < 1 mm: {:?}", self.short_edges);
+        assert!(self.collinear.is_empty(), "collinear corners: {:?}", self.collinear);
+        assert!(self.self_loops.is_empty(), "self-loops: {:?}", self.self_loops);
+        assert!(self.zero_length.is_empty(), "zero-length: {:?}", self.zero_length);
+        assert!(self.outside.is_empty(), "lines outside their cells: {:?}", self.outside);
+        assert!(self.doors_without_boundary.is_empty(), "doors without ConnectionBoundary: {:?}", self.doors_without_boundary);
+        assert!(self.bad_duality.is_empty(), "dualities: {:?}", self.bad_duality);
+    }
+}
+
+fn is(n: &roxmltree::Node, ns: &str, name: &str) -> bool {
+    n.is_element() && n.tag_name().namespace() == Some(ns) && n.tag_name().name() == name
+}
+
+fn gml_id<'a>(n: roxmltree::Node<'a, '_>) -> Option<&'a str> {
+    n.attribute((NS_GML, "id"))
+}
+
+fn href<'a>(n: roxmltree::Node<'a, '_>) -> &'a str {
+    n.attribute((NS_XLINK, "href")).unwrap_or("").trim_start_matches('#')
+}
+
+fn numbers(text: &str) -> Vec<f64> {
+    text.split_whitespace().map(|t| t.parse().unwrap()).collect()
+}
+
+/// The 3D points of a LinearRing or LineString (posList or pos), closing point kept.
+pub fn points(n: roxmltree::Node) -> Vec<[f64; 3]> {
+    let mut v = Vec::new();
+    for c in n.children().filter(|c| is(c, NS_GML, "posList") || is(c, NS_GML, "pos")) {
+        v.extend(numbers(c.text().unwrap_or("")));
+    }
+    v.chunks(3).map(|c| [c[0], c[1], c[2]]).collect()
+}
+
+fn d3(a: [f64; 3], b: [f64; 3]) -> f64 {
+    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+}
+
+/// Distance from p to the line through a and b (3D).
+fn line_dist(p: [f64; 3], a: [f64; 3], b: [f64; 3]) -> f64 {
+    let ab = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
+    let ap = [p[0] - a[0], p[1] - a[1], p[2] - a[2]];
+    let c = [ab[1] * ap[2] - ab[2] * ap[1], ab[2] * ap[0] - ab[0] * ap[2], ab[0] * ap[1] - ab[1] * ap[0]];
+    let l = d3(a, b);
+    if l == 0.0 { d3(p, a) } else { (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt() / l }
+}
+
+fn ring2(n: roxmltree::Node) -> geo::LineString<f64> {
+    geo::LineString::from(points(n).iter().map(|p| (p[0], p[1])).collect::<Vec<_>>())
+}
+
+/// Footprint (floor faces) and z range of every cell, by gml:id.
+pub fn footprints(doc: &roxmltree::Document) -> BTreeMap<String, (geo::MultiPolygon<f64>, f64, f64)> {
+    let mut out = BTreeMap::new();
+    for c in doc.descendants().filter(|n| n.is_element() && n.parent().is_some_and(|p| is(&p, NS_CORE, "cellSpaceMember"))) {
+        let id = gml_id(c).unwrap().to_string();
+        let mut polys = Vec::new();
+        for p in c.descendants().filter(|p| is(p, NS_GML, "Polygon") && gml_id(*p).is_some_and(|i| i.ends_with("_F0"))) {
+            let ext = p.descendants().find(|r| is(r, NS_GML, "exterior")).and_then(|e| e.descendants().find(|r| is(r, NS_GML, "LinearRing")));
+            let Some(ext) = ext else { continue };
+            let holes: Vec<_> = p
+                .descendants()
+                .filter(|r| is(r, NS_GML, "interior"))
+                .filter_map(|e| e.descendants().find(|r| is(r, NS_GML, "LinearRing")))
+                .map(ring2)
+                .collect();
+            polys.push(geo::Polygon::new(ring2(ext), holes));
+        }
+        let zs: Vec<f64> = c
+            .descendants()
+            .filter(|r| is(r, NS_GML, "LinearRing"))
+            .flat_map(|r| points(r).into_iter().map(|p| p[2]))
+            .collect();
+        if polys.is_empty() || zs.is_empty() {
+            continue;
+        }
+        let z0 = zs.iter().cloned().fold(f64::MAX, f64::min);
+        let z1 = zs.iter().cloned().fold(f64::MIN, f64::max);
+        out.insert(id, (geo::MultiPolygon(polys), z0, z1));
+    }
+    out
+}
+
+/// Run every check on an IndoorGML document.
+pub fn check(text: &str) -> Defects {
+    let doc = roxmltree::Document::parse(text).unwrap();
+    let mut d = Defects::default();
+    let ids: HashMap<&str, roxmltree::Node> = doc.descendants().filter_map(|n| gml_id(n).map(|i| (i, n))).collect();
+
+    // 1. partition
+    let fp = footprints(&doc);
+    d.cells = doc.descendants().filter(|n| n.is_element() && n.parent().is_some_and(|p| is(&p, NS_CORE, "cellSpaceMember"))).count();
+    let cells: Vec<(&String, &(geo::MultiPolygon<f64>, f64, f64))> = fp.iter().collect();
+    for i in 0..cells.len() {
+        for j in i + 1..cells.len() {
+            let (a, b) = (cells[i].1, cells[j].1);
+            if a.1 < b.2 - MIN_EDGE_M && b.1 < a.2 - MIN_EDGE_M {
+                let area = a.0.intersection(&b.0).unsigned_area();
+                if area > MAX_OVERLAP_M2 {
+                    d.overlapping.push((cells[i].0.clone(), cells[j].0.clone(), area));
+                }
+            }
+        }
+    }
+
+    // 2. rings of every surface
+    for r in doc.descendants().filter(|n| is(n, NS_GML, "LinearRing")) {
+        d.rings += 1;
+        let id = gml_id(r).unwrap_or("?").to_string();
+        let mut p = points(r);
+        assert!(p.len() >= 4 && p.first() == p.last(), "{id}: ring not closed");
+        p.pop();
+        let n = p.len();
+        for i in 0..n {
+            let l = d3(p[i], p[(i + 1) % n]);
+            if l < MIN_EDGE_M * (1.0 - 1e-9) {
+                d.short_edges.push((id.clone(), l));
+            }
+            let off = line_dist(p[i], p[(i + n - 1) % n], p[(i + 1) % n]);
+            if off < MIN_EDGE_M * (1.0 - 1e-9) {
+                d.collinear.push((id.clone(), off));
+            }
+        }
+    }
+
+    // 3. doors and boundaries
+    let boundaries: Vec<roxmltree::Node> = doc.descendants().filter(|n| n.is_element() && n.parent().is_some_and(|p| is(&p, NS_CORE, "cellSpaceBoundaryMember"))).collect();
+    d.boundaries = boundaries.len();
+    d.connection_boundaries = boundaries.iter().filter(|b| is(b, NS_NAVI, "ConnectionBoundary")).count();
+    d.transfer_boundaries = boundaries.iter().filter(|b| is(b, NS_NAVI, "TransferBoundary")).count();
+    for c in doc.descendants().filter(|n| is(n, NS_NAVI, "ConnectionSpace") || is(n, NS_NAVI, "AnchorSpace")) {
+        d.doors += 1;
+        let id = gml_id(c).unwrap();
+        if !fp.contains_key(id) {
+            continue;
+        }
+        let has = c
+            .children()
+            .filter(|x| is(x, NS_CORE, "partialboundedBy"))
+            .any(|x| ids.get(href(x)).is_some_and(|b| is(b, NS_NAVI, "ConnectionBoundary")));
+        if !has {
+            d.doors_without_boundary.push(id.to_string());
+        }
+    }
+    for b in &boundaries {
+        if let Some(t) = b.children().find(|x| is(x, NS_CORE, "duality")) {
+            let back = ids.get(href(t)).and_then(|t| t.children().find(|x| is(x, NS_CORE, "duality"))).map(href);
+            if back != gml_id(*b) {
+                d.bad_duality.push(gml_id(*b).unwrap().to_string());
+            }
+        }
+    }
+
+    // 4. transitions
+    let state_cell = |s: &str| -> Option<String> {
+        let desc = ids.get(s)?.children().find(|x| is(x, NS_GML, "description"))?.text()?.to_string();
+        let field = |k: &str| desc.split_whitespace().find_map(|kv| kv.strip_prefix(k)).filter(|v| *v != "none").map(str::to_string);
+        field("door_id=").map(|d| format!("CD_{d}")).or_else(|| field("space_id=").map(|s| format!("CS_{s}")))
+    };
+    for t in doc.descendants().filter(|n| is(n, NS_CORE, "Transition")) {
+        d.transitions += 1;
+        let id = gml_id(t).unwrap().to_string();
+        let ends: Vec<&str> = t.children().filter(|x| is(x, NS_CORE, "connects")).map(href).collect();
+        if ends[0] == ends[1] {
+            d.self_loops.push(id.clone());
+        }
+        if let Some(b) = t.children().find(|x| is(x, NS_CORE, "duality")) {
+            let back = ids.get(href(b)).and_then(|b| b.children().find(|x| is(x, NS_CORE, "duality"))).map(href);
+            if back != Some(id.as_str()) {
+                d.bad_duality.push(id.clone());
+            }
+        }
+        let Some(ls) = t.descendants().find(|x| is(x, NS_GML, "LineString")) else { continue };
+        let line = points(ls);
+        let len: f64 = line.windows(2).map(|w| d3(w[0], w[1])).sum();
+        if len < MIN_EDGE_M {
+            d.zero_length.push(id.clone());
+        }
+        let cs: Vec<String> = ends.iter().filter_map(|s| state_cell(s)).collect();
+        if cs.len() != 2 || cs.iter().any(|c| !fp.contains_key(c)) {
+            continue;
+        }
+        let mut region = fp[&cs[0]].0.clone();
+        if cs[1] != cs[0] {
+            region = region.union(&fp[&cs[1]].0);
+        }
+        let ls2 = geo::LineString::from(line.iter().map(|p| (p[0], p[1])).collect::<Vec<_>>());
+        let out: f64 = region.clip(&geo::MultiLineString(vec![ls2]), true).0.iter().map(|l| Euclidean.length(l)).sum();
+        if out > MAX_OUTSIDE_M + 1e-6 {
+            d.outside.push((id, out));
+        }
+    }
+    d
+}
