@@ -10,10 +10,11 @@
 //! independently, so they overlap: a door box reaches into both rooms it
 //! joins, and neighbouring α-shapes may reach into each other.
 //!
-//! 1. **Cut.** The cells are taken in a fixed priority order: door cells
-//!    first (their box is the opening between the rooms and stays whole),
-//!    then the spaces by id. Every cell is cut back by the footprint of
-//!    every earlier cell whose height range overlaps its own, when the two
+//! 1. **Cut.** Spaces are taken in a fixed priority order: stairs and
+//!    slopes first (vertical cells that span storeys), then the others,
+//!    each by id; doors come last (see [`partition`]). Every space is cut
+//!    back by the footprint of every earlier space whose height range
+//!    overlaps its own, when the two
 //!    footprints overlap by more than [`PartitionParams::min_overlap_m2`]
 //!    (polygon difference, `geo`'s `BooleanOps`). The cut pieces are
 //!    snapped with [`super::solid::simplify_polygon`] so no corner is closer
@@ -67,6 +68,10 @@ pub struct Footprint {
     /// Doors: the least footprint area (m²) an opening cut out of the wall
     /// gap may have before the door falls back to `nominal`.
     pub min_area: f64,
+    /// Spaces: cut order before the id; 0 for vertical cells (stairs,
+    /// slopes: they span storeys, so the floors they pass through are cut
+    /// back, not they), 1 for the others.
+    pub rank: u8,
 }
 
 /// A stretch of boundary shared by two cells.
@@ -119,11 +124,11 @@ pub fn heights_overlap(a: &Footprint, b: &Footprint, tol: f64) -> bool {
     a.z0 < b.z1 - tol && b.z0 < a.z1 - tol
 }
 
-/// Priority of a cell in the cut: doors first, then spaces, each by id.
-fn priority(c: CellRef) -> (u8, i64) {
-    match c {
-        CellRef::Door(id) => (0, id),
-        CellRef::Space(id) => (1, id),
+/// Priority of a cell in the cut: doors first, then spaces by rank, each by id.
+fn priority(f: &Footprint) -> (u8, u8, i64) {
+    match f.cell {
+        CellRef::Door(id) => (0, 0, id),
+        CellRef::Space(id) => (1, f.rank, id),
     }
 }
 
@@ -150,7 +155,7 @@ pub fn overlap_area(a: &[Polygon2], b: &[Polygon2]) -> f64 {
 /// Every cut `(cell cut, cut by, overlap area m²)`, in the order made.
 pub fn partition(cells: &mut [Footprint], params: &PartitionParams) -> Vec<(CellRef, CellRef, f64)> {
     let mut order: Vec<usize> = (0..cells.len()).collect();
-    order.sort_by_key(|&i| priority(cells[i].cell));
+    order.sort_by_key(|&i| priority(&cells[i]));
     let (doors, spaces): (Vec<usize>, Vec<usize>) = order.iter().partition(|&&i| matches!(cells[i].cell, CellRef::Door(_)));
     let mut cuts = Vec::new();
     for (k, &i) in spaces.iter().enumerate() {
@@ -305,7 +310,7 @@ pub fn shared_boundaries(cells: &[Footprint], p: &PartitionParams) -> Vec<Shared
     let boxes: Vec<Option<([f64; 2], [f64; 2])>> = cells.iter().map(|c| bbox(&c.parts)).collect();
     let mut out = Vec::new();
     let mut idx: Vec<usize> = (0..cells.len()).collect();
-    idx.sort_by_key(|&i| priority(cells[i].cell));
+    idx.sort_by_key(|&i| priority(&cells[i]));
     for (x, &i) in idx.iter().enumerate() {
         for &j in &idx[x + 1..] {
             let (Some(bi), Some(bj)) = (boxes[i], boxes[j]) else { continue };
@@ -335,7 +340,7 @@ mod test {
     }
 
     fn cell(c: CellRef, p: Polygon2, z1: f64) -> Footprint {
-        Footprint { cell: c, parts: vec![p], z0: 0.0, z1, nominal: vec![], min_area: 0.0 }
+        Footprint { cell: c, parts: vec![p], z0: 0.0, z1, nominal: vec![], min_area: 0.0, rank: 1 }
     }
 
     /// `parts` is the one rectangle `r` (any start corner, corners snapped).
@@ -425,6 +430,18 @@ mod test {
             assert_eq!((s.z0, s.z1), (0.0, 2.0));
         }
         assert_eq!(b.iter().map(|s| s.b).collect::<Vec<_>>(), vec![CellRef::Space(1), CellRef::Space(2)]);
+    }
+
+    #[test]
+    fn a_stair_cuts_the_floors_it_passes_through() {
+        let mut stair = cell(CellRef::Space(9), rect(2.0, 0.0, 3.0, 4.0), 6.0);
+        stair.rank = 0;
+        let mut cells = vec![cell(CellRef::Space(1), rect(0.0, 0.0, 4.0, 4.0), 3.0), stair];
+        cells[0].z0 = 0.0;
+        let cuts = partition(&mut cells, &params());
+        assert_eq!((cuts[0].0, cuts[0].1), (CellRef::Space(1), CellRef::Space(9)));
+        same_rect(&cells[1].parts, [2.0, 0.0, 3.0, 4.0]);
+        no_overlap(&cells);
     }
 
     #[test]

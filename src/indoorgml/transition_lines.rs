@@ -10,7 +10,14 @@
 //!    a zero-length Transition has no direction (OGC 14-005r5 §7.2: a
 //!    Transition is the adjacency of two distinct States).
 //! 2. The cells an edge joins are the cells of its two nodes (the door cell
-//!    of a door node, else the space cell of its space). Where the 2D line
+//!    of a door node, else the space cell of its space) and the spaces both
+//!    nodes open onto (a door opens onto its two spaces; any node onto its
+//!    own space and every space whose prism it stands in or within
+//!    `max_outside` of: an edge from door to door crosses the room between
+//!    them, and a stair's end node stands on the floor it leads to), and the
+//!    spaces either node stands in or within `max_outside` of (the line
+//!    starts and ends there).
+//!    Where the 2D line
 //!    runs outside the union of their (partitioned) footprints for more
 //!    than `max_outside`, it is **rerouted**: the shortest path between its
 //!    two ends inside that union, over the union's corners (the visibility
@@ -93,10 +100,61 @@ fn to_geo(p: &Polygon2) -> geo::Polygon<f64> {
     geo::Polygon::new(ring(&p.exterior), p.holes.iter().map(|h| ring(h)).collect())
 }
 
+/// A cell's partitioned footprint and height range.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CellExtent {
+    /// Footprint polygons (may be empty: no geometry).
+    pub parts: Vec<Polygon2>,
+    /// Bottom of the cell.
+    pub z0: f64,
+    /// Top of the cell.
+    pub z1: f64,
+}
+
+/// Distance (m) from `q` to a footprint: 0 inside, else to its nearest edge.
+fn footprint_distance(parts: &[Polygon2], q: [f64; 2]) -> f64 {
+    let mut best = f64::INFINITY;
+    for p in parts {
+        let rings: Vec<Vec<[f64; 2]>> = std::iter::once(p.exterior.clone()).chain(p.holes.iter().cloned()).collect();
+        if inside(&rings, q) {
+            return 0.0;
+        }
+        for r in &rings {
+            for i in 0..r.len() {
+                best = best.min(super::door_cell::point_segment_distance(q, r[i], r[(i + 1) % r.len()]));
+            }
+        }
+    }
+    best
+}
+
 /// The cell of a node: its door's cell, else its space's (if it has parts).
-fn cell_of(n: &Node, cells: &BTreeMap<CellRef, Vec<Polygon2>>) -> Option<CellRef> {
-    let has = |c: CellRef| cells.get(&c).is_some_and(|p| !p.is_empty()).then_some(c);
+fn cell_of(n: &Node, cells: &BTreeMap<CellRef, CellExtent>) -> Option<CellRef> {
+    let has = |c: CellRef| cells.get(&c).is_some_and(|p| !p.parts.is_empty()).then_some(c);
     n.door_id.and_then(|d| has(CellRef::Door(d))).or_else(|| n.space_id.and_then(|s| has(CellRef::Space(s))))
+}
+
+/// The spaces a node opens onto (see the module doc).
+fn opens_onto(n: &Node, door_spaces: &HashMap<i64, BTreeSet<i64>>, cells: &BTreeMap<CellRef, CellExtent>, near: f64) -> BTreeSet<i64> {
+    let mut out: BTreeSet<i64> = n.door_id.and_then(|d| door_spaces.get(&d).cloned()).unwrap_or_default();
+    out.extend(n.space_id);
+    out.extend(stands_in(n, cells, near));
+    out
+}
+
+/// The spaces whose prism a node stands in or within `near` of.
+fn stands_in(n: &Node, cells: &BTreeMap<CellRef, CellExtent>, near: f64) -> BTreeSet<i64> {
+    let mut out = BTreeSet::new();
+    for (c, e) in cells {
+        if let CellRef::Space(id) = c
+            && n.pos[2] >= e.z0 - near
+            && n.pos[2] <= e.z1
+            && footprint_distance(&e.parts, [n.pos[0], n.pos[1]]) <= near
+        {
+            out.insert(*id);
+        }
+    }
+    out
 }
 
 /// Length (m) of the 2D line outside `region`.
@@ -109,8 +167,10 @@ fn outside_length(region: &geo::MultiPolygon<f64>, line: &[[f64; 3]]) -> f64 {
 /// Check and repair every edge of `model` (see the module doc). `cells`
 /// maps each cell to its partitioned footprint; a cell without footprint
 /// (no geometry exported) makes its edges unchecked.
-pub fn check_transitions(model: &NavModel, cells: &BTreeMap<CellRef, Vec<Polygon2>>, p: &LineParams) -> CheckedEdges {
+pub fn check_transitions(model: &NavModel, cells: &BTreeMap<CellRef, CellExtent>, p: &LineParams) -> CheckedEdges {
     let nodes: HashMap<i64, &Node> = model.nodes.iter().map(|n| (n.id, n)).collect();
+    let door_spaces: HashMap<i64, BTreeSet<i64>> =
+        model.doors.iter().map(|d| (d.id, d.space_a.into_iter().chain(d.space_b).collect())).collect();
     let mut out = CheckedEdges::default();
     let mut regions: HashMap<BTreeSet<CellRef>, geo::MultiPolygon<f64>> = HashMap::new();
     for e in &model.edges {
@@ -133,9 +193,13 @@ pub fn check_transitions(model: &NavModel, cells: &BTreeMap<CellRef, Vec<Polygon
             out.edges.push(edge);
             continue;
         };
-        let key: BTreeSet<CellRef> = [cs, ct].into_iter().collect();
+        let mut key: BTreeSet<CellRef> = [cs, ct].into_iter().collect();
+        let (adj_s, adj_t) = (opens_onto(s, &door_spaces, cells, p.max_outside), opens_onto(t, &door_spaces, cells, p.max_outside));
+        let (near_s, near_t) = (stands_in(s, cells, p.max_outside), stands_in(t, cells, p.max_outside));
+        let common = adj_s.intersection(&adj_t).copied();
+        key.extend(common.chain(near_s).chain(near_t).map(CellRef::Space).filter(|c| cells.get(c).is_some_and(|e| !e.parts.is_empty())));
         let region = regions.entry(key.clone()).or_insert_with(|| {
-            let mut parts = key.iter().flat_map(|c| cells[c].iter().map(to_geo));
+            let mut parts = key.iter().flat_map(|c| cells[c].parts.iter().map(to_geo));
             let first = geo::MultiPolygon(parts.next().into_iter().collect());
             parts.fold(first, |acc, q| acc.union(&geo::MultiPolygon(vec![q])))
         });
@@ -301,9 +365,10 @@ mod test {
 
     /// An L-shaped room 1 (a 4 × 4 square without its top-right 2 × 2) and a
     /// separate room 2.
-    fn cells() -> BTreeMap<CellRef, Vec<Polygon2>> {
+    fn cells() -> BTreeMap<CellRef, CellExtent> {
         let l = Polygon2 { exterior: vec![[0.0, 0.0], [4.0, 0.0], [4.0, 2.0], [2.0, 2.0], [2.0, 4.0], [0.0, 4.0]], holes: vec![] };
-        [(CellRef::Space(1), vec![l]), (CellRef::Space(2), vec![rect(10.0, 0.0, 12.0, 2.0)])].into_iter().collect()
+        let e = |p: Polygon2| CellExtent { parts: vec![p], z0: 0.0, z1: 3.0 };
+        [(CellRef::Space(1), e(l)), (CellRef::Space(2), e(rect(10.0, 0.0, 12.0, 2.0)))].into_iter().collect()
     }
 
     fn params() -> LineParams {
@@ -345,6 +410,28 @@ mod test {
         assert_eq!(line[2][2], 1.0, "heights interpolated to the target's");
         assert!((line[1][2] - 0.5).abs() < 1e-9);
         assert!((c.edges[0].cost - len3(line)).abs() < 1e-12, "weight is the new length");
+    }
+
+    #[test]
+    fn a_door_to_door_edge_may_cross_the_room_between() {
+        let mut c = cells();
+        c.insert(CellRef::Door(5), CellExtent { parts: vec![rect(4.0, 0.5, 4.3, 1.5)], z0: 0.0, z1: 2.0 });
+        c.insert(CellRef::Door(6), CellExtent { parts: vec![rect(0.5, 4.0, 1.5, 4.3)], z0: 0.0, z1: 2.0 });
+        let door = |id, a| crate::model::Door { id, center: [0.0; 3], width_m: None, height_m: None, method: "above".into(), space_a: Some(a), space_b: None, normal: None };
+        let m = NavModel {
+            nodes: vec![node(1, None, Some(5), [4.15, 1.0, 0.0]), node(2, None, Some(6), [1.0, 4.15, 0.0])],
+            edges: vec![edge(1, 1, 2)],
+            doors: vec![door(5, 1), door(6, 1)],
+            ..Default::default()
+        };
+        let r = check_transitions(&m, &c, &params());
+        // through room 1, bent round its inner corner (2, 2)
+        assert_eq!(r.report.rerouted.len(), 1, "{:?}", r.report);
+        assert!(r.edges[0].line.iter().any(|p| (p[0] - 2.0).abs() < 1e-6 && (p[1] - 2.0).abs() < 1e-6), "{:?}", r.edges[0].line);
+        // a node standing within max_outside of a room opens onto it
+        let n = node(3, Some(9), None, [4.05, 1.8, 0.0]);
+        assert!(opens_onto(&n, &HashMap::new(), &c, 0.07).contains(&1));
+        assert!(!opens_onto(&n, &HashMap::new(), &c, 0.01).contains(&1));
     }
 
     #[test]

@@ -30,7 +30,7 @@ use super::layers::{CellRef, DualSpace, Layer, LayerKind, edge_line, transition_
 use super::options::{CellGeometry, CoordEncoding, GmlOptions};
 use super::partition::{Footprint, PartitionParams, partition, shared_boundaries};
 use super::solid::{Face3, extrude, normalise_polygon, simplify_polygon, up_face};
-use super::transition_lines::{LineParams, LineReport, check_transitions};
+use super::transition_lines::{CellExtent, LineParams, LineReport, check_transitions};
 use super::xml::XmlWriter;
 use super::GmlError;
 use crate::model::{Door, Edge, GraphKind, NavModel, Node, NodeKind, Polygon2, Space, SpaceKind};
@@ -90,7 +90,8 @@ pub fn write_indoorgml(model: &NavModel, opts: &GmlOptions, out: impl Write) -> 
     opts.validate()?;
     let mut cells = plan_cells(model, opts)?;
     let cuts = partition_cells(&mut cells, opts);
-    let footprints: BTreeMap<CellRef, Vec<Polygon2>> = cells.iter().map(|c| (c.cell, c.parts.clone())).collect();
+    let footprints: BTreeMap<CellRef, CellExtent> =
+        cells.iter().map(|c| (c.cell, CellExtent { parts: c.parts.clone(), z0: c.z0, z1: c.z1 })).collect();
     let checked = check_transitions(
         model,
         &footprints,
@@ -182,6 +183,8 @@ struct CellPlan {
     nominal: Vec<Polygon2>,
     /// Doors: the least opening area kept.
     min_area: f64,
+    /// Cut order of spaces (0: stairs and slopes, see [`super::partition`]).
+    rank: u8,
     z0: f64,
     z1: f64,
     /// `core:externalReference` attributes (name URI, value), see [`ACCESS_SCHEME`].
@@ -318,6 +321,20 @@ fn plan_cells(model: &NavModel, opts: &GmlOptions) -> Result<Vec<CellPlan>, GmlE
             }
         }
         let (element, codes) = space_codes(s.kind);
+        // a stair or slope cell reaches down to its lowest end node (its
+        // floor_z is that of the walkable voxels it was grown from, which may
+        // miss the lower flight)
+        let vertical = matches!(s.kind, SpaceKind::Stair | SpaceKind::Slope);
+        let z0 = if vertical {
+            model
+                .nodes
+                .iter()
+                .filter(|n| n.space_id == Some(s.id) && n.door_id.is_none() && n.pos[2].is_finite())
+                .map(|n| n.pos[2])
+                .fold(s.floor_z, f64::min)
+        } else {
+            s.floor_z
+        };
         let mut attributes = Vec::new();
         if let Some(g) = gradient(model, s) {
             attributes.push(("gradient".to_string(), num_text(g)));
@@ -344,7 +361,8 @@ fn plan_cells(model: &NavModel, opts: &GmlOptions) -> Result<Vec<CellPlan>, GmlE
             parts,
             nominal: Vec::new(),
             min_area: 0.0,
-            z0: s.floor_z,
+            rank: if vertical { 0 } else { 1 },
+            z0,
             z1: s.floor_z + s.height_m,
             attributes,
         });
@@ -401,6 +419,7 @@ fn plan_cells(model: &NavModel, opts: &GmlOptions) -> Result<Vec<CellPlan>, GmlE
             parts,
             nominal,
             min_area: width * opts.min_door_depth_m,
+            rank: 0,
             z0: d.center[2],
             z1: d.center[2] + height,
             attributes,
@@ -485,6 +504,7 @@ fn partition_cells(cells: &mut [CellPlan], opts: &GmlOptions) -> Vec<(CellRef, C
             z1: c.z1,
             nominal: c.nominal.clone(),
             min_area: c.min_area,
+            rank: c.rank,
         })
         .collect();
     let cuts = partition(&mut fps, &partition_params(opts));
@@ -523,7 +543,7 @@ fn plan_boundaries(model: &NavModel, cells: &[CellPlan], opts: &GmlOptions) -> V
     }
     let fps: Vec<Footprint> = cells
         .iter()
-        .map(|c| Footprint { cell: c.cell, parts: c.parts.clone(), z0: c.z0, z1: c.z1, nominal: vec![], min_area: 0.0 })
+        .map(|c| Footprint { cell: c.cell, parts: c.parts.clone(), z0: c.z0, z1: c.z1, nominal: vec![], min_area: 0.0, rank: c.rank })
         .collect();
     let solid = opts.cell_geometry == CellGeometry::Solid;
     let tol = opts.min_vertex_distance_m;

@@ -227,10 +227,40 @@ pub fn check(text: &str) -> Defects {
     }
 
     // 4. transitions
+    // a State's cell (its door's, else its space's) and the spaces it opens
+    // onto (a door: the two in its cell's description; else its space)
+    let desc_field = |id: &str, k: &str| -> Option<String> {
+        let desc = ids.get(id)?.children().find(|x| is(x, NS_GML, "description"))?.text()?.to_string();
+        desc.split_whitespace().find_map(|kv| kv.strip_prefix(k).map(str::to_string)).filter(|v| v != "none")
+    };
     let state_cell = |s: &str| -> Option<String> {
-        let desc = ids.get(s)?.children().find(|x| is(x, NS_GML, "description"))?.text()?.to_string();
-        let field = |k: &str| desc.split_whitespace().find_map(|kv| kv.strip_prefix(k)).filter(|v| *v != "none").map(str::to_string);
-        field("door_id=").map(|d| format!("CD_{d}")).or_else(|| field("space_id=").map(|s| format!("CS_{s}")))
+        desc_field(s, "door_id=").map(|d| format!("CD_{d}")).or_else(|| desc_field(s, "space_id=").map(|s| format!("CS_{s}")))
+    };
+    // ... and every space whose prism it stands in or within MAX_OUTSIDE_M of
+    // (the line may also run in those: it starts or ends there)
+    let stands_in = |s: &str| -> std::collections::BTreeSet<String> {
+        let mut out = std::collections::BTreeSet::new();
+        let pos = ids.get(s).and_then(|st| st.descendants().find(|x| is(x, NS_GML, "pos"))).map(|p| numbers(p.text().unwrap_or("")));
+        if let Some(p) = pos {
+            let q = geo::Point::new(p[0], p[1]);
+            for (id, (mp, z0, z1)) in &fp {
+                if id.starts_with("CS_") && p[2] >= z0 - MAX_OUTSIDE_M && p[2] <= *z1 {
+                    use geo::{Contains, Distance};
+                    if mp.contains(&q) || Euclidean.distance(mp, &q) <= MAX_OUTSIDE_M {
+                        out.insert(id.clone());
+                    }
+                }
+            }
+        }
+        out
+    };
+    let opens_onto = |s: &str| -> std::collections::BTreeSet<String> {
+        let mut out: std::collections::BTreeSet<String> = match desc_field(s, "door_id=") {
+            Some(d) => ["space_a=", "space_b="].iter().filter_map(|k| desc_field(&format!("CD_{d}"), k)).map(|x| format!("CS_{x}")).collect(),
+            None => desc_field(s, "space_id=").map(|x| format!("CS_{x}")).into_iter().collect(),
+        };
+        out.extend(stands_in(s));
+        out
     };
     for t in doc.descendants().filter(|n| is(n, NS_CORE, "Transition")) {
         d.transitions += 1;
@@ -251,13 +281,16 @@ pub fn check(text: &str) -> Defects {
         if len < MIN_EDGE_M {
             d.zero_length.push(id.clone());
         }
-        let cs: Vec<String> = ends.iter().filter_map(|s| state_cell(s)).collect();
-        if cs.len() != 2 || cs.iter().any(|c| !fp.contains_key(c)) {
+        let mut cs: std::collections::BTreeSet<String> = ends.iter().filter_map(|s| state_cell(s)).collect();
+        if cs.is_empty() || cs.iter().any(|c| !fp.contains_key(c)) {
             continue;
         }
-        let mut region = fp[&cs[0]].0.clone();
-        if cs[1] != cs[0] {
-            region = region.union(&fp[&cs[1]].0);
+        cs.extend(opens_onto(ends[0]).intersection(&opens_onto(ends[1])).filter(|c| fp.contains_key(*c)).cloned());
+        cs.extend(stands_in(ends[0]).into_iter().chain(stands_in(ends[1])));
+        let mut it = cs.iter();
+        let mut region = fp[it.next().unwrap()].0.clone();
+        for c in it {
+            region = region.union(&fp[c].0);
         }
         let ls2 = geo::LineString::from(line.iter().map(|p| (p[0], p[1])).collect::<Vec<_>>());
         let out: f64 = region.clip(&geo::MultiLineString(vec![ls2]), true).0.iter().map(|l| Euclidean.length(l)).sum();

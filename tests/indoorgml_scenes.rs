@@ -1,0 +1,75 @@
+//! Issue 14 on the built-in scenes (tiny, office, two_storey) through a real
+//! PostGIS: `simulate` → `ingest` (full extraction) → `export --format
+//! indoorgml`, then the document's meaning is read back (tests/gml_checks):
+//! no two cells overlap, no surface has an edge < 1 mm or collinear corners,
+//! every door cell has a ConnectionBoundary, boundaries and Transitions are
+//! dual both ways, no self-loop, zero-length or out-of-cell Transition, and
+//! the document validates against the OGC schemas.
+
+mod common;
+mod gml_checks;
+
+use common::*;
+use std::process::Command;
+
+fn ok(out: &std::process::Output) -> (String, String) {
+    assert!(
+        out.status.success(),
+        "command failed ({}):\nstdout:\n{}\nstderr:\n{}",
+        out.status,
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    (String::from_utf8_lossy(&out.stdout).into_owned(), String::from_utf8_lossy(&out.stderr).into_owned())
+}
+
+fn scene(name: &str) -> gml_checks::Defects {
+    let db = ScratchDb::new(&format!("gml_{name}"));
+    let dir = temp_dir(&format!("gml_{name}"));
+    ok(&run("", &["-q", "simulate", name, "-o", dir.to_str().unwrap()]));
+    ok(&run(
+        &db.url,
+        &[
+            "-q",
+            "ingest",
+            dir.join("cloud.laz").to_str().unwrap(),
+            "--trajectory",
+            dir.join("trajectory.txt").to_str().unwrap(),
+            "--dataset",
+            name,
+        ],
+    ));
+    let gml = dir.join("model.gml");
+    let (_, log) = ok(&run(&db.url, &["export", "--dataset", name, "--format", "indoorgml", "-o", gml.to_str().unwrap()]));
+    let summary = log.lines().find(|l| l.starts_with("indoorgml: ")).expect("the export's repair summary").to_string();
+    println!("{name}: {summary}");
+    let xsd = shared().join("schemas/schemas.opengis.net/indoorgml/1.0/indoorgmlnavi.xsd");
+    match Command::new("xmllint").args(["--nonet", "--noout", "--schema"]).arg(&xsd).arg(&gml).output() {
+        Ok(v) => assert!(v.status.success(), "{}: {}", gml.display(), String::from_utf8_lossy(&v.stderr)),
+        Err(e) => skip(&format!("indoorgml_scenes {name} (xmllint part)"), &format!("cannot run xmllint ({e}); apt-get install -y libxml2-utils")),
+    }
+    let text = std::fs::read_to_string(&gml).unwrap();
+    let d = gml_checks::check(&text);
+    println!("{name}: {}", d.summary());
+    d.assert_clean();
+    assert!(d.doors > 0 && d.connection_boundaries >= d.doors, "{name}: {}", d.summary());
+    // what the exporter could not repair it says, and it is none here
+    assert!(summary.contains(" 0 written without geometry"), "{name}: {summary}");
+    d
+}
+
+#[test]
+fn tiny_scene_exports_a_clean_partition_and_graph() {
+    scene("tiny");
+}
+
+#[test]
+fn office_scene_exports_a_clean_partition_and_graph() {
+    scene("office");
+}
+
+#[test]
+fn two_storey_scene_exports_a_clean_partition_and_graph() {
+    let d = scene("two_storey");
+    assert!(d.transfer_boundaries > 0, "the stairs meet their floors without doors: {}", d.summary());
+}
