@@ -155,6 +155,12 @@ pub struct ExportArgs {
     /// Output file.
     #[arg(short, long)]
     pub output: PathBuf,
+    /// IndoorGML writer options: a TOML file of `GmlOptions` keys, each
+    /// optional (e.g. `coordinates = "pos"` for one gml:pos per vertex,
+    /// `vertical_srid = 5709` for a compound 3D srsName; see README,
+    /// "IndoorGML document").
+    #[arg(long, value_name = "FILE")]
+    pub gml_options: Option<PathBuf>,
 }
 
 /// Cloud formats of `simulate`.

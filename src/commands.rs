@@ -215,12 +215,18 @@ pub fn write_atomic(path: &std::path::Path, bytes: &[u8]) -> Result<()> {
 }
 
 /// Export a dataset's model to `path`.
-pub async fn export_to(client: &tokio_postgres::Client, dataset: &str, format: ExportFormat, path: &std::path::Path) -> Result<crate::model::NavModel> {
+pub async fn export_to(
+    client: &tokio_postgres::Client,
+    dataset: &str,
+    format: ExportFormat,
+    path: &std::path::Path,
+    gml: &crate::indoorgml::GmlOptions,
+) -> Result<crate::model::NavModel> {
     let model = crate::db::read::model(client, dataset).await?;
     let mut buf = Vec::new();
     match format {
         ExportFormat::Indoorgml => {
-            let report = crate::indoorgml::write_indoorgml(&model, &crate::indoorgml::GmlOptions::default(), &mut buf)?;
+            let report = crate::indoorgml::write_indoorgml(&model, gml, &mut buf)?;
             eprintln!("indoorgml: {}", report.summary());
             for (graph, id, why) in &report.lines.refused {
                 tracing::info!("indoorgml: {} edge {id} left out ({why:?})", graph.as_str());
@@ -248,7 +254,16 @@ async fn export_cmd(url: &str, a: ExportArgs) -> Result<ExitCode> {
         println!("{}: {} layers ({} storeys) with their styles", a.output.display(), names.len(), storeys.len());
         return Ok(ExitCode::SUCCESS);
     }
-    let m = export_to(&client, &a.dataset, a.format, &a.output).await.context("export")?;
+    let gml = match &a.gml_options {
+        Some(f) => {
+            let text = std::fs::read_to_string(f).with_context(|| format!("reading {}", f.display()))?;
+            let o: crate::indoorgml::GmlOptions = toml::from_str(&text).with_context(|| format!("{}: IndoorGML options", f.display()))?;
+            o.validate().with_context(|| format!("{}", f.display()))?;
+            o
+        }
+        None => crate::indoorgml::GmlOptions::default(),
+    };
+    let m = export_to(&client, &a.dataset, a.format, &a.output, &gml).await.context("export")?;
     println!("{}: {} spaces, {} doors, {} nodes, {} edges", a.output.display(), m.spaces.len(), m.doors.len(), m.nodes.len(), m.edges.len());
     Ok(ExitCode::SUCCESS)
 }

@@ -84,8 +84,9 @@ pub async fn demo_cmd(url: &str, a: DemoArgs) -> Result<ExitCode> {
     let client = crate::db::open(url).await.context("database")?;
     let gml = a.output.join(format!("{}.gml", a.dataset));
     let geojson = a.output.join(format!("{}.geojson", a.dataset));
-    crate::commands::export_to(&client, &a.dataset, ExportFormat::Indoorgml, &gml).await.context("export")?;
-    crate::commands::export_to(&client, &a.dataset, ExportFormat::Geojson, &geojson).await.context("export")?;
+    let opts = crate::indoorgml::GmlOptions::default();
+    crate::commands::export_to(&client, &a.dataset, ExportFormat::Indoorgml, &gml, &opts).await.context("export")?;
+    crate::commands::export_to(&client, &a.dataset, ExportFormat::Geojson, &geojson, &opts).await.context("export")?;
     println!("  IndoorGML: {}", gml.display());
     println!("  GeoJSON:   {}", geojson.display());
     println!("  ground truth: {}", sim.truth.display());

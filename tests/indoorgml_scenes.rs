@@ -24,6 +24,12 @@ fn ok(out: &std::process::Output) -> (String, String) {
 }
 
 fn scene(name: &str) -> gml_checks::Defects {
+    scene_with(name, None)
+}
+
+/// `scene`, also exporting with `--gml-options FILE` when `options` is
+/// given; returns the defects and that second document.
+fn scene_with(name: &str, options: Option<&str>) -> gml_checks::Defects {
     let db = ScratchDb::new(&format!("gml_{name}"));
     let dir = temp_dir(&format!("gml_{name}"));
     ok(&run("", &["-q", "simulate", name, "-o", dir.to_str().unwrap()]));
@@ -55,12 +61,40 @@ fn scene(name: &str) -> gml_checks::Defects {
     assert!(d.doors > 0 && d.connection_boundaries >= d.doors, "{name}: {}", d.summary());
     // what the exporter could not repair it says, and it is none here
     assert!(summary.contains(" 0 written without geometry"), "{name}: {summary}");
+    if let Some(opts) = options {
+        let file = dir.join("gml-options.toml");
+        std::fs::write(&file, opts).unwrap();
+        let gml2 = dir.join("model-options.gml");
+        ok(&run(&db.url, &["export", "--dataset", name, "--format", "indoorgml", "-o", gml2.to_str().unwrap(), "--gml-options", file.to_str().unwrap()]));
+        let v = Command::new("xmllint").args(["--nonet", "--noout", "--schema"]).arg(&xsd).arg(&gml2).output();
+        if let Ok(v) = v {
+            assert!(v.status.success(), "{}: {}", gml2.display(), String::from_utf8_lossy(&v.stderr));
+        }
+        let text2 = std::fs::read_to_string(&gml2).unwrap();
+        gml_checks::check(&text2).assert_clean();
+        OPTIONS_DOC.with(|c| *c.borrow_mut() = text2);
+    }
     d
+}
+
+thread_local! {
+    static OPTIONS_DOC: std::cell::RefCell<String> = const { std::cell::RefCell::new(String::new()) };
 }
 
 #[test]
 fn tiny_scene_exports_a_clean_partition_and_graph() {
-    scene("tiny");
+    scene_with("tiny", Some("coordinates = \"pos\"\nsrs_name = \"urn:ogc:def:crs,crs:EPSG::28992,crs:EPSG::5709\"\n"));
+    let text = OPTIONS_DOC.with(|c| c.borrow().clone());
+    assert!(!text.contains("gml:posList") && text.contains("<gml:pos>"), "--gml-options coordinates = pos");
+    assert!(text.contains(r#"srsName="urn:ogc:def:crs,crs:EPSG::28992,crs:EPSG::5709""#));
+    // a bad option file is refused with the key named
+    let db = ScratchDb::new("gml_badopt");
+    let bad = temp_dir("gml_badopt").join("bad.toml");
+    std::fs::write(&bad, "coordinate = \"pos\"\n").unwrap();
+    let out = run(&db.url, &["export", "--dataset", "x", "--format", "indoorgml", "-o", "/dev/null", "--gml-options", bad.to_str().unwrap()]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("unknown field") && err.contains("coordinate"), "{err}");
 }
 
 #[test]
