@@ -937,3 +937,32 @@ fn names_pos_coordinates_anchor_spaces_and_typed_accessibility_attributes() {
     let g: f64 = stair["gradient"].parse().unwrap();
     assert!((g - 3.0 / 2.3).abs() < 1e-9, "{g}");
 }
+
+#[test]
+fn a_ramp_steeper_than_the_gradient_limit_is_closed_to_wheelchairs() {
+    // the stair made a ramp rising `rise` m over its 2.3 m, open to wheelchairs in the model
+    let ramp = |rise: f64| {
+        let mut m = model();
+        m.spaces[3].kind = SpaceKind::Slope;
+        for n in m.nodes.iter_mut().filter(|n| n.id == 8 || n.id == 30) {
+            n.pos[2] = rise;
+        }
+        for e in m.edges.iter_mut().filter(|e| e.id == 8 || e.id == 30) {
+            e.wheelchair = true;
+            e.line.clear();
+        }
+        m
+    };
+    let wch_30 = |m: &NavModel, opts: &GmlOptions| gml(m, opts).contains(r#"gml:id="TR_wch_30""#);
+    let opts = GmlOptions::default();
+    assert!((opts.max_ramp_gradient - 1.0 / 12.0).abs() < 1e-15, "default 1:12");
+    // 0.15 / 2.3 = 6.5 %: accessible; 0.25 / 2.3 = 10.9 %: not
+    assert!(wch_30(&ramp(0.15), &opts));
+    assert!(!wch_30(&ramp(0.25), &opts));
+    let text = gml(&ramp(0.25), &opts);
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    let t = doc.descendants().find(|n| gml_id(*n) == Some("TR_nav_30")).unwrap();
+    assert!(child(t, NS_GML, "description").unwrap().text().unwrap().contains("wheelchair=false"));
+    // a laxer limit keeps it
+    assert!(wch_30(&ramp(0.25), &GmlOptions { max_ramp_gradient: 0.125, ..Default::default() }));
+}

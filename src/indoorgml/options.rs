@@ -82,6 +82,12 @@ pub struct GmlOptions {
     /// [`crate::indoorgml::transition_lines`]). 0.07 m: one voxel (thesis
     /// §5.2.1), the resolution the walkable space is known at.
     pub max_outside_m: f64,
+    /// Steepest ramp a wheelchair may use (rise over run): an edge on a
+    /// slope whose own gradient exceeds it is closed to wheelchairs in the
+    /// export (its `wheelchair` flag and the wheelchair layer). 1/12
+    /// (8.33 %): the maximum running slope of a ramp in ISO 21542:2021
+    /// §9.4 and the 2010 ADA Standards §405.2.
+    pub max_ramp_gradient: f64,
     /// EPSG code of the vertical CRS of the heights when the horizontal CRS
     /// is 2D (e.g. 5709, NAP height, with 28992 RD New). With it, srsName is
     /// the OGC compound URN `urn:ogc:def:crs,crs:EPSG::H,crs:EPSG::V`
@@ -120,6 +126,7 @@ impl Default for GmlOptions {
             door_max_wall_m: 0.8,
             min_door_depth_m: 0.05,
             max_outside_m: 0.07,
+            max_ramp_gradient: 1.0 / 12.0,
             vertical_srid: None,
             coordinates: CoordEncoding::Poslist,
         }
@@ -142,6 +149,7 @@ impl GmlOptions {
         check_range("indoorgml.door_max_wall_m", self.door_max_wall_m, 0.0, 5.0)?;
         check_range("indoorgml.min_door_depth_m", self.min_door_depth_m, 0.0, 1.0)?;
         check_range("indoorgml.max_outside_m", self.max_outside_m, 0.0, 10.0)?;
+        check_range("indoorgml.max_ramp_gradient", self.max_ramp_gradient, 0.0, 10.0)?;
         if let Some(v) = self.vertical_srid
             && !(1..=self.max_epsg_srid.max(1)).contains(&v)
         {

@@ -88,6 +88,20 @@ const LAYER_CLASS: &str = "TOPOGRAPHIC";
 /// ```
 pub fn write_indoorgml(model: &NavModel, opts: &GmlOptions, out: impl Write) -> Result<GmlReport, GmlError> {
     opts.validate()?;
+    let steep = steep_ramp_edges(model, opts.max_ramp_gradient);
+    let limited;
+    let model = if steep.is_empty() {
+        model
+    } else {
+        let mut m = model.clone();
+        for e in &mut m.edges {
+            if steep.contains(&(e.graph, e.id)) {
+                e.wheelchair = false;
+            }
+        }
+        limited = m;
+        &limited
+    };
     let mut cells = plan_cells(model, opts)?;
     let cuts = partition_cells(&mut cells, opts);
     let footprints: BTreeMap<CellRef, CellExtent> =
@@ -112,6 +126,28 @@ pub fn write_indoorgml(model: &NavModel, opts: &GmlOptions, out: impl Write) -> 
         other_boundaries: count(BoundaryKind::Plain),
         lines: checked.report,
     })
+}
+
+/// Edges on a slope (an end node in a slope space) whose own rise over run
+/// exceeds `limit`: closed to wheelchairs in the export.
+fn steep_ramp_edges(model: &NavModel, limit: f64) -> HashSet<(GraphKind, i64)> {
+    let slopes: BTreeSet<i64> = model.spaces.iter().filter(|s| s.kind == SpaceKind::Slope).map(|s| s.id).collect();
+    if slopes.is_empty() {
+        return HashSet::new();
+    }
+    let nodes: BTreeMap<i64, &Node> = model.nodes.iter().map(|n| (n.id, n)).collect();
+    let mut out = HashSet::new();
+    for e in model.edges.iter().filter(|e| e.wheelchair) {
+        let (Some(a), Some(b)) = (nodes.get(&e.source), nodes.get(&e.target)) else { continue };
+        let on_slope = [a, b].iter().any(|n| n.door_id.is_none() && n.space_id.is_some_and(|s| slopes.contains(&s)));
+        let line = edge_line(e, &model.nodes.iter().map(|n| (n.id, n.pos)).collect());
+        let run: f64 = line.windows(2).map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1])).sum();
+        let rise = (b.pos[2] - a.pos[2]).abs();
+        if on_slope && run > 0.0 && rise / run > limit {
+            out.insert((e.graph, e.id));
+        }
+    }
+    out
 }
 
 /// What [`write_indoorgml`] repaired or left out, for the export's log.
