@@ -86,7 +86,6 @@ fn sslmodes_behave_like_libpq() {
 }
 
 #[test]
-#[ignore = "a count expected before the merge with issues 13/15 (4) is 6 after it; the expectation needs updating"]
 fn the_binary_uses_pg_variables_and_tls() {
     let db = ScratchDb::new("pgenv");
     let ca = root_cert();
@@ -103,8 +102,9 @@ fn the_binary_uses_pg_variables_and_tls() {
     }
     let out = cmd.output().unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    // That database (from PGDATABASE) was migrated.
-    assert_eq!(db.scalar("SELECT count(*) FROM indoor.sql_version"), "4");
+    // That database (from PGDATABASE) was migrated: one sql_version row per
+    // routine file (six since issues 13 and 15 added 33_points.sql and 34_storeys.sql).
+    assert_eq!(db.scalar("SELECT count(*) FROM indoor.sql_version"), indoorload::db::install::ROUTINES.len().to_string());
 
     // A bad PG variable is named, and the binary fails.
     let out = Command::new(bin()).env_remove("DATABASE_URL").env("PGDATABASE", &db.name).env("PGSSLMODE", "always").args(["datasets", "list"]).output().unwrap();

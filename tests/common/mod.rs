@@ -27,10 +27,14 @@ fn admin(sql: &str) {
 }
 
 impl ScratchDb {
-    /// Create `il_t_<test>_<pid>_<n>` (migrated lazily by the first command that uses it).
+    /// Create `<prefix><test>_<pid>_<n>` (migrated lazily by the first command
+    /// that uses it); the prefix is `INDOORLOAD_TEST_DB_PREFIX`, default `il_t_`
+    /// (engineers sharing a server keep to their own names).
     pub fn new(tag: &str) -> Self {
         let n = N.fetch_add(1, Ordering::SeqCst);
-        let name = format!("il_t_{tag}_{}_{n}", std::process::id());
+        let prefix = std::env::var("INDOORLOAD_TEST_DB_PREFIX").unwrap_or_else(|_| "il_t_".into());
+        assert!(prefix.chars().all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_'), "INDOORLOAD_TEST_DB_PREFIX {prefix:?}: lower-case letters, digits, _");
+        let name = format!("{prefix}{tag}_{}_{n}", std::process::id());
         admin(&format!("DROP DATABASE IF EXISTS {name}"));
         admin(&format!("CREATE DATABASE {name}"));
         let url = format!("{}/{name}", server());
