@@ -68,25 +68,39 @@ fn a_name_differing_only_by_case_is_refused_before_loading() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("dataset_name_ci"), "{}", String::from_utf8_lossy(&out.stderr));
 }
 
+/// A database of a build before V7 (names unique only as written) holding
+/// case twins: built with the migrations up to V6 only, as such a build left
+/// it, then opened by this build, which applies V7 and everything after.
 #[test]
-#[ignore = "needs rewriting after the merge: undoing V7 alone leaves V10-V13 applied after it, which refinery refuses as a missing migration; build the old state with db::migrate_until(6) instead"]
 fn an_old_database_with_case_twins_upgrades() {
     let db = ScratchDb::new("nametwins");
-    assert!(run(&db.url, &["datasets", "list"]).status.success());
-    // Undo V7 and write the twins an earlier build allowed.
-    db.query("DROP INDEX indoor.dataset_name_ci");
-    db.query("ALTER TABLE indoor.dataset DROP CONSTRAINT dataset_name_rule");
-    db.query("DELETE FROM refinery_schema_history WHERE version = 7");
+    let rt = tokio::runtime::Builder::new_current_thread().enable_all().build().unwrap();
+    rt.block_on(async {
+        let mut c = indoorload::db::connect(&db.url).await.unwrap();
+        indoorload::db::migrate_until(&mut c, 6).await.unwrap();
+    });
+    assert_eq!(db.scalar("SELECT max(version) FROM refinery_schema_history"), "6", "the state before V7");
+    assert_eq!(db.scalar("SELECT count(*) FROM pg_indexes WHERE indexname = 'dataset_name_ci'"), "0");
+    // The twins an earlier build allowed.
     db.query(
         "INSERT INTO indoor.dataset (name, srid, voxel_size, origin_x, origin_y, origin_z, params, status)
          VALUES ('scan', 0, 0.07, 0, 0, 0, '{}', 'ready'), ('Scan', 0, 0.07, 0, 0, 0, '{}', 'ready'), ('other', 0, 0.07, 0, 0, 0, '{}', 'ready')",
     );
     let out = run(&db.url, &["datasets", "list"]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let last: i32 = db.scalar("SELECT max(version) FROM refinery_schema_history").parse().unwrap();
+    assert!(last > 7, "V7 and the later migrations applied (last V{last})");
     let names = db.scalar("SELECT string_agg(name, ',' ORDER BY id) FROM indoor.dataset");
     let second = db.scalar("SELECT id FROM indoor.dataset WHERE name LIKE 'Scan%'");
     assert_eq!(names, format!("scan,Scan_{second},other"), "the older keeps its name");
     assert_eq!(db.scalar("SELECT count(*) FROM pg_indexes WHERE indexname = 'dataset_name_ci'"), "1");
+    // The rule holds from now on.
+    let out = std::process::Command::new("psql")
+        .args([&db.url, "-qAtX", "-v", "ON_ERROR_STOP=1", "-c"])
+        .arg("UPDATE indoor.dataset SET name = 'OTHER' WHERE name = 'scan'")
+        .output()
+        .unwrap();
+    assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("dataset_name_ci"));
 }
 
 /// The gap between a load's INSERT and its advisory lock (issue 11): a sweep
