@@ -147,7 +147,7 @@ fn phase(which: &str, file: &Path) {
                     thin_to: None,
                     transform: None,
                 };
-                let l = ingest::load(&url, &c, &req).await.unwrap();
+                let l = ingest::load(&url, &mut c, &req).await.unwrap();
                 ingest::publish_loaded(&mut c, &l).await.unwrap();
                 n = l.n_points;
                 voxels = l.voxels.len();

@@ -21,6 +21,12 @@ pub struct Cli {
     /// Session idle_in_transaction_session_timeout.
     #[arg(long, global = true, default_value = "30min")]
     pub idle_in_transaction_timeout: String,
+    /// lock_timeout of each brief publishing step (attach, rename, drop the old), tried again when it expires.
+    #[arg(long, global = true, default_value = "500ms")]
+    pub publish_lock_timeout: String,
+    /// How often a brief publishing step is tried before giving up.
+    #[arg(long, global = true, default_value_t = 20)]
+    pub publish_attempts: u32,
     /// Only warnings and errors.
     #[arg(long, short, global = true)]
     pub quiet: bool,
@@ -41,6 +47,8 @@ impl Cli {
             statement_timeout: self.statement_timeout.clone(),
             lock_timeout: self.lock_timeout.clone(),
             idle_in_transaction_timeout: self.idle_in_transaction_timeout.clone(),
+            publish_lock_timeout: self.publish_lock_timeout.clone(),
+            publish_attempts: self.publish_attempts,
         }
     }
 }
@@ -249,4 +257,17 @@ pub struct PlotArgs {
     /// Picture height in pixels.
     #[arg(long, default_value_t = 1000)]
     pub height: u32,
+}
+
+#[cfg(test)]
+mod test {
+    use clap::Parser;
+
+    #[test]
+    fn session_flag_defaults_are_the_documented_defaults() {
+        let cli = super::Cli::try_parse_from(["indoorload", "datasets", "list"]).unwrap();
+        assert_eq!(cli.session(), crate::db::SessionSettings::default());
+        let cli = super::Cli::try_parse_from(["indoorload", "--publish-lock-timeout", "2s", "--publish-attempts", "3", "datasets"]).unwrap();
+        assert_eq!((cli.session().publish_lock_timeout.as_str(), cli.session().publish_attempts), ("2s", 3));
+    }
 }

@@ -69,7 +69,7 @@ pub struct IngestOutcome {
 }
 
 /// `indoorload ingest`: load, then (unless `--load-only`) extract, and
-/// publish both in one transaction.
+/// publish in one brief transaction.
 pub async fn ingest_cmd(url: &str, a: IngestArgs) -> Result<IngestOutcome> {
     let config = resolve_config(a.config.as_deref(), a.voxel_size, a.min_points_per_voxel)?;
     let name = match &a.dataset {
@@ -94,10 +94,11 @@ pub async fn ingest_cmd(url: &str, a: IngestArgs) -> Result<IngestOutcome> {
     // Check the files before touching the database.
     ingest::read_inputs(&req).context("ingest")?;
     let mut client = db::open(url).await.context("database")?;
-    let loaded = ingest::load(url, &client, &req).await.context("ingest")?;
+    let loaded = ingest::load(url, &mut client, &req).await.context("ingest")?;
     if req.load_only {
         if let Err(e) = ingest::publish_loaded(&mut client, &loaded).await {
-            crate::db::dataset::abort(&client, loaded.id).await;
+            crate::db::dataset::abort(&mut client, loaded.id).await;
+            crate::interrupt::set_loading(0);
             return Err(e).context("ingest");
         }
         println!(
@@ -135,29 +136,46 @@ pub async fn ingest_cmd(url: &str, a: IngestArgs) -> Result<IngestOutcome> {
             Ok(IngestOutcome { name, points, voxels: nvox, trajectory: ntraj, summary: Some(summary), stats })
         }
         Err(e) => {
-            crate::db::dataset::abort(&client, id).await;
+            crate::db::dataset::abort(&mut client, id).await;
             crate::interrupt::set_loading(0);
             Err(e)
         }
     }
 }
 
-/// One transaction: replace the old dataset of that name, attach the raw
-/// partitions, write everything derived, publish the layers and the QGIS
-/// project (connecting as `url` does), mark the dataset ready.
+/// The extraction of the new (nameless, attached) dataset in its own
+/// transaction, which locks nothing readers of other datasets wait for; then
+/// the brief publishing transaction ([`crate::db::dataset::publish`]):
+/// replace the old dataset of that name, write the QGIS layers and project
+/// (connecting as `url` does), mark it ready.
 async fn publish_extracted(client: &mut tokio_postgres::Client, url: &str, input: &extract::Input, name: &str, config: &Config, stats: &mut RunStats) -> Result<extract::Summary> {
     use crate::db::QueryContext;
     let tx = client.transaction().await.what("begin").context("ingest")?;
-    crate::db::dataset::publish(&tx, input.id, name, "ready", crate::db::dataset::RAW).await.context("ingest")?;
     let summary = extract::run(&tx, input, config, Stage::Mat, stats).await.context("extraction")?;
-    crate::db::layers::publish_layers(&tx, input.id).await.context("QGIS layers")?;
-    crate::project::db::store(&tx, input.id, &crate::project::Connection::from_url(url)?).await.context("QGIS project")?;
     tx.execute("UPDATE indoor.dataset SET stats = $2, updated_at = now() WHERE id = $1", &[&input.id, &stats.to_json()])
         .await
         .what("recording stats")
         .context("extraction")?;
     tx.commit().await.what("commit").context("extraction")?;
+    let extra = LayersAndProject { id: input.id, connection: crate::project::Connection::from_url(url)? };
+    crate::db::dataset::publish(client, input.id, name, "ready", &extra).await.context("publishing")?;
     Ok(summary)
+}
+
+/// A dataset's QGIS layers, styles and stored project, written when it is published.
+struct LayersAndProject {
+    id: i32,
+    connection: crate::project::Connection,
+}
+
+impl crate::db::dataset::PublishExtra for LayersAndProject {
+    fn write<'t>(&'t self, tx: &'t tokio_postgres::Transaction<'t>) -> futures_util::future::BoxFuture<'t, Result<(), db::DbError>> {
+        Box::pin(async move {
+            crate::db::layers::publish_layers(tx, self.id).await?;
+            crate::project::db::store(tx, self.id, &self.connection).await?;
+            Ok(())
+        })
+    }
 }
 
 /// Print what a run produced.
@@ -172,23 +190,38 @@ pub fn print_summary(name: &str, points: u64, voxels: usize, s: &extract::Summar
 }
 
 async fn process_cmd(url: &str, a: ProcessArgs) -> Result<ExitCode> {
-    use crate::db::QueryContext;
     let config = resolve_config(a.config.as_deref(), None, None)?;
     let mut client = db::open(url).await.context("database")?;
     let d = crate::db::read::grid(&client, &a.dataset).await?;
+    // One command at a time on a dataset (a drop or a replacing ingest waits, or this does).
+    db::dataset::lock_dataset(&client, d.id, &a.dataset).await?;
+    let r = process_locked(&mut client, url, &a, d.id, &config).await;
+    db::dataset::unlock_dataset(&client, d.id).await;
+    r
+}
+
+/// `process` holding the dataset's lock: derived rows rewritten in one
+/// transaction (row-level locks: readers see the earlier result until it commits).
+async fn process_locked(client: &mut tokio_postgres::Client, url: &str, a: &ProcessArgs, id: i32, config: &Config) -> Result<ExitCode> {
+    use crate::db::QueryContext;
+    // Still the dataset of that name (not replaced or dropped while this command waited)?
+    let d = crate::db::read::grid(&*client, &a.dataset).await?;
+    if d.id != id {
+        anyhow::bail!("dataset {} was replaced while this command waited for it; run it again", a.dataset);
+    }
     let status: String = client.query_one("SELECT status FROM indoor.dataset WHERE id = $1", &[&d.id]).await.what("dataset status")?.get(0);
     let has_traj: i64 = client.query_one("SELECT count(*) FROM indoor.trajectory WHERE dataset_id = $1", &[&d.id]).await.what("trajectory")?.get(0);
     if has_traj == 0 {
         anyhow::bail!("dataset {} (status {status}) has no trajectory; load it again with --trajectory to extract", a.dataset);
     }
+    db::dataset::ensure_derived(client, d.id).await.context("process")?;
     // The thinned cloud: for the MAT, and for measuring doors on the points.
-    let thin = Some(mat_thin_size(&config));
-    let input = crate::db::read::extraction_input(&client, d, thin).await.context("reading the dataset")?;
+    let thin = Some(mat_thin_size(config));
+    let input = crate::db::read::extraction_input(&*client, d, thin).await.context("reading the dataset")?;
     let mut stats = RunStats::default();
     let tx = client.transaction().await.what("begin")?;
-    tx.execute("SELECT 1 FROM indoor.dataset WHERE id = $1 FOR UPDATE", &[&d.id]).await.what("locking the dataset")?;
     extract::clear_derived(&tx, d.id, a.from > Stage::Mat).await.context("process")?;
-    let summary = extract::run(&tx, &input, &config, a.from, &mut stats).await.context("process")?;
+    let summary = extract::run(&tx, &input, config, a.from, &mut stats).await.context("process")?;
     crate::db::layers::publish_layers(&tx, d.id).await.context("QGIS layers")?;
     crate::project::db::store(&tx, d.id, &crate::project::Connection::from_url(url)?).await.context("QGIS project")?;
     tx.execute(
@@ -372,7 +405,7 @@ async fn datasets_cmd(url: &str, action: DatasetsAction) -> Result<ExitCode> {
 /// its advisory lock frees up within moments).
 pub async fn cleanup_after_interrupt(url: &str) {
     let Some(id) = crate::interrupt::loading() else { return };
-    let Ok(client) = db::connect(url).await else { return };
+    let Ok(mut client) = db::connect(url).await else { return };
     for _ in 0..50 {
         let free = client
             .query_one("SELECT pg_try_advisory_lock($1, $2)", &[&db::LOCK_NS, &id])
@@ -380,7 +413,7 @@ pub async fn cleanup_after_interrupt(url: &str) {
             .map(|r| r.get::<_, bool>(0))
             .unwrap_or(false);
         if free {
-            db::dataset::abort(&client, id).await;
+            db::dataset::abort(&mut client, id).await;
             return;
         }
         tokio::time::sleep(std::time::Duration::from_millis(100)).await;

@@ -112,13 +112,13 @@ fn an_orphan_sweep_never_removes_a_load_that_just_began() {
     let rt = tokio::runtime::Builder::new_multi_thread().worker_threads(2).enable_all().build().unwrap();
     rt.block_on(async {
         let loader = indoorload::db::connect(&db.url).await.unwrap();
-        let sweeper = indoorload::db::connect(&db.url).await.unwrap();
+        let mut sweeper = indoorload::db::connect(&db.url).await.unwrap();
         let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
         let s2 = stop.clone();
         let sweep = tokio::spawn(async move {
             let mut n = 0;
             while !s2.load(std::sync::atomic::Ordering::SeqCst) {
-                indoorload::db::dataset::collect_orphans(&sweeper).await.unwrap();
+                indoorload::db::dataset::collect_orphans(&mut sweeper).await.unwrap();
                 // The sweep takes the free locks it probes; give them back.
                 sweeper.batch_execute("SELECT pg_advisory_unlock_all()").await.unwrap();
                 n += 1;

@@ -114,11 +114,26 @@ pub struct SessionSettings {
     /// `idle_in_transaction_session_timeout` (default `30min`: the extraction computes
     /// between statements of its transaction; a stuck client does not hold locks for ever).
     pub idle_in_transaction_timeout: String,
+    /// `lock_timeout` of the brief publishing steps (default `500ms`, below the
+    /// server's `deadlock_timeout` of 1 s): attaching partitions, switching a
+    /// dataset's name, dropping a replaced or dropped dataset's partitions. A
+    /// step that waits longer gives up (readers queued behind its lock go on)
+    /// and is tried again ([`Self::publish_attempts`]).
+    pub publish_lock_timeout: String,
+    /// How often a brief publishing step is tried before the command gives up
+    /// (default 20, with a growing pause of 100 ms, 200 ms … at most 2 s between).
+    pub publish_attempts: u32,
 }
 
 impl Default for SessionSettings {
     fn default() -> Self {
-        Self { statement_timeout: "1h".into(), lock_timeout: "1min".into(), idle_in_transaction_timeout: "30min".into() }
+        Self {
+            statement_timeout: "1h".into(),
+            lock_timeout: "1min".into(),
+            idle_in_transaction_timeout: "30min".into(),
+            publish_lock_timeout: "500ms".into(),
+            publish_attempts: 20,
+        }
     }
 }
 
@@ -129,12 +144,16 @@ impl SessionSettings {
             ("--statement-timeout", &self.statement_timeout),
             ("--lock-timeout", &self.lock_timeout),
             ("--idle-in-transaction-timeout", &self.idle_in_transaction_timeout),
+            ("--publish-lock-timeout", &self.publish_lock_timeout),
         ] {
             let digits = v.trim_end_matches(|c: char| c.is_ascii_alphabetic());
             let unit = &v[digits.len()..];
             if digits.is_empty() || !digits.chars().all(|c| c.is_ascii_digit()) || !["", "ms", "s", "min", "h", "d"].contains(&unit) {
                 return Err(format!("{name} {v:?}: expected a duration such as 500ms, 30s, 5min, 1h or 0 (off)"));
             }
+        }
+        if self.publish_attempts == 0 {
+            return Err("--publish-attempts 0: a publishing step must be tried at least once".into());
         }
         Ok(())
     }
@@ -625,8 +644,12 @@ mod test {
         SessionSettings::default().validate().unwrap();
         let s = SessionSettings { lock_timeout: "5 minutes; drop".into(), ..Default::default() };
         assert!(s.validate().unwrap_err().contains("--lock-timeout"));
-        let s = SessionSettings { statement_timeout: "0".into(), lock_timeout: "500ms".into(), idle_in_transaction_timeout: "2h".into() };
+        let s = SessionSettings { statement_timeout: "0".into(), lock_timeout: "500ms".into(), idle_in_transaction_timeout: "2h".into(), ..Default::default() };
         s.validate().unwrap();
         assert_eq!(s.options(), "-c statement_timeout=0 -c lock_timeout=500ms -c idle_in_transaction_session_timeout=2h");
+        let s = SessionSettings { publish_attempts: 0, ..Default::default() };
+        assert!(s.validate().unwrap_err().contains("--publish-attempts"));
+        let s = SessionSettings { publish_lock_timeout: "soon".into(), ..Default::default() };
+        assert!(s.validate().unwrap_err().contains("--publish-lock-timeout"));
     }
 }

@@ -9,12 +9,31 @@
 //! 2. The big tables get standalone partition tables `indoor.<table>_p<id>`
 //!    ([`create_partitions`]), filled by binary COPY (several connections may
 //!    load in parallel) and indexed ([`index_partitions`]).
-//! 3. [`publish`] runs inside the final transaction: it drops the partitions and
-//!    rows of the older dataset with that name, attaches the new partitions and
-//!    renames the row. Readers see the old dataset until the commit, the new one after.
-//! 4. On failure [`abort`] drops what was made. A process killed midway leaves a
-//!    `loading` row whose advisory lock is free: [`collect_orphans`] (run by every
-//!    command at start) removes it.
+//!    [`attach_new`] then attaches them, with empty derived partitions, in one
+//!    brief transaction: `ATTACH PARTITION` takes only SHARE UPDATE EXCLUSIVE on
+//!    the parent, which readers and writers of other datasets do not wait for,
+//!    and the rows stay invisible (the dataset has no name yet). The extraction
+//!    then writes into them in its own transaction (its SQL functions read
+//!    through the parents), taking only row-level and ROW EXCLUSIVE locks.
+//! 3. [`publish`] is one brief transaction ([`brief`]: `lock_timeout =
+//!    --publish-lock-timeout`, tried again up to `--publish-attempts` times):
+//!    the older dataset of that name loses its name (a nameless `loading` row,
+//!    locked by this process), the new row takes the name, its QGIS layers and
+//!    project are written. Readers see the old dataset until the commit, the
+//!    new one after; nothing in it locks a parent table.
+//! 4. [`remove`] then drops the older dataset's partitions, one brief
+//!    transaction each (`DROP TABLE` of a partition takes ACCESS EXCLUSIVE on
+//!    its parent, so readers of every dataset queue behind it while it waits:
+//!    at most `--publish-lock-timeout` a try), then its rows.
+//! 5. On failure [`abort`] removes what was made the same way. A process killed
+//!    midway leaves a `loading` row whose advisory lock is free:
+//!    [`collect_orphans`] (run by every command at start) removes it — a
+//!    replaced dataset that step 4 did not finish included.
+//!
+//! Commands working on one existing dataset (`process`, `datasets drop`, the
+//! replacement in [`publish`]) first take its session advisory lock
+//! ([`lock_dataset`]), waiting outside any transaction: they run one after the
+//! other and never deadlock on each other's table or row locks.
 
 use serde_json::Value;
 use tokio_postgres::{Client, GenericClient};
@@ -146,57 +165,233 @@ pub async fn attach_partitions<C: GenericClient>(client: &C, id: i32, tables: &[
     Ok(())
 }
 
-/// Remove every row and partition of dataset `id` (inside the caller's transaction).
-pub async fn remove<C: GenericClient>(client: &C, id: i32) -> Result<(), DbError> {
+/// Is `e` a lock wait that gave up (`lock_timeout`) or a deadlock the server broke?
+pub fn is_lock_conflict(e: &DbError) -> bool {
+    use tokio_postgres::error::SqlState;
+    match e {
+        DbError::Query { error, .. } => {
+            matches!(error.code(), Some(c) if *c == SqlState::LOCK_NOT_AVAILABLE || *c == SqlState::T_R_DEADLOCK_DETECTED)
+        }
+        _ => false,
+    }
+}
+
+/// The pause after try `attempt` (1-based) of a brief step: 100 ms, 200 ms, 400 ms … at most 2 s.
+pub fn backoff(attempt: u32) -> std::time::Duration {
+    std::time::Duration::from_millis((100u64 << attempt.clamp(1, 6).saturating_sub(1)).min(2000))
+}
+
+/// Run `$body` (an expression that may use `?` on [`DbError`] results and
+/// names the transaction `$tx`) in a brief transaction on `$client` (a
+/// `&mut Client`) with `lock_timeout = --publish-lock-timeout`; when a lock
+/// wait expires or the server breaks a deadlock, roll back, pause
+/// ([`backoff`]) and try again, at most `$attempts` times (default
+/// `--publish-attempts`). Evaluates to `Result<T, DbError>`.
+#[macro_export]
+#[doc(hidden)]
+macro_rules! brief {
+    ($client:expr, $what:expr, |$tx:ident| $body:expr) => {
+        $crate::brief!($client, $what, $crate::db::session().publish_attempts, |$tx| $body)
+    };
+    ($client:expr, $what:expr, $attempts:expr, |$tx:ident| $body:expr) => {{
+        #[allow(unused_imports)]
+        use $crate::db::QueryContext as _;
+        let timeout = $crate::db::session().publish_lock_timeout;
+        let attempts: u32 = $attempts;
+        let mut attempt = 1u32;
+        loop {
+            let r: Result<_, $crate::db::DbError> = async {
+                let $tx = $client.transaction().await.what("begin")?;
+                $tx.batch_execute(&format!("SET LOCAL lock_timeout = '{timeout}'")).await.what("setting lock_timeout")?;
+                let v = $body;
+                $tx.commit().await.what("commit")?;
+                Ok(v)
+            }
+            .await;
+            match r {
+                Err(e) if $crate::db::dataset::is_lock_conflict(&e) && attempt < attempts => {
+                    tracing::info!("{}: another session holds a lock ({e}); trying again ({attempt}/{attempts})", $what);
+                    tokio::time::sleep($crate::db::dataset::backoff(attempt)).await;
+                    attempt += 1;
+                }
+                r => break r,
+            }
+        }
+    }};
+}
+pub use brief;
+
+/// Remove every row and partition of dataset `id`, whose row has no name (a
+/// load, or a dataset already unpublished by [`publish`] or [`drop`]) and
+/// whose advisory lock this session holds: each partition dropped in its own
+/// brief transaction ([`brief`], `attempts` tries), then the rows. When a step
+/// keeps meeting locks the error is returned and the rest is left to the next
+/// command's [`collect_orphans`] (a `loading` row without a live owner then).
+pub async fn remove(client: &mut Client, id: i32, attempts: u32) -> Result<(), DbError> {
     for t in PARTITIONED {
-        client.batch_execute(&format!("DROP TABLE IF EXISTS {}", partition(t, id))).await.what("dropping a partition")?;
+        let sql = format!("DROP TABLE IF EXISTS {}", partition(t, id));
+        brief!(client, &format!("dropping {}", partition(t, id)), attempts, |tx| tx.batch_execute(&sql).await.what("dropping a partition")?)?;
     }
-    for t in PLAIN {
-        client.execute(&format!("DELETE FROM indoor.{t} WHERE dataset_id = $1"), &[&id]).await.what("deleting rows")?;
-    }
-    client.execute("DELETE FROM indoor.dataset WHERE id = $1", &[&id]).await.what("deleting the dataset row")?;
+    brief!(client, "deleting a dataset's rows", attempts, |tx| {
+        for t in PLAIN {
+            tx.execute(&format!("DELETE FROM indoor.{t} WHERE dataset_id = $1"), &[&id]).await.what("deleting rows")?;
+        }
+        tx.execute("DELETE FROM indoor.dataset WHERE id = $1 AND name IS NULL", &[&id]).await.what("deleting the dataset row")?
+    })?;
     Ok(())
 }
 
-/// Inside the final transaction: replace any dataset called `name` by the
-/// loading dataset `id`, attach its raw partitions and mark it `status`.
-pub async fn publish<C: GenericClient>(tx: &C, id: i32, name: &str, status: &str, attach: &[&str]) -> Result<(), DbError> {
-    // Serialise publishers of the same name in any case (names are unique regardless of case).
-    tx.execute("SELECT pg_advisory_xact_lock($1, hashtext(lower($2)))", &[&LOCK_NS, &name]).await.what("locking the name")?;
-    check_case(tx, name).await?;
-    if let Some(old) = tx.query_opt("SELECT id FROM indoor.dataset WHERE name = $1", &[&name]).await.what("finding the old dataset")? {
-        let old: i32 = old.get(0);
-        remove(tx, old).await?;
-        tracing::info!("replaced the earlier dataset {name} (id {old})");
+/// Take the session advisory lock of dataset `id` (the one a load holds on
+/// its own row), waiting outside any transaction for the command that holds
+/// it (a `process`, `datasets drop` or replacing ingest of the same dataset)
+/// and saying so every 10 s; gives up when the command is interrupted.
+pub async fn lock_dataset(client: &Client, id: i32, name: &str) -> Result<(), DbError> {
+    let mut said: Option<std::time::Instant> = None;
+    loop {
+        let got: bool = client.query_one("SELECT pg_try_advisory_lock($1, $2)", &[&LOCK_NS, &id]).await.what("locking the dataset")?.get(0);
+        if got {
+            return Ok(());
+        }
+        if crate::interrupt::cancelled() {
+            return Err(DbError::Busy { name: name.into() });
+        }
+        if said.is_none_or(|t| t.elapsed().as_secs() >= 10) {
+            tracing::info!("waiting for another command working on dataset {name} (id {id}) to finish");
+            said = Some(std::time::Instant::now());
+        }
+        tokio::time::sleep(std::time::Duration::from_millis(100)).await;
     }
-    attach_partitions(tx, id, attach).await?;
-    tx.execute(
-        "UPDATE indoor.dataset SET name = pending_name, pending_name = NULL, status = $2, updated_at = now() WHERE id = $1",
-        &[&id, &status],
-    )
-    .await
-    .what("publishing the dataset")?;
-    Ok(())
 }
 
-/// Best-effort removal of a failed load.
-pub async fn abort(client: &Client, id: i32) {
-    let r: Result<(), DbError> = async {
-        client.batch_execute("BEGIN").await.what("begin")?;
-        remove(client, id).await?;
-        client.batch_execute("COMMIT").await.what("commit")?;
-        Ok(())
-    }
-    .await;
-    if let Err(e) = r {
-        let _ = client.batch_execute("ROLLBACK").await;
-        tracing::warn!("could not remove the failed load {id}: {e}; it will be removed by the next command");
-    }
+/// Give back the lock of [`lock_dataset`].
+pub async fn unlock_dataset(client: &Client, id: i32) {
     let _ = client.execute("SELECT pg_advisory_unlock($1, $2)", &[&LOCK_NS, &id]).await;
 }
 
-/// Remove `loading` rows (and their partitions) whose loader is gone.
-pub async fn collect_orphans(client: &Client) -> Result<(), DbError> {
+/// Attach the new standalone partitions `raw` of load `id` and make its
+/// derived partitions (empty, indexed, attached), in one brief transaction.
+pub async fn attach_new(client: &mut Client, id: i32, raw: &[&str]) -> Result<(), DbError> {
+    create_partitions(&*client, id, DERIVED_PARTITIONED).await?;
+    index_partitions(&*client, id, DERIVED_PARTITIONED).await?;
+    let tables: Vec<&str> = raw.iter().chain(DERIVED_PARTITIONED).copied().collect();
+    brief!(client, "attaching the new partitions", |tx| attach_partitions(&tx, id, &tables).await?)
+}
+
+/// Make sure the derived partitions of dataset `id` exist and are attached
+/// (a dataset loaded without extraction by an earlier build has none), in a
+/// brief transaction, before a long extraction writes into them.
+pub async fn ensure_derived(client: &mut Client, id: i32) -> Result<(), DbError> {
+    let mut missing: Vec<&str> = Vec::new();
+    for t in DERIVED_PARTITIONED {
+        let attached: bool = client
+            .query_one(
+                "SELECT EXISTS (SELECT 1 FROM pg_inherits i WHERE i.inhrelid = to_regclass($1) AND i.inhparent = to_regclass($2))",
+                &[&partition(t, id), &format!("indoor.{t}")],
+            )
+            .await
+            .what("checking the derived partitions")?
+            .get(0);
+        if !attached {
+            missing.push(t);
+        }
+    }
+    if missing.is_empty() {
+        return Ok(());
+    }
+    create_partitions(&*client, id, &missing).await?;
+    index_partitions(&*client, id, &missing).await?;
+    brief!(client, "attaching derived partitions", |tx| attach_partitions(&tx, id, &missing).await?)
+}
+
+/// What [`publish`] writes besides the switch of names, inside its brief
+/// transaction (the QGIS layers and project): it may run more than once when
+/// the transaction is tried again.
+pub trait PublishExtra: Sync {
+    /// Write it in `tx`.
+    fn write<'t>(&'t self, tx: &'t tokio_postgres::Transaction<'t>) -> futures_util::future::BoxFuture<'t, Result<(), DbError>>;
+}
+
+/// Nothing besides the switch (`--load-only`).
+impl PublishExtra for () {
+    fn write<'t>(&'t self, _: &'t tokio_postgres::Transaction<'t>) -> futures_util::future::BoxFuture<'t, Result<(), DbError>> {
+        Box::pin(async { Ok(()) })
+    }
+}
+
+/// Publish load `id` under `name` with `status` in one brief transaction
+/// ([`brief`]), then remove the dataset it replaces ([`remove`]). Before the
+/// transaction the older dataset's advisory lock is taken ([`lock_dataset`]:
+/// a `process` of it finishes first). `extra` runs inside the transaction
+/// after the switch.
+pub async fn publish(client: &mut Client, id: i32, name: &str, status: &str, extra: &dyn PublishExtra) -> Result<(), DbError> {
+    loop {
+        let old: Option<i32> =
+            client.query_opt("SELECT id FROM indoor.dataset WHERE name = $1", &[&name]).await.what("finding the old dataset")?.map(|r| r.get(0));
+        if let Some(o) = old {
+            lock_dataset(client, o, name).await?;
+        }
+        let switched = brief!(client, "publishing the dataset", |tx| {
+            // Serialise publishers of the same name in any case (names are unique regardless of case).
+            tx.execute("SELECT pg_advisory_xact_lock($1, hashtext(lower($2)))", &[&LOCK_NS, &name]).await.what("locking the name")?;
+            check_case(&tx, name).await?;
+            let now: Option<i32> =
+                tx.query_opt("SELECT id FROM indoor.dataset WHERE name = $1", &[&name]).await.what("finding the old dataset")?.map(|r| r.get(0));
+            if now != old {
+                false
+            } else {
+                if let Some(o) = old {
+                    // Unpublished: a nameless row this process owns until it is removed.
+                    tx.execute(
+                        "UPDATE indoor.dataset SET name = NULL, pending_name = name, status = 'loading', updated_at = now() WHERE id = $1",
+                        &[&o],
+                    )
+                    .await
+                    .what("unpublishing the old dataset")?;
+                }
+                tx.execute(
+                    "UPDATE indoor.dataset SET name = pending_name, pending_name = NULL, status = $2, updated_at = now() WHERE id = $1",
+                    &[&id, &status],
+                )
+                .await
+                .what("publishing the dataset")?;
+                extra.write(&tx).await?;
+                true
+            }
+        });
+        match switched {
+            Ok(true) => {}
+            // Another command replaced or dropped it meanwhile: look again.
+            Ok(false) | Err(_) => {
+                if let Some(o) = old {
+                    unlock_dataset(client, o).await;
+                }
+                switched?;
+                continue;
+            }
+        }
+        if let Some(o) = old {
+            match remove(client, o, super::session().publish_attempts).await {
+                Ok(()) => tracing::info!("replaced the earlier dataset {name} (id {o})"),
+                Err(e) => tracing::warn!("the replaced dataset {name} (id {o}) is unpublished but not yet removed ({e}); the next command removes it"),
+            }
+            unlock_dataset(client, o).await;
+        }
+        return Ok(());
+    }
+}
+
+/// Best-effort removal of a failed load (whose lock this session holds).
+pub async fn abort(client: &mut Client, id: i32) {
+    if let Err(e) = remove(client, id, super::session().publish_attempts).await {
+        tracing::warn!("could not remove the failed load {id}: {e}; it will be removed by the next command");
+    }
+    unlock_dataset(client, id).await;
+}
+
+/// Remove `loading` rows (and their partitions) whose loader is gone: one try
+/// per step, so that a command never waits at its start behind a long
+/// transaction of another; what stays is removed by a later command.
+pub async fn collect_orphans(client: &mut Client) -> Result<(), DbError> {
     let rows = client.query("SELECT id FROM indoor.dataset WHERE status = 'loading'", &[]).await.what("listing loads")?;
     for r in rows {
         let id: i32 = r.get(0);
@@ -207,7 +402,10 @@ pub async fn collect_orphans(client: &Client) -> Result<(), DbError> {
             .get(0);
         if free {
             tracing::info!("removing an interrupted load (dataset id {id})");
-            abort(client, id).await;
+            if let Err(e) = remove(client, id, 1).await {
+                tracing::info!("the interrupted load {id} stays for a later command: {e}");
+            }
+            unlock_dataset(client, id).await;
         }
     }
     Ok(())
@@ -269,15 +467,36 @@ pub async fn find<C: GenericClient>(client: &C, name: &str) -> Result<DatasetRef
     Ok(DatasetRef { id: r.get(0), srid: r.get(1), grid: Grid::new([r.get(3), r.get(4), r.get(5)], r.get(2)) })
 }
 
-/// Drop a dataset by name (one transaction).
+/// Drop a dataset by name: after its advisory lock ([`lock_dataset`]: a
+/// `process` of it finishes first), one brief transaction unpublishes it (no
+/// name; its QGIS layers, styles and project go), then [`remove`] drops its
+/// partitions and rows.
 pub async fn drop(client: &mut Client, name: &str) -> Result<(), DbError> {
     let d = find(&*client, name).await?;
-    let tx = client.transaction().await.what("begin")?;
-    // Its QGIS layers and styles go with it (the schema ds_<name>).
-    super::layers::drop_layers(&tx, d.id).await?;
-    remove(&tx, d.id).await?;
-    tx.commit().await.what("commit")?;
-    Ok(())
+    lock_dataset(client, d.id, name).await?;
+    let r = brief!(client, "unpublishing the dataset", |tx| {
+        // Its QGIS layers and styles go with it (the schema ds_<name>).
+        super::layers::drop_layers(&tx, d.id).await?;
+        tx.execute(
+            "UPDATE indoor.dataset SET name = NULL, pending_name = name, status = 'loading', updated_at = now() WHERE id = $1 AND name = $2",
+            &[&d.id, &name],
+        )
+        .await
+        .what("unpublishing the dataset")?
+    });
+    let r = match r {
+        // Replaced or dropped while this command waited for it.
+        Ok(0) => Err(DbError::NotFound { name: name.into() }),
+        Ok(_) => {
+            if let Err(e) = remove(client, d.id, super::session().publish_attempts).await {
+                tracing::warn!("dataset {name} is dropped from view; its partitions stay until a later command removes them ({e})");
+            }
+            Ok(())
+        }
+        Err(e) => Err(e),
+    };
+    unlock_dataset(client, d.id).await;
+    r
 }
 
 /// The local engineering CRS used for scans without one (FINDINGS: SRID 0

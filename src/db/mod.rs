@@ -93,6 +93,12 @@ pub enum DbError {
         /// The name.
         name: String,
     },
+    /// Interrupted while waiting for another command working on the dataset.
+    #[error("dataset {name:?}: interrupted while waiting for another command working on it (process, drop or a replacing ingest)")]
+    Busy {
+        /// The name.
+        name: String,
+    },
     /// A CRS that cannot be used.
     #[error("SRID {srid}: {message}")]
     Crs {
@@ -145,7 +151,8 @@ pub fn set_session(settings: SessionSettings) {
     let _ = SESSION.set(settings);
 }
 
-fn session() -> SessionSettings {
+/// The per-session limits in force ([`set_session`], else the defaults).
+pub fn session() -> SessionSettings {
     SESSION.get().cloned().unwrap_or_default()
 }
 
@@ -251,7 +258,7 @@ fn migrate_advice(message: &str) -> String {
 pub async fn open(url: &str) -> Result<Client, DbError> {
     let mut c = connect(url).await?;
     migrate(&mut c).await?;
-    dataset::collect_orphans(&c).await?;
+    dataset::collect_orphans(&mut c).await?;
     Ok(c)
 }
 

@@ -102,8 +102,10 @@ fn what<T>(r: Result<T, tokio_postgres::Error>, w: &str) -> Result<T, ExtractErr
 /// Remove everything derived of dataset `id` (inside the transaction), keep the raw data.
 pub async fn clear_derived(tx: &Transaction<'_>, id: i32, keep_mat: bool) -> Result<(), ExtractError> {
     if !keep_mat {
+        // Rows, not partitions: dropping a partition would lock its parent (every
+        // dataset's readers) until this transaction ends; readers see the old rows till then.
         for t in dataset::DERIVED_PARTITIONED {
-            what(tx.batch_execute(&format!("DROP TABLE IF EXISTS {}", dataset::partition(t, id))).await, "dropping derived partitions")?;
+            what(tx.execute(&format!("DELETE FROM indoor.{t} WHERE dataset_id = $1"), &[&id]).await, "clearing derived partitions")?;
         }
         what(tx.execute("DELETE FROM indoor.mat_sheet WHERE dataset_id = $1", &[&id]).await, "clearing mat_sheet")?;
     }
@@ -294,7 +296,7 @@ pub async fn run(tx: &Transaction<'_>, input: &Input, config: &Config, from: Sta
 async fn write_mat(tx: &Transaction<'_>, input: &Input, out: &mat::MatOutput, wv: &[VoxelKey]) -> Result<(), ExtractError> {
     let id = input.id;
     let (srid, grid) = (input.srid, &input.grid);
-    dataset::create_partitions(tx, id, dataset::DERIVED_PARTITIONED).await?;
+    // Into the attached (empty or just cleared) partitions: dataset::attach_new, dataset::ensure_derived.
     let cols = ["dataset_id", "id", "geom", "radius", "theta", "nz", "sheet_id", "is_wall"];
     let mut w = what(CopyWriter::start(tx, &dataset::partition("mat_point", id), &cols).await, "COPY into mat_point")?;
     for (n, b) in out.balls.iter().enumerate() {
@@ -338,8 +340,6 @@ async fn write_mat(tx: &Transaction<'_>, input: &Input, out: &mat::MatOutput, wv
         what(w.maybe_flush().await, "COPY into wall_voxel")?;
     }
     what(w.finish().await, "COPY into wall_voxel")?;
-    dataset::index_partitions(tx, id, dataset::DERIVED_PARTITIONED).await?;
-    dataset::attach_partitions(tx, id, dataset::DERIVED_PARTITIONED).await?;
     Ok(())
 }
 

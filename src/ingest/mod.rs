@@ -415,9 +415,10 @@ fn check_time_overlap(req: &IngestRequest, range: Option<(f64, f64)>, traj: &[Sa
     })
 }
 
-/// Stream the cloud and trajectory into new (unpublished) partitions of a new
-/// dataset. On error the partial load is removed before returning.
-pub async fn load(url: &str, client: &Client, req: &IngestRequest) -> Result<Loaded, IngestError> {
+/// Stream the cloud and trajectory into new partitions of a new dataset and
+/// attach them ([`dataset::attach_new`]; unpublished: the row has no name
+/// until [`dataset::publish`]). On error the partial load is removed before returning.
+pub async fn load(url: &str, client: &mut Client, req: &IngestRequest) -> Result<Loaded, IngestError> {
     db::check_name(&req.dataset)?;
     let (info, traj) = read_inputs(req)?;
     // A georeferenced scan is in the target CRS (--srid), no longer in the file's.
@@ -441,7 +442,12 @@ pub async fn load(url: &str, client: &Client, req: &IngestRequest) -> Result<Loa
     };
     let id = dataset::begin(client, &nd).await?;
     crate::interrupt::set_loading(id);
-    match load_into(url, client, req, id, srid, grid, info, traj).await {
+    let loaded = match load_into(url, &*client, req, id, srid, grid, info, traj).await {
+        // The new partitions join their parents (still invisible: the row has no name).
+        Ok(l) => dataset::attach_new(client, id, RAW).await.map(|_| l).map_err(IngestError::from),
+        Err(e) => Err(e),
+    };
+    match loaded {
         Ok(l) => Ok(l),
         Err(e) => {
             dataset::abort(client, id).await;
@@ -572,12 +578,11 @@ async fn load_into(
     })
 }
 
-/// Publish a load as-is (`--load-only`): status `loaded`.
+/// Publish a load as-is (`--load-only`, partitions attached by
+/// [`dataset::attach_new`]): status `loaded`, in one brief transaction.
 pub async fn publish_loaded(client: &mut Client, l: &Loaded) -> Result<(), IngestError> {
-    let tx = client.transaction().await.what("begin")?;
-    dataset::publish(&tx, l.id, &l.name, "loaded", RAW).await?;
-    tx.execute("UPDATE indoor.dataset SET stats = $2 WHERE id = $1", &[&l.id, &l.stats.to_json()]).await.what("recording stats")?;
-    tx.commit().await.what("commit")?;
+    client.execute("UPDATE indoor.dataset SET stats = $2 WHERE id = $1", &[&l.id, &l.stats.to_json()]).await.what("recording stats")?;
+    dataset::publish(client, l.id, &l.name, "loaded", &()).await?;
     crate::interrupt::set_loading(0);
     Ok(())
 }
