@@ -401,6 +401,56 @@ async fn datasets_cmd(url: &str, action: DatasetsAction) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
+/// Wait for Ctrl-C or SIGTERM, then stop the command: set the flag the
+/// stages check ([`crate::interrupt`]), after
+/// [`crate::interrupt::CANCEL_RUNNING_AFTER`] cancel a SQL statement still
+/// running on this process's connections (unless the cleanup has begun); a
+/// second signal quits at once (the next command removes what is left).
+pub async fn watch_signals(url: String) {
+    use tokio::signal::unix::{SignalKind, signal};
+    let (Ok(mut int), Ok(mut term)) = (signal(SignalKind::interrupt()), signal(SignalKind::terminate())) else {
+        tracing::warn!("cannot watch for Ctrl-C and SIGTERM");
+        return;
+    };
+    let signo = tokio::select! {
+        _ = int.recv() => 2,
+        _ = term.recv() => 15,
+    };
+    crate::interrupt::cancel_by(signo);
+    eprintln!("interrupted: stopping and removing the partial work (again to quit at once)");
+    let cancel_running = async {
+        tokio::time::sleep(crate::interrupt::CANCEL_RUNNING_AFTER).await;
+        if !crate::interrupt::cleaning() {
+            cancel_backends(&url).await;
+        }
+        std::future::pending::<()>().await
+    };
+    tokio::select! {
+        _ = int.recv() => {}
+        _ = term.recv() => {}
+        _ = cancel_running => {}
+    }
+    eprintln!("interrupted again: quitting now; the next command removes what is left");
+    std::process::exit(i32::from(crate::interrupt::exit_code()));
+}
+
+/// Cancel the statements running on this process's server sessions.
+async fn cancel_backends(url: &str) {
+    let pids = crate::interrupt::backends();
+    if pids.is_empty() {
+        return;
+    }
+    if let Ok(c) = db::connect(url).await {
+        // Not the connection just made (its pid was registered last).
+        let mine = c.query_one("SELECT pg_backend_pid()", &[]).await.map(|r| r.get::<_, i32>(0)).unwrap_or(0);
+        let pids: Vec<i32> = pids.into_iter().filter(|p| *p != mine).collect();
+        match c.query_one("SELECT count(*) FILTER (WHERE pg_cancel_backend(p)) FROM unnest($1::int4[]) p WHERE p IN (SELECT pid FROM pg_stat_activity WHERE state = 'active')", &[&pids]).await {
+            Ok(r) => tracing::debug!("cancelled {} running statement(s)", r.get::<_, i64>(0)),
+            Err(e) => tracing::debug!("cancelling running statements: {e}"),
+        }
+    }
+}
+
 /// After Ctrl-C: remove the load in progress (its connections are gone, so
 /// its advisory lock frees up within moments).
 pub async fn cleanup_after_interrupt(url: &str) {

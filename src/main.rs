@@ -18,19 +18,21 @@ fn main() -> ExitCode {
     };
     let url = cli.database_url();
     rt.block_on(async move {
-        tokio::select! {
-            r = indoorload::commands::run(cli) => match r {
-                Ok(code) => code,
-                Err(e) => {
-                    eprintln!("error: {e:#}");
-                    ExitCode::FAILURE
-                }
-            },
-            _ = tokio::signal::ctrl_c() => {
-                eprintln!("interrupted: removing the partial load");
-                indoorload::interrupt::cancel();
+        // On a worker thread: seen even while a CPU stage runs on this one.
+        let watcher = tokio::spawn(indoorload::commands::watch_signals(url.clone()));
+        let r = indoorload::commands::run(cli).await;
+        watcher.abort();
+        match r {
+            Ok(code) => code,
+            Err(e) if indoorload::interrupt::cancelled() => {
+                tracing::debug!("stopped: {e:#}");
                 indoorload::commands::cleanup_after_interrupt(&url).await;
-                ExitCode::from(130)
+                eprintln!("interrupted: the partial work is removed, earlier datasets are as they were");
+                ExitCode::from(indoorload::interrupt::exit_code())
+            }
+            Err(e) => {
+                eprintln!("error: {e:#}");
+                ExitCode::FAILURE
             }
         }
     })

@@ -382,6 +382,9 @@ pub async fn publish(client: &mut Client, id: i32, name: &str, status: &str, ext
 
 /// Best-effort removal of a failed load (whose lock this session holds).
 pub async fn abort(client: &mut Client, id: i32) {
+    if crate::interrupt::cancelled() {
+        crate::interrupt::set_cleaning();
+    }
     if let Err(e) = remove(client, id, super::session().publish_attempts).await {
         tracing::warn!("could not remove the failed load {id}: {e}; it will be removed by the next command");
     }

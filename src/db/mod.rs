@@ -179,13 +179,22 @@ pub async fn connect(url: &str) -> Result<Client, DbError> {
     let tls = info.tls()?;
     let cfg = info.to_config(&session());
     let target = info.redacted();
-    match connect_cfg(&cfg, &tls).await {
+    let client = connect_any(&cfg, &tls, target).await?;
+    // So that an interrupted command can cancel a statement still running (crate::interrupt).
+    if let Ok(r) = client.query_one("SELECT pg_backend_pid()", &[]).await {
+        crate::interrupt::register_backend(r.get(0));
+    }
+    Ok(client)
+}
+
+async fn connect_any(cfg: &Config, tls: &postgres_native_tls::MakeTlsConnector, target: String) -> Result<Client, DbError> {
+    match connect_cfg(cfg, tls).await {
         Ok(c) => Ok(c),
         Err(e) if e.code() == Some(&tokio_postgres::error::SqlState::INVALID_CATALOG_NAME) => {
             let name = cfg.get_dbname().unwrap_or("indoorload").to_string();
             let mut admin = cfg.clone();
             admin.dbname("postgres");
-            let a = connect_cfg(&admin, &tls).await.map_err(|e| DbError::Connect { target: target.clone(), message: pg_message(&e) })?;
+            let a = connect_cfg(&admin, tls).await.map_err(|e| DbError::Connect { target: target.clone(), message: pg_message(&e) })?;
             let q = format!("CREATE DATABASE \"{}\"", name.replace('"', "\"\""));
             if let Err(e) = a.batch_execute(&q).await
                 && e.code() != Some(&tokio_postgres::error::SqlState::DUPLICATE_DATABASE)
@@ -193,7 +202,7 @@ pub async fn connect(url: &str) -> Result<Client, DbError> {
                 return Err(DbError::Connect { target, message: format!("database does not exist and cannot be created: {}", pg_message(&e)) });
             }
             tracing::info!("created database {name}");
-            connect_cfg(&cfg, &tls).await.map_err(|e| DbError::Connect { target, message: pg_message(&e) })
+            connect_cfg(cfg, tls).await.map_err(|e| DbError::Connect { target, message: pg_message(&e) })
         }
         Err(e) => Err(DbError::Connect { target, message: pg_message(&e) }),
     }

@@ -70,6 +70,12 @@ pub enum ExtractError {
     /// The medial axis stage.
     #[error("stage mat: {0}")]
     Mat(#[from] mat::MatError),
+    /// Ctrl-C or SIGTERM (crate::interrupt) stopped the extraction before stage `stage`.
+    #[error("interrupted before stage {stage}")]
+    Interrupted {
+        /// The stage that did not run.
+        stage: &'static str,
+    },
     /// A stage found nothing to work with.
     #[error("stage {stage}: {message}")]
     Empty {
@@ -93,6 +99,11 @@ pub struct Summary {
     pub nodes: usize,
     /// Edges (both graphs).
     pub edges: usize,
+}
+
+/// Stop before `stage` when interrupted.
+fn check_interrupt(stage: &'static str) -> Result<(), ExtractError> {
+    crate::interrupt::check().map_err(|_| ExtractError::Interrupted { stage })
 }
 
 fn what<T>(r: Result<T, tokio_postgres::Error>, w: &str) -> Result<T, ExtractError> {
@@ -130,6 +141,7 @@ pub async fn run(tx: &Transaction<'_>, input: &Input, config: &Config, from: Sta
     let grid = &input.grid;
     let mut summary = Summary::default();
 
+    check_interrupt("mat")?;
     // --- mat: normals, shrinking balls, sheets, wall sheets (§2.4.2, §4.1).
     let wall: HashSet<VoxelKey> = if from <= Stage::Mat {
         let t = Instant::now();
@@ -152,6 +164,7 @@ pub async fn run(tx: &Transaction<'_>, input: &Input, config: &Config, from: Sta
     };
     summary.wall_voxels = wall.len();
 
+    check_interrupt("walkable")?;
     // --- walkable: trajectory surfaces, dynamic objects, growth (§2.2.2, §5.2.1).
     let t = Instant::now();
     let wp = &config.walkable;
@@ -172,6 +185,7 @@ pub async fn run(tx: &Transaction<'_>, input: &Input, config: &Config, from: Sta
     }
     stats.record("walkable", t.elapsed().as_secs_f64(), input.voxels.len() as u64, walk.len() as u64);
 
+    check_interrupt("doors")?;
     // --- doors (§4.2.2): SQL candidates, passages, fallback, measure, merge.
     let t = Instant::now();
     let dp = &config.doors;
@@ -208,6 +222,7 @@ pub async fn run(tx: &Transaction<'_>, input: &Input, config: &Config, from: Sta
     summary.doors = found.len();
     stats.record("doors", t.elapsed().as_secs_f64(), cand.len() as u64, found.len() as u64);
 
+    check_interrupt("clusters")?;
     // --- clusters (§4.3.1): components with door voxels as barriers, merged in SQL.
     let t = Instant::now();
     let door_vox: HashSet<VoxelKey> = what(
@@ -220,6 +235,7 @@ pub async fn run(tx: &Transaction<'_>, input: &Input, config: &Config, from: Sta
     let clusters = walkable::clusters(grid, &walk, &door_vox, wp);
     stats.record("clusters", t.elapsed().as_secs_f64(), walk.len() as u64, clusters.values().collect::<HashSet<_>>().len() as u64);
 
+    check_interrupt("leaks")?;
     // --- leaks: gaps no walk went through separate spaces (beyond §4.3.1, see walkable::leaks).
     let t = Instant::now();
     let (clusters, cut_voxels, mut leaks) = walkable::leaks::cut_leaks(grid, &walk, &clusters, &door_vox, &wall, &input.trajectory, wp);
@@ -231,6 +247,7 @@ pub async fn run(tx: &Transaction<'_>, input: &Input, config: &Config, from: Sta
     tracing::debug!("{marked} door voxels; clusters merged in {rounds} rounds");
     stats.record("merge", t.elapsed().as_secs_f64(), walk.len() as u64, clusters.values().collect::<HashSet<_>>().len() as u64);
 
+    check_interrupt("spaces")?;
     // --- spaces (§4.3.3): polygons, kinds, interior points; the doors' spaces.
     let t = Instant::now();
     what(tx.query_one("SELECT indoor.assign_door_spaces($1, $2)", &[&id, &(dp.frame_depth + 0.4)]).await, "indoor.assign_door_spaces")?;
@@ -256,6 +273,7 @@ pub async fn run(tx: &Transaction<'_>, input: &Input, config: &Config, from: Sta
     stats.leaks = Some(leaks);
     stats.record("spaces", t.elapsed().as_secs_f64(), walk.len() as u64, spaces.len() as u64);
 
+    check_interrupt("graph")?;
     // --- graph (§4.3.2, §4.4.2): stair ends, connectivity graph.
     let t = Instant::now();
     let ends = stair_ends(grid, &occ, &input.trajectory, &surfaces, wp.seed_max);
@@ -271,11 +289,13 @@ pub async fn run(tx: &Transaction<'_>, input: &Input, config: &Config, from: Sta
     .get(0);
     stats.record("graph", t.elapsed().as_secs_f64(), (spaces.len() + found.len()) as u64, n as u64);
 
+    check_interrupt("subspace")?;
     // --- subspace (§4.4): the navigation graph.
     let t = Instant::now();
     let (nn, ne) = navigation::build_navigation(tx, input, config, &spaces).await?;
     stats.record("subspace", t.elapsed().as_secs_f64(), spaces.len() as u64, ne as u64);
 
+    check_interrupt("storeys")?;
     // --- storeys (issue 15): indoor.storey and every row's storey.
     crate::storeys::db::assign(tx, id, &config.storeys).await?;
 
@@ -293,6 +313,9 @@ pub async fn run(tx: &Transaction<'_>, input: &Input, config: &Config, from: Sta
     Ok(summary)
 }
 
+/// Rows written between two checks of [`crate::interrupt`] in a long COPY.
+const INTERRUPT_EVERY: usize = 1 << 16;
+
 async fn write_mat(tx: &Transaction<'_>, input: &Input, out: &mat::MatOutput, wv: &[VoxelKey]) -> Result<(), ExtractError> {
     let id = input.id;
     let (srid, grid) = (input.srid, &input.grid);
@@ -300,6 +323,9 @@ async fn write_mat(tx: &Transaction<'_>, input: &Input, out: &mat::MatOutput, wv
     let cols = ["dataset_id", "id", "geom", "radius", "theta", "nz", "sheet_id", "is_wall"];
     let mut w = what(CopyWriter::start(tx, &dataset::partition("mat_point", id), &cols).await, "COPY into mat_point")?;
     for (n, b) in out.balls.iter().enumerate() {
+        if n % INTERRUPT_EVERY == 0 {
+            check_interrupt("mat")?;
+        }
         w.row(8);
         w.i32(id);
         w.i64(n as i64);

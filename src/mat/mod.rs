@@ -237,6 +237,9 @@ pub enum MatError {
         /// The thinning used.
         thin_to: f64,
     },
+    /// Ctrl-C or SIGTERM (crate::interrupt) stopped the stage.
+    #[error("interrupted")]
+    Interrupted,
     /// More points than the k-d tree indices can address.
     #[error("{got} points after thinning; at most {max} are supported (thin more: mat.thin_to)")]
     TooManyPoints {
@@ -271,20 +274,26 @@ pub fn run(points: &[[f64; 3]], params: &MatParams) -> Result<MatOutput, MatErro
         return Err(MatError::TooManyPoints { got: thinned.points.len(), max: u32::MAX as usize });
     }
 
+    // Each step returns early once interrupted (crate::interrupt); say so here.
+    let stop = || crate::interrupt::check().map_err(|_| MatError::Interrupted);
+    stop()?;
     let clock = Instant::now();
     let surface = normals::estimate(&thinned.points, &params.normals);
     drop(thinned);
+    stop()?;
     t.normals = clock.elapsed().as_secs_f64();
 
     let clock = Instant::now();
     let mut balls = shrink::shrink_all(&surface.points, &surface.normals, &params.shrink);
     t.shrink = clock.elapsed().as_secs_f64();
     t.balls = balls.len();
+    stop()?;
 
     let clock = Instant::now();
     let n_sheets = sheets::grow(&mut balls, &surface.points, &params.sheets);
     t.sheets = clock.elapsed().as_secs_f64();
     t.sheets_n = n_sheets;
+    stop()?;
 
     let clock = Instant::now();
     let sheets = filter::classify(&mut balls, n_sheets, params.sheets.area_cell, &params.filter);

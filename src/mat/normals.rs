@@ -194,6 +194,10 @@ pub fn estimate(points: &[[f64; 3]], params: &NormalParams) -> SurfacePoints {
             .map_init(
                 || Vec::with_capacity(params.k),
                 |nb, p| {
+                    // Interrupted: the rest costs nothing (mat::run reports it).
+                    if crate::interrupt::cancelled() {
+                        return (None, *p);
+                    }
                     nb.clear();
                     for r in tree.query(p).nearest_n::<SquaredEuclidean<f64>>(k).execute() {
                         nb.push(cur[r.item as usize]);

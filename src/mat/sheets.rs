@@ -263,11 +263,18 @@ pub fn grow(balls: &mut [MedialBall], points: &[[f64; 3]], params: &SheetParams)
     let max_d2 = params.max_distance * params.max_distance;
     let mut dsu = Dsu::new(n);
     for start in (0..n).step_by(BATCH) {
+        // Interrupted: stop between batches (mat::run reports it).
+        if crate::interrupt::cancelled() {
+            break;
+        }
         let end = (start + BATCH).min(n);
         let edges: Vec<(u32, u32)> = (start..end)
             .into_par_iter()
             .with_min_len(512)
             .flat_map_iter(|i| {
+                if crate::interrupt::cancelled() {
+                    return Vec::new();
+                }
                 let nb = tree.query(&centres[i]).nearest_n::<SquaredEuclidean<f64>>(k).within(max_d2).execute();
                 let d = &desc[i];
                 nb.into_iter()

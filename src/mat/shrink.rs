@@ -259,6 +259,10 @@ pub fn shrink_all(points: &[[f64; 3]], normals: &[[f64; 3]], params: &ShrinkPara
         .with_min_len(256)
         .flat_map_iter(|(i, _)| {
             let n = normals[i];
+            // Interrupted: the rest costs nothing (mat::run reports it).
+            if crate::interrupt::cancelled() {
+                return None.into_iter().chain(None);
+            }
             let a = shrink_one(&tree, points, i, n, params);
             let b = shrink_one(&tree, points, i, [-n[0], -n[1], -n[2]], params);
             a.into_iter().chain(b)
