@@ -146,6 +146,7 @@ fn phase(which: &str, file: &Path) {
                     config,
                     thin_to: None,
                     transform: None,
+                    max_memory: None,
                 };
                 let l = ingest::load(&url, &mut c, &req).await.unwrap();
                 ingest::publish_loaded(&mut c, &l).await.unwrap();

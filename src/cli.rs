@@ -109,9 +109,14 @@ pub struct IngestArgs {
     /// Only load and voxelise; no extraction.
     #[arg(long)]
     pub load_only: bool,
-    /// Load even when point and trajectory times do not overlap.
+    /// Load even when point and trajectory times do not overlap; the voxels
+    /// then get no times, so the time filters (dynamic objects, seen from below) are off.
     #[arg(long)]
     pub ignore_time: bool,
+    /// Refuse before loading when the estimated peak memory is above this
+    /// (512MiB, 8GiB, 2G…; default: the available memory, MemAvailable).
+    #[arg(long)]
+    pub max_memory: Option<String>,
 }
 
 /// `indoorload datasets …`.

@@ -90,6 +90,7 @@ pub async fn ingest_cmd(url: &str, a: IngestArgs) -> Result<IngestOutcome> {
         config: config.clone(),
         thin_to,
         transform: a.transform.as_deref().map(str::parse::<crate::ingest::georef::Georef>).transpose()?,
+        max_memory: a.max_memory.as_deref().map(crate::ingest::memory::parse_size).transpose().map_err(|e| anyhow::anyhow!("--max-memory {e}"))?,
     };
     // Check the files before touching the database.
     ingest::read_inputs(&req).context("ingest")?;

@@ -78,6 +78,7 @@ pub async fn demo_cmd(url: &str, a: DemoArgs) -> Result<ExitCode> {
             transform: None,
             load_only: false,
             ignore_time: false,
+            max_memory: None,
         },
     )
     .await?;

@@ -72,3 +72,147 @@ fn a_byte_order_mark_before_the_trajectory_header_is_ignored() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     assert_eq!(db.scalar("SELECT count(*) FROM indoor.trajectory"), "101", "every sample, the header recognised");
 }
+
+/// Nothing was read into the database: the refusal came before the point stream.
+fn before_the_stream(e: &str) {
+    assert!(!e.contains("read: started"), "refused before the first COPY row: {e}");
+}
+
+/// A trajectory of `small_scan`'s walk on another clock (shifted by `dt` s).
+fn shifted_trajectory(dir: &std::path::Path, dt: f64) -> std::path::PathBuf {
+    let p = dir.join("shifted.txt");
+    write_trajectory(&p, &(0..=100).map(|i| [1000.0 + dt + i as f64 * 0.1, 0.5 + i as f64 * 0.03, 1.5, 1.3]).collect::<Vec<_>>());
+    p
+}
+
+#[test]
+fn no_time_overlap_is_refused_before_the_stream_and_ignore_time_turns_the_time_filters_off() {
+    let db = ScratchDb::new("timeoverlap");
+    let dir = temp_dir("timeoverlap");
+    let (cloud, _, n) = small_scan(&dir, [0.0, 0.0]);
+    let c = cloud.to_str().unwrap();
+    // The points' GPS times are 1000..1011 s; the trajectory's a day later (another clock).
+    let traj = shifted_trajectory(&dir, 86_400.0);
+    let t = traj.to_str().unwrap();
+    let out = run(&db.url, &["ingest", c, "--trajectory", t, "--dataset", "late", "--load-only"]);
+    let e = refused(&out, &["no time overlap", "shifted.txt", "87400.000", "--ignore-time"]);
+    before_the_stream(&e);
+    nothing_left(&db);
+
+    // --ignore-time loads it, and the voxels get no times: neither time filter
+    // (dynamic objects, seen from below) has anything to work on, in ingest or a later process.
+    let out = run(&db.url, &["ingest", c, "--trajectory", t, "--dataset", "anyway", "--load-only", "--ignore-time"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(db.scalar("SELECT count(*) FROM indoor.voxel WHERE t_first IS NOT NULL OR t_last IS NOT NULL"), "0", "no voxel times");
+    assert!(db.scalar("SELECT count(*) FROM indoor.voxel").parse::<i64>().unwrap() > 100);
+    // The raw points keep their GPS times.
+    assert_eq!(db.scalar("SELECT count(*) FROM indoor.point WHERE gps_time >= 1000"), n.to_string());
+    // Without --ignore-time the same cloud and its own clock's walk get voxel times.
+    let (_, own, _) = small_scan(&dir, [0.0, 0.0]);
+    let out = run(&db.url, &["ingest", c, "--trajectory", own.to_str().unwrap(), "--dataset", "timed", "--load-only"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        db.scalar("SELECT count(*) FROM indoor.voxel v JOIN indoor.dataset d ON d.id = v.dataset_id WHERE d.name = 'timed' AND v.t_first >= 1000").parse::<i64>().unwrap() > 100
+    );
+}
+
+/// `small_scan`'s cloud rewritten with CRS records: GeoTIFF keys (id, value) or a WKT (LAS 1.4).
+fn with_crs(dir: &std::path::Path, name: &str, keys: &[(u16, u16)], wkt: Option<&str>) -> std::path::PathBuf {
+    let (cloud, _, _) = small_scan(dir, [0.0, 0.0]);
+    let mut reader = las::Reader::from_path(&cloud).unwrap();
+    let d = reader.read_all().unwrap();
+    let t: Vec<f64> = d.gps_time().unwrap().collect();
+    let points: Vec<las::Point> = d
+        .x()
+        .zip(d.y())
+        .zip(d.z())
+        .zip(t)
+        .map(|(((x, y), z), t)| las::Point { x, y, z, gps_time: Some(t), ..Default::default() })
+        .collect();
+    let mut b = las::Builder::from(if wkt.is_some() { (1, 4) } else { (1, 2) });
+    b.point_format = las::point::Format::new(1).unwrap();
+    b.transforms = *reader.header().transforms();
+    if !keys.is_empty() {
+        // GeoKeyDirectoryTag: version 1.1.0, the key count, then (key, location 0, count 1, value).
+        let mut data: Vec<u16> = vec![1, 1, 0, keys.len() as u16];
+        for (k, v) in keys {
+            data.extend([*k, 0, 1, *v]);
+        }
+        let bytes = data.iter().flat_map(|v| v.to_le_bytes()).collect();
+        b.vlrs.push(las::Vlr { user_id: "LASF_Projection".into(), record_id: 34735, description: "GeoKeyDirectoryTag".into(), data: bytes });
+    }
+    let mut header = b.into_header().unwrap();
+    if let Some(w) = wkt {
+        header.set_wkt_crs(w.as_bytes().to_vec()).unwrap();
+    }
+    let path = dir.join(format!("{name}.las"));
+    let mut w = las::Writer::from_path(&path, header).unwrap();
+    for p in points {
+        w.write_point(p).unwrap();
+    }
+    w.close().unwrap();
+    path
+}
+
+#[test]
+fn crs_of_every_kind_is_used_or_refused_clearly() {
+    let db = ScratchDb::new("crskinds");
+    let dir = temp_dir("crskinds");
+    let (_, traj, _) = small_scan(&dir, [0.0, 0.0]);
+    let t = traj.to_str().unwrap();
+    const WGS84: &str = r#"GEOGCS["WGS 84",DATUM["WGS_1984",SPHEROID["WGS 84",6378137,298.257223563,AUTHORITY["EPSG","7030"]],AUTHORITY["EPSG","6326"]],PRIMEM["Greenwich",0],UNIT["degree",0.0174532925199433],AUTHORITY["EPSG","4326"]]"#;
+    let refusals: [(&str, &[(u16, u16)], Option<&str>, &[&str]); 6] = [
+        // GTModelTypeGeoKey 2 (geographic), GeodeticCRSGeoKey 4326: degrees.
+        ("geotiff_geographic", &[(1024, 2), (2048, 4326)], None, &["geographic only", "EPSG:4326", "degrees", "--srid"]),
+        // A geodetic key alone, no model type.
+        ("geotiff_geodetic_only", &[(2048, 4258)], None, &["geographic only", "EPSG:4258"]),
+        // ProjectedCRSGeoKey user-defined.
+        ("geotiff_user_defined", &[(1024, 1), (3072, 32767)], None, &["user-defined projected CRS", "--srid"]),
+        // Geocentric.
+        ("geotiff_geocentric", &[(1024, 3), (2048, 4978)], None, &["geocentric"]),
+        // WKT 1 geographic.
+        ("wkt_geographic", &[], Some(WGS84), &["geographic only", "WKT GEOGCS", "EPSG:4326"]),
+        // WKT projected without any EPSG code.
+        ("wkt_projected_no_code", &[], Some(r#"PROJCS["my grid",GEOGCS["x",DATUM["d",SPHEROID["s",6378137,298.25]]],PROJECTION["Transverse_Mercator"],UNIT["metre",1]]"#), &["without an EPSG code"]),
+    ];
+    for (name, keys, wkt, needles) in refusals {
+        let cloud = with_crs(&dir, name, keys, wkt);
+        let out = run(&db.url, &["ingest", cloud.to_str().unwrap(), "--trajectory", t, "--dataset", name, "--load-only"]);
+        let mut all = vec![format!("{name}.las"), "the file's CRS is".to_string(), "projected CRS in metres".to_string()];
+        all.extend(needles.iter().map(|s| s.to_string()));
+        let e = refused(&out, &all.iter().map(String::as_str).collect::<Vec<_>>());
+        before_the_stream(&e);
+        nothing_left(&db);
+    }
+    // Usable kinds: a projected EPSG code (GeoTIFF or WKT), and --srid over a geographic file.
+    let rd = with_crs(&dir, "geotiff_rd", &[(1024, 1), (3072, 28992)], None);
+    let out = run(&db.url, &["ingest", rd.to_str().unwrap(), "--trajectory", t, "--dataset", "rd", "--load-only"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let wkt_rd = with_crs(&dir, "wkt_rd", &[], Some(r#"PROJCS["Amersfoort / RD New",GEOGCS["Amersfoort",DATUM["Amersfoort",SPHEROID["Bessel 1841",6377397.155,299.1528128]],AUTHORITY["EPSG","4289"]],PROJECTION["Oblique_Stereographic"],UNIT["metre",1],AUTHORITY["EPSG","28992"]]"#));
+    let out = run(&db.url, &["ingest", wkt_rd.to_str().unwrap(), "--trajectory", t, "--dataset", "wkt_rd", "--load-only"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let geo = dir.join("geotiff_geographic.las");
+    let out = run(&db.url, &["ingest", geo.to_str().unwrap(), "--trajectory", t, "--dataset", "overridden", "--load-only", "--srid", "28992"]);
+    assert!(out.status.success(), "--srid says what the coordinates are: {}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(db.scalar("SELECT string_agg(name || ':' || srid, ',' ORDER BY name) FROM indoor.dataset"), "overridden:28992,rd:28992,wkt_rd:28992");
+}
+
+#[test]
+fn a_peak_memory_estimate_above_max_memory_is_refused() {
+    let db = ScratchDb::new("maxmem");
+    let dir = temp_dir("maxmem");
+    let (cloud, traj, _) = small_scan(&dir, [0.0, 0.0]);
+    let (c, t) = (cloud.to_str().unwrap(), traj.to_str().unwrap());
+    let out = run(&db.url, &["ingest", c, "--trajectory", t, "--dataset", "big", "--max-memory", "40MiB"]);
+    let e = refused(&out, &["room.las", "estimated peak memory", "MiB", "above the limit of 40 MiB (--max-memory)", "voxels expected", "--voxel-size"]);
+    before_the_stream(&e);
+    nothing_left(&db);
+    let out = run(&db.url, &["ingest", c, "--trajectory", t, "--dataset", "big", "--max-memory", "a lot"]);
+    refused(&out, &["--max-memory", "a lot"]);
+    nothing_left(&db);
+    // Within the limit it loads (and the default limit, the available memory, lets it through).
+    let out = run(&db.url, &["ingest", c, "--trajectory", t, "--dataset", "fits", "--load-only", "--max-memory", "4GiB"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = run(&db.url, &["ingest", c, "--trajectory", t, "--dataset", "default", "--load-only"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+}

@@ -122,6 +122,12 @@ pub struct CloudInfo {
     pub offset: [f64; 3],
     /// EPSG code from the GeoTIFF keys or WKT VLR, when one is present.
     pub epsg: Option<i32>,
+    /// Why the file's CRS cannot be used as it is, when it cannot: a
+    /// geographic-only or geocentric CRS (degrees or earth-centred metres, not
+    /// a plane in metres), a user-defined projected CRS or a WKT without an
+    /// EPSG code ([`crs_refusal`]). `ingest` refuses such a file unless
+    /// `--srid` (or `--transform`) says what the coordinates are.
+    pub crs_refusal: Option<String>,
     /// Warnings about repaired header fields.
     pub warnings: Vec<String>,
 }
@@ -223,6 +229,53 @@ fn epsg_from_wkt(wkt: &[u8]) -> Option<i32> {
         })
 }
 
+/// GeoTIFF `GTModelTypeGeoKey` values (GeoTIFF 1.1 §7.5.1.1).
+const MODEL_PROJECTED: u16 = 1;
+/// Geographic latitude-longitude.
+const MODEL_GEOGRAPHIC: u16 = 2;
+/// Geocentric (earth-centred) cartesian.
+const MODEL_GEOCENTRIC: u16 = 3;
+/// GeoTIFF's code for "user-defined" in a CRS key.
+const USER_DEFINED: u16 = 32767;
+
+/// Why the CRS of the GeoTIFF keys or the WKT VLR cannot be used as a
+/// metric projected CRS by its EPSG code (None: it can, or the file names
+/// none: local metres). Every kind: projected with an EPSG code (usable);
+/// projected user-defined or without a code; geographic only (degrees);
+/// geocentric; a WKT of those kinds (`PROJCS`/`PROJCRS`, `GEOGCS`/`GEOGCRS`,
+/// `GEOCCS`/`GEODCRS`, inside `COMPD_CS`/`COMPOUNDCRS` too).
+pub fn crs_refusal(geotiff: Option<&las::crs::GeoTiffCrs>, wkt: Option<&[u8]>) -> Option<String> {
+    if let Some(g) = geotiff {
+        let model = g.get_gt_model_type_geo_key_value();
+        let projected = g.get_projected_crs_geo_key_value();
+        let geodetic = g.get_geodetic_crs_geo_key_value();
+        return match (model, projected, geodetic) {
+            (_, Some(USER_DEFINED), _) => Some("a user-defined projected CRS (GeoTIFF ProjectedCRSGeoKey 32767) without an EPSG code".into()),
+            (_, Some(_), _) => None,
+            (Some(MODEL_GEOCENTRIC), None, _) => Some("geocentric (GeoTIFF GTModelTypeGeoKey 3: earth-centred x, y, z), not a projected plane in metres".into()),
+            (Some(MODEL_PROJECTED), None, _) => Some("projected (GeoTIFF GTModelTypeGeoKey 1) but names no projected CRS (no ProjectedCRSGeoKey)".into()),
+            (Some(MODEL_GEOGRAPHIC), None, g) | (None, None, g @ Some(_)) => Some(format!(
+                "geographic only ({}: latitude and longitude in degrees), not a projected CRS in metres",
+                g.filter(|c| *c != USER_DEFINED).map(|c| format!("EPSG:{c}")).unwrap_or_else(|| "a user-defined geographic CRS".into())
+            )),
+            _ => None,
+        };
+    }
+    let s = String::from_utf8_lossy(wkt?).to_ascii_uppercase();
+    let has = |keys: &[&str]| keys.iter().any(|k| s.contains(k));
+    if has(&["PROJCS[", "PROJCRS[", "PROJECTEDCRS["]) {
+        return epsg_from_wkt(s.as_bytes()).is_none().then(|| "a projected CRS in WKT without an EPSG code (AUTHORITY/ID)".into());
+    }
+    if has(&["GEOCCS[", "GEODCRS[", "GEODETICCRS["]) && !has(&["GEOGCS[", "GEOGCRS[", "GEOGRAPHICCRS["]) {
+        return Some("geocentric (WKT GEOCCS/GEODCRS: earth-centred x, y, z), not a projected plane in metres".into());
+    }
+    if has(&["GEOGCS[", "GEOGCRS[", "GEOGRAPHICCRS["]) {
+        let code = epsg_from_wkt(s.as_bytes()).map(|c| format!("EPSG:{c}")).unwrap_or_else(|| "no EPSG code".into());
+        return Some(format!("geographic only (WKT GEOGCS/GEOGCRS, {code}: latitude and longitude in degrees), not a projected CRS in metres"));
+    }
+    None
+}
+
 /// A streaming reader over one LAS/LAZ file.
 pub struct CloudReader {
     info: CloudInfo,
@@ -285,7 +338,9 @@ impl CloudReader {
                 None
             }
         };
+        let crs_refusal = crs_refusal(geotiff.as_ref(), h.get_wkt_crs_bytes());
         let epsg = geotiff
+            .as_ref()
             .and_then(|g| g.get_projected_crs_geo_key_value())
             .map(i32::from)
             .filter(|c| (1024..32767).contains(c))
@@ -302,6 +357,7 @@ impl CloudReader {
             scale: [h.transforms().x.scale, h.transforms().y.scale, h.transforms().z.scale],
             offset: [h.transforms().x.offset, h.transforms().y.offset, h.transforms().z.offset],
             epsg,
+            crs_refusal,
             warnings,
         };
         let data = las::PointDataBuilder::new().for_header(h).build();
@@ -360,6 +416,38 @@ impl CloudReader {
         }
         self.next += got;
         Ok(true)
+    }
+
+    /// The GPS time range of `runs` runs of `run_len` points spread evenly over
+    /// the file (the first and the last points included), read by seeking:
+    /// a cheap look at the points' clock before anything is loaded. None
+    /// without GPS time or points; a file that cannot seek gives the first run only.
+    pub fn sample_time_range(&mut self, runs: u64, run_len: u64) -> Result<Option<(f64, f64)>, LasError> {
+        let n = self.info.n_points;
+        if n == 0 || !self.info.has_gps_time {
+            return Ok(None);
+        }
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        let mut batch = Batch::default();
+        let runs = runs.max(2);
+        for r in 0..runs {
+            let start = ((n.saturating_sub(run_len)) as u128 * r as u128 / (runs - 1) as u128) as u64;
+            if r > 0 {
+                let sought = catch_unwind(AssertUnwindSafe(|| self.reader.seek(start)));
+                if !matches!(sought, Ok(Ok(()))) {
+                    break;
+                }
+            }
+            self.next = start;
+            if !self.next_batch(run_len, &mut batch)? {
+                break;
+            }
+            for t in batch.gps_time.iter().flatten().filter(|t| t.is_finite()) {
+                lo = lo.min(*t);
+                hi = hi.max(*t);
+            }
+        }
+        Ok((lo <= hi).then_some((lo, hi)))
     }
 }
 

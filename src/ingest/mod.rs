@@ -12,6 +12,7 @@
 
 pub mod georef;
 pub mod las;
+pub mod memory;
 pub mod patches;
 pub mod trajectory;
 
@@ -66,6 +67,9 @@ pub struct IngestRequest {
     pub thin_to: Option<f64>,
     /// Georeferencing applied to points and trajectory as they are read.
     pub transform: Option<georef::Georef>,
+    /// Refuse before loading when the peak memory estimate ([`memory`]) is
+    /// above this many bytes (None: the machine's available memory, when known).
+    pub max_memory: Option<u64>,
 }
 
 /// An ingest that cannot proceed.
@@ -103,6 +107,36 @@ pub enum IngestError {
     EmptyCloud {
         /// The file.
         path: PathBuf,
+    },
+    /// The file's CRS is of a kind that cannot be used as it is.
+    #[error("{path}: the file's CRS is {why}; indoorload needs a projected CRS in metres: give --srid N (the EPSG code of the coordinates' projected CRS) or reproject the cloud (e.g. `pdal translate … --filters.reprojection.out_srs=EPSG:N`)")]
+    UnusableCrs {
+        /// The file.
+        path: PathBuf,
+        /// What kind of CRS it is.
+        why: String,
+    },
+    /// The estimated peak memory is above the limit.
+    #[error("{path}: the estimated peak memory is {estimate_mib} MiB ({voxels} voxels expected from the {area_m2:.0} m² × {storeys} storey(s) of the header bounds at {voxel_size} m, {n_points} points), above the limit of {limit_mib} MiB ({limit_from}); raise --max-memory, use a larger --voxel-size, or split the scan")]
+    TooMuchMemory {
+        /// The file.
+        path: PathBuf,
+        /// Estimate, MiB.
+        estimate_mib: u64,
+        /// The limit, MiB.
+        limit_mib: u64,
+        /// Where the limit comes from.
+        limit_from: String,
+        /// Voxels expected.
+        voxels: u64,
+        /// Footprint of the bounds.
+        area_m2: f64,
+        /// Storeys of the bounds.
+        storeys: u64,
+        /// Voxel size.
+        voxel_size: f64,
+        /// Points in the file.
+        n_points: u64,
     },
     /// The CRS named in the file cannot be used.
     #[error("{path}: the file's CRS is EPSG:{srid}, which {message}; give --srid to override")]
@@ -207,6 +241,7 @@ fn stream_points(
     grid: Grid,
     thin_to: Option<f64>,
     transform: Option<georef::Georef>,
+    ignore_time: bool,
     mut patches: PatchWriter,
     txs: Vec<mpsc::Sender<Bytes>>,
 ) -> Result<StreamResult, IngestError> {
@@ -234,7 +269,8 @@ fn stream_points(
                 tmin = tmin.min(t);
                 tmax = tmax.max(t);
             }
-            vox.add(p, t);
+            // --ignore-time: the voxels get no times, so no time filter (dynamic objects, seen from below) can use them.
+            vox.add(p, if ignore_time { f64::NAN } else { t });
             if let Some(th) = thin.as_mut() {
                 th.add(p);
             }
@@ -326,7 +362,7 @@ pub fn read_inputs(req: &IngestRequest) -> Result<(CloudInfo, Vec<Sample>), Inge
     if req.trajectory.is_none() && !req.load_only {
         return Err(IngestError::NoTrajectory);
     }
-    let reader = CloudReader::open(&req.cloud)?;
+    let mut reader = CloudReader::open(&req.cloud)?;
     for w in &reader.info().warnings {
         tracing::warn!("{}: {w}", req.cloud.display());
     }
@@ -349,14 +385,27 @@ pub fn read_inputs(req: &IngestRequest) -> Result<(CloudInfo, Vec<Sample>), Inge
     if info.n_points > 0 && !bounds_ok(info.min, info.max) {
         return Err(IngestError::BadBounds { path: req.cloud.clone(), min: info.min, max: info.max });
     }
+    // Coordinates whose CRS says they are not metres on a plane (the user's --srid or --transform overrides).
+    if let Some(why) = info.crs_refusal.clone().filter(|_| req.srid.is_none() && req.transform.is_none()) {
+        return Err(IngestError::UnusableCrs { path: req.cloud.clone(), why });
+    }
     if let Some(g) = &req.transform {
         (info.min, info.max) = g.bounds(info.min, info.max);
     }
     if info.n_points > 0 {
         check_trajectory_inside(req, &info, &traj)?;
+        memory::check(req, &info)?;
+        // The points' clock against the trajectory's, on a sample (the whole range is checked again after the COPY).
+        let sample = reader.sample_time_range(TIME_SAMPLE_RUNS, TIME_SAMPLE_RUN_POINTS)?;
+        check_time_overlap(req, sample, &traj)?;
     }
     Ok((info, traj))
 }
+
+/// Runs of points read, spread over the file, for the early time-overlap check.
+pub const TIME_SAMPLE_RUNS: u64 = 9;
+/// Points in each run.
+pub const TIME_SAMPLE_RUN_POINTS: u64 = 256;
 
 /// Finite header bounds with min ≤ max on every axis.
 fn bounds_ok(min: [f64; 3], max: [f64; 3]) -> bool {
@@ -490,8 +539,9 @@ async fn load_into(
     }
     let thin_to = req.thin_to;
     let transform = req.transform;
+    let ignore_time = req.ignore_time;
     let path = req.cloud.clone();
-    let worker = tokio::task::spawn_blocking(move || stream_points(path, grid, thin_to, transform, writer, txs));
+    let worker = tokio::task::spawn_blocking(move || stream_points(path, grid, thin_to, transform, ignore_time, writer, txs));
     let streamed = worker.await.map_err(|e| IngestError::Las(LasError::Decode {
         path: req.cloud.clone(),
         first: 0,
