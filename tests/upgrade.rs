@@ -23,14 +23,52 @@ fn counts(db: &ScratchDb, name: &str) -> String {
             (SELECT count(*) FROM indoor.door x WHERE x.dataset_id = d.id),
             (SELECT count(*) FROM indoor.space x WHERE x.dataset_id = d.id),
             (SELECT count(*) FROM indoor.node x WHERE x.dataset_id = d.id),
-            (SELECT count(*) FROM indoor.edge x WHERE x.dataset_id = d.id),
-            (SELECT md5(string_agg(ST_AsEWKT(p.geom) || p.gps_time, ',' ORDER BY p.id)) FROM indoor.point p WHERE p.dataset_id = d.id))
+            (SELECT count(*) FROM indoor.edge x WHERE x.dataset_id = d.id))
          FROM indoor.dataset d WHERE d.name = '{name}'"
     ))
 }
 
+/// Every point of dataset `name` in id order: x, y, z, GPS time (as the server prints them: exact).
+fn points_text(db: &ScratchDb, name: &str) -> Vec<String> {
+    db.query(&format!(
+        "SELECT concat_ws(' ', ST_X(p.geom), ST_Y(p.geom), ST_Z(p.geom), coalesce(p.gps_time, 'NaN'))
+         FROM indoor.point p JOIN indoor.dataset d ON d.id = p.dataset_id WHERE d.name = '{name}' ORDER BY p.id"
+    ))
+}
+
+/// [`points_text`] parsed.
+fn points(db: &ScratchDb, name: &str) -> Vec<[f64; 4]> {
+    points_text(db, name)
+    .iter()
+    .map(|l| {
+        let v: Vec<f64> = l.split(' ').map(|x| x.parse().unwrap()).collect();
+        [v[0], v[1], v[2], v[3]]
+    })
+    .collect()
+}
+
+/// V10 stores the points of a per-point dataset as patches at 0.1 mm from the
+/// dataset's grid origin (migrations/V10__point_patches.sql): each coordinate
+/// moves by at most half that step.
+const PATCH_TOLERANCE_M: f64 = 0.5 * 0.0001 + 1e-9;
+
+/// What must survive the conversion: every point, in file order, each
+/// coordinate within [`PATCH_TOLERANCE_M`], its GPS time exactly.
+fn assert_points_survive(before: &[[f64; 4]], after: &[[f64; 4]]) {
+    assert_eq!(before.len(), after.len(), "every point kept");
+    let mut worst = 0.0f64;
+    for (n, (a, b)) in before.iter().zip(after).enumerate() {
+        for c in 0..3 {
+            let d = (a[c] - b[c]).abs();
+            worst = worst.max(d);
+            assert!(d <= PATCH_TOLERANCE_M, "point {n}: coordinate {c} moved {d} m ({a:?} -> {b:?})");
+        }
+        assert!(a[3] == b[3] || (a[3].is_nan() && b[3].is_nan()), "point {n}: GPS time {} -> {}", a[3], b[3]);
+    }
+    eprintln!("upgrade: {} points, largest coordinate change {worst:.2e} m", before.len());
+}
+
 #[test]
-#[ignore = "the points checksum changes once V10 converts the points to 0.1 mm patches; compare coordinates to 0.1 mm instead"]
 fn a_database_of_release_3bfa16b_upgrades_and_every_command_works() {
     let old = match common::old_release() {
         Ok(p) => p,
@@ -46,6 +84,8 @@ fn a_database_of_release_3bfa16b_upgrades_and_every_command_works() {
     );
     assert_eq!(db.scalar("SELECT count(*) FROM refinery_schema_history"), "5");
     let before = counts(&db, "old_scan");
+    let points_before = points(&db, "old_scan");
+    assert!(points_before.len() > 1000, "the old release loaded the points");
     let doors_before: i64 = db.scalar("SELECT count(*) FROM indoor.door").parse().unwrap();
     assert!(doors_before > 0, "the old release found doors: {before}");
 
@@ -53,8 +93,10 @@ fn a_database_of_release_3bfa16b_upgrades_and_every_command_works() {
     let list = ok(&run(&db.url, &["datasets", "list"]), "datasets list");
     assert!(list.contains("old_scan"), "{list}");
     assert_eq!(counts(&db, "old_scan"), before, "data intact after the upgrade");
+    let points_after = points(&db, "old_scan");
+    assert_points_survive(&points_before, &points_after);
     assert!(db.scalar("SELECT count(*) FROM refinery_schema_history").parse::<i64>().unwrap() >= 6);
-    assert_eq!(db.scalar("SELECT count(*) FROM indoor.sql_version"), "4");
+    assert_eq!(db.scalar("SELECT count(*) FROM indoor.sql_version"), indoorload::db::install::ROUTINES.len().to_string());
     // The QGIS layers were re-published and answer.
     assert_eq!(db.scalar("SELECT count(*) FROM ds_old_scan.doors"), doors_before.to_string());
     assert!(db.scalar("SELECT count(*) FROM public.layer_styles WHERE f_table_schema = 'ds_old_scan'").parse::<i64>().unwrap() >= 11);
@@ -89,10 +131,12 @@ fn a_database_of_release_3bfa16b_upgrades_and_every_command_works() {
     // The old binary refuses the upgraded database with a clear message and changes nothing
     // (refinery 0.10 aborts on applied migrations it does not know): no silent downgrade.
     let before_old = counts(&db, "old_scan");
+    let points_old = points_text(&db, "old_scan");
     let out = run_exe(&old, &db.url, &["datasets", "list"]);
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("missing from the filesystem"), "{}", String::from_utf8_lossy(&out.stderr));
     assert_eq!(counts(&db, "old_scan"), before_old);
+    assert!(points_text(&db, "old_scan") == points_old, "the old binary changed no point");
     let list = ok(&run(&db.url, &["datasets", "list"]), "datasets list");
     assert!(list.contains("old_scan") && list.contains("new_scan"), "{list}");
 
