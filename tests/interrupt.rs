@@ -119,7 +119,7 @@ fn signals_stop_the_mat_within_two_seconds_and_kill_9_leaves_nothing_behind() {
     let child = spawn(&db, &["process", "--dataset", "office"]);
     until(
         &db,
-        &format!("SELECT count(*) FROM pg_locks WHERE locktype = 'advisory' AND classid = {} AND objid = {id} AND objsubid = 2 AND granted", indoorload::db::LOCK_NS),
+        &format!("SELECT count(*) FROM pg_locks WHERE locktype = 'advisory' AND database = (SELECT oid FROM pg_database WHERE datname = current_database()) AND classid = {} AND objid = {id} AND objsubid = 2 AND granted", indoorload::db::LOCK_NS),
         "the process",
     );
     std::thread::sleep(Duration::from_millis(2500));
@@ -141,7 +141,7 @@ fn signals_stop_the_mat_within_two_seconds_and_kill_9_leaves_nothing_behind() {
     assert_eq!(out.status.code(), None, "killed");
     assert_eq!(db.scalar("SELECT count(*) FROM indoor.dataset WHERE status = 'loading'"), "1", "the dead load is still there");
     // Its server session ends once the server sees the connection gone.
-    until(&db, &format!("SELECT (count(*) = 0)::int FROM pg_locks WHERE locktype = 'advisory' AND classid = {} AND granted", indoorload::db::LOCK_NS), "the end of the dead session");
+    until(&db, &format!("SELECT (count(*) = 0)::int FROM pg_locks WHERE locktype = 'advisory' AND database = (SELECT oid FROM pg_database WHERE datname = current_database()) AND classid = {} AND granted", indoorload::db::LOCK_NS), "the end of the dead session");
     let list = run(&db.url, &["datasets", "list"]);
     assert!(list.status.success(), "{}", String::from_utf8_lossy(&list.stderr));
     assert!(String::from_utf8_lossy(&list.stdout).contains("office"));

@@ -123,7 +123,7 @@ fn readers_of_another_dataset_never_wait_for_a_replacing_ingest() {
 
 /// Is a session holding the advisory lock of dataset `id` (a command working on it)?
 fn locked(db: &ScratchDb, id: i32) -> bool {
-    db.scalar(&format!("SELECT count(*) FROM pg_locks WHERE locktype = 'advisory' AND classid = {} AND objid = {id} AND objsubid = 2 AND granted", indoorload::db::LOCK_NS)) == "1"
+    db.scalar(&format!("SELECT count(*) FROM pg_locks WHERE locktype = 'advisory' AND database = (SELECT oid FROM pg_database WHERE datname = current_database()) AND classid = {} AND objid = {id} AND objsubid = 2 AND granted", indoorload::db::LOCK_NS)) == "1"
 }
 
 fn no_deadlock(out: &Output, what: &str) {
