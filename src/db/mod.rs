@@ -93,6 +93,12 @@ pub enum DbError {
         /// The name.
         name: String,
     },
+    /// Interrupted while waiting for another command working on the dataset.
+    #[error("dataset {name:?}: interrupted while waiting for another command working on it (process, drop or a replacing ingest)")]
+    Busy {
+        /// The name.
+        name: String,
+    },
     /// A CRS that cannot be used.
     #[error("SRID {srid}: {message}")]
     Crs {
@@ -145,7 +151,8 @@ pub fn set_session(settings: SessionSettings) {
     let _ = SESSION.set(settings);
 }
 
-fn session() -> SessionSettings {
+/// The per-session limits in force ([`set_session`], else the defaults).
+pub fn session() -> SessionSettings {
     SESSION.get().cloned().unwrap_or_default()
 }
 
@@ -172,13 +179,22 @@ pub async fn connect(url: &str) -> Result<Client, DbError> {
     let tls = info.tls()?;
     let cfg = info.to_config(&session());
     let target = info.redacted();
-    match connect_cfg(&cfg, &tls).await {
+    let client = connect_any(&cfg, &tls, target).await?;
+    // So that an interrupted command can cancel a statement still running (crate::interrupt).
+    if let Ok(r) = client.query_one("SELECT pg_backend_pid()", &[]).await {
+        crate::interrupt::register_backend(r.get(0));
+    }
+    Ok(client)
+}
+
+async fn connect_any(cfg: &Config, tls: &postgres_native_tls::MakeTlsConnector, target: String) -> Result<Client, DbError> {
+    match connect_cfg(cfg, tls).await {
         Ok(c) => Ok(c),
         Err(e) if e.code() == Some(&tokio_postgres::error::SqlState::INVALID_CATALOG_NAME) => {
             let name = cfg.get_dbname().unwrap_or("indoorload").to_string();
             let mut admin = cfg.clone();
             admin.dbname("postgres");
-            let a = connect_cfg(&admin, &tls).await.map_err(|e| DbError::Connect { target: target.clone(), message: pg_message(&e) })?;
+            let a = connect_cfg(&admin, tls).await.map_err(|e| DbError::Connect { target: target.clone(), message: pg_message(&e) })?;
             let q = format!("CREATE DATABASE \"{}\"", name.replace('"', "\"\""));
             if let Err(e) = a.batch_execute(&q).await
                 && e.code() != Some(&tokio_postgres::error::SqlState::DUPLICATE_DATABASE)
@@ -186,7 +202,7 @@ pub async fn connect(url: &str) -> Result<Client, DbError> {
                 return Err(DbError::Connect { target, message: format!("database does not exist and cannot be created: {}", pg_message(&e)) });
             }
             tracing::info!("created database {name}");
-            connect_cfg(&cfg, &tls).await.map_err(|e| DbError::Connect { target, message: pg_message(&e) })
+            connect_cfg(cfg, tls).await.map_err(|e| DbError::Connect { target, message: pg_message(&e) })
         }
         Err(e) => Err(DbError::Connect { target, message: pg_message(&e) }),
     }
@@ -251,7 +267,7 @@ fn migrate_advice(message: &str) -> String {
 pub async fn open(url: &str) -> Result<Client, DbError> {
     let mut c = connect(url).await?;
     migrate(&mut c).await?;
-    dataset::collect_orphans(&c).await?;
+    dataset::collect_orphans(&mut c).await?;
     Ok(c)
 }
 

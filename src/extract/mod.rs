@@ -70,6 +70,12 @@ pub enum ExtractError {
     /// The medial axis stage.
     #[error("stage mat: {0}")]
     Mat(#[from] mat::MatError),
+    /// Ctrl-C or SIGTERM (crate::interrupt) stopped the extraction before stage `stage`.
+    #[error("interrupted before stage {stage}")]
+    Interrupted {
+        /// The stage that did not run.
+        stage: &'static str,
+    },
     /// A stage found nothing to work with.
     #[error("stage {stage}: {message}")]
     Empty {
@@ -95,6 +101,11 @@ pub struct Summary {
     pub edges: usize,
 }
 
+/// Stop before `stage` when interrupted.
+fn check_interrupt(stage: &'static str) -> Result<(), ExtractError> {
+    crate::interrupt::check().map_err(|_| ExtractError::Interrupted { stage })
+}
+
 fn what<T>(r: Result<T, tokio_postgres::Error>, w: &str) -> Result<T, ExtractError> {
     r.what(w).map_err(ExtractError::from)
 }
@@ -102,8 +113,10 @@ fn what<T>(r: Result<T, tokio_postgres::Error>, w: &str) -> Result<T, ExtractErr
 /// Remove everything derived of dataset `id` (inside the transaction), keep the raw data.
 pub async fn clear_derived(tx: &Transaction<'_>, id: i32, keep_mat: bool) -> Result<(), ExtractError> {
     if !keep_mat {
+        // Rows, not partitions: dropping a partition would lock its parent (every
+        // dataset's readers) until this transaction ends; readers see the old rows till then.
         for t in dataset::DERIVED_PARTITIONED {
-            what(tx.batch_execute(&format!("DROP TABLE IF EXISTS {}", dataset::partition(t, id))).await, "dropping derived partitions")?;
+            what(tx.execute(&format!("DELETE FROM indoor.{t} WHERE dataset_id = $1"), &[&id]).await, "clearing derived partitions")?;
         }
         what(tx.execute("DELETE FROM indoor.mat_sheet WHERE dataset_id = $1", &[&id]).await, "clearing mat_sheet")?;
     }
@@ -128,6 +141,7 @@ pub async fn run(tx: &Transaction<'_>, input: &Input, config: &Config, from: Sta
     let grid = &input.grid;
     let mut summary = Summary::default();
 
+    check_interrupt("mat")?;
     // --- mat: normals, shrinking balls, sheets, wall sheets (§2.4.2, §4.1).
     let wall: HashSet<VoxelKey> = if from <= Stage::Mat {
         let t = Instant::now();
@@ -150,6 +164,7 @@ pub async fn run(tx: &Transaction<'_>, input: &Input, config: &Config, from: Sta
     };
     summary.wall_voxels = wall.len();
 
+    check_interrupt("walkable")?;
     // --- walkable: trajectory surfaces, dynamic objects, growth (§2.2.2, §5.2.1).
     let t = Instant::now();
     let wp = &config.walkable;
@@ -170,6 +185,7 @@ pub async fn run(tx: &Transaction<'_>, input: &Input, config: &Config, from: Sta
     }
     stats.record("walkable", t.elapsed().as_secs_f64(), input.voxels.len() as u64, walk.len() as u64);
 
+    check_interrupt("doors")?;
     // --- doors (§4.2.2): SQL candidates, passages, fallback, measure, merge.
     let t = Instant::now();
     let dp = &config.doors;
@@ -206,6 +222,7 @@ pub async fn run(tx: &Transaction<'_>, input: &Input, config: &Config, from: Sta
     summary.doors = found.len();
     stats.record("doors", t.elapsed().as_secs_f64(), cand.len() as u64, found.len() as u64);
 
+    check_interrupt("clusters")?;
     // --- clusters (§4.3.1): components with door voxels as barriers, merged in SQL.
     let t = Instant::now();
     let door_vox: HashSet<VoxelKey> = what(
@@ -218,6 +235,7 @@ pub async fn run(tx: &Transaction<'_>, input: &Input, config: &Config, from: Sta
     let clusters = walkable::clusters(grid, &walk, &door_vox, wp);
     stats.record("clusters", t.elapsed().as_secs_f64(), walk.len() as u64, clusters.values().collect::<HashSet<_>>().len() as u64);
 
+    check_interrupt("leaks")?;
     // --- leaks: gaps no walk went through separate spaces (beyond §4.3.1, see walkable::leaks).
     let t = Instant::now();
     let door_lines: Vec<walkable::leaks::DoorLine> = found
@@ -234,6 +252,7 @@ pub async fn run(tx: &Transaction<'_>, input: &Input, config: &Config, from: Sta
     tracing::debug!("{marked} door voxels; clusters merged in {rounds} rounds");
     stats.record("merge", t.elapsed().as_secs_f64(), walk.len() as u64, clusters.values().collect::<HashSet<_>>().len() as u64);
 
+    check_interrupt("spaces")?;
     // --- spaces (§4.3.3): polygons, kinds, interior points; the doors' spaces.
     let t = Instant::now();
     what(tx.query_one("SELECT indoor.assign_door_spaces($1, $2)", &[&id, &(dp.frame_depth + 0.4)]).await, "indoor.assign_door_spaces")?;
@@ -259,6 +278,7 @@ pub async fn run(tx: &Transaction<'_>, input: &Input, config: &Config, from: Sta
     stats.leaks = Some(leaks);
     stats.record("spaces", t.elapsed().as_secs_f64(), walk.len() as u64, spaces.len() as u64);
 
+    check_interrupt("graph")?;
     // --- graph (§4.3.2, §4.4.2): stair ends, connectivity graph.
     let t = Instant::now();
     let ends = stair_ends(grid, &occ, &input.trajectory, &surfaces, wp.seed_max);
@@ -274,11 +294,13 @@ pub async fn run(tx: &Transaction<'_>, input: &Input, config: &Config, from: Sta
     .get(0);
     stats.record("graph", t.elapsed().as_secs_f64(), (spaces.len() + found.len()) as u64, n as u64);
 
+    check_interrupt("subspace")?;
     // --- subspace (§4.4): the navigation graph.
     let t = Instant::now();
     let (nn, ne) = navigation::build_navigation(tx, input, config, &spaces).await?;
     stats.record("subspace", t.elapsed().as_secs_f64(), spaces.len() as u64, ne as u64);
 
+    check_interrupt("storeys")?;
     // --- storeys (issue 15): indoor.storey and every row's storey.
     crate::storeys::db::assign(tx, id, &config.storeys).await?;
 
@@ -296,13 +318,19 @@ pub async fn run(tx: &Transaction<'_>, input: &Input, config: &Config, from: Sta
     Ok(summary)
 }
 
+/// Rows written between two checks of [`crate::interrupt`] in a long COPY.
+const INTERRUPT_EVERY: usize = 1 << 16;
+
 async fn write_mat(tx: &Transaction<'_>, input: &Input, out: &mat::MatOutput, wv: &[VoxelKey]) -> Result<(), ExtractError> {
     let id = input.id;
     let (srid, grid) = (input.srid, &input.grid);
-    dataset::create_partitions(tx, id, dataset::DERIVED_PARTITIONED).await?;
+    // Into the attached (empty or just cleared) partitions: dataset::attach_new, dataset::ensure_derived.
     let cols = ["dataset_id", "id", "geom", "radius", "theta", "nz", "sheet_id", "is_wall"];
     let mut w = what(CopyWriter::start(tx, &dataset::partition("mat_point", id), &cols).await, "COPY into mat_point")?;
     for (n, b) in out.balls.iter().enumerate() {
+        if n % INTERRUPT_EVERY == 0 {
+            check_interrupt("mat")?;
+        }
         w.row(8);
         w.i32(id);
         w.i64(n as i64);
@@ -343,8 +371,6 @@ async fn write_mat(tx: &Transaction<'_>, input: &Input, out: &mat::MatOutput, wv
         what(w.maybe_flush().await, "COPY into wall_voxel")?;
     }
     what(w.finish().await, "COPY into wall_voxel")?;
-    dataset::index_partitions(tx, id, dataset::DERIVED_PARTITIONED).await?;
-    dataset::attach_partitions(tx, id, dataset::DERIVED_PARTITIONED).await?;
     Ok(())
 }
 
