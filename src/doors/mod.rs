@@ -86,11 +86,15 @@ pub struct DoorParams {
     /// How far on either side of a fallback door the ceiling is probed, m.
     pub fallback_lintel_probe: f64,
     /// A fallback door open to the ceiling must lie in a wall: along the door
-    /// line beyond each jamb, up to this far, and within this far across it,
-    /// the wall's faces are seen, m.
+    /// line beyond each jamb, up to this far, the wall is seen, m.
     pub fallback_wall_probe: f64,
     /// Share of the positions beyond each jamb where the wall is seen.
     pub fallback_wall_share: f64,
+    /// Half the thickest wall, m: the wall beyond a fallback door's jamb lies
+    /// within this far of the door line, and the floor is free this far plus
+    /// 0.2 m on at least one side of it (a wall *in* the door line, not a
+    /// corridor's side wall running across it).
+    pub fallback_plane_band: f64,
     /// Doors closer than this are one door crossed again, m.
     pub merge_distance: f64,
     /// Half depth of the door frame marked as barrier, m (SQL `mark_door_voxels`).
@@ -124,6 +128,7 @@ impl Default for DoorParams {
             fallback_lintel_probe: 0.8,
             fallback_wall_probe: 0.5,
             fallback_wall_share: 0.6,
+            fallback_plane_band: 0.2,
             merge_distance: 0.6,
             frame_depth: 0.25,
             frame_margin: 0.15,
@@ -153,6 +158,7 @@ impl DoorParams {
         check_range("doors.fallback_turn_reach", self.fallback_turn_reach, 0.05, 5.0)?;
         check_range("doors.fallback_wall_probe", self.fallback_wall_probe, 0.15, 5.0)?;
         check_range("doors.fallback_wall_share", self.fallback_wall_share, 0.0, 1.0)?;
+        check_range("doors.fallback_plane_band", self.fallback_plane_band, 0.0, 2.0)?;
         check_range("doors.frame_depth", self.frame_depth, 0.0, 2.0)?;
         check_range("doors.frame_margin", self.frame_margin, 0.0, 2.0)?;
         Ok(())
@@ -594,23 +600,28 @@ fn wall_alongside(grid: &Grid, wall: &HashSet<VoxelKey>, centre: [f64; 2], dir: 
 }
 
 /// Share of the positions from 0.1 m to `fallback_wall_probe` beyond a jamb
-/// (at `half` metres from the door centre along `dir`) where something
-/// stands 1.0–1.8 m above the floor within `fallback_wall_probe` of the door
-/// line: a wall continuing beyond the jamb shows its faces there, a corridor
-/// wall seen end-on has a room or the outside behind it.
+/// (at `half` metres from the door centre along `dir`) where a wall lies in
+/// the door line: something stands 1.0–1.8 m above the floor within
+/// `fallback_plane_band` of the line, and on at least one side, 0.2 m beyond
+/// that band, nothing does. A wall continuing beyond the jamb shows its faces
+/// there; a corridor's side wall, which a false door across the corridor
+/// ends on, runs across the door line and fills both sides; a corridor wall
+/// seen end-on has a room or the outside behind it.
 fn wall_beyond(grid: &Grid, occ: &Occupancy, centre: [f64; 2], dir: [f64; 2], half: f64, fk: i32, p: &DoorParams) -> f64 {
     let n = [-dir[1], dir[0]];
     let (klo, khi) = (fk + grid.voxels(1.0), fk + grid.voxels(1.8));
     let steps = ((p.fallback_wall_probe - 0.1) / grid.size).ceil().max(1.0) as usize;
-    let across = (p.fallback_wall_probe / grid.size).ceil() as i32;
+    let band = (p.fallback_plane_band / grid.size).ceil() as i32;
+    let occupied_at = |s: f64, o: f64| {
+        let key = grid.key([centre[0] + dir[0] * s + n[0] * o, centre[1] + dir[1] * s + n[1] * o, 0.0]);
+        (klo..=khi).any(|k| occ.occupied((key.0, key.1, k)))
+    };
+    let free_side = p.fallback_plane_band + 0.2;
     let hit = (0..steps)
         .filter(|&st| {
             let s = half + 0.1 + st as f64 * grid.size;
-            (-across..=across).any(|o| {
-                let o = o as f64 * grid.size;
-                let key = grid.key([centre[0] + dir[0] * s + n[0] * o, centre[1] + dir[1] * s + n[1] * o, 0.0]);
-                (klo..=khi).any(|k| occ.occupied((key.0, key.1, k)))
-            })
+            let in_line = (-band..=band).any(|o| occupied_at(s, o as f64 * grid.size));
+            in_line && (!occupied_at(s, free_side) || !occupied_at(s, -free_side))
         })
         .count();
     hit as f64 / steps as f64
@@ -844,6 +855,48 @@ mod test {
         assert!((d.width - 0.9).abs() < 0.08, "{d:?}");
         assert!((d.height - 2.1).abs() < 0.1, "{d:?}");
         assert!(d.center[2].abs() < 0.05);
+    }
+
+    #[test]
+    fn the_wall_beyond_a_fallback_jamb_must_lie_in_the_door_line() {
+        // A door line along y = 0 (normal +x), opening x-half 0.5 m around x = 0
+        // is along y here: centre (0, 0), jamb direction +y, half width 0.5.
+        let g = Grid::new([-5.0, -5.0, 0.0], 0.05);
+        let wp = WalkableParams::default();
+        let p = DoorParams::default();
+        let column = |s: &mut HashSet<VoxelKey>, x: f64, y: f64| {
+            let k = g.key([x, y, 0.0]);
+            for kk in 1..40 {
+                s.insert((k.0, k.1, kk));
+            }
+        };
+        // (a) A 10 cm wall in the door line beyond the jamb (x in -0.05..0.05, y from 0.5 on).
+        let mut in_line = HashSet::new();
+        let mut y = 0.5;
+        while y < 1.5 {
+            column(&mut in_line, -0.025, y);
+            column(&mut in_line, 0.025, y);
+            y += 0.05;
+        }
+        let occ = Occupancy::new(in_line, &g, &wp);
+        let share = wall_beyond(&g, &occ, [0.0, 0.0], [0.0, 1.0], 0.5, 0, &p);
+        assert!(share >= p.fallback_wall_share, "a wall in the line: {share}");
+        // (b) A corridor's side wall beyond the "jamb", running across the
+        // line (x -1..1), as thick as the probe is long (y 0.55..1.0): it fills
+        // the line beyond the jamb, but both sides of it too.
+        let mut across = HashSet::new();
+        let mut x = -1.0;
+        while x < 1.0 {
+            let mut y = 0.575;
+            while y < 1.0 {
+                column(&mut across, x, y);
+                y += 0.05;
+            }
+            x += 0.05;
+        }
+        let occ = Occupancy::new(across, &g, &wp);
+        let share = wall_beyond(&g, &occ, [0.0, 0.0], [0.0, 1.0], 0.5, 0, &p);
+        assert!(share < p.fallback_wall_share, "a side wall across the line: {share}");
     }
 
     #[test]
