@@ -249,7 +249,7 @@ enum Footing {
 fn sample_floor(grid: &Grid, graph: &FloorGraph, doors: &HashSet<VoxelKey>, s: &Sample, p: &WalkableParams) -> Footing {
     let (dmin, dmax) = (grid.voxels(p.seed_min), grid.voxels(p.seed_max));
     let k = grid.key(s.p);
-    if on_door(graph, doors, k, dmin, dmax) {
+    if on_door(doors, k, dmin, dmax) {
         return Footing::Door;
     }
     match graph.floor_in_column(k.0, k.1, k.2 - dmax, k.2 - dmin) {
@@ -258,10 +258,9 @@ fn sample_floor(grid: &Grid, graph: &FloorGraph, doors: &HashSet<VoxelKey>, s: &
     }
 }
 
-/// Is there a door voxel in the seed band under voxel `k` (or is its floor one)?
-fn on_door(graph: &FloorGraph, doors: &HashSet<VoxelKey>, k: VoxelKey, dmin: i32, dmax: i32) -> bool {
-    graph.floor_in_column(k.0, k.1, k.2 - dmax, k.2 - dmin).is_some_and(|f| doors.contains(&f))
-        || (k.2 - dmax..=k.2 - dmin).any(|kk| doors.contains(&(k.0, k.1, kk)))
+/// Is there a door voxel in the seed band under voxel `k` (its floor, if it is one, lies in that band)?
+fn on_door(doors: &HashSet<VoxelKey>, k: VoxelKey, dmin: i32, dmax: i32) -> bool {
+    (k.2 - dmax..=k.2 - dmin).any(|kk| doors.contains(&(k.0, k.1, kk)))
 }
 
 /// The main surface of each cluster (most of its voxels): a small part of
@@ -316,7 +315,7 @@ fn join_walked_across(
         let Some(&c) = labels.get(&f) else { continue };
         if let Some((c0, s0)) = last {
             let near = dist2([s0.p[0], s0.p[1]], [s.p[0], s.p[1]]) <= p.leak_join * p.leak_join;
-            if c0 != c && near && surface[&c0] == surface[&c] && !passes_door(grid, graph, doors, s0, s, p) {
+            if c0 != c && near && surface[&c0] == surface[&c] && !passes_door(grid, doors, s0, s, p) {
                 uf.union(pos[&c0], pos[&c]);
             }
         }
@@ -326,13 +325,13 @@ fn join_walked_across(
 }
 
 /// Does the straight line between two samples pass over a door voxel?
-fn passes_door(grid: &Grid, graph: &FloorGraph, doors: &HashSet<VoxelKey>, a: &Sample, b: &Sample, p: &WalkableParams) -> bool {
+fn passes_door(grid: &Grid, doors: &HashSet<VoxelKey>, a: &Sample, b: &Sample, p: &WalkableParams) -> bool {
     let (dmin, dmax) = (grid.voxels(p.seed_min), grid.voxels(p.seed_max));
     let n = ((dist2([a.p[0], a.p[1]], [b.p[0], b.p[1]]).sqrt() / (grid.size / 2.0)).ceil() as usize).max(1);
     (0..=n).any(|t| {
         let f = t as f64 / n as f64;
         let q = [a.p[0] + f * (b.p[0] - a.p[0]), a.p[1] + f * (b.p[1] - a.p[1]), a.p[2] + f * (b.p[2] - a.p[2])];
-        on_door(graph, doors, grid.key(q), dmin, dmax)
+        on_door(doors, grid.key(q), dmin, dmax)
     })
 }
 
@@ -466,7 +465,7 @@ pub fn cut_leaks(
     let before = labels.len();
     labels.retain(|_, l| visited.contains(l));
     report.unvisited_voxels += before - labels.len();
-    (renumber(labels), cut_set, report)
+    (super::renumber_by_size(labels), cut_set, report)
 }
 
 /// Share of the cut voxels with a wall-sheet voxel over them (within
@@ -698,17 +697,6 @@ impl FlowGraph {
     }
 }
 
-/// Labels renumbered 1.. by size (largest first, ties by old label).
-fn renumber(labels: HashMap<VoxelKey, i32>) -> HashMap<VoxelKey, i32> {
-    let mut size: HashMap<i32, usize> = HashMap::new();
-    for &c in labels.values() {
-        *size.entry(c).or_default() += 1;
-    }
-    let mut live: Vec<i32> = size.keys().copied().collect();
-    live.sort_by_key(|&c| (std::cmp::Reverse(size[&c]), c));
-    let renum: HashMap<i32, i32> = live.iter().enumerate().map(|(n, &c)| (c, n as i32 + 1)).collect();
-    labels.into_iter().map(|(k, c)| (k, renum[&c])).collect()
-}
 
 fn dist2(a: [f64; 2], b: [f64; 2]) -> f64 {
     (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)
