@@ -57,14 +57,22 @@ pub struct DoorParams {
     pub max_width: f64,
     /// Narrowest opening called a door, m.
     pub min_width: f64,
-    /// Widest passage the fallback calls narrow, m: below `max_width`, since
-    /// a corridor narrower than this is one long narrow stretch in which a
-    /// partition's door cannot be told.
+    /// Widest passage the fallback calls narrow, m: below `max_width`. A
+    /// corridor narrower than this is a long narrow stretch; a door in it is
+    /// told by being `fallback_lintel_widening` narrower than the corridor on both
+    /// sides within 1 m of walk.
     pub fallback_max_width: f64,
     /// Longest narrow stretch the fallback accepts, m of walk.
     pub max_fallback_run: f64,
-    /// How much wider the passage must be before and after the fallback's narrow stretch, m.
+    /// How much wider the passage must be before and after the fallback's
+    /// narrow stretch, m, for a door open up to the ceiling.
     pub fallback_widening: f64,
+    /// The same for a door with a lintel, m. 0.3: a door in a partition
+    /// across a corridor leaves jambs of at least 0.15 m each side in the
+    /// narrowest corridors seen (free width ≥ door width + 0.3 m), which
+    /// `fallback_widening` missed; open to the ceiling, such a stretch is as
+    /// often the corridor between two openings in its side walls.
+    pub fallback_lintel_widening: f64,
     /// Largest turn of the walk through a fallback passage, degrees (between
     /// its direction over `fallback_turn_reach` before and after).
     pub fallback_max_turn_deg: f64,
@@ -119,6 +127,7 @@ impl Default for DoorParams {
             fallback_max_width: 1.65,
             max_fallback_run: 0.9,
             fallback_widening: 0.5,
+            fallback_lintel_widening: 0.3,
             fallback_side_widening: 0.15,
             fallback_max_turn_deg: 45.0,
             fallback_turn_reach: 0.4,
@@ -149,6 +158,7 @@ impl DoorParams {
         check_range("doors.max_run", self.max_run, 0.0, 20.0)?;
         check_range("doors.min_width", self.min_width, 0.1, 5.0)?;
         check_range("doors.max_width", self.max_width, self.min_width, 10.0)?;
+        check_range("doors.fallback_lintel_widening", self.fallback_lintel_widening, 0.0, self.fallback_widening)?;
         check_range("doors.fallback_max_width", self.fallback_max_width, self.min_width, self.max_width)?;
         check_range("doors.measure_high", self.measure_high, self.measure_low, 5.0)?;
         check_range("doors.merge_distance", self.merge_distance, 0.0, 5.0)?;
@@ -223,6 +233,12 @@ pub struct Crossing {
     pub dir: [f64; 2],
     /// How it was found.
     pub method: Method,
+    /// Fallback only: the narrow stretch stands out from the walk's passage
+    /// only weakly (by less than `fallback_widening`, or inside a corridor
+    /// narrower than `fallback_max_width` all along), so only a lintel makes
+    /// it a door (a partition's door across a narrow corridor has one; the
+    /// corridor between two openings in its side walls does not).
+    pub needs_lintel: bool,
 }
 
 /// A measured doorway.
@@ -321,6 +337,7 @@ pub fn crossings(grid: &Grid, samples: &[Sample], candidates: &HashMap<VoxelKey,
             scanner_z: samples[mid].p[2],
             dir: walk_dir(samples, mid, 0.5),
             method,
+            needs_lintel: false,
         });
     }
     out
@@ -403,8 +420,30 @@ pub fn fallback_crossings(grid: &Grid, occ: &Occupancy, samples: &[Sample], p: &
             Some((l + r, fk, l, r))
         })
         .collect();
-    let narrow: Vec<bool> = info.iter().map(|x| x.is_some_and(|(w, ..)| w < p.fallback_max_width && w >= p.min_width * 0.8)).collect();
     let sub: Vec<Sample> = idx.iter().map(|&i| samples[i]).collect();
+    let widths: Vec<Option<f64>> = info.iter().map(|x| x.map(|x| x.0)).collect();
+    // Narrow: under `fallback_max_width`, and narrower by `fallback_lintel_widening`
+    // than somewhere within 1 m of walk before and after it, so that a
+    // doorway in a corridor that is itself under `fallback_max_width` (a
+    // partition's door) stands out from the corridor.
+    // It must also be near the narrowest of its own stretch (within half
+    // `fallback_lintel_widening` of the narrowest over `max_fallback_run`), or the
+    // corridor next to a doorway would be part of the doorway's stretch.
+    let max = |v: Vec<f64>| v.into_iter().fold(0.0, f64::max);
+    let min = |v: Vec<f64>| v.into_iter().fold(f64::INFINITY, f64::min);
+    let narrow: Vec<bool> = (0..sub.len())
+        .map(|i| {
+            widths[i].is_some_and(|w| {
+                let half = p.max_fallback_run / 2.0;
+                let narrowest = min(widths_within(&sub, &widths, i, -1, half)).min(min(widths_within(&sub, &widths, i, 1, half)));
+                w < p.fallback_max_width
+                    && w >= p.min_width * 0.8
+                    && w <= narrowest + p.fallback_lintel_widening / 2.0
+                    && max(widths_within(&sub, &widths, i, -1, 1.0)) > w + p.fallback_lintel_widening
+                    && max(widths_within(&sub, &widths, i, 1, 1.0)) > w + p.fallback_lintel_widening
+            })
+        })
+        .collect();
     let mut out = Vec::new();
     for (a, b) in runs(&sub, &narrow, 0.2) {
         let len = path_len(&sub, a, b);
@@ -419,7 +458,7 @@ pub fn fallback_crossings(grid: &Grid, occ: &Occupancy, samples: &[Sample], p: &
         let wider = |range: Box<dyn Iterator<Item = usize>>| {
             let mut d = 0.0;
             let mut prev: Option<usize> = None;
-            let (mut total, mut both) = (false, false);
+            let (mut widest, mut both) = (0.0f64, false);
             for i in range {
                 if let Some(q) = prev {
                     d += hdist(sub[q].p, sub[i].p);
@@ -429,23 +468,26 @@ pub fn fallback_crossings(grid: &Grid, occ: &Occupancy, samples: &[Sample], p: &
                     break;
                 }
                 if let Some((w, _, l, r)) = info[i] {
-                    total |= w > w_in + p.fallback_widening;
+                    widest = widest.max(w - w_in);
                     both |= l > l_in + p.fallback_side_widening && r > r_in + p.fallback_side_widening;
                 }
             }
-            (total, both)
+            (widest, both)
         };
         let (before, after) = (wider(Box::new((0..a).rev())), wider(Box::new(b + 1..sub.len())));
+        let widening = before.0.min(after.0);
         // A doorway opens out on both sides of the walk at least on one side
         // of the wall; a stretch of corridor between two openings in its side
         // walls widens on one side only, before and after.
-        if !(before.0 && after.0 && (before.1 || after.1)) {
+        if !(widening > p.fallback_lintel_widening && (before.1 || after.1)) {
             tracing::trace!("fallback run at {:?}: not wider before and after", sub[(a + b) / 2].p);
             continue;
         }
         let mid = (a + b) / 2;
         let s = sub[mid];
-        let Some((_, fk, ..)) = info[mid] else { continue };
+        let Some((_, fk, ..)) = info[mid] else {
+            continue;
+        };
         // A doorway is walked straight through; where the walk turns (into
         // a door beside it, round a corner) the width across it shrinks and
         // grows with the turn, not with the walls.
@@ -466,9 +508,42 @@ pub fn fallback_crossings(grid: &Grid, occ: &Occupancy, samples: &[Sample], p: &
             scanner_z: s.p[2],
             dir: walk_dir(samples, idx[mid], 0.5),
             method: Method::Fallback,
+            needs_lintel: widening < p.fallback_widening || in_narrow_corridor(&sub, &widths, a, b, p),
         });
     }
     out
+}
+
+/// Does the walk's passage stay under `fallback_max_width` over more than
+/// `max_fallback_run` around samples `a..=b` (a narrow corridor)?
+fn in_narrow_corridor(sub: &[Sample], widths: &[Option<f64>], a: usize, b: usize, p: &DoorParams) -> bool {
+    let narrow = |i: usize| widths[i].is_some_and(|w| w < p.fallback_max_width);
+    let (mut lo, mut hi) = (a, b);
+    while lo > 0 && narrow(lo - 1) {
+        lo -= 1;
+    }
+    while hi + 1 < sub.len() && narrow(hi + 1) {
+        hi += 1;
+    }
+    path_len(sub, lo, hi) > p.max_fallback_run
+}
+
+/// The widths over the walk up to `reach` metres from sample `i`,
+/// backwards (`step` −1) or forwards (+1), nearest first.
+fn widths_within(sub: &[Sample], widths: &[Option<f64>], i: usize, step: isize, reach: f64) -> Vec<f64> {
+    let (mut out, mut d, mut at) = (Vec::new(), 0.0, i);
+    loop {
+        let next = at as isize + step;
+        if next < 0 || next as usize >= sub.len() {
+            return out;
+        }
+        d += hdist(sub[at].p, sub[next as usize].p);
+        at = next as usize;
+        if d > reach {
+            return out;
+        }
+        out.extend(widths[at]);
+    }
 }
 
 /// Wall direction (unit, along the wall) through `at` from wall-sheet voxels within `r`: principal axis in xy.
@@ -560,15 +635,32 @@ pub fn measure(grid: &Grid, occ: &Occupancy, wall: &HashSet<VoxelKey>, c: &Cross
     // corridor between two openings in its side walls (a pier between a door
     // and a glass pane) is open up to the ceiling and has no wall beyond its
     // "jambs" along the door line.
-    if c.method == Method::Fallback {
-        let ceiling = ceiling_beside(grid, occ, centre, normal, fk, p.fallback_lintel_probe)?;
-        let lintel = height <= ceiling - p.fallback_lintel;
+    // An *around* door whose "jambs" are wall sheets running along the walk
+    // on both sides is a stretch of corridor between openings in both its
+    // side walls (two doors or a door and a glass pane facing each other),
+    // and an *above* door with no lintel over the measured opening found a
+    // sheet beside it (a glass pane's head): they must pass the same test.
+    let alongside = |sign: f64| wall_alongside(grid, wall, centre, c.dir, [-c.dir[1] * sign, c.dir[0] * sign], width / 2.0, fk);
+    let checked = match c.method {
+        Method::Fallback | Method::Above | Method::Both => true,
+        Method::Around => alongside(1.0) && alongside(-1.0),
+    };
+    if checked {
+        let ceiling = ceiling_beside(grid, occ, centre, normal, fk, p.fallback_lintel_probe);
+        if ceiling.is_none() && c.method == Method::Fallback {
+            return None;
+        }
+        let lintel = ceiling.is_none_or(|ceiling| height <= ceiling - p.fallback_lintel);
         let in_wall = [1.0, -1.0].iter().all(|&sign| {
             wall_beyond(grid, occ, centre, [u[0] * sign, u[1] * sign], width / 2.0, fk, p) >= p.fallback_wall_share
         });
-        let alongside = [1.0, -1.0].iter().any(|&sign| wall_alongside(grid, wall, centre, c.dir, [-c.dir[1] * sign, c.dir[0] * sign], width / 2.0, fk));
-        tracing::debug!("fallback door at {centre:?}: width {width:.2}, lintel {lintel}, in wall {in_wall}, sheet alongside {alongside}");
-        if !lintel && (!in_wall || alongside) {
+        let any_alongside = alongside(1.0) || alongside(-1.0);
+        tracing::debug!("{} door at {centre:?}: width {width:.2}, lintel {lintel}, in wall {in_wall}, sheet alongside {any_alongside}", c.method.as_str());
+        if !lintel && (!in_wall || (c.method == Method::Fallback && any_alongside)) {
+            return None;
+        }
+        // A stretch that stands out only weakly from the walk's passage needs its lintel.
+        if !lintel && c.needs_lintel {
             return None;
         }
     }
@@ -919,6 +1011,69 @@ mod test {
         let occ = Occupancy::new(s, &g, &wp);
         let w: Vec<Sample> = (0..500).map(|i| Sample { t: i as f64 * 0.01, p: [0.5 + i as f64 * 0.01, 0.8, 1.35] }).collect();
         assert!(fallback_crossings(&g, &occ, &w, &DoorParams::default(), wp.seed_max).is_empty());
+    }
+
+    /// A corridor 8 m long with 1.25 m of free width (y 0.1..1.35) under a
+    /// 2.6 m ceiling, crossed at x = 4.0 by a 5 cm partition with a 0.85 m
+    /// door (y 0.3..1.15), up to 2.05 m or (no lintel) to the ceiling.
+    fn partition_in_narrow_corridor(with_lintel: bool) -> HashSet<VoxelKey> {
+        let mut s = HashSet::new();
+        for i in 0..160 {
+            for j in 0..30 {
+                s.insert((i, j, 0));
+                s.insert((i, j, 52));
+                let y = (j as f64 + 0.5) * 0.05;
+                let side_wall = !(0.1..1.35).contains(&y);
+                let partition = i == 80 && !((0.3..1.15).contains(&y));
+                for k in 1..52 {
+                    let z = (k as f64 + 0.5) * 0.05;
+                    let lintel = with_lintel && i == 80 && z >= 2.05;
+                    if side_wall || partition || lintel {
+                        s.insert((i, j, k));
+                    }
+                }
+            }
+        }
+        s
+    }
+
+    #[test]
+    fn a_partition_door_in_a_corridor_narrower_than_the_fallback_width_is_found_and_needs_its_lintel() {
+        let g = Grid::new([0.0; 3], 0.05);
+        let wp = WalkableParams::default();
+        let p = DoorParams::default();
+        assert!(1.25 < p.fallback_max_width && 1.25 - 0.85 < p.fallback_widening, "the case this test is about");
+        let w: Vec<Sample> = (0..700).map(|i| Sample { t: i as f64 * 0.01, p: [0.5 + i as f64 * 0.01, 0.72, 1.35] }).collect();
+        let occ = Occupancy::new(partition_in_narrow_corridor(true), &g, &wp);
+        let cs = fallback_crossings(&g, &occ, &w, &p, wp.seed_max);
+        assert_eq!(cs.len(), 1, "{cs:?}");
+        assert!((cs[0].at[0] - 4.0).abs() < 0.3 && cs[0].needs_lintel, "{cs:?}");
+        let d = measure(&g, &occ, &HashSet::new(), &cs[0], &p, wp.seed_max).expect("a door with a lintel");
+        assert!((d.width - 0.85).abs() < 0.08 && (d.height - 2.05).abs() < 0.1, "{d:?}");
+        // Open up to the ceiling, the same stretch is the corridor between two openings as often: no door.
+        let occ = Occupancy::new(partition_in_narrow_corridor(false), &g, &wp);
+        let cs = fallback_crossings(&g, &occ, &w, &p, wp.seed_max);
+        assert!(cs.iter().all(|c| measure(&g, &occ, &HashSet::new(), c, &p, wp.seed_max).is_none()), "{cs:?}");
+    }
+
+    #[test]
+    fn an_around_crossing_between_side_walls_needs_a_lintel_or_a_wall_in_its_line() {
+        let g = Grid::new([0.0; 3], 0.05);
+        let wp = WalkableParams::default();
+        let p = DoorParams::default();
+        let around = |at: [f64; 2]| Crossing { seq: (0, 1), at, scanner_z: 1.35, dir: [1.0, 0.0], method: Method::Around, needs_lintel: false };
+        // A 1.25 m corridor open to its 2.6 m ceiling, wall sheets in both side walls.
+        let corridor = partition_in_narrow_corridor(false).into_iter().filter(|k| k.0 != 80).collect::<HashSet<_>>();
+        let sheets: HashSet<VoxelKey> = (0..160).flat_map(|i| (6..40).flat_map(move |k| [(i, 1, k), (i, 27, k)])).collect();
+        let occ = Occupancy::new(corridor, &g, &wp);
+        assert!(measure(&g, &occ, &sheets, &around([4.0, 0.72]), &p, wp.seed_max).is_none(), "a stretch of corridor");
+        // A full-height opening in a wall across the walk: the wall lies in its line.
+        let occ = Occupancy::new(scene(&g, false), &g, &wp);
+        let n = |m: f64| (m / g.size).floor() as i32;
+        let wall: HashSet<VoxelKey> =
+            (0..n(6.0)).filter(|&j| !(2.5..3.4).contains(&((j as f64 + 0.5) * g.size))).flat_map(|j| (6..40).map(move |k| (n(2.1), j, k))).collect();
+        let d = measure(&g, &occ, &wall, &around([2.1, 2.95]), &p, wp.seed_max).expect("a door open to the ceiling");
+        assert!((d.width - 0.9).abs() < 0.08, "{d:?}");
     }
 
     #[test]
