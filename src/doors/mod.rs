@@ -103,6 +103,10 @@ pub struct DoorParams {
     /// 0.2 m on at least one side of it (a wall *in* the door line, not a
     /// corridor's side wall running across it).
     pub fallback_plane_band: f64,
+    /// A fallback door open to the ceiling with found doors this close in
+    /// front of it and behind it is dropped, m: it is the corridor between
+    /// two facing doors, at most half the widest corridor (2.8 m) from each.
+    pub facing_reach: f64,
     /// Doors closer than this are one door crossed again, m.
     pub merge_distance: f64,
     /// Half depth of the door frame marked as barrier, m (SQL `mark_door_voxels`).
@@ -138,6 +142,7 @@ impl Default for DoorParams {
             fallback_wall_probe: 0.5,
             fallback_wall_share: 0.6,
             fallback_plane_band: 0.2,
+            facing_reach: 1.5,
             merge_distance: 0.6,
             frame_depth: 0.25,
             frame_margin: 0.15,
@@ -162,6 +167,7 @@ impl DoorParams {
         check_range("doors.fallback_max_width", self.fallback_max_width, self.min_width, self.max_width)?;
         check_range("doors.measure_high", self.measure_high, self.measure_low, 5.0)?;
         check_range("doors.merge_distance", self.merge_distance, 0.0, 5.0)?;
+        check_range("doors.facing_reach", self.facing_reach, 0.0, 10.0)?;
         check_range("doors.fallback_lintel", self.fallback_lintel, 0.0, 2.0)?;
         check_range("doors.fallback_lintel_probe", self.fallback_lintel_probe, 0.1, 5.0)?;
         check_range("doors.fallback_max_turn_deg", self.fallback_max_turn_deg, 0.0, 180.0)?;
@@ -256,6 +262,9 @@ pub struct DoorFound {
     pub method: Method,
     /// Passages merged into it.
     pub crossings: usize,
+    /// Found by the fallback and open up to the ceiling (no lintel), so
+    /// nothing but the walk's narrowing says it is a door ([`merge`]).
+    pub open_fallback: bool,
 }
 
 fn norm2(v: [f64; 2]) -> [f64; 2] {
@@ -650,7 +659,7 @@ pub fn measure(grid: &Grid, occ: &Occupancy, wall: &HashSet<VoxelKey>, c: &Cross
         if ceiling.is_none() && c.method == Method::Fallback {
             return None;
         }
-        let lintel = ceiling.is_none_or(|ceiling| height <= ceiling - p.fallback_lintel);
+        let lintel = lintel_over(grid, occ, centre, normal, fk, height, p);
         let in_wall = [1.0, -1.0].iter().all(|&sign| {
             wall_beyond(grid, occ, centre, [u[0] * sign, u[1] * sign], width / 2.0, fk, p) >= p.fallback_wall_share
         });
@@ -664,7 +673,15 @@ pub fn measure(grid: &Grid, occ: &Occupancy, wall: &HashSet<VoxelKey>, c: &Cross
             return None;
         }
     }
-    Some(DoorFound { center: [centre[0], centre[1], floor_z], normal, width, height, method: c.method, crossings: 1 })
+    let open_fallback = c.method == Method::Fallback && !lintel_over(grid, occ, centre, normal, fk, height, p);
+    Some(DoorFound { center: [centre[0], centre[1], floor_z], normal, width, height, method: c.method, crossings: 1, open_fallback })
+}
+
+/// Is the opening's top (`height` above floor layer `fk`) a lintel, at
+/// least `fallback_lintel` below the ceiling beside it? (Yes when no
+/// ceiling is seen beside it.)
+fn lintel_over(grid: &Grid, occ: &Occupancy, centre: [f64; 2], normal: [f64; 2], fk: i32, height: f64, p: &DoorParams) -> bool {
+    ceiling_beside(grid, occ, centre, normal, fk, p.fallback_lintel_probe).is_none_or(|ceiling| height <= ceiling - p.fallback_lintel)
 }
 
 /// Does a wall sheet run along the walk beside the opening (on side
@@ -857,7 +874,9 @@ fn median(v: &mut [f64]) -> f64 {
 
 /// Merge doors crossed several times (step 5): doors within `merge_distance`
 /// and at one height are one; the merged door keeps the mean centre and
-/// width, the largest height and the strongest method.
+/// width, the largest height and the strongest method. Then a fallback door
+/// open to the ceiling with found doors within `facing_reach` in front of it
+/// and behind it (beyond half `merge_distance` along its normal) is dropped.
 pub fn merge(doors: Vec<DoorFound>, p: &DoorParams) -> Vec<DoorFound> {
     let mut groups: Vec<Vec<DoorFound>> = Vec::new();
     for d in doors {
@@ -870,7 +889,7 @@ pub fn merge(doors: Vec<DoorFound>, p: &DoorParams) -> Vec<DoorFound> {
             None => groups.push(vec![d]),
         }
     }
-    groups
+    let merged: Vec<DoorFound> = groups
         .into_iter()
         .map(|g| {
             let n = g.len() as f64;
@@ -886,9 +905,25 @@ pub fn merge(doors: Vec<DoorFound>, p: &DoorParams) -> Vec<DoorFound> {
             let method = g.iter().map(|d| d.method).reduce(Method::join).unwrap();
             // The normal of the first, oriented consistently.
             let n0 = g[0].normal;
-            DoorFound { center: c, normal: n0, width: w, height: h, method, crossings: g.len() }
+            let open_fallback = g.iter().all(|d| d.open_fallback);
+            DoorFound { center: c, normal: n0, width: w, height: h, method, crossings: g.len(), open_fallback }
         })
-        .collect()
+        .collect();
+    // A fallback door open to the ceiling with a found door close in front of
+    // it and another close behind it is the corridor between two facing doors
+    // (the walk goes straight from one into the other).
+    let facing = |d: &DoorFound| {
+        let side = |sign: f64| {
+            merged.iter().any(|o| {
+                let (dx, dy) = (o.center[0] - d.center[0], o.center[1] - d.center[1]);
+                let t = dx * d.normal[0] + dy * d.normal[1];
+                o != d && (o.center[2] - d.center[2]).abs() < 0.5 && dx.hypot(dy) <= p.facing_reach && t * sign >= p.merge_distance / 2.0
+            })
+        };
+        side(1.0) && side(-1.0)
+    };
+    let keep: Vec<bool> = merged.iter().map(|d| !(d.open_fallback && facing(d))).collect();
+    merged.into_iter().zip(keep).filter(|(_, k)| *k).map(|(d, _)| d).collect()
 }
 
 #[cfg(test)]
@@ -1142,7 +1177,7 @@ mod test {
             x += 0.03;
         }
         let index = PointIndex::new(&pts, 0.25);
-        let rough = DoorFound { center: [2.1, 3.0, 0.035], normal: [1.0, 0.0], width: 0.83, height: 2.0, method: Method::Both, crossings: 1 };
+        let rough = DoorFound { center: [2.1, 3.0, 0.035], normal: [1.0, 0.0], width: 0.83, height: 2.0, method: Method::Both, crossings: 1, open_fallback: false };
         let d = refine(&rough, &index, &DoorParams::default());
         assert!((d.width - 0.9).abs() < 0.02, "{d:?}");
         assert!((d.height - 2.05).abs() < 0.02, "{d:?}");
@@ -1154,11 +1189,33 @@ mod test {
     #[test]
     fn repeated_crossings_merge() {
         let p = DoorParams::default();
-        let d = |x: f64, m| DoorFound { center: [x, 0.0, 0.0], normal: [1.0, 0.0], width: 0.9, height: 2.0, method: m, crossings: 1 };
+        let d = |x: f64, m| DoorFound { center: [x, 0.0, 0.0], normal: [1.0, 0.0], width: 0.9, height: 2.0, method: m, crossings: 1, open_fallback: false };
         let m = merge(vec![d(0.0, Method::Above), d(0.2, Method::Around), d(3.0, Method::Fallback)], &p);
         assert_eq!(m.len(), 2);
         assert_eq!(m[0].crossings, 2);
         assert_eq!(m[0].method, Method::Both);
         assert_eq!(m[1].method, Method::Fallback);
+    }
+
+    #[test]
+    fn an_open_fallback_door_between_two_facing_doors_is_dropped() {
+        // Doors at y = 0 and y = 1.8 across a corridor (normal along y), and a
+        // fallback "door" open to the ceiling half way between them.
+        let p = DoorParams::default();
+        let d = |y: f64, open| DoorFound {
+            center: [0.0, y, 0.0],
+            normal: [0.0, 1.0],
+            width: 0.9,
+            height: 2.0,
+            method: if open { Method::Fallback } else { Method::Both },
+            crossings: 1,
+            open_fallback: open,
+        };
+        assert_eq!(merge(vec![d(0.0, false), d(0.9, true), d(1.8, false)], &p).len(), 2);
+        // With a lintel it stays; with a door on one side only, too.
+        assert_eq!(merge(vec![d(0.0, false), d(0.9, false), d(1.8, false)], &p).len(), 3);
+        assert_eq!(merge(vec![d(0.0, false), d(0.9, true)], &p).len(), 2);
+        // Doors farther than facing_reach do not count.
+        assert_eq!(merge(vec![d(-1.0, false), d(0.9, true), d(2.8, false)], &p).len(), 3);
     }
 }
