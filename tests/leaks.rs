@@ -7,6 +7,7 @@
 //! |---|---|
 //! | 3 | an opening up to the ceiling (walked), a floor-to-door-height glass pane beside a door, a door in a 6 cm partition across the corridor with its leaf at 90° |
 //! | 14 | a 1.4 m door whose leaf stands flat against the corridor wall, a glass pane |
+//! | 2 | a door in a partition across a corridor narrower than `doors.fallback_max_width` (no wall sheet: found by the fallback, by its lintel), a glass pane whose head gave a false *above* door open to the ceiling |
 //!
 //! Each is scanned, ingested with the full extraction and scored: no space
 //! may hold two rooms (`undersegmented = 0`), none may be split, every
@@ -92,4 +93,9 @@ fn full_height_opening_glass_beside_a_door_and_a_thin_partition_with_its_leaf_at
 #[test]
 fn a_wide_door_with_its_leaf_flat_against_the_corridor_wall() {
     assert_rooms_apart(14);
+}
+
+#[test]
+fn a_partition_door_in_a_narrow_corridor_and_a_glass_pane_head() {
+    assert_rooms_apart(2);
 }
