@@ -302,24 +302,6 @@ async fn export_cmd(url: &str, a: ExportArgs) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// The storeys of dataset `dataset_id` from `indoor.storey`; for a dataset
-/// processed before storeys existed, derived from its spaces by the same
-/// rule ([`crate::storeys::derive`], default parameters).
-pub async fn storeys_of(client: &tokio_postgres::Client, dataset_id: i32, model: &crate::model::NavModel) -> Result<Vec<crate::storeys::Storey>> {
-    use crate::model::SpaceKind;
-    let s = crate::storeys::db::read(client, dataset_id).await?;
-    if !s.is_empty() {
-        return Ok(s);
-    }
-    let floors: Vec<crate::storeys::Floor> = model
-        .spaces
-        .iter()
-        .filter(|s| !matches!(s.kind, SpaceKind::Stair | SpaceKind::Slope))
-        .map(|s| crate::storeys::Floor { z: s.floor_z, height: s.height_m })
-        .collect();
-    Ok(crate::storeys::derive(&floors, &crate::storeys::StoreyParams::default()))
-}
-
 /// Plot title: `demo, storey 1 (floor 3.00 m)`, `demo, half-level +0.5 m (floor 0.50 m)`, `demo, all storeys`.
 pub fn plot_title(dataset: &str, storey: Option<&crate::storeys::Storey>) -> String {
     match storey {
@@ -335,7 +317,7 @@ pub async fn plot_to(client: &tokio_postgres::Client, dataset: &str, storey: Opt
     let format = crate::plot::PlotFormat::from_path(path).with_context(|| format!("{}: the picture must be .png or .svg", path.display()))?;
     let model = crate::db::read::model(client, dataset).await?;
     let d = crate::db::read::grid(client, dataset).await?;
-    let storeys = storeys_of(client, d.id, &model).await?;
+    let storeys = crate::storeys::db::read_or_derive(client, d.id, &model.spaces).await?;
     let chosen = match storey {
         None => None,
         Some(n) => Some(storeys.get(n).with_context(|| format!("--storey {n}: dataset {dataset} has {} storeys (0..{})", storeys.len(), storeys.len().saturating_sub(1)))?),

@@ -17,40 +17,14 @@
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
+pub use crate::params::{ParamError, check_range};
+
 use crate::doors::DoorParams;
 use crate::mat::MatParams;
 use crate::spaces::SpaceParams;
 use crate::storeys::StoreyParams;
 use crate::subspace::SubspaceParams;
 use crate::walkable::WalkableParams;
-
-/// A parameter value that cannot be used, with the reason.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("parameter `{param}` = {value}: {reason}")]
-pub struct ParamError {
-    /// Dotted name, e.g. `voxel.size`.
-    pub param: String,
-    /// The offending value as written.
-    pub value: String,
-    /// Why it is rejected and what would be accepted.
-    pub reason: String,
-}
-
-impl ParamError {
-    /// Build a parameter error.
-    pub fn new(param: &str, value: impl std::fmt::Display, reason: &str) -> Self {
-        Self { param: param.to_string(), value: value.to_string(), reason: reason.to_string() }
-    }
-}
-
-/// Reject `v` unless `lo < v <= hi` (and finite).
-pub fn check_range(param: &str, v: f64, lo: f64, hi: f64) -> Result<(), ParamError> {
-    if v.is_finite() && v > lo && v <= hi {
-        Ok(())
-    } else {
-        Err(ParamError::new(param, v, &format!("must be in ({lo}, {hi}]")))
-    }
-}
 
 /// Voxelisation (thesis §2.2.1, §5.2.1).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

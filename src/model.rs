@@ -7,6 +7,15 @@
 
 use serde::{Deserialize, Serialize};
 
+/// One trajectory sample: time (seconds, same clock as the points' GPS time) and position.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    /// Time in seconds.
+    pub t: f64,
+    /// Scanner position (world coordinates).
+    pub p: [f64; 3],
+}
+
 /// Kind of an indoor cell (contract `indoor.space.kind`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]

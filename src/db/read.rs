@@ -6,7 +6,7 @@ use tokio_postgres::GenericClient;
 use super::ewkb::{self, Geometry};
 use super::{DbError, QueryContext};
 use crate::grid::Grid;
-use crate::ingest::trajectory::Sample;
+use crate::model::Sample;
 use crate::model::{Door, Edge, GraphKind, NavModel, Node, NodeKind, Polygon2, Space, SpaceKind};
 use crate::voxel::{CentroidAccumulator, VoxelStat};
 

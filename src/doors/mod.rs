@@ -28,10 +28,11 @@ use std::collections::{HashMap, HashSet};
 
 use serde::{Deserialize, Serialize};
 
-use crate::config::{ParamError, check_range};
+use crate::params::{ParamError, check_range};
 use crate::grid::{Grid, VoxelKey};
-use crate::ingest::trajectory::Sample;
-use crate::walkable::{Occupancy, hdist, top_in_column};
+use crate::geom::hdist;
+use crate::model::Sample;
+use crate::walkable::{Occupancy, top_in_column};
 
 /// Parameters of door detection.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -758,9 +759,9 @@ pub fn refine(d: &DoorFound, pts: &PointIndex, p: &DoorParams) -> DoorFound {
     out
 }
 
+/// [`crate::geom::median`]; NaN for an empty slice (the callers pass none).
 fn median(v: &mut [f64]) -> f64 {
-    v.sort_by(|a, b| a.total_cmp(b));
-    v[v.len() / 2]
+    crate::geom::median(v).unwrap_or(f64::NAN)
 }
 
 /// Merge doors crossed several times (step 5): doors within `merge_distance`

@@ -27,12 +27,12 @@ use crate::db::dataset;
 use crate::db::{DbError, QueryContext, ewkb};
 use crate::doors::{self, DoorFound, Method};
 use crate::grid::{Grid, VoxelKey};
-use crate::ingest::trajectory::Sample;
+use crate::model::Sample;
 use crate::mat;
 use crate::model::SpaceKind;
 use crate::pipeline::RunStats;
 use crate::voxel::VoxelStat;
-use crate::walkable::{self, Occupancy, Surface};
+use crate::walkable::{self, Occupancy, StairEnd, Surface};
 
 /// Where a rerun starts (`process --from`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, clap::ValueEnum)]
@@ -281,7 +281,7 @@ pub async fn run(tx: &Transaction<'_>, input: &Input, config: &Config, from: Sta
     check_interrupt("graph")?;
     // --- graph (§4.3.2, §4.4.2): stair ends, connectivity graph.
     let t = Instant::now();
-    let ends = stair_ends(grid, &occ, &input.trajectory, &surfaces, wp.seed_max);
+    let ends = walkable::stair_ends(grid, &occ, &input.trajectory, &surfaces, wp);
     write_stair_ends(tx, input, &ends).await?;
     let n: i32 = what(
         tx.query_one(
@@ -458,82 +458,6 @@ async fn write_walkable(
         "marking trajectory surfaces",
     )?;
     Ok(())
-}
-
-/// An end of a stair or slope flight.
-#[derive(Debug, Clone, PartialEq)]
-pub struct StairEnd {
-    /// Floor-level position (world).
-    pub at: [f64; 3],
-    /// Where the walk continues on the floor beside it, 0.5 m on (world, floor level).
-    pub approach: [f64; 3],
-    /// Bottom or top.
-    pub top: bool,
-    /// Stair or slope.
-    pub surface: Surface,
-    /// Passages merged.
-    pub n: usize,
-}
-
-/// Where the walk changes between floor and stair/slope (§4.4.2), at the
-/// floor under that place; ends of several passes within 1 m merge.
-pub fn stair_ends(grid: &Grid, occ: &Occupancy, traj: &[Sample], surfaces: &[Surface], seed_max: f64) -> Vec<StairEnd> {
-    let mut raw = Vec::new();
-    let mut i = 0;
-    while i < traj.len() {
-        if surfaces[i] == Surface::Floor {
-            i += 1;
-            continue;
-        }
-        let s = surfaces[i];
-        let mut j = i;
-        while j + 1 < traj.len() && surfaces[j + 1] == s {
-            j += 1;
-        }
-        // Each end with the point 0.5 m of walk beyond it on the floor side.
-        let (a, b) = ((traj[i].p, beyond(traj, i, false)), (traj[j].p, beyond(traj, j, true)));
-        let (lo, hi) = if a.0[2] <= b.0[2] { (a, b) } else { (b, a) };
-        for ((p, q), top) in [(lo, false), (hi, true)] {
-            let k = grid.key(p);
-            let fk = walkable::top_in_column(occ, k.0, k.1, k.2 - 1, k.2 - grid.voxels(seed_max));
-            let z = fk.map(|v| grid.center(v)[2]).unwrap_or(p[2] - 1.3);
-            raw.push(StairEnd { at: [p[0], p[1], z], approach: [q[0], q[1], z], top, surface: s, n: 1 });
-        }
-        i = j + 1;
-    }
-    let mut out: Vec<StairEnd> = Vec::new();
-    for e in raw {
-        match out.iter_mut().find(|o| o.top == e.top && o.surface == e.surface && dist3(o.at, e.at) < 1.0) {
-            Some(o) => {
-                let n = o.n as f64;
-                for a in 0..3 {
-                    o.at[a] = (o.at[a] * n + e.at[a]) / (n + 1.0);
-                    o.approach[a] = (o.approach[a] * n + e.approach[a]) / (n + 1.0);
-                }
-                o.n += 1;
-            }
-            None => out.push(e),
-        }
-    }
-    out
-}
-
-/// The trajectory point 0.5 m of walk after (or before) sample `i`.
-fn beyond(traj: &[Sample], i: usize, forward: bool) -> [f64; 3] {
-    let mut d = 0.0;
-    let mut k = i;
-    loop {
-        let next = if forward { k + 1 } else { k.wrapping_sub(1) };
-        if next >= traj.len() || d >= 0.5 {
-            return traj[k].p;
-        }
-        d += walkable::hdist(traj[next].p, traj[k].p);
-        k = next;
-    }
-}
-
-fn dist3(a: [f64; 3], b: [f64; 3]) -> f64 {
-    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
 }
 
 async fn write_stair_ends(tx: &Transaction<'_>, input: &Input, ends: &[StairEnd]) -> Result<(), ExtractError> {

@@ -16,50 +16,14 @@ use super::{ExtractError, Input, SpaceOut, what};
 use crate::config::Config;
 use crate::db::copy::CopyWriter;
 use crate::model::SpaceKind;
+use crate::geom::sq_dist3d;
+use crate::subspace::portal::{Portal, Toward, anchor};
 use crate::subspace::{self, SubNodeKind};
 
 const DOOR_BASE: i32 = 1_000_000;
 const STAIR_BASE: i32 = 1_200_000;
 const SUB_BASE: i32 = 1_400_000;
 const EDGE_BASE: i32 = 1_000_000;
-
-/// A place where a walk enters or leaves a space.
-#[derive(Debug, Clone)]
-struct Portal {
-    node: i32,
-    at: [f64; 3],
-    /// Door normal (doors) or the point where the walk continues (stair ends).
-    toward: Toward,
-    accessible: bool,
-}
-
-/// Which way a portal leads into a space.
-#[derive(Debug, Clone, Copy)]
-enum Toward {
-    Normal([f64; 2]),
-    Point([f64; 3]),
-    Unknown,
-}
-
-/// Distance a door node's approach point lies inside its space, m: the
-/// graph inside the space starts there, so a door-to-door edge along a wall
-/// does not run on the wall.
-const DOOR_APPROACH: f64 = 0.3;
-
-/// The point inside `poly` where a portal's graph starts.
-fn anchor(p: &Portal, poly: &geo::MultiPolygon<f64>) -> [f64; 3] {
-    use geo::Contains;
-    let inside = |q: [f64; 3]| poly.contains(&geo::Point::new(q[0], q[1]));
-    match p.toward {
-        Toward::Normal(n) => [1.0, -1.0]
-            .iter()
-            .map(|s| [p.at[0] + s * DOOR_APPROACH * n[0], p.at[1] + s * DOOR_APPROACH * n[1], p.at[2]])
-            .find(|q| inside(*q))
-            .unwrap_or(p.at),
-        Toward::Point(q) if inside(q) => q,
-        _ => p.at,
-    }
-}
 
 #[derive(Debug, Clone)]
 struct NavNode {
@@ -152,7 +116,7 @@ pub async fn build_navigation(tx: &Transaction<'_>, input: &Input, config: &Conf
             }
             // Doors into a stair space join its nearest end.
             for p in &ps {
-                if let Some((n, at, _)) = f.iter().min_by(|a, b| dist2(a.1, p.at).total_cmp(&dist2(b.1, p.at))) {
+                if let Some((n, at, _)) = f.iter().min_by(|a, b| sq_dist3d(a.1, p.at).total_cmp(&sq_dist3d(b.1, p.at))) {
                     edges.push(NavEdge { source: p.node, target: *n, wheelchair: false, line: vec![p.at, *at] });
                 }
             }
@@ -160,7 +124,7 @@ pub async fn build_navigation(tx: &Transaction<'_>, input: &Input, config: &Conf
         }
         // In local coordinates (relative to the grid origin), so the triangulation stays precise.
         let o = input.grid.origin;
-        let anchors: Vec<[f64; 3]> = ps.iter().map(|p| anchor(p, &s.polygon)).collect();
+        let anchors: Vec<[f64; 3]> = ps.iter().map(|p| anchor(p, &s.polygon, config.subspace.door_approach)).collect();
         let local: Vec<(i64, [f64; 2])> = anchors.iter().enumerate().map(|(n, a)| (n as i64, [a[0] - o[0], a[1] - o[1]])).collect();
         let poly = {
             use geo::MapCoords;
@@ -175,7 +139,7 @@ pub async fn build_navigation(tx: &Transaction<'_>, input: &Input, config: &Conf
                 *p = [p[0] + o[0], p[1] + o[1]];
             }
         }
-        let extra = shortcuts(&g, &s.polygon);
+        let extra = subspace::shortcuts(&g, &s.polygon, &config.subspace);
         g.edges.extend(extra);
         let mut ids = Vec::with_capacity(g.nodes.len());
         // The portal's own position where its graph starts at an approach point.
@@ -253,62 +217,4 @@ pub async fn build_navigation(tx: &Transaction<'_>, input: &Input, config: &Conf
     }
     what(w.finish().await, "COPY navigation edges")?;
     Ok((nodes.len(), edges.len()))
-}
-
-/// A shortcut must be this much shorter than the way along the graph.
-const SHORTCUT_GAIN: f64 = 0.9;
-/// Spaces with more graph nodes than this get no shortcuts (the all-pairs search is quadratic).
-const SHORTCUT_MAX_NODES: usize = 80;
-
-/// Straight shortcuts between nodes of one space's graph (Liu and
-/// Zlatanova's visibility idea, thesis §7.4): where the segment between two
-/// nodes stays inside the space's polygon and is at least 10 % shorter than
-/// the way along the medial axis, it becomes an edge of its own, so a walk
-/// across a room is not forced round the axis.
-fn shortcuts(g: &subspace::SubspaceGraph, poly: &geo::MultiPolygon<f64>) -> Vec<subspace::SubEdge> {
-    use geo::Contains;
-    let n = g.nodes.len();
-    if n < 3 || n > SHORTCUT_MAX_NODES {
-        return Vec::new();
-    }
-    let d2 = |a: [f64; 2], b: [f64; 2]| ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt();
-    let mut d = vec![vec![f64::INFINITY; n]; n];
-    for (i, row) in d.iter_mut().enumerate() {
-        row[i] = 0.0;
-    }
-    for e in &g.edges {
-        let len: f64 = e.line.windows(2).map(|w| d2(w[0], w[1])).sum();
-        if len < d[e.a][e.b] {
-            d[e.a][e.b] = len;
-            d[e.b][e.a] = len;
-        }
-    }
-    for k in 0..n {
-        for i in 0..n {
-            for j in 0..n {
-                if d[i][k] + d[k][j] < d[i][j] {
-                    d[i][j] = d[i][k] + d[k][j];
-                }
-            }
-        }
-    }
-    let mut out = Vec::new();
-    for i in 0..n {
-        for j in i + 1..n {
-            let (a, b) = (g.nodes[i].pos, g.nodes[j].pos);
-            let straight = d2(a, b);
-            if straight < 1e-6 || !(straight < SHORTCUT_GAIN * d[i][j]) {
-                continue;
-            }
-            let seg = geo::LineString::from(vec![(a[0], a[1]), (b[0], b[1])]);
-            if poly.contains(&seg) {
-                out.push(subspace::SubEdge { a: i, b: j, line: vec![a, b] });
-            }
-        }
-    }
-    out
-}
-
-fn dist2(a: [f64; 3], b: [f64; 3]) -> f64 {
-    (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)
 }

@@ -6,7 +6,7 @@
 
 use std::collections::{HashMap, HashSet};
 
-use geo::{Area, MinimumRotatedRect, MultiPolygon};
+use geo::{Area, MultiPolygon};
 use tokio_postgres::Transaction;
 
 use super::{ExtractError, Input, SpaceOut, what};
@@ -14,7 +14,8 @@ use crate::config::Config;
 use crate::db::ewkb;
 use crate::grid::VoxelKey;
 use crate::model::SpaceKind;
-use crate::spaces::{alpha, footprint, partition, pole};
+use crate::geom::median;
+use crate::spaces::{alpha, classify, footprint, partition, pole};
 
 /// One merged cluster's voxels.
 #[derive(Debug, Default, Clone)]
@@ -22,28 +23,6 @@ struct Cluster {
     cells: Vec<VoxelKey>,
     stair: usize,
     slope: usize,
-}
-
-/// Kind of a floor space from its shape and doors: long and narrow with
-/// several doors is a corridor, very large is a hall, else a room.
-pub fn kind_of(polygon: &MultiPolygon<f64>, n_doors: usize) -> SpaceKind {
-    let area = polygon.unsigned_area();
-    let elong = polygon
-        .minimum_rotated_rect()
-        .map(|r| {
-            let c: Vec<_> = r.exterior().0.clone();
-            let a = ((c[1].x - c[0].x).powi(2) + (c[1].y - c[0].y).powi(2)).sqrt();
-            let b = ((c[2].x - c[1].x).powi(2) + (c[2].y - c[1].y).powi(2)).sqrt();
-            a.max(b) / a.min(b).max(1e-9)
-        })
-        .unwrap_or(1.0);
-    if elong >= 3.0 && n_doors >= 2 {
-        SpaceKind::Corridor
-    } else if area > 80.0 {
-        SpaceKind::Hall
-    } else {
-        SpaceKind::Room
-    }
 }
 
 /// Build and write the spaces of dataset `input.id`.
@@ -81,6 +60,7 @@ pub async fn build_spaces(
     )?;
     let door_pts: Vec<([f64; 3], f64)> =
         doors.iter().map(|r| ([r.get(0), r.get(1), r.get(2)], r.get::<_, Option<f64>>(3).unwrap_or(0.9))).collect();
+    let doors_local: Vec<[f64; 3]> = door_pts.iter().map(|(p, _)| grid.to_local(*p)).collect();
     let door_sides: Vec<(i64, i64)> = doors
         .iter()
         .map(|r| (r.get::<_, Option<i32>>(4).map_or(-1, i64::from), r.get::<_, Option<i32>>(5).map_or(-1, i64::from)))
@@ -116,25 +96,12 @@ pub async fn build_spaces(
             }
         };
         let mut zs: Vec<f64> = c.cells.iter().map(|k| grid.center(*k)[2]).collect();
-        zs.sort_by(f64::total_cmp);
-        let floor_z = zs[zs.len() / 2];
-        let height = clear_height(&all_voxels, &c.cells, grid.size);
-        let surface_kind = if c.stair * 2 > c.cells.len() {
-            Some(SpaceKind::Stair)
-        } else if c.slope * 2 > c.cells.len() {
-            Some(SpaceKind::Slope)
-        } else {
-            None
-        };
-        let n_doors = door_pts
-            .iter()
-            .filter(|(p, _)| {
-                let l = grid.to_local(*p);
-                (l[2] - floor_z + grid.origin[2]).abs() < 0.6
-                    && geo::Distance::distance(&geo::Euclidean, &geo::Point::new(l[0], l[1]), &shape.polygon) < 0.6
-            })
-            .count();
-        let kind = surface_kind.unwrap_or_else(|| kind_of(&shape.polygon, n_doors));
+        let Some(floor_z) = median(&mut zs) else { continue };
+        let height = classify::clear_height(&all_voxels, &c.cells, grid.size, &config.spaces);
+        let kind = classify::surface_kind(c.stair, c.slope, c.cells.len()).unwrap_or_else(|| {
+            let n_doors = classify::doors_of(&shape.polygon, floor_z - grid.origin[2], &doors_local, &config.spaces);
+            classify::kind_of(&shape.polygon, n_doors, &config.spaces)
+        });
         meta.insert(cid as i64, (kind, floor_z, height, c.cells.len()));
         polys.push((cid as i64, shape.polygon));
     }
@@ -147,7 +114,14 @@ pub async fn build_spaces(
             ([l[0], l[1]], *w, *a, *b)
         })
         .collect();
-    let polys = partition_by_level(&polys, &meta, &door_list, config);
+    let levels: Vec<(i64, MultiPolygon<f64>, Option<f64>)> = polys
+        .into_iter()
+        .map(|(id, p)| {
+            let (kind, floor_z, _, _) = meta[&id];
+            (id, p, (!matches!(kind, SpaceKind::Stair | SpaceKind::Slope)).then_some(floor_z))
+        })
+        .collect();
+    let polys = partition::partition_by_level(&levels, &door_list, &config.spaces);
 
     let mut out = Vec::new();
     for (sid, poly) in polys {
@@ -195,60 +169,6 @@ pub async fn build_spaces(
         "setting voxel.space_id",
     )?;
     Ok(out)
-}
-
-/// Partition (non-overlapping polygons meeting at doors) within each floor
-/// level: spaces whose floors lie within 0.6 m of each other (chained);
-/// storeys overlap in xy by nature, and stairs and slopes span levels, so
-/// they keep their own polygons.
-fn partition_by_level(
-    polys: &[(i64, MultiPolygon<f64>)],
-    meta: &HashMap<i64, (SpaceKind, f64, f64, usize)>,
-    doors: &[([f64; 2], f64, i64, i64)],
-    config: &Config,
-) -> Vec<(i64, MultiPolygon<f64>)> {
-    let level_gap = config.spaces.level_gap;
-    let mut floors: Vec<(f64, i64)> = polys
-        .iter()
-        .filter(|(id, _)| !matches!(meta[id].0, SpaceKind::Stair | SpaceKind::Slope))
-        .map(|(id, _)| (meta[id].1, *id))
-        .collect();
-    floors.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let mut level: HashMap<i64, usize> = HashMap::new();
-    let mut n = 0;
-    for (w, (z, id)) in floors.iter().enumerate() {
-        if w > 0 && z - floors[w - 1].0 > level_gap {
-            n += 1;
-        }
-        level.insert(*id, n);
-    }
-    let mut out: HashMap<i64, MultiPolygon<f64>> = polys.iter().cloned().collect();
-    for l in 0..=n {
-        let group: Vec<(i64, MultiPolygon<f64>)> = polys.iter().filter(|(id, _)| level.get(id) == Some(&l)).cloned().collect();
-        let ds: Vec<_> = doors.iter().filter(|d| level.get(&d.2) == Some(&l) && level.get(&d.3) == Some(&l)).copied().collect();
-        for (id, p) in partition::partition_with(&group, &ds, &config.spaces) {
-            out.insert(id, p);
-        }
-    }
-    polys.iter().map(|(id, _)| (*id, out.remove(id).unwrap())).collect()
-}
-
-/// Median free height over a space's floor voxels: the first occupied voxel
-/// more than 1.5 m above the floor in each column (the ceiling, unless a lamp
-/// or shelf is in the way, which the median ignores).
-fn clear_height(occ: &HashSet<VoxelKey>, cells: &[VoxelKey], size: f64) -> f64 {
-    let start = (1.5 / size).ceil() as i32;
-    let stop = (8.0 / size).ceil() as i32;
-    let mut h: Vec<f64> = cells
-        .iter()
-        .step_by(7)
-        .filter_map(|c| (start..stop).find(|d| occ.contains(&(c.0, c.1, c.2 + d))).map(|d| d as f64 * size))
-        .collect();
-    if h.is_empty() {
-        return 0.0;
-    }
-    h.sort_by(f64::total_cmp);
-    h[h.len() / 2]
 }
 
 fn to_world(p: &MultiPolygon<f64>, o: [f64; 3]) -> MultiPolygon<f64> {

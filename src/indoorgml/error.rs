@@ -1,6 +1,6 @@
 //! Errors of the IndoorGML and GeoJSON exporters.
 
-use crate::config::ParamError;
+use crate::params::ParamError;
 
 /// Why an export could not be written. Every variant names the model row
 /// (space, door, node or edge id) that was wrong.

@@ -248,9 +248,7 @@ fn dualities(model: &NavModel, con: &Layer) -> (BTreeMap<CellRef, i64>, BTreeMap
     (cell_state, state_cell)
 }
 
-fn dist2(a: [f64; 3], b: [f64; 3]) -> f64 {
-    (0..3).map(|i| (a[i] - b[i]).powi(2)).sum()
-}
+use crate::geom::sq_dist3d as dist2;
 
 /// Navigation → connectivity links (see the module doc).
 fn navigation_links(nav: &Layer, con: &Layer, cell_state: &BTreeMap<CellRef, i64>) -> Vec<InterLink> {

@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::config::{ParamError, check_range};
+use crate::params::{ParamError, check_range};
 
 /// Which geometry each cell (`core:CellSpace`) carries.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]

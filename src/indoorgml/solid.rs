@@ -107,9 +107,7 @@ fn line_distance(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
     (ab[0] * ap[1] - ab[1] * ap[0]).abs() / len
 }
 
-fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {
-    (a[0] - b[0]).hypot(a[1] - b[1])
-}
+use crate::geom::dist2d as dist;
 
 /// Snap a ring to a tolerance: merge consecutive corners closer than `tol`
 /// and drop every corner that lies within `tol` of the line through its two

@@ -184,7 +184,7 @@ pub enum IngestError {
     },
     /// The configuration is invalid.
     #[error(transparent)]
-    Param(#[from] crate::config::ParamError),
+    Param(#[from] crate::params::ParamError),
     /// The run was interrupted.
     #[error("interrupted")]
     Interrupted,

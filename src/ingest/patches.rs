@@ -32,7 +32,7 @@
 use bytes::{BufMut, Bytes, BytesMut};
 use serde::{Deserialize, Serialize};
 
-use crate::config::{ParamError, check_range};
+use crate::params::{ParamError, check_range};
 use crate::db::pcpatch::{self, PatchColumns, PatchFormat};
 use crate::keyhash::KeyMap;
 

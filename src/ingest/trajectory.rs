@@ -15,14 +15,7 @@
 use std::io::BufRead;
 use std::path::Path;
 
-/// One trajectory sample: time (seconds, same clock as the points' GPS time) and position.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Sample {
-    /// Time in seconds.
-    pub t: f64,
-    /// Scanner position (world coordinates).
-    pub p: [f64; 3],
-}
+pub use crate::model::Sample;
 
 /// A trajectory file that cannot be used.
 #[derive(Debug, thiserror::Error)]

@@ -30,7 +30,7 @@
 
 use super::sheets::{Sheet, SheetStats, members, sheet_stats};
 use super::shrink::MedialBall;
-use crate::config::{ParamError, check_range};
+use crate::params::{ParamError, check_range};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;

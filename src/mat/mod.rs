@@ -73,7 +73,7 @@ pub use normals::NormalParams;
 pub use sheets::{Sheet, SheetParams, SheetStats};
 pub use shrink::{MedialBall, ShrinkParams};
 
-use crate::config::ParamError;
+use crate::params::ParamError;
 use crate::grid::{Grid, VoxelKey};
 use serde::{Deserialize, Serialize};
 use std::time::Instant;

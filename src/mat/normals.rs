@@ -35,7 +35,7 @@
 //! ```
 
 use super::KdTree3;
-use crate::config::{ParamError, check_range};
+use crate::params::{ParamError, check_range};
 use kiddo::SquaredEuclidean;
 use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 use rayon::prelude::*;
@@ -225,7 +225,7 @@ pub fn estimate(points: &[[f64; 3]], params: &NormalParams) -> SurfacePoints {
 #[cfg(test)]
 mod test {
     use super::*;
-    use crate::mat::testscene::Rng;
+    use crate::mat::testscene::{Rng, seeded};
 
     /// Points on the plane through the origin with unit normal `n`, σ noise along `n`.
     fn noisy_plane(n: [f64; 3], sigma: f64, spacing: f64, half: f64, rng: &mut Rng) -> Vec<[f64; 3]> {
@@ -238,7 +238,7 @@ mod test {
             for j in -m..=m {
                 let p = u * (i as f64 * spacing + rng.range(-0.3, 0.3) * spacing)
                     + v * (j as f64 * spacing + rng.range(-0.3, 0.3) * spacing)
-                    + n * (sigma * rng.gauss());
+                    + n * (sigma * rng.normal());
                 pts.push([p.x, p.y, p.z]);
             }
         }
@@ -247,7 +247,7 @@ mod test {
 
     #[test]
     fn tilted_plane_normal_and_projection() {
-        let mut rng = Rng::new(7);
+        let mut rng = seeded(7);
         let n = [0.3, -0.5, 0.81];
         let pts = noisy_plane(n, 0.01, 0.05, 1.0, &mut rng);
         let s = estimate(&pts, &NormalParams::default());

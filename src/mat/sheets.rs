@@ -44,7 +44,8 @@
 use super::KdTree3;
 use super::normals::fit_plane;
 use super::shrink::{MedialBall, angle};
-use crate::config::{ParamError, check_range};
+use crate::geom::{UnionFind, dist3d};
+use crate::params::{ParamError, check_range};
 use kiddo::SquaredEuclidean;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -166,14 +167,9 @@ fn descriptor(b: &MedialBall, points: &[[f64; 3]]) -> Descriptor {
     let q = points[b.touching as usize];
     let c = b.centre;
     let chord = [q[0] - p[0], q[1] - p[1], q[2] - p[2]];
-    let (r1, r2) = (dist(&p, &c).max(1e-12), dist(&q, &c).max(1e-12));
+    let (r1, r2) = (dist3d(p, c).max(1e-12), dist3d(q, c).max(1e-12));
     let bisector = [0, 1, 2].map(|a| (p[a] - c[a]) / r1 + (q[a] - c[a]) / r2);
     Descriptor { theta: b.theta, radius: b.radius, chord, bisector }
-}
-
-#[inline]
-fn dist(a: &[f64; 3], b: &[f64; 3]) -> f64 {
-    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
 }
 
 /// The similarity test of the module docs (angles in radians).
@@ -197,37 +193,6 @@ struct Thresholds {
     flat: f64,
     axis: f64,
     bisector: f64,
-}
-
-/// Union–find with path halving and union by size.
-struct Dsu {
-    parent: Vec<u32>,
-    size: Vec<u32>,
-}
-
-impl Dsu {
-    fn new(n: usize) -> Self {
-        Self { parent: (0..n as u32).collect(), size: vec![1; n] }
-    }
-    fn find(&mut self, mut x: u32) -> u32 {
-        while self.parent[x as usize] != x {
-            let g = self.parent[self.parent[x as usize] as usize];
-            self.parent[x as usize] = g;
-            x = g;
-        }
-        x
-    }
-    fn union(&mut self, a: u32, b: u32) {
-        let (mut a, mut b) = (self.find(a), self.find(b));
-        if a == b {
-            return;
-        }
-        if self.size[a as usize] < self.size[b as usize] {
-            std::mem::swap(&mut a, &mut b);
-        }
-        self.parent[b as usize] = a;
-        self.size[a as usize] += self.size[b as usize];
-    }
 }
 
 /// Balls linked per batch of the similarity graph (bounds the edge buffer).
@@ -261,7 +226,7 @@ pub fn grow(balls: &mut [MedialBall], points: &[[f64; 3]], params: &SheetParams)
     };
     let k = NonZeroUsize::new((params.k + 1).min(n)).expect("k >= 1");
     let max_d2 = params.max_distance * params.max_distance;
-    let mut dsu = Dsu::new(n);
+    let mut dsu = UnionFind::new(n);
     for start in (0..n).step_by(BATCH) {
         // Interrupted: stop between batches (mat::run reports it).
         if crate::interrupt::cancelled() {
@@ -284,15 +249,15 @@ pub fn grow(balls: &mut [MedialBall], points: &[[f64; 3]], params: &SheetParams)
             })
             .collect();
         for (a, b) in edges {
-            dsu.union(a, b);
+            dsu.union(a as usize, b as usize);
         }
     }
     // Dense ids for components large enough.
     let mut id_of_root: Vec<u32> = vec![u32::MAX; n];
     let mut next = 0u32;
     for i in 0..n {
-        let r = dsu.find(i as u32) as usize;
-        if dsu.size[r] as usize >= params.min_points {
+        let r = dsu.find(i);
+        if dsu.size(r) >= params.min_points {
             if id_of_root[r] == u32::MAX {
                 id_of_root[r] = next;
                 next += 1;
@@ -303,14 +268,9 @@ pub fn grow(balls: &mut [MedialBall], points: &[[f64; 3]], params: &SheetParams)
     next as usize
 }
 
-/// Median of `v` (reordered); 0 for an empty slice.
+/// Median of `v` (reordered); 0 for an empty slice ([`crate::geom::median`]).
 pub fn median(v: &mut [f64]) -> f64 {
-    if v.is_empty() {
-        return 0.0;
-    }
-    let m = v.len() / 2;
-    let (_, x, _) = v.select_nth_unstable_by(m, f64::total_cmp);
-    *x
+    crate::geom::median(v).unwrap_or(0.0)
 }
 
 /// Statistics of the balls `members` (indices into `balls`); see the module docs.

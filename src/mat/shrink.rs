@@ -52,7 +52,7 @@
 //! ```
 
 use super::KdTree3;
-use crate::config::{ParamError, check_range};
+use crate::params::{ParamError, check_range};
 use kiddo::SquaredEuclidean;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -273,7 +273,7 @@ pub fn shrink_all(points: &[[f64; 3]], normals: &[[f64; 3]], params: &ShrinkPara
 #[cfg(test)]
 mod test {
     use super::*;
-    use crate::mat::testscene::Rng;
+    use crate::mat::testscene::{Rng, seeded};
     use std::f64::consts::PI;
 
     /// Two parallel faces x = 0 and x = t, 1 m x 1 m, spacing `s`, σ noise along x.
@@ -283,7 +283,7 @@ mod test {
         for i in 0..=m {
             for j in 0..=m {
                 for x in [0.0, t] {
-                    pts.push([x + sigma * rng.gauss(), i as f64 * s, j as f64 * s]);
+                    pts.push([x + sigma * rng.normal(), i as f64 * s, j as f64 * s]);
                 }
             }
         }
@@ -300,7 +300,7 @@ mod test {
 
     #[test]
     fn balls_between_two_faces_have_half_the_gap_as_radius() {
-        let mut rng = Rng::new(3);
+        let mut rng = seeded(3);
         for t in [0.07, 0.1, 0.3] {
             let (pts, n) = wall(t, 0.04, 0.0, &mut rng);
             let balls = shrink_all(&pts, &n, &ShrinkParams::default());
@@ -319,7 +319,7 @@ mod test {
     fn noise_band_lets_balls_pass_noise_on_their_own_face() {
         // σ = 3 mm (the residual after smoothing): without the guard the balls
         // stop at the bumps of their own face.
-        let mut rng = Rng::new(5);
+        let mut rng = seeded(5);
         let (pts, n) = wall(0.1, 0.01, 0.003, &mut rng);
         let median = |params: &ShrinkParams| {
             let balls = shrink_all(&pts, &n, params);

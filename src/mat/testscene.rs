@@ -188,41 +188,12 @@ impl WallMetrics {
     }
 }
 
-/// A small deterministic PRNG (SplitMix64), so scenes need no extra crate.
-#[derive(Debug, Clone)]
-pub struct Rng(u64);
+/// The scenes' random source ([`crate::geom::SplitMix64`]).
+pub type Rng = crate::geom::SplitMix64;
 
-impl Rng {
-    /// Seeded generator.
-    pub fn new(seed: u64) -> Self {
-        Self(seed ^ 0x9E37_79B9_7F4A_7C15)
-    }
-
-    /// Next 64 random bits.
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in `[0, 1)`.
-    pub fn uniform(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    /// Uniform in `[lo, hi)`.
-    pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.uniform()
-    }
-
-    /// Standard normal (Box–Muller).
-    pub fn gauss(&mut self) -> f64 {
-        let u1 = self.uniform().max(1e-300);
-        let u2 = self.uniform();
-        (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
-    }
+/// The scenes' generator for `seed`.
+pub fn seeded(seed: u64) -> Rng {
+    Rng::from_state(seed ^ 0x9E37_79B9_7F4A_7C15)
 }
 
 /// Offset behind a face used to test whether there is material there (m).
@@ -268,7 +239,7 @@ impl Scene {
 
     /// Sample every visible face of every scanned empty box (see the module docs).
     pub fn scan(&self, params: &ScanParams) -> ScanSample {
-        let mut rng = Rng::new(params.seed);
+        let mut rng = seeded(params.seed);
         let mut out = ScanSample::default();
         for e in self.empties.iter().filter(|e| e.scanned) {
             for axis in 0..3 {
@@ -347,7 +318,7 @@ impl Scene {
             p[axis] = w + behind;
             let Some(local) = near.material_at(p) else { continue };
             let solid = index[local];
-            p[axis] = w + sign * params.sigma * rng.gauss();
+            p[axis] = w + sign * params.sigma * rng.normal();
             out.points.push(p);
             // The sample lies on the solid's face at its minimum along `axis`
             // when the material is at larger coordinates, and vice versa.

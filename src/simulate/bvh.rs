@@ -301,12 +301,12 @@ fn slab(n: &Node, o: V3, inv: V3, tmin: f64, tmax: f64) -> Option<f64> {
 
 #[cfg(test)]
 mod test {
-    use super::super::rng::Rng;
+    use super::super::rng::stream;
     use super::*;
 
     #[test]
     fn bvh_agrees_with_brute_force() {
-        let mut r = Rng::new(3, 0);
+        let mut r = stream(3, 0);
         let mut tris = Vec::new();
         for k in 0..500 {
             let c = v3(r.uniform() * 20.0, r.uniform() * 20.0, r.uniform() * 5.0);

@@ -21,7 +21,7 @@
 
 use super::build::{Surface, World};
 use super::geom::{V3, v3};
-use super::rng::{Rng, mix};
+use super::rng::{mix, stream};
 use super::scene::ScannerSpec;
 use super::walk::Pose;
 
@@ -71,7 +71,7 @@ impl Scanner {
     /// A scanner for a scan of `duration` seconds.
     pub fn new(spec: &ScannerSpec, seed: u64, duration: f64) -> Self {
         let per_line = ((spec.points_per_second as f64 / spec.line_rate).round() as usize).max(1);
-        let mut r = Rng::new(seed, u64::MAX);
+        let mut r = stream(seed, u64::MAX);
         let mut drift = [[(0.0, 0.0, 0.0); 3]; 3];
         let periods = [97.0, 173.0, 311.0];
         for ax in drift.iter_mut() {
@@ -137,7 +137,7 @@ impl Scanner {
         if hit.t < self.spec.min_range {
             return None;
         }
-        let mut r = Rng::new(self.seed, stream);
+        let mut r = super::rng::stream(self.seed, stream);
         let cosi = d.dot(hit.normal).abs();
         let mut keep = (cosi / 0.087).min(1.0);
         let far = 0.8 * self.spec.range;

@@ -47,6 +47,7 @@ use geo::{Buffer, Coord, LineString, MultiPolygon, Orient, Polygon, Simplify, Tr
 use spade::{DelaunayTriangulation, Point2, Triangulation};
 
 use super::SpaceParams;
+use crate::geom::{UnionFind, point_in_ring};
 
 /// Mitre limit of the half-voxel offset: corners with an interior angle of at
 /// least this many radians stay sharp (right angles and the 45° steps of a
@@ -507,24 +508,6 @@ pub(crate) fn ring_area_perimeter(pts: &[[f64; 2]]) -> (f64, f64) {
     (a2 / 2.0, per)
 }
 
-/// Crossing-number point-in-ring test (ring given without repeat).
-pub(crate) fn point_in_ring(p: [f64; 2], ring: &[[f64; 2]]) -> bool {
-    let n = ring.len();
-    let mut inside = false;
-    let mut j = n - 1;
-    for i in 0..n {
-        let (a, b) = (ring[i], ring[j]);
-        if (a[1] > p[1]) != (b[1] > p[1]) {
-            let x = a[0] + (p[1] - a[1]) / (b[1] - a[1]) * (b[0] - a[0]);
-            if p[0] < x {
-                inside = !inside;
-            }
-        }
-        j = i;
-    }
-    inside
-}
-
 /// Circumradius of a triangle, `abc / 4K`; infinite when degenerate.
 pub(crate) fn circumradius(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
     let la = ((b[0] - c[0]).powi(2) + (b[1] - c[1]).powi(2)).sqrt();
@@ -532,30 +515,6 @@ pub(crate) fn circumradius(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
     let lc = ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt();
     let k2 = ((b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1])).abs();
     if k2 == 0.0 { f64::INFINITY } else { la * lb * lc / (2.0 * k2) }
-}
-
-/// Disjoint sets over face indices.
-struct UnionFind {
-    parent: Vec<usize>,
-}
-
-impl UnionFind {
-    fn new(n: usize) -> Self {
-        Self { parent: (0..n).collect() }
-    }
-    fn find(&mut self, mut x: usize) -> usize {
-        while self.parent[x] != x {
-            self.parent[x] = self.parent[self.parent[x]];
-            x = self.parent[x];
-        }
-        x
-    }
-    fn union(&mut self, a: usize, b: usize) {
-        let (ra, rb) = (self.find(a), self.find(b));
-        if ra != rb {
-            self.parent[ra.max(rb)] = ra.min(rb);
-        }
-    }
 }
 
 #[cfg(test)]

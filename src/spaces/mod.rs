@@ -28,15 +28,17 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::config::{ParamError, check_range};
+pub(crate) use crate::params::check_nonneg;
+use crate::params::{ParamError, check_count, check_range};
 
 pub mod alpha;
+pub mod classify;
 pub mod footprint;
 pub mod partition;
 pub mod pole;
 
 pub use alpha::{AlphaError, AlphaShape, alpha_shape};
-pub use partition::{partition, partition_with};
+pub use partition::{partition, partition_by_level, partition_with};
 pub use pole::{Pole, pole, pole_of_inaccessibility};
 
 /// Floor polygon of one space: [`alpha_shape`] of its floor-voxel centres with
@@ -141,6 +143,35 @@ pub struct SpaceParams {
     /// share walls and are made non-overlapping together (a floor is level
     /// to a voxel; a raised stage is 0.3 m up).
     pub level_gap: f64,
+    /// A floor space at least this many times as long as wide (its minimum
+    /// rotated rectangle) is a corridor when it also has
+    /// `corridor_min_doors` doors ([`classify::kind_of`]; §4.3.3 calls a
+    /// corridor long, narrow and joining several rooms without a figure; 3
+    /// separates 1.5–2 m wide corridors from rooms of the test buildings).
+    pub corridor_min_elongation: f64,
+    /// Doors a long, narrow space needs to be a corridor ([`classify::kind_of`]; a
+    /// dead-end alcove with one door is a room).
+    pub corridor_min_doors: usize,
+    /// A floor space larger than this is a hall, m² ([`classify::kind_of`];
+    /// the largest room of an office floor, 80 m²).
+    pub hall_min_area: f64,
+    /// A door counts for a space's kind when it is within this distance of
+    /// the space's polygon, m ([`classify::doors_of`]; a wall's thickness
+    /// plus the door voxels cut away around the opening).
+    pub door_reach: f64,
+    /// … and its height within this of the space's floor, m ([`classify::doors_of`];
+    /// the storey gap, `storeys.gap`).
+    pub door_height_tolerance: f64,
+    /// Lowest height above the floor at which an occupied voxel is the
+    /// ceiling, m ([`classify::clear_height`]; under it are furniture and
+    /// people, over it lamps, which the median ignores).
+    pub ceiling_min: f64,
+    /// Highest height above the floor searched for the ceiling, m
+    /// ([`classify::clear_height`]; above the highest hall).
+    pub ceiling_max: f64,
+    /// Every how many-th floor voxel of a space is a column of the clear-height
+    /// median ([`classify::clear_height`]; a sample, for speed).
+    pub ceiling_sample_every: usize,
 }
 
 impl Default for SpaceParams {
@@ -163,6 +194,14 @@ impl Default for SpaceParams {
             wall_fill: 0.5,
             inside_high: 3.5,
             level_gap: 0.6,
+            corridor_min_elongation: 3.0,
+            corridor_min_doors: 2,
+            hall_min_area: 80.0,
+            door_reach: 0.6,
+            door_height_tolerance: 0.6,
+            ceiling_min: 1.5,
+            ceiling_max: 8.0,
+            ceiling_sample_every: 7,
         }
     }
 }
@@ -202,7 +241,15 @@ impl SpaceParams {
         check_range("spaces.wall_high", self.wall_high, self.wall_low, 5.0)?;
         check_range("spaces.wall_fill", self.wall_fill, 0.0, 1.0)?;
         check_range("spaces.inside_high", self.inside_high, self.wall_high, 20.0)?;
-        check_nonneg("spaces.level_gap", self.level_gap, 10.0)
+        check_nonneg("spaces.level_gap", self.level_gap, 10.0)?;
+        check_range("spaces.corridor_min_elongation", self.corridor_min_elongation, 0.0, 1000.0)?;
+        check_count("spaces.corridor_min_doors", self.corridor_min_doors, 0, 1000)?;
+        check_nonneg("spaces.hall_min_area", self.hall_min_area, 1e6)?;
+        check_nonneg("spaces.door_reach", self.door_reach, 10.0)?;
+        check_nonneg("spaces.door_height_tolerance", self.door_height_tolerance, 10.0)?;
+        check_range("spaces.ceiling_min", self.ceiling_min, 0.0, 20.0)?;
+        check_range("spaces.ceiling_max", self.ceiling_max, self.ceiling_min, 50.0)?;
+        check_count("spaces.ceiling_sample_every", self.ceiling_sample_every, 1, 1000)
     }
 
     /// The footprint rule ([`footprint::FillRule`]) on a grid of `voxel` metres.
@@ -216,15 +263,6 @@ impl SpaceParams {
             max_steps: (self.fill_distance / voxel).round() as u32,
             level_gap: v(self.level_gap).max(1),
         }
-    }
-}
-
-/// Reject `v` unless `0 <= v <= hi` (and finite).
-pub(crate) fn check_nonneg(param: &str, v: f64, hi: f64) -> Result<(), ParamError> {
-    if v.is_finite() && (0.0..=hi).contains(&v) {
-        Ok(())
-    } else {
-        Err(ParamError::new(param, v, &format!("must be in [0, {hi}]")))
     }
 }
 

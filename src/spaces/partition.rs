@@ -67,6 +67,42 @@ pub fn partition(
     partition_with(spaces, doors, &SpaceParams::default())
 }
 
+/// [`partition_with`] within each floor level: spaces whose floors lie
+/// within [`SpaceParams::level_gap`] of each other, chained
+/// ([`crate::storeys::group_levels`], the storeys' rule), are made
+/// non-overlapping together; storeys overlap in xy by nature, and stairs and
+/// slopes span levels, so they keep their own polygons.
+///
+/// # Parameters
+/// - `spaces`: `(space id, polygon, floor height)`, the height `None` for a
+///   stair or slope.
+/// - `doors`: as for [`partition_with`]; only doors both of whose spaces are
+///   in one level are used.
+///
+/// # Returns
+/// The same ids in the same order with their new polygons.
+pub fn partition_by_level(
+    spaces: &[(i64, MultiPolygon<f64>, Option<f64>)],
+    doors: &[([f64; 2], f64, i64, i64)],
+    params: &SpaceParams,
+) -> Vec<(i64, MultiPolygon<f64>)> {
+    let floors: Vec<(i64, f64)> = spaces.iter().filter_map(|(id, _, z)| z.map(|z| (*id, z))).collect();
+    let z: Vec<f64> = floors.iter().map(|f| f.1).collect();
+    let level: std::collections::HashMap<i64, usize> =
+        floors.iter().map(|f| f.0).zip(crate::storeys::group_levels(&z, params.level_gap)).collect();
+    let n_levels = level.values().max().map_or(0, |m| m + 1);
+    let mut out: std::collections::HashMap<i64, MultiPolygon<f64>> = spaces.iter().map(|(id, p, _)| (*id, p.clone())).collect();
+    for l in 0..n_levels {
+        let group: Vec<(i64, MultiPolygon<f64>)> =
+            spaces.iter().filter(|(id, _, _)| level.get(id) == Some(&l)).map(|(id, p, _)| (*id, p.clone())).collect();
+        let ds: Vec<_> = doors.iter().filter(|d| level.get(&d.2) == Some(&l) && level.get(&d.3) == Some(&l)).copied().collect();
+        for (id, p) in partition_with(&group, &ds, params) {
+            out.insert(id, p);
+        }
+    }
+    spaces.iter().map(|(id, _, _)| (*id, out.remove(id).expect("every id is in out"))).collect()
+}
+
 /// Make the spaces' polygons non-overlapping and meeting at the doors; see the
 /// [module docs](self).
 ///
@@ -323,4 +359,27 @@ mod test {
         let out = partition(&[(1, a.clone())], &[([1.0, 0.5], 0.9, 1, 99)]);
         assert!((out[0].1.unsigned_area() - 1.0).abs() < 1e-12);
     }
+
+    #[test]
+    fn levels_are_partitioned_apart_and_stairs_keep_their_polygons() {
+        use geo::{Area, BooleanOps};
+        let sq = |x0: f64, x1: f64| MultiPolygon(vec![geo::polygon![(x: x0, y: 0.0), (x: x1, y: 0.0), (x: x1, y: 3.0), (x: x0, y: 3.0)]]);
+        // Two overlapping rooms on the ground floor, one room above them, a stair over all.
+        let spaces = vec![
+            (1, sq(0.0, 4.2), Some(0.0)),
+            (2, sq(3.8, 8.0), Some(0.05)),
+            (3, sq(0.0, 8.0), Some(3.0)),
+            (4, sq(2.0, 6.0), None),
+        ];
+        let out = partition_by_level(&spaces, &[([4.0, 1.5], 0.9, 1, 2)], &SpaceParams::default());
+        assert_eq!(out.iter().map(|o| o.0).collect::<Vec<_>>(), vec![1, 2, 3, 4]);
+        assert!(out[0].1.intersection(&out[1].1).unsigned_area() < 1e-6, "the ground-floor rooms overlap");
+        assert!((out[2].1.unsigned_area() - 24.0).abs() < 1e-9, "the upper room, a level up, is not cut");
+        assert_eq!(out[3].1, spaces[3].1);
+        // One level for all (a huge gap): the upper room is cut too.
+        let one = partition_by_level(&spaces, &[], &SpaceParams { level_gap: 10.0, ..SpaceParams::default() });
+        assert!(one[0].1.intersection(&one[2].1).unsigned_area() < 1e-6, "one level: no overlaps");
+        assert!(out[0].1.intersection(&out[2].1).unsigned_area() > 1.0, "two levels overlap in xy");
+    }
+
 }

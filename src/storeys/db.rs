@@ -29,6 +29,17 @@ pub async fn assign<C: GenericClient>(client: &C, dataset_id: i32, params: &Stor
     Ok(storeys)
 }
 
+/// The storeys of dataset `dataset_id` from `indoor.storey`; for a dataset
+/// processed before storeys existed, derived from its `spaces` by the same
+/// rule ([`derive`], default parameters).
+pub async fn read_or_derive<C: GenericClient>(client: &C, dataset_id: i32, spaces: &[crate::model::Space]) -> Result<Vec<Storey>, DbError> {
+    let s = read(client, dataset_id).await?;
+    if !s.is_empty() {
+        return Ok(s);
+    }
+    Ok(derive(&super::floors_of(spaces), &StoreyParams::default()))
+}
+
 /// Replace the `indoor.storey` rows of dataset `dataset_id` by `storeys` and
 /// set every storey reference (`indoor.assign_storeys`).
 pub async fn write<C: GenericClient>(client: &C, dataset_id: i32, storeys: &[Storey]) -> Result<(), DbError> {

@@ -51,7 +51,7 @@ pub mod db;
 
 use serde::{Deserialize, Serialize};
 
-use crate::config::{ParamError, check_range};
+use crate::params::{ParamError, check_range};
 
 /// How floors are grouped into storeys (config table `[storeys]`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -149,6 +149,17 @@ pub fn group_levels(z: &[f64], gap: f64) -> Vec<usize> {
         out[i] = level;
     }
     out
+}
+
+/// The floors of a model's spaces: rooms, corridors and halls (stairs and
+/// slopes join storeys, they have none of their own).
+pub fn floors_of(spaces: &[crate::model::Space]) -> Vec<Floor> {
+    use crate::model::SpaceKind;
+    spaces
+        .iter()
+        .filter(|s| !matches!(s.kind, SpaceKind::Stair | SpaceKind::Slope))
+        .map(|s| Floor { z: s.floor_z, height: s.height_m })
+        .collect()
 }
 
 /// Storeys of a building from its floor spaces (the module's rule, steps 1

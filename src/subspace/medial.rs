@@ -277,9 +277,7 @@ fn is_acute(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> bool {
     dot(a, b, c) > 0.0 && dot(b, c, a) > 0.0 && dot(c, a, b) > 0.0
 }
 
-pub(crate) fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {
-    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt()
-}
+pub(crate) use crate::geom::dist2d as dist;
 
 #[cfg(test)]
 mod test {

@@ -21,13 +21,16 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::config::{ParamError, check_range};
+use crate::params::{ParamError, check_count, check_nonneg, check_range};
 
 pub mod medial;
 pub mod navigate;
+pub mod portal;
+pub mod shortcuts;
 
 pub use medial::{MedialAxis, medial_axis};
 pub use navigate::navigate_space;
+pub use shortcuts::shortcuts;
 
 /// Parameters of subspacing (thesis §4.4, §6.3.4, §7.4).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -55,11 +58,24 @@ pub struct SubspaceParams {
     /// Douglas-Peucker tolerance applied to axis edge lines, metres (only
     /// where the result stays inside); 0 keeps every axis vertex.
     pub line_simplify: f64,
+    /// A straight segment between two nodes of a space's graph becomes a
+    /// shortcut edge when it is shorter than this share of the way along the
+    /// graph ([`shortcuts`]; 0.9: at least 10 % shorter, so a walk across a
+    /// room is not forced round the axis, while near-straight axis runs get none).
+    pub shortcut_gain: f64,
+    /// Spaces whose graph has more nodes than this get no shortcuts
+    /// ([`shortcuts`]: the all-pairs search is cubic; 80 nodes take about a
+    /// millisecond).
+    pub shortcut_max_nodes: usize,
+    /// How far inside its space, along its normal, a door node's graph
+    /// starts, m ([`portal::anchor`]; so a door-to-door edge along a wall
+    /// does not run on the wall; about a wall's thickness).
+    pub door_approach: f64,
 }
 
 impl Default for SubspaceParams {
     fn default() -> Self {
-        Self { densify_step: 0.1, prune_length: 0.5, merge_distance: 0.5, door_to_door: true, line_simplify: 0.05 }
+        Self { densify_step: 0.1, prune_length: 0.5, merge_distance: 0.5, door_to_door: true, line_simplify: 0.05, shortcut_gain: 0.9, shortcut_max_nodes: 80, door_approach: 0.3 }
     }
 }
 
@@ -67,9 +83,12 @@ impl SubspaceParams {
     /// Range checks.
     pub fn validate(&self) -> Result<(), ParamError> {
         check_range("subspace.densify_step", self.densify_step, 0.0, 5.0)?;
-        crate::spaces::check_nonneg("subspace.prune_length", self.prune_length, 100.0)?;
-        crate::spaces::check_nonneg("subspace.merge_distance", self.merge_distance, 100.0)?;
-        crate::spaces::check_nonneg("subspace.line_simplify", self.line_simplify, 10.0)
+        check_nonneg("subspace.prune_length", self.prune_length, 100.0)?;
+        check_nonneg("subspace.merge_distance", self.merge_distance, 100.0)?;
+        check_nonneg("subspace.line_simplify", self.line_simplify, 10.0)?;
+        check_range("subspace.shortcut_gain", self.shortcut_gain, 0.0, 1.0)?;
+        check_count("subspace.shortcut_max_nodes", self.shortcut_max_nodes, 0, 2000)?;
+        check_nonneg("subspace.door_approach", self.door_approach, 5.0)
     }
 }
 

@@ -16,7 +16,7 @@ use std::collections::HashMap;
 use crate::keyhash::KeyMap;
 
 use crate::grid::{Grid, VoxelKey};
-use crate::ingest::trajectory::Sample;
+use crate::model::Sample;
 
 /// Per-voxel statistics of the cloud.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -51,7 +51,8 @@
 use std::collections::{HashMap, HashSet, VecDeque};
 
 use crate::grid::{Grid, VoxelKey};
-use crate::ingest::trajectory::Sample;
+use crate::geom::{UnionFind, sq_dist2d as dist2};
+use crate::model::Sample;
 
 use super::{FloorGraph, Surface, Walkable, WalkableParams};
 
@@ -698,33 +699,6 @@ impl FlowGraph {
 }
 
 
-fn dist2(a: [f64; 2], b: [f64; 2]) -> f64 {
-    (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)
-}
-
-/// Disjoint sets over 0..n.
-struct UnionFind(Vec<usize>);
-
-impl UnionFind {
-    fn new(n: usize) -> Self {
-        Self((0..n).collect())
-    }
-
-    fn find(&mut self, mut x: usize) -> usize {
-        while self.0[x] != x {
-            self.0[x] = self.0[self.0[x]];
-            x = self.0[x];
-        }
-        x
-    }
-
-    fn union(&mut self, a: usize, b: usize) {
-        let (ra, rb) = (self.find(a), self.find(b));
-        if ra != rb {
-            self.0[ra.max(rb)] = ra.min(rb);
-        }
-    }
-}
 
 #[cfg(test)]
 mod test {

@@ -26,12 +26,16 @@ use std::collections::{HashMap, HashSet, VecDeque};
 
 use serde::{Deserialize, Serialize};
 
-use crate::config::{ParamError, check_range};
+use crate::params::{ParamError, check_nonneg, check_range};
+use crate::geom::hdist;
 use crate::grid::{Grid, VoxelKey};
-use crate::ingest::trajectory::Sample;
+use crate::model::Sample;
 use crate::voxel::VoxelStat;
 
 pub mod leaks;
+pub mod stair_ends;
+
+pub use stair_ends::{StairEnd, stair_ends};
 
 /// What a walker stands on.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -92,6 +96,16 @@ pub struct WalkableParams {
     pub angle_window: f64,
     /// Shortest stretch of stair or slope kept, m of walk (shorter ones are noise).
     pub min_run: f64,
+    /// Stair or slope ends of several passes closer than this are one end, m
+    /// ([`stair_ends`]; a flight is at least 0.9 m wide, passes up and down
+    /// it end within a stride of each other).
+    pub stair_end_merge: f64,
+    /// How far beyond a stair or slope end, in m of horizontal walk, its
+    /// approach point lies on the floor ([`stair_ends`]; about one stride).
+    pub stair_approach: f64,
+    /// Floor height under a stair end with no floor voxel found, m below the
+    /// scanner ([`stair_ends`]; a hand-held scanner is carried 1.2–1.5 m up).
+    pub stair_floor_fallback: f64,
     /// Longest time a voxel of a moving object is seen, s (§5.2.1).
     pub dynamic_span: f64,
     /// Time gap that makes two passes of the scanner "different", s (§5.2.1).
@@ -135,6 +149,9 @@ impl Default for WalkableParams {
             slope_angle_deg: 2.5,
             angle_window: 0.8,
             min_run: 0.6,
+            stair_end_merge: 1.0,
+            stair_approach: 0.5,
+            stair_floor_fallback: 1.3,
             dynamic_span: 3.0,
             dynamic_gap: 10.0,
             dynamic_range: 6.0,
@@ -166,6 +183,9 @@ impl WalkableParams {
         check_range("walkable.stair_angle_deg", self.stair_angle_deg, self.slope_angle_deg, 60.0)?;
         check_range("walkable.angle_window", self.angle_window, 0.05, 10.0)?;
         check_range("walkable.min_run", self.min_run, 0.0, 100.0)?;
+        check_nonneg("walkable.stair_end_merge", self.stair_end_merge, 10.0)?;
+        check_nonneg("walkable.stair_approach", self.stair_approach, 10.0)?;
+        check_range("walkable.stair_floor_fallback", self.stair_floor_fallback, 0.0, 10.0)?;
         check_range("walkable.dynamic_span", self.dynamic_span, 0.0, 1e6)?;
         check_range("walkable.dynamic_gap", self.dynamic_gap, 0.0, 1e6)?;
         check_range("walkable.dynamic_range", self.dynamic_range, 0.0, 100.0)?;
@@ -235,10 +255,6 @@ pub fn classify_trajectory(samples: &[Sample], p: &WalkableParams) -> Vec<Surfac
     out
 }
 
-/// Horizontal (xy) distance between two points.
-pub(crate) fn hdist(a: [f64; 3], b: [f64; 3]) -> f64 {
-    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt()
-}
 
 /// Voxels that held a moving object (§5.2.1): seen for at most `dynamic_span`
 /// seconds, while the scanner was within `dynamic_range` of them also more

@@ -1,0 +1,114 @@
+//! Small geometry and numeric helpers shared by the stages: distances,
+//! medians, the point-in-ring test, a union–find and a SplitMix64 random
+//! source. Pure functions on plain arrays; no stage-specific meaning.
+//!
+//! # Examples
+//! ```
+//! use indoorload::geom::{dist2d, hdist, median, point_in_ring};
+//! assert_eq!(dist2d([0.0, 0.0], [3.0, 4.0]), 5.0);
+//! assert_eq!(hdist([0.0, 0.0, 9.0], [3.0, 4.0, -1.0]), 5.0);
+//! assert_eq!(median(&mut [3.0, 1.0, 2.0]), Some(2.0));
+//! assert!(point_in_ring([0.5, 0.5], &[[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]));
+//! ```
+
+mod rng;
+mod union_find;
+
+pub use rng::{SplitMix64, mix};
+pub use union_find::UnionFind;
+
+/// Euclidean distance in the plane.
+#[inline]
+pub fn dist2d(a: [f64; 2], b: [f64; 2]) -> f64 {
+    sq_dist2d(a, b).sqrt()
+}
+
+/// Squared Euclidean distance in the plane (for comparisons).
+#[inline]
+pub fn sq_dist2d(a: [f64; 2], b: [f64; 2]) -> f64 {
+    (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)
+}
+
+/// Euclidean distance in space.
+#[inline]
+pub fn dist3d(a: [f64; 3], b: [f64; 3]) -> f64 {
+    sq_dist3d(a, b).sqrt()
+}
+
+/// Squared Euclidean distance in space (for comparisons).
+#[inline]
+pub fn sq_dist3d(a: [f64; 3], b: [f64; 3]) -> f64 {
+    (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)
+}
+
+/// Horizontal (xy) distance between two points in space.
+#[inline]
+pub fn hdist(a: [f64; 3], b: [f64; 3]) -> f64 {
+    dist2d([a[0], a[1]], [b[0], b[1]])
+}
+
+/// Median of `v` (reordered): the element at index `len / 2` of the sorted
+/// slice (the upper middle for an even length); `None` for an empty slice.
+pub fn median(v: &mut [f64]) -> Option<f64> {
+    if v.is_empty() {
+        return None;
+    }
+    let m = v.len() / 2;
+    let (_, x, _) = v.select_nth_unstable_by(m, f64::total_cmp);
+    Some(*x)
+}
+
+/// Crossing-number (even–odd) point-in-ring test; the ring is given without
+/// repeating its first corner. Points on the boundary may go either way.
+pub fn point_in_ring(p: [f64; 2], ring: &[[f64; 2]]) -> bool {
+    let n = ring.len();
+    if n == 0 {
+        return false;
+    }
+    let mut inside = false;
+    let mut j = n - 1;
+    for i in 0..n {
+        let (a, b) = (ring[i], ring[j]);
+        if (a[1] > p[1]) != (b[1] > p[1]) {
+            let x = a[0] + (p[1] - a[1]) / (b[1] - a[1]) * (b[0] - a[0]);
+            if p[0] < x {
+                inside = !inside;
+            }
+        }
+        j = i;
+    }
+    inside
+}
+
+#[cfg(test)]
+mod test {
+    use super::*;
+
+    #[test]
+    fn distances() {
+        assert_eq!(dist2d([1.0, 1.0], [4.0, 5.0]), 5.0);
+        assert_eq!(sq_dist2d([1.0, 1.0], [4.0, 5.0]), 25.0);
+        assert_eq!(dist3d([0.0, 0.0, 0.0], [2.0, 3.0, 6.0]), 7.0);
+        assert_eq!(sq_dist3d([0.0, 0.0, 0.0], [2.0, 3.0, 6.0]), 49.0);
+        assert_eq!(hdist([1.0, 1.0, 5.0], [4.0, 5.0, 0.0]), 5.0);
+    }
+
+    #[test]
+    fn median_of_odd_even_and_empty() {
+        assert_eq!(median(&mut [3.0, 1.0, 2.0]), Some(2.0));
+        assert_eq!(median(&mut [4.0, 1.0, 3.0, 2.0]), Some(3.0));
+        assert_eq!(median(&mut []), None);
+        assert_eq!(median(&mut [f64::NAN, 1.0, 2.0]), Some(2.0));
+    }
+
+    #[test]
+    fn ring_inside_outside() {
+        // An L: the notch at (1.5, 1.5) is outside.
+        let l = [[0.0, 0.0], [2.0, 0.0], [2.0, 1.0], [1.0, 1.0], [1.0, 2.0], [0.0, 2.0]];
+        assert!(point_in_ring([0.5, 0.5], &l));
+        assert!(point_in_ring([0.5, 1.5], &l));
+        assert!(!point_in_ring([1.5, 1.5], &l));
+        assert!(!point_in_ring([3.0, 0.5], &l));
+        assert!(!point_in_ring([0.5, 0.5], &[]));
+    }
+}

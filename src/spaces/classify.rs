@@ -1,0 +1,155 @@
+//! What a space is (§4.3.3, §5.2.6): its kind from its surface, shape and
+//! doors, and its clear height from the voxels above its floor.
+//!
+//! # Algorithm
+//! - [`surface_kind`]: a cluster most of whose voxels are stair (slope)
+//!   voxels is a stair (slope).
+//! - [`kind_of`]: a floor space at least
+//!   [`SpaceParams::corridor_min_elongation`] times as long as wide (its
+//!   minimum rotated rectangle) with at least
+//!   [`SpaceParams::corridor_min_doors`] doors is a corridor; one larger than
+//!   [`SpaceParams::hall_min_area`] a hall; any other a room.
+//! - [`doors_of`]: the doors a space's kind counts are those within
+//!   [`SpaceParams::door_reach`] of its polygon and
+//!   [`SpaceParams::door_height_tolerance`] of its floor.
+//! - [`clear_height`]: the median over a sample of the floor's columns of the
+//!   first occupied voxel between [`SpaceParams::ceiling_min`] and
+//!   [`SpaceParams::ceiling_max`] above the floor (the ceiling, unless a
+//!   lamp or a shelf is in the way, which the median ignores).
+
+use std::collections::HashSet;
+
+use geo::{Area, MinimumRotatedRect, MultiPolygon};
+
+use super::SpaceParams;
+use crate::geom::{dist2d, median};
+use crate::grid::VoxelKey;
+use crate::model::SpaceKind;
+
+/// Stair or slope when more than half of a cluster's `n` voxels are stair
+/// (`stair`) or slope (`slope`) voxels; `None` for a floor space.
+pub fn surface_kind(stair: usize, slope: usize, n: usize) -> Option<SpaceKind> {
+    if stair * 2 > n {
+        Some(SpaceKind::Stair)
+    } else if slope * 2 > n {
+        Some(SpaceKind::Slope)
+    } else {
+        None
+    }
+}
+
+/// Kind of a floor space from its shape and its number of doors (see the module docs).
+///
+/// # Examples
+/// ```
+/// use geo::{MultiPolygon, polygon};
+/// use indoorload::model::SpaceKind;
+/// use indoorload::spaces::{SpaceParams, classify::kind_of};
+/// let corridor = MultiPolygon(vec![polygon![(x: 0.0, y: 0.0), (x: 10.0, y: 0.0), (x: 10.0, y: 2.0), (x: 0.0, y: 2.0)]]);
+/// assert_eq!(kind_of(&corridor, 3, &SpaceParams::default()), SpaceKind::Corridor);
+/// assert_eq!(kind_of(&corridor, 1, &SpaceParams::default()), SpaceKind::Room);
+/// ```
+pub fn kind_of(polygon: &MultiPolygon<f64>, n_doors: usize, p: &SpaceParams) -> SpaceKind {
+    let area = polygon.unsigned_area();
+    let elong = polygon
+        .minimum_rotated_rect()
+        .map(|r| {
+            let c: Vec<_> = r.exterior().0.clone();
+            let a = dist2d([c[1].x, c[1].y], [c[0].x, c[0].y]);
+            let b = dist2d([c[2].x, c[2].y], [c[1].x, c[1].y]);
+            a.max(b) / a.min(b).max(1e-9)
+        })
+        .unwrap_or(1.0);
+    if elong >= p.corridor_min_elongation && n_doors >= p.corridor_min_doors {
+        SpaceKind::Corridor
+    } else if area > p.hall_min_area {
+        SpaceKind::Hall
+    } else {
+        SpaceKind::Room
+    }
+}
+
+/// How many of `doors` (xy and height in the polygon's frame) belong to the
+/// space with floor polygon `polygon` at floor height `floor_z`.
+pub fn doors_of(polygon: &MultiPolygon<f64>, floor_z: f64, doors: &[[f64; 3]], p: &SpaceParams) -> usize {
+    doors
+        .iter()
+        .filter(|d| {
+            (d[2] - floor_z).abs() < p.door_height_tolerance
+                && geo::Distance::distance(&geo::Euclidean, &geo::Point::new(d[0], d[1]), polygon) < p.door_reach
+        })
+        .count()
+}
+
+/// Median free height over a space's floor voxels `cells` (every
+/// [`SpaceParams::ceiling_sample_every`]-th), in metres; 0 when no column
+/// has a ceiling in range. `occ` are the occupied voxels, `size` the voxel edge.
+pub fn clear_height(occ: &HashSet<VoxelKey>, cells: &[VoxelKey], size: f64, p: &SpaceParams) -> f64 {
+    let start = (p.ceiling_min / size).ceil() as i32;
+    let stop = (p.ceiling_max / size).ceil() as i32;
+    let mut h: Vec<f64> = cells
+        .iter()
+        .step_by(p.ceiling_sample_every)
+        .filter_map(|c| (start..stop).find(|d| occ.contains(&(c.0, c.1, c.2 + d))).map(|d| d as f64 * size))
+        .collect();
+    median(&mut h).unwrap_or(0.0)
+}
+
+#[cfg(test)]
+mod test {
+    use super::*;
+    use geo::polygon;
+
+    fn rect(w: f64, h: f64) -> MultiPolygon<f64> {
+        MultiPolygon(vec![polygon![(x: 0.0, y: 0.0), (x: w, y: 0.0), (x: w, y: h), (x: 0.0, y: h)]])
+    }
+
+    #[test]
+    fn kinds_by_shape_and_doors() {
+        let p = SpaceParams::default();
+        assert_eq!(kind_of(&rect(12.0, 2.0), 2, &p), SpaceKind::Corridor);
+        assert_eq!(kind_of(&rect(12.0, 2.0), 1, &p), SpaceKind::Room);
+        assert_eq!(kind_of(&rect(5.0, 2.0), 4, &p), SpaceKind::Room);
+        assert_eq!(kind_of(&rect(10.0, 9.0), 4, &p), SpaceKind::Hall);
+        assert_eq!(kind_of(&rect(8.0, 10.0), 1, &p), SpaceKind::Room, "80 m² is not more than hall_min_area");
+        assert_eq!(kind_of(&rect(10.0, 9.0), 4, &SpaceParams { hall_min_area: 100.0, ..p.clone() }), SpaceKind::Room);
+        assert_eq!(kind_of(&MultiPolygon(vec![]), 0, &p), SpaceKind::Room);
+    }
+
+    #[test]
+    fn surface_majority() {
+        assert_eq!(surface_kind(6, 0, 10), Some(SpaceKind::Stair));
+        assert_eq!(surface_kind(5, 0, 10), None);
+        assert_eq!(surface_kind(0, 7, 10), Some(SpaceKind::Slope));
+        assert_eq!(surface_kind(0, 0, 0), None);
+    }
+
+    #[test]
+    fn doors_near_the_polygon_and_the_floor() {
+        let p = SpaceParams::default();
+        let poly = rect(4.0, 3.0);
+        let doors = [[4.3, 1.0, 0.1], [4.7, 1.0, 0.0], [2.0, 3.2, 2.9], [2.0, 1.0, -0.5]];
+        // The first is 0.3 m out, the second 0.7 m, the third a storey up, the fourth inside.
+        assert_eq!(doors_of(&poly, 0.0, &doors, &p), 2);
+    }
+
+    #[test]
+    fn clear_height_is_the_median_ceiling() {
+        let size = 0.1;
+        let p = SpaceParams { ceiling_sample_every: 1, ..SpaceParams::default() };
+        let cells: Vec<VoxelKey> = (0..5).map(|i| (i, 0, 0)).collect();
+        let mut occ: HashSet<VoxelKey> = cells.iter().copied().collect();
+        // Ceiling 26 voxels up everywhere; a lamp 16 up over one column, a shelf 5 up (below ceiling_min) over another.
+        for i in 0..5 {
+            occ.insert((i, 0, 26));
+        }
+        occ.insert((1, 0, 16));
+        occ.insert((2, 0, 5));
+        assert!((clear_height(&occ, &cells, size, &p) - 2.6).abs() < 1e-9);
+        // Nothing above: 0.
+        assert_eq!(clear_height(&cells.iter().copied().collect(), &cells, size, &p), 0.0);
+        // A ceiling above ceiling_max is not found.
+        let high: HashSet<VoxelKey> = cells.iter().map(|c| (c.0, 0, 90)).collect();
+        assert_eq!(clear_height(&high, &cells, size, &p), 0.0);
+    }
+}
