@@ -1,4 +1,4 @@
-//! Command-line flags (clap derive): raw flags only; [`crate::commands`] resolves them.
+//! Command-line flags (clap derive): raw flags only; `commands` resolves them.
 
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
@@ -42,8 +42,8 @@ impl Cli {
     }
 
     /// The per-session limits of the flags.
-    pub fn session(&self) -> crate::db::SessionSettings {
-        crate::db::SessionSettings {
+    pub fn session(&self) -> indoorload::db::SessionSettings {
+        indoorload::db::SessionSettings {
             statement_timeout: self.statement_timeout.clone(),
             lock_timeout: self.lock_timeout.clone(),
             idle_in_transaction_timeout: self.idle_in_transaction_timeout.clone(),
@@ -137,9 +137,13 @@ pub struct ProcessArgs {
     /// Dataset name.
     #[arg(long)]
     pub dataset: String,
-    /// First stage to run again: `mat` (everything) or `doors` (keep the wall sheets).
+    /// First stage to run again (`indoorload::pipeline::Stage`): `mat`
+    /// (everything); `walkable`, `doors`, `clusters`, `leaks`, `spaces` (keep
+    /// the wall sheets, rerun from the walkable floor); `graph` (keep doors and
+    /// spaces: stair ends, both graphs, storeys); `subspace` (keep the
+    /// connectivity graph too: navigation graph, storeys); `storeys`.
     #[arg(long, value_enum, default_value = "mat")]
-    pub from: crate::extract::Stage,
+    pub from: indoorload::pipeline::Stage,
     /// Parameters file (TOML; see README "Parameters").
     #[arg(long)]
     pub config: Option<PathBuf>,
@@ -277,7 +281,7 @@ mod test {
     #[test]
     fn session_flag_defaults_are_the_documented_defaults() {
         let cli = super::Cli::try_parse_from(["indoorload", "datasets", "list"]).unwrap();
-        assert_eq!(cli.session(), crate::db::SessionSettings::default());
+        assert_eq!(cli.session(), indoorload::db::SessionSettings::default());
         let cli = super::Cli::try_parse_from(["indoorload", "--publish-lock-timeout", "2s", "--publish-attempts", "3", "datasets"]).unwrap();
         assert_eq!((cli.session().publish_lock_timeout.as_str(), cli.session().publish_attempts), ("2s", 3));
     }

@@ -3,12 +3,13 @@
 use anyhow::{Context, Result};
 use std::process::ExitCode;
 
-use crate::cli::{Cli, Command, DatasetsAction, ExportArgs, ExportFormat, IngestArgs, ProcessArgs, RouteArgs};
-use crate::extract::{self, Stage};
-use crate::pipeline::RunStats;
-use crate::config::Config;
-use crate::db;
-use crate::ingest::{self, IngestRequest};
+use crate::cli::{DatasetsAction, ExportArgs, ExportFormat, IngestArgs, ProcessArgs, RouteArgs};
+use crate::say;
+use indoorload::extract::{self, Stage};
+use indoorload::pipeline::RunStats;
+use indoorload::config::Config;
+use indoorload::db;
+use indoorload::ingest::{self, IngestRequest};
 
 /// Build the configuration: defaults ← `--config` file ← flags.
 pub fn resolve_config(file: Option<&std::path::Path>, voxel_size: Option<f64>, min_points: Option<u32>) -> Result<Config> {
@@ -26,25 +27,6 @@ pub fn resolve_config(file: Option<&std::path::Path>, voxel_size: Option<f64>, m
     Ok(c)
 }
 
-/// Run one parsed command line.
-pub async fn run(cli: Cli) -> Result<ExitCode> {
-    let session = cli.session();
-    session.validate().map_err(anyhow::Error::msg)?;
-    db::set_session(session);
-    let url = cli.database_url();
-    let url = &url;
-    match cli.command {
-        Command::Ingest(a) => ingest_cmd(url, a).await.map(|_| ExitCode::SUCCESS),
-        Command::Process(a) => process_cmd(url, a).await,
-        Command::Export(a) => export_cmd(url, a).await,
-        Command::Route(a) => route_cmd(url, a).await,
-        Command::Plot(a) => plot_cmd(url, a).await,
-        Command::Simulate(a) => crate::demo::simulate_cmd(a),
-        Command::Demo(a) => crate::demo::demo_cmd(url, a).await,
-        Command::Datasets { action } => datasets_cmd(url, action.unwrap_or(DatasetsAction::List)).await,
-    }
-}
-
 /// Size of the voxel-centroid copy of the cloud kept for the MAT
 /// (`mat.thin_to`; 0 means no thinning, kept at a quarter voxel).
 fn mat_thin_size(config: &Config) -> f64 {
@@ -58,14 +40,8 @@ pub struct IngestOutcome {
     pub name: String,
     /// Points loaded.
     pub points: u64,
-    /// Voxels.
-    pub voxels: usize,
-    /// Trajectory samples.
-    pub trajectory: usize,
     /// Extraction counts (none with `--load-only`).
     pub summary: Option<extract::Summary>,
-    /// Per-stage stats.
-    pub stats: RunStats,
 }
 
 /// `indoorload ingest`: load, then (unless `--load-only`) extract, and
@@ -89,8 +65,8 @@ pub async fn ingest_cmd(url: &str, a: IngestArgs) -> Result<IngestOutcome> {
         ignore_time: a.ignore_time,
         config: config.clone(),
         thin_to,
-        transform: a.transform.as_deref().map(str::parse::<crate::ingest::georef::Georef>).transpose()?,
-        max_memory: a.max_memory.as_deref().map(crate::ingest::memory::parse_size).transpose().map_err(|e| anyhow::anyhow!("--max-memory {e}"))?,
+        transform: a.transform.as_deref().map(str::parse::<indoorload::ingest::georef::Georef>).transpose()?,
+        max_memory: a.max_memory.as_deref().map(indoorload::ingest::memory::parse_size).transpose().map_err(|e| anyhow::anyhow!("--max-memory {e}"))?,
     };
     // Check the files before touching the database.
     ingest::read_inputs(&req).context("ingest")?;
@@ -98,27 +74,20 @@ pub async fn ingest_cmd(url: &str, a: IngestArgs) -> Result<IngestOutcome> {
     let loaded = ingest::load(url, &mut client, &req).await.context("ingest")?;
     if req.load_only {
         if let Err(e) = ingest::publish_loaded(&mut client, &loaded).await {
-            crate::db::dataset::abort(&mut client, loaded.id).await;
-            crate::interrupt::set_loading(0);
+            indoorload::db::dataset::abort(&mut client, loaded.id).await;
+            indoorload::interrupt::set_loading(0);
             return Err(e).context("ingest");
         }
-        println!(
+        say!(
             "dataset {name}: {} points, {} voxels, {} trajectory samples (SRID {}), loaded without extraction",
             loaded.n_points,
             loaded.voxels.len(),
             loaded.trajectory.len(),
             loaded.srid
-        );
-        return Ok(IngestOutcome {
-            name,
-            points: loaded.n_points,
-            voxels: loaded.voxels.len(),
-            trajectory: loaded.trajectory.len(),
-            summary: None,
-            stats: loaded.stats.clone(),
-        });
+        )?;
+        return Ok(IngestOutcome { name, points: loaded.n_points, summary: None });
     }
-    let (id, points, nvox, ntraj) = (loaded.id, loaded.n_points, loaded.voxels.len(), loaded.trajectory.len());
+    let (id, points, nvox) = (loaded.id, loaded.n_points, loaded.voxels.len());
     let mut stats = loaded.stats.clone();
     let input = extract::Input {
         id,
@@ -132,13 +101,13 @@ pub async fn ingest_cmd(url: &str, a: IngestArgs) -> Result<IngestOutcome> {
     drop(input);
     match r {
         Ok(summary) => {
-            crate::interrupt::set_loading(0);
-            print_summary(&name, points, nvox, &summary, &stats);
-            Ok(IngestOutcome { name, points, voxels: nvox, trajectory: ntraj, summary: Some(summary), stats })
+            indoorload::interrupt::set_loading(0);
+            print_summary(&name, points, nvox, &summary, &stats)?;
+            Ok(IngestOutcome { name, points, summary: Some(summary) })
         }
         Err(e) => {
-            crate::db::dataset::abort(&mut client, id).await;
-            crate::interrupt::set_loading(0);
+            indoorload::db::dataset::abort(&mut client, id).await;
+            indoorload::interrupt::set_loading(0);
             Err(e)
         }
     }
@@ -146,11 +115,11 @@ pub async fn ingest_cmd(url: &str, a: IngestArgs) -> Result<IngestOutcome> {
 
 /// The extraction of the new (nameless, attached) dataset in its own
 /// transaction, which locks nothing readers of other datasets wait for; then
-/// the brief publishing transaction ([`crate::db::dataset::publish`]):
+/// the brief publishing transaction ([`indoorload::db::dataset::publish`]):
 /// replace the old dataset of that name, write the QGIS layers and project
 /// (connecting as `url` does), mark it ready.
 async fn publish_extracted(client: &mut tokio_postgres::Client, url: &str, input: &extract::Input, name: &str, config: &Config, stats: &mut RunStats) -> Result<extract::Summary> {
-    use crate::db::QueryContext;
+    use indoorload::db::QueryContext;
     let tx = client.transaction().await.what("begin").context("ingest")?;
     let summary = extract::run(&tx, input, config, Stage::Mat, stats).await.context("extraction")?;
     tx.execute("UPDATE indoor.dataset SET stats = $2, updated_at = now() WHERE id = $1", &[&input.id, &stats.to_json()])
@@ -158,42 +127,43 @@ async fn publish_extracted(client: &mut tokio_postgres::Client, url: &str, input
         .what("recording stats")
         .context("extraction")?;
     tx.commit().await.what("commit").context("extraction")?;
-    let extra = LayersAndProject { id: input.id, connection: crate::project::Connection::from_url(url)? };
-    crate::db::dataset::publish(client, input.id, name, "ready", &extra).await.context("publishing")?;
+    let extra = LayersAndProject { id: input.id, connection: indoorload::project::Connection::from_url(url)? };
+    indoorload::db::dataset::publish(client, input.id, name, "ready", &extra).await.context("publishing")?;
     Ok(summary)
 }
 
 /// A dataset's QGIS layers, styles and stored project, written when it is published.
 struct LayersAndProject {
     id: i32,
-    connection: crate::project::Connection,
+    connection: indoorload::project::Connection,
 }
 
-impl crate::db::dataset::PublishExtra for LayersAndProject {
+impl indoorload::db::dataset::PublishExtra for LayersAndProject {
     fn write<'t>(&'t self, tx: &'t tokio_postgres::Transaction<'t>) -> futures_util::future::BoxFuture<'t, Result<(), db::DbError>> {
         Box::pin(async move {
-            crate::db::layers::publish_layers(tx, self.id).await?;
-            crate::project::db::store(tx, self.id, &self.connection).await?;
+            indoorload::db::layers::publish_layers(tx, self.id).await?;
+            indoorload::project::db::store(tx, self.id, &self.connection).await?;
             Ok(())
         })
     }
 }
 
 /// Print what a run produced.
-pub fn print_summary(name: &str, points: u64, voxels: usize, s: &extract::Summary, stats: &RunStats) {
-    println!(
+pub fn print_summary(name: &str, points: u64, voxels: usize, s: &extract::Summary, stats: &RunStats) -> std::io::Result<()> {
+    say!(
         "dataset {name}: {points} points, {voxels} voxels, {} wall-sheet voxels, {} doors, {} spaces, {} nodes, {} edges",
         s.wall_voxels, s.doors, s.spaces, s.nodes, s.edges
-    );
+    )?;
     let stages: Vec<String> = stats.stages.iter().map(|(k, v)| format!("{k} {:.1}s", v.seconds)).collect();
-    println!("  stages: {}", stages.join(", "));
-    println!("  peak memory: {:.0} MiB", stats.peak_rss_bytes as f64 / (1 << 20) as f64);
+    say!("  stages: {}", stages.join(", "))?;
+    say!("  peak memory: {:.0} MiB", stats.peak_rss_bytes as f64 / (1 << 20) as f64)?;
+    Ok(())
 }
 
-async fn process_cmd(url: &str, a: ProcessArgs) -> Result<ExitCode> {
+pub async fn process_cmd(url: &str, a: ProcessArgs) -> Result<ExitCode> {
     let config = resolve_config(a.config.as_deref(), None, None)?;
     let mut client = db::open(url).await.context("database")?;
-    let d = crate::db::read::grid(&client, &a.dataset).await?;
+    let d = indoorload::db::read::grid(&client, &a.dataset).await?;
     // One command at a time on a dataset (a drop or a replacing ingest waits, or this does).
     db::dataset::lock_dataset(&client, d.id, &a.dataset).await?;
     let r = process_locked(&mut client, url, &a, d.id, &config).await;
@@ -204,9 +174,9 @@ async fn process_cmd(url: &str, a: ProcessArgs) -> Result<ExitCode> {
 /// `process` holding the dataset's lock: derived rows rewritten in one
 /// transaction (row-level locks: readers see the earlier result until it commits).
 async fn process_locked(client: &mut tokio_postgres::Client, url: &str, a: &ProcessArgs, id: i32, config: &Config) -> Result<ExitCode> {
-    use crate::db::QueryContext;
+    use indoorload::db::QueryContext;
     // Still the dataset of that name (not replaced or dropped while this command waited)?
-    let d = crate::db::read::grid(&*client, &a.dataset).await?;
+    let d = indoorload::db::read::grid(&*client, &a.dataset).await?;
     if d.id != id {
         anyhow::bail!("dataset {} was replaced while this command waited for it; run it again", a.dataset);
     }
@@ -218,13 +188,13 @@ async fn process_locked(client: &mut tokio_postgres::Client, url: &str, a: &Proc
     db::dataset::ensure_derived(client, d.id).await.context("process")?;
     // The thinned cloud: for the MAT, and for measuring doors on the points.
     let thin = Some(mat_thin_size(config));
-    let input = crate::db::read::extraction_input(&*client, d, thin).await.context("reading the dataset")?;
+    let input = indoorload::db::read::extraction_input(&*client, d, thin).await.context("reading the dataset")?;
     let mut stats = RunStats::default();
     let tx = client.transaction().await.what("begin")?;
-    extract::clear_derived(&tx, d.id, a.from > Stage::Mat).await.context("process")?;
+    extract::clear_derived(&tx, d.id, a.from).await.context("process")?;
     let summary = extract::run(&tx, &input, config, a.from, &mut stats).await.context("process")?;
-    crate::db::layers::publish_layers(&tx, d.id).await.context("QGIS layers")?;
-    crate::project::db::store(&tx, d.id, &crate::project::Connection::from_url(url)?).await.context("QGIS project")?;
+    indoorload::db::layers::publish_layers(&tx, d.id).await.context("QGIS layers")?;
+    indoorload::project::db::store(&tx, d.id, &indoorload::project::Connection::from_url(url)?).await.context("QGIS project")?;
     tx.execute(
         "UPDATE indoor.dataset SET status = 'ready', params = $2, stats = stats || $3, updated_at = now() WHERE id = $1",
         &[&d.id, &config.to_json(), &stats.to_json()],
@@ -233,7 +203,7 @@ async fn process_locked(client: &mut tokio_postgres::Client, url: &str, a: &Proc
     .what("recording stats")?;
     tx.commit().await.what("commit")?;
     let n: i64 = client.query_one("SELECT coalesce(n_points, 0) FROM indoor.dataset WHERE id = $1", &[&d.id]).await.what("counts")?.get(0);
-    print_summary(&a.dataset, n as u64, input.voxels.len(), &summary, &stats);
+    print_summary(&a.dataset, n as u64, input.voxels.len(), &summary, &stats)?;
     Ok(ExitCode::SUCCESS)
 }
 
@@ -254,13 +224,13 @@ pub async fn export_to(
     dataset: &str,
     format: ExportFormat,
     path: &std::path::Path,
-    gml: &crate::indoorgml::GmlOptions,
-) -> Result<crate::model::NavModel> {
-    let model = crate::db::read::model(client, dataset).await?;
+    gml: &indoorload::indoorgml::GmlOptions,
+) -> Result<indoorload::model::NavModel> {
+    let model = indoorload::db::read::model(client, dataset).await?;
     let mut buf = Vec::new();
     match format {
         ExportFormat::Indoorgml => {
-            let report = crate::indoorgml::write_indoorgml(&model, gml, &mut buf)?;
+            let report = indoorload::indoorgml::write_indoorgml(&model, gml, &mut buf)?;
             eprintln!("indoorgml: {}", report.summary());
             for (graph, id, why) in &report.lines.refused {
                 tracing::info!("indoorgml: {} edge {id} left out ({why:?})", graph.as_str());
@@ -269,41 +239,41 @@ pub async fn export_to(
                 tracing::warn!("indoorgml: {} edge {id} written without geometry: its line runs {outside:.2} m outside its cells", graph.as_str());
             }
         }
-        ExportFormat::Geojson => crate::indoorgml::write_geojson(&model, &mut buf)?,
+        ExportFormat::Geojson => indoorload::indoorgml::write_geojson(&model, &mut buf)?,
         ExportFormat::Gpkg => anyhow::bail!("--format gpkg is written by `indoorload export` through ogr2ogr, not to a buffer"),
     }
     write_atomic(path, &buf)?;
     Ok(model)
 }
 
-async fn export_cmd(url: &str, a: ExportArgs) -> Result<ExitCode> {
+pub async fn export_cmd(url: &str, a: ExportArgs) -> Result<ExitCode> {
     let client = db::open(url).await.context("database")?;
     if a.format == ExportFormat::Gpkg {
-        let d = crate::db::read::grid(&client, &a.dataset).await?;
-        let schema: String = client.query_one("SELECT indoor._il_layer_schema($1)", &[&a.dataset]).await.map_err(|e| crate::db::DbError::Query { what: "layer schema".into(), error: e })?.get(0);
-        let storeys = crate::storeys::db::read(&client, d.id).await?;
+        let d = indoorload::db::read::grid(&client, &a.dataset).await?;
+        let schema: String = client.query_one("SELECT indoor._il_layer_schema($1)", &[&a.dataset]).await.map_err(|e| indoorload::db::DbError::Query { what: "layer schema".into(), error: e })?.get(0);
+        let storeys = indoorload::storeys::db::read(&client, d.id).await?;
         let tmp = a.output.with_extension("partial.gpkg");
-        let names = crate::project::gpkg::export(url, &schema, &a.dataset, &storeys, &tmp).context("export")?;
+        let names = indoorload::project::gpkg::export(url, &schema, &a.dataset, &storeys, &tmp).context("export")?;
         std::fs::rename(&tmp, &a.output).with_context(|| format!("renaming to {}", a.output.display()))?;
-        println!("{}: {} layers ({} storeys) with their styles", a.output.display(), names.len(), storeys.len());
+        say!("{}: {} layers ({} storeys) with their styles", a.output.display(), names.len(), storeys.len())?;
         return Ok(ExitCode::SUCCESS);
     }
     let gml = match &a.gml_options {
         Some(f) => {
             let text = std::fs::read_to_string(f).with_context(|| format!("reading {}", f.display()))?;
-            let o: crate::indoorgml::GmlOptions = toml::from_str(&text).with_context(|| format!("{}: IndoorGML options", f.display()))?;
+            let o: indoorload::indoorgml::GmlOptions = toml::from_str(&text).with_context(|| format!("{}: IndoorGML options", f.display()))?;
             o.validate().with_context(|| format!("{}", f.display()))?;
             o
         }
-        None => crate::indoorgml::GmlOptions::default(),
+        None => indoorload::indoorgml::GmlOptions::default(),
     };
     let m = export_to(&client, &a.dataset, a.format, &a.output, &gml).await.context("export")?;
-    println!("{}: {} spaces, {} doors, {} nodes, {} edges", a.output.display(), m.spaces.len(), m.doors.len(), m.nodes.len(), m.edges.len());
+    say!("{}: {} spaces, {} doors, {} nodes, {} edges", a.output.display(), m.spaces.len(), m.doors.len(), m.nodes.len(), m.edges.len())?;
     Ok(ExitCode::SUCCESS)
 }
 
 /// Plot title: `demo, storey 1 (floor 3.00 m)`, `demo, half-level +0.5 m (floor 0.50 m)`, `demo, all storeys`.
-pub fn plot_title(dataset: &str, storey: Option<&crate::storeys::Storey>) -> String {
+pub fn plot_title(dataset: &str, storey: Option<&indoorload::storeys::Storey>) -> String {
     match storey {
         Some(s) if s.half_level => format!("{dataset}, {} (floor {:.2} m)", s.name, s.floor_z),
         Some(s) => format!("{dataset}, storey {} (floor {:.2} m)", s.name, s.floor_z),
@@ -313,18 +283,18 @@ pub fn plot_title(dataset: &str, storey: Option<&crate::storeys::Storey>) -> Str
 
 /// Render dataset `dataset` (one storey of `indoor.storey`, or all) to `path` (.png/.svg).
 pub async fn plot_to(client: &tokio_postgres::Client, dataset: &str, storey: Option<usize>, path: &std::path::Path, size: (u32, u32)) -> Result<()> {
-    use crate::db::QueryContext;
-    let format = crate::plot::PlotFormat::from_path(path).with_context(|| format!("{}: the picture must be .png or .svg", path.display()))?;
-    let model = crate::db::read::model(client, dataset).await?;
-    let d = crate::db::read::grid(client, dataset).await?;
-    let storeys = crate::storeys::db::read_or_derive(client, d.id, &model.spaces).await?;
+    use indoorload::db::QueryContext;
+    let format = indoorload::plot::PlotFormat::from_path(path).with_context(|| format!("{}: the picture must be .png or .svg", path.display()))?;
+    let model = indoorload::db::read::model(client, dataset).await?;
+    let d = indoorload::db::read::grid(client, dataset).await?;
+    let storeys = indoorload::storeys::db::read_or_derive(client, d.id, &model.spaces).await?;
     let chosen = match storey {
         None => None,
         Some(n) => Some(storeys.get(n).with_context(|| format!("--storey {n}: dataset {dataset} has {} storeys (0..{})", storeys.len(), storeys.len().saturating_sub(1)))?),
     };
     // The storey's band of floor-level heights (indoor.storey z_min..z_max).
     let range = chosen.map(|s| s.z_min..s.z_max);
-    let mut scene = crate::plot::PlotScene::from_model(&model, range.clone(), d.grid.size);
+    let mut scene = indoorload::plot::PlotScene::from_model(&model, range.clone(), d.grid.size);
     scene.title = plot_title(dataset, chosen);
     let inside = |z: f64| range.as_ref().is_none_or(|r| r.contains(&z));
     for r in client
@@ -347,24 +317,24 @@ pub async fn plot_to(client: &tokio_postgres::Client, dataset: &str, storey: Opt
             scene.wall_voxels.push([r.get(0), r.get(1)]);
         }
     }
-    let opts = crate::plot::PlotOptions { width: size.0, height: size.1, ..Default::default() };
-    let bytes = crate::plot::render(&scene, &opts, format)?;
+    let opts = indoorload::plot::PlotOptions { width: size.0, height: size.1, ..Default::default() };
+    let bytes = indoorload::plot::render(&scene, &opts, format)?;
     write_atomic(path, &bytes)
 }
 
-async fn plot_cmd(url: &str, a: crate::cli::PlotArgs) -> Result<ExitCode> {
+pub async fn plot_cmd(url: &str, a: crate::cli::PlotArgs) -> Result<ExitCode> {
     let client = db::open(url).await.context("database")?;
     plot_to(&client, &a.dataset, a.storey, &a.output, (a.width, a.height)).await.context("plot")?;
-    println!("{}", a.output.display());
+    say!("{}", a.output.display())?;
     Ok(ExitCode::SUCCESS)
 }
 
-async fn route_cmd(url: &str, a: RouteArgs) -> Result<ExitCode> {
+pub async fn route_cmd(url: &str, a: RouteArgs) -> Result<ExitCode> {
     let client = db::open(url).await.context("database")?;
-    let model = crate::db::read::model(&client, &a.dataset).await?;
-    let from = crate::route::resolve(&model, &a.from).with_context(|| format!("--from {}: no such navigation node in dataset {}", a.from, a.dataset))?;
-    let to = crate::route::resolve(&model, &a.to).with_context(|| format!("--to {}: no such navigation node in dataset {}", a.to, a.dataset))?;
-    let Some(r) = crate::route::shortest(&model, from, to, a.wheelchair) else {
+    let model = indoorload::db::read::model(&client, &a.dataset).await?;
+    let from = indoorload::route::resolve(&model, &a.from).with_context(|| format!("--from {}: no such navigation node in dataset {}", a.from, a.dataset))?;
+    let to = indoorload::route::resolve(&model, &a.to).with_context(|| format!("--to {}: no such navigation node in dataset {}", a.to, a.dataset))?;
+    let Some(r) = indoorload::route::shortest(&model, from, to, a.wheelchair) else {
         anyhow::bail!("no {}route from {} to {} in dataset {}", if a.wheelchair { "wheelchair-accessible " } else { "" }, a.from, a.to, a.dataset);
     };
     if a.geojson {
@@ -373,22 +343,22 @@ async fn route_cmd(url: &str, a: RouteArgs) -> Result<ExitCode> {
             "properties": {"dataset": a.dataset, "from": from, "to": to, "length_m": r.length, "wheelchair": a.wheelchair, "nodes": r.nodes},
             "geometry": {"type": "LineString", "coordinates": r.line},
         });
-        println!("{f}");
+        say!("{f}")?;
     } else {
-        println!("route {from} -> {to}: {:.2} m over {} edges", r.length, r.edges.len());
-        println!("nodes: {}", r.nodes.iter().map(|n| n.to_string()).collect::<Vec<_>>().join(" "));
+        say!("route {from} -> {to}: {:.2} m over {} edges", r.length, r.edges.len())?;
+        say!("nodes: {}", r.nodes.iter().map(|n| n.to_string()).collect::<Vec<_>>().join(" "))?;
     }
     Ok(ExitCode::SUCCESS)
 }
 
-async fn datasets_cmd(url: &str, action: DatasetsAction) -> Result<ExitCode> {
+pub async fn datasets_cmd(url: &str, action: DatasetsAction) -> Result<ExitCode> {
     let mut client = db::open(url).await.context("database")?;
     match action {
         DatasetsAction::List => {
             let rows = db::dataset::list(&client).await?;
-            println!("{:<24} {:>4} {:<8} {:>8} {:>12} {:>10}  created", "name", "id", "status", "srid", "points", "voxels");
+            say!("{:<24} {:>4} {:<8} {:>8} {:>12} {:>10}  created", "name", "id", "status", "srid", "points", "voxels")?;
             for r in rows {
-                println!(
+                say!(
                     "{:<24} {:>4} {:<8} {:>8} {:>12} {:>10}  {}",
                     r.name,
                     r.id,
@@ -397,20 +367,20 @@ async fn datasets_cmd(url: &str, action: DatasetsAction) -> Result<ExitCode> {
                     r.n_points.unwrap_or(0),
                     r.n_voxels.unwrap_or(0),
                     r.created
-                );
+                )?;
             }
         }
         DatasetsAction::Drop { name } => {
             db::dataset::drop(&mut client, &name).await?;
-            println!("dropped dataset {name}");
+            say!("dropped dataset {name}")?;
         }
     }
     Ok(ExitCode::SUCCESS)
 }
 
 /// Wait for Ctrl-C or SIGTERM, then stop the command: set the flag the
-/// stages check ([`crate::interrupt`]), after
-/// [`crate::interrupt::CANCEL_RUNNING_AFTER`] cancel a SQL statement still
+/// stages check ([`indoorload::interrupt`]), after
+/// [`indoorload::interrupt::CANCEL_RUNNING_AFTER`] cancel a SQL statement still
 /// running on this process's connections (unless the cleanup has begun); a
 /// second signal quits at once (the next command removes what is left).
 pub async fn watch_signals(url: String) {
@@ -423,11 +393,11 @@ pub async fn watch_signals(url: String) {
         _ = int.recv() => 2,
         _ = term.recv() => 15,
     };
-    crate::interrupt::cancel_by(signo);
+    indoorload::interrupt::cancel_by(signo);
     eprintln!("interrupted: stopping and removing the partial work (again to quit at once)");
     let cancel_running = async {
-        tokio::time::sleep(crate::interrupt::CANCEL_RUNNING_AFTER).await;
-        if !crate::interrupt::cleaning() {
+        tokio::time::sleep(indoorload::interrupt::CANCEL_RUNNING_AFTER).await;
+        if !indoorload::interrupt::cleaning() {
             cancel_backends(&url).await;
         }
         std::future::pending::<()>().await
@@ -438,12 +408,12 @@ pub async fn watch_signals(url: String) {
         _ = cancel_running => {}
     }
     eprintln!("interrupted again: quitting now; the next command removes what is left");
-    std::process::exit(i32::from(crate::interrupt::exit_code()));
+    std::process::exit(i32::from(indoorload::interrupt::exit_code()));
 }
 
 /// Cancel the statements running on this process's server sessions.
 async fn cancel_backends(url: &str) {
-    let pids = crate::interrupt::backends();
+    let pids = indoorload::interrupt::backends();
     if pids.is_empty() {
         return;
     }
@@ -461,7 +431,7 @@ async fn cancel_backends(url: &str) {
 /// After Ctrl-C: remove the load in progress (its connections are gone, so
 /// its advisory lock frees up within moments).
 pub async fn cleanup_after_interrupt(url: &str) {
-    let Some(id) = crate::interrupt::loading() else { return };
+    let Some(id) = indoorload::interrupt::loading() else { return };
     let Ok(mut client) = db::connect(url).await else { return };
     for _ in 0..50 {
         let free = client

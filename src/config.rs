@@ -81,6 +81,47 @@ impl AccessParams {
     }
 }
 
+/// Which points share a patch.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum PatchLayout {
+    /// The points of one cube of `block` metres (up to `max_points` a patch).
+    Block,
+    /// `max_points` consecutive points of the file.
+    Time,
+}
+
+/// How the raw cloud is stored (`[points]` in params.toml).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct PointParams {
+    /// Patch layout: `block` (default) or `time`.
+    pub layout: PatchLayout,
+    /// Edge of a block, metres (layout `block`). 1 m: a patch is a piece of
+    /// one or two surfaces, ~10 bits per coordinate at 1 mm.
+    pub block: f64,
+    /// Points per patch (at most; the last patch of a block or the file has
+    /// fewer). pgpointcloud suggests a few hundred to a few thousand.
+    pub max_points: u32,
+}
+
+impl Default for PointParams {
+    fn default() -> Self {
+        Self { layout: PatchLayout::Block, block: 1.0, max_points: 2000 }
+    }
+}
+
+impl PointParams {
+    /// Cross-field checks.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        check_range("points.block", self.block, 0.05, 100.0)?;
+        if !(16..=65_535).contains(&self.max_points) {
+            return Err(ParamError::new("points.max_points", self.max_points, "must be in [16, 65535]"));
+        }
+        Ok(())
+    }
+}
+
 /// Every parameter of a run. Stored verbatim in `indoor.dataset.params`.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -102,7 +143,7 @@ pub struct Config {
     /// Accessibility.
     pub access: AccessParams,
     /// How the raw points are stored (pgpointcloud patches).
-    pub points: crate::ingest::patches::PointParams,
+    pub points: PointParams,
 }
 
 /// One SQL function parameter whose `DEFAULT` (sql/02_extraction.sql) must be

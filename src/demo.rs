@@ -9,8 +9,10 @@ use std::time::Instant;
 
 use anyhow::{Context, Result};
 
+use crate::say;
+
 use crate::cli::{DemoArgs, ExportFormat, IngestArgs, SimCloudFormat, SimTrajectoryFormat, SimulateArgs};
-use crate::simulate::{self, CloudFormat, SimOptions, SimReport, TrajectoryFormat};
+use indoorload::simulate::{self, CloudFormat, SimOptions, SimReport, TrajectoryFormat};
 
 /// Run the simulator on a scene file or a built-in scene name.
 pub fn simulate_to(scene: &str, out: &Path, opts: &SimOptions) -> Result<SimReport> {
@@ -38,7 +40,7 @@ pub fn simulate_cmd(a: SimulateArgs) -> Result<ExitCode> {
         ..SimOptions::default()
     };
     let r = simulate_to(&a.scene, &a.output, &opts)?;
-    println!(
+    say!(
         "{}: {} points, {} poses ({:.0} s of walk), doors walked: {}; {:.1} s ({:.2} M rays/s)",
         a.output.display(),
         r.points,
@@ -47,17 +49,17 @@ pub fn simulate_cmd(a: SimulateArgs) -> Result<ExitCode> {
         r.walked_doors.join(" "),
         r.elapsed,
         r.rays_per_second / 1e6
-    );
+    )?;
     Ok(ExitCode::SUCCESS)
 }
 
 /// `indoorload demo`.
 pub async fn demo_cmd(url: &str, a: DemoArgs) -> Result<ExitCode> {
     let t0 = Instant::now();
-    println!("demo: simulating the built-in scene {:?} into {}", a.scene, a.output.display());
+    say!("demo: simulating the built-in scene {:?} into {}", a.scene, a.output.display())?;
     let sim = simulate_to(&a.scene, &a.output, &SimOptions::default())?;
     let sim_s = t0.elapsed().as_secs_f64();
-    println!("  simulated {} points along {} poses in {sim_s:.1} s", sim.points, sim.poses);
+    say!("  simulated {} points along {} poses in {sim_s:.1} s", sim.points, sim.poses)?;
     // The scene's CRS (truth.json "srid"; the simulated LAZ carries no CRS record).
     let srid = std::fs::read_to_string(&sim.truth)
         .ok()
@@ -82,21 +84,21 @@ pub async fn demo_cmd(url: &str, a: DemoArgs) -> Result<ExitCode> {
         },
     )
     .await?;
-    let client = crate::db::open(url).await.context("database")?;
+    let client = indoorload::db::open(url).await.context("database")?;
     let gml = a.output.join(format!("{}.gml", a.dataset));
     let geojson = a.output.join(format!("{}.geojson", a.dataset));
-    let opts = crate::indoorgml::GmlOptions::default();
+    let opts = indoorload::indoorgml::GmlOptions::default();
     crate::commands::export_to(&client, &a.dataset, ExportFormat::Indoorgml, &gml, &opts).await.context("export")?;
     crate::commands::export_to(&client, &a.dataset, ExportFormat::Geojson, &geojson, &opts).await.context("export")?;
-    println!("  IndoorGML: {}", gml.display());
-    println!("  GeoJSON:   {}", geojson.display());
-    println!("  ground truth: {}", sim.truth.display());
-    println!(
+    say!("  IndoorGML: {}", gml.display())?;
+    say!("  GeoJSON:   {}", geojson.display())?;
+    say!("  ground truth: {}", sim.truth.display())?;
+    say!(
         "demo: done in {:.1} s (dataset {:?}: {} points, {} doors)",
         t0.elapsed().as_secs_f64(),
         outcome.name,
         outcome.points,
         outcome.summary.as_ref().map_or(0, |s| s.doors)
-    );
+    )?;
     Ok(ExitCode::SUCCESS)
 }

@@ -1,27 +1,60 @@
-//! The top-level error: which stage failed, and why.
+//! The library's top error: which step failed, and why (the typed cause
+//! chain; the binary prints it once with `{:#}`).
 
-/// A failed command: the stage it failed in and the cause chain.
+use crate::pipeline::Stage;
+
+/// A failed load or extraction.
 #[derive(Debug, thiserror::Error)]
-#[error("{stage}: {source:#}")]
-pub struct Error {
-    /// Pipeline stage or command step (`ingest`, `mat`, `doors`, ...).
-    pub stage: String,
-    /// The cause.
-    #[source]
-    pub source: anyhow::Error,
+#[non_exhaustive]
+pub enum Error {
+    /// An extraction stage failed ([`crate::extract::run`]).
+    #[error("stage {stage}: {source}")]
+    Stage {
+        /// The stage it failed in.
+        stage: Stage,
+        /// The cause.
+        #[source]
+        source: crate::extract::ExtractError,
+    },
+    /// Reading, checking or loading the input files ([`crate::ingest`]).
+    #[error("ingest: {0}")]
+    Ingest(#[from] crate::ingest::IngestError),
+    /// The database, outside a stage.
+    #[error(transparent)]
+    Db(#[from] crate::db::DbError),
+    /// A parameter that cannot be used.
+    #[error(transparent)]
+    Param(#[from] crate::params::ParamError),
+    /// A `params.toml` that cannot be read or parsed.
+    #[error(transparent)]
+    ConfigFile(#[from] crate::config::ConfigFileError),
+}
+
+impl Error {
+    /// The extraction stage it failed in, if any.
+    pub fn stage(&self) -> Option<Stage> {
+        match self {
+            Error::Stage { stage, .. } => Some(*stage),
+            _ => None,
+        }
+    }
 }
 
 /// Result with the top-level [`Error`].
 pub type Result<T> = std::result::Result<T, Error>;
 
-/// Attach a stage name to any error.
-pub trait StageContext<T> {
-    /// Tag the error with `stage`.
-    fn stage(self, stage: &str) -> Result<T>;
-}
+#[cfg(test)]
+mod test {
+    use super::*;
 
-impl<T, E: Into<anyhow::Error>> StageContext<T> for std::result::Result<T, E> {
-    fn stage(self, stage: &str) -> Result<T> {
-        self.map_err(|e| Error { stage: stage.to_string(), source: e.into() })
+    #[test]
+    fn the_stage_leads_the_message() {
+        let e = Error::Stage {
+            stage: Stage::Walkable,
+            source: crate::extract::ExtractError::Empty { stage: "walkable", message: "no floor found".into() },
+        };
+        assert_eq!(e.to_string(), "stage walkable: no floor found");
+        assert_eq!(e.stage(), Some(Stage::Walkable));
+        assert!(std::error::Error::source(&e).is_some());
     }
 }

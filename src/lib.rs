@@ -23,11 +23,8 @@
 //! | synthetic scans with ground truth | [`simulate`] | §5.1.2 |
 #![warn(missing_docs)]
 
-pub mod cli;
-pub mod commands;
 pub mod config;
 pub mod db;
-pub mod demo;
 pub mod doors;
 pub mod error;
 pub mod extract;

@@ -1,8 +1,118 @@
-//! The stages of the method in order, with timing (written to
-//! `indoor.dataset.stats` as `{"stages": {"<stage>": {"seconds", "input", "output"}}, "peak_rss_bytes"}`).
+//! The stage registry: the extraction's stages in order ([`Stage`]: name,
+//! order, thesis section, the stats keys it records, where `process --from`
+//! resumes), and their timing (written to `indoor.dataset.stats` as
+//! `{"stages": {"<key>": {"seconds", "input", "output"}}, "peak_rss_bytes"}`).
+//!
+//! [`crate::extract::run`] runs the stages in [`Stage::ALL`] order, checks
+//! for an interrupt before each, logs each by name and records its stats
+//! under [`Stage::stats_keys`]; the CLI's `process --from` takes any
+//! [`Stage::name`].
 
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
+
+/// A stage of the extraction (after the load), in run order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, clap::ValueEnum)]
+pub enum Stage {
+    /// Normals, shrinking-ball medial axis, medial sheets, wall sheets.
+    Mat,
+    /// Trajectory surfaces, moving objects, walkable floor growth.
+    Walkable,
+    /// Doorway candidates, passages, fallback, measuring, merging.
+    Doors,
+    /// Walkable components with door voxels as barriers.
+    Clusters,
+    /// Wall gaps no walk went through cut; clusters merged in SQL.
+    Leaks,
+    /// α-shape floor polygons, partition, kinds, interior points.
+    Spaces,
+    /// Stair ends and the connectivity graph.
+    Graph,
+    /// The navigation graph (subspacing).
+    Subspace,
+    /// Storeys and every row's storey.
+    Storeys,
+}
+
+impl Stage {
+    /// Every stage, in run order.
+    pub const ALL: [Stage; 9] =
+        [Stage::Mat, Stage::Walkable, Stage::Doors, Stage::Clusters, Stage::Leaks, Stage::Spaces, Stage::Graph, Stage::Subspace, Stage::Storeys];
+
+    /// The name (`process --from NAME`, logs, errors).
+    pub fn name(self) -> &'static str {
+        match self {
+            Stage::Mat => "mat",
+            Stage::Walkable => "walkable",
+            Stage::Doors => "doors",
+            Stage::Clusters => "clusters",
+            Stage::Leaks => "leaks",
+            Stage::Spaces => "spaces",
+            Stage::Graph => "graph",
+            Stage::Subspace => "subspace",
+            Stage::Storeys => "storeys",
+        }
+    }
+
+    /// Position in the run, 0 for the first.
+    pub fn order(self) -> usize {
+        self as usize
+    }
+
+    /// The thesis sections it implements (Flikweert 2019).
+    pub fn thesis(self) -> &'static str {
+        match self {
+            Stage::Mat => "§2.4.2, §4.1, §5.2.2",
+            Stage::Walkable => "§2.2.2, §5.2.1",
+            Stage::Doors => "§4.2.2, §5.2.3",
+            Stage::Clusters => "§4.3.1",
+            Stage::Leaks => "§4.3.1 (beyond the thesis)",
+            Stage::Spaces => "§4.3.3",
+            Stage::Graph => "§4.3.2, §4.4.2",
+            Stage::Subspace => "§4.4",
+            Stage::Storeys => "§4.3.2, §5.2.8",
+        }
+    }
+
+    /// The keys of `indoor.dataset.stats -> 'stages'` it records (fixed:
+    /// SQL and tests read them).
+    pub fn stats_keys(self) -> &'static [&'static str] {
+        match self {
+            Stage::Mat => &["normals", "mat", "sheets", "wall_voxels"],
+            Stage::Walkable => &["walkable"],
+            Stage::Doors => &["doors"],
+            Stage::Clusters => &["clusters"],
+            Stage::Leaks => &["leaks", "merge"],
+            Stage::Spaces => &["spaces"],
+            Stage::Graph => &["graph"],
+            Stage::Subspace => &["subspace"],
+            Stage::Storeys => &[],
+        }
+    }
+
+    /// Where `process --from self` starts: the stage itself when everything
+    /// before it is stored and read back (`mat`: the wall sheets; `graph`:
+    /// doors, spaces, walkable voxels; `subspace`: also the connectivity
+    /// graph; `storeys`: all of it), else the latest earlier stage that is.
+    /// `walkable` … `spaces` hand in-memory results (the occupancy, the
+    /// walkable floor, leak cuts) to each other, which are not stored, so
+    /// they all rerun from `walkable` (keeping the wall sheets).
+    pub fn resume_point(self) -> Stage {
+        match self {
+            Stage::Mat => Stage::Mat,
+            Stage::Walkable | Stage::Doors | Stage::Clusters | Stage::Leaks | Stage::Spaces => Stage::Walkable,
+            Stage::Graph => Stage::Graph,
+            Stage::Subspace => Stage::Subspace,
+            Stage::Storeys => Stage::Storeys,
+        }
+    }
+}
+
+impl std::fmt::Display for Stage {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
 
 /// Time and sizes of one stage run.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
@@ -53,4 +163,29 @@ pub fn peak_rss_bytes() -> u64 {
         })
         .map(|kb| kb * 1024)
         .unwrap_or(0)
+}
+
+#[cfg(test)]
+mod test {
+    use super::*;
+
+    #[test]
+    fn stages_in_order_with_unique_names_and_keys() {
+        for (n, s) in Stage::ALL.iter().enumerate() {
+            assert_eq!(s.order(), n);
+            assert!(s.resume_point() <= *s);
+            assert_eq!(s.resume_point().resume_point(), s.resume_point());
+        }
+        let mut names: Vec<&str> = Stage::ALL.iter().map(|s| s.name()).collect();
+        let mut keys: Vec<&str> = Stage::ALL.iter().flat_map(|s| s.stats_keys().iter().copied()).collect();
+        names.dedup();
+        keys.sort_unstable();
+        keys.dedup();
+        assert_eq!(names.len(), 9);
+        assert_eq!(keys.len(), 12);
+        // The CLI value of each stage is its name.
+        for s in Stage::ALL {
+            assert_eq!(<Stage as clap::ValueEnum>::from_str(s.name(), false).unwrap(), s);
+        }
+    }
 }

@@ -267,3 +267,38 @@ fn office_floor_scores() {
     ok(&run(&db.url, &["export", "--dataset", "office", "--format", "indoorgml", "-o", gml.to_str().unwrap()]));
     validate_gml(&gml);
 }
+
+/// Every row of the graph layers, for comparing two runs.
+fn graph_rows(db: &ScratchDb) -> Vec<String> {
+    let mut rows = db.query("SELECT 'node', id, graph, kind, space_id, door_id, ST_AsText(geom), storey FROM indoor.node ORDER BY graph, id");
+    rows.extend(db.query("SELECT 'edge', id, graph, source, target, cost, wheelchair, ST_AsText(geom), storey, storey_to FROM indoor.edge ORDER BY graph, id"));
+    rows.extend(db.query("SELECT 'stair_end', id, stair_space, floor_space, \"end\", ST_AsText(geom) FROM indoor.stair_end ORDER BY id"));
+    rows.extend(db.query("SELECT 'storey', id, level, name, floor_z FROM indoor.storey ORDER BY id"));
+    rows
+}
+
+#[test]
+fn process_from_a_later_stage_reads_back_the_earlier_ones_and_gives_the_same_graphs() {
+    // Issue 12: `--from` takes every stage of the registry (pipeline::Stage).
+    let db = ScratchDb::new("from");
+    let dir = simulate("two_storey", "from");
+    ingest(&db, &dir, "t");
+    let first = graph_rows(&db);
+    let doors = db.query("SELECT id, ST_AsText(geom), width_m FROM indoor.door ORDER BY id");
+    for from in ["graph", "subspace", "storeys"] {
+        let out = ok(&run(&db.url, &["process", "--dataset", "t", "--from", from]));
+        assert!(out.contains("doors"), "{out}");
+        assert_eq!(graph_rows(&db), first, "--from {from} changed the graphs");
+        assert_eq!(db.query("SELECT id, ST_AsText(geom), width_m FROM indoor.door ORDER BY id"), doors);
+        // The stages before it did not run again: no stats of theirs from this run.
+        let stages = db.scalar("SELECT string_agg(k, ',' ORDER BY k) FROM indoor.dataset, jsonb_object_keys(stats->'stages') k WHERE name = 't'");
+        assert!(!stages.split(',').any(|s| s == "doors" || s == "mat"), "--from {from} ran: {stages}");
+        assert_eq!(stages.split(',').any(|s| s == "graph"), from == "graph", "--from {from} ran: {stages}");
+    }
+    // The stages between walkable and spaces rerun from the walkable floor (their products are not stored).
+    ok(&run(&db.url, &["process", "--dataset", "t", "--from", "spaces"]));
+    assert_eq!(graph_rows(&db), first);
+    let stages = db.scalar("SELECT string_agg(k, ',' ORDER BY k) FROM indoor.dataset, jsonb_object_keys(stats->'stages') k WHERE name = 't'");
+    assert!(stages.contains("walkable") && stages.contains("doors") && !stages.contains("normals"), "{stages}");
+    assert!(!run(&db.url, &["process", "--dataset", "t", "--from", "nosuch"]).status.success());
+}

@@ -145,12 +145,29 @@ pub async fn model<C: GenericClient>(c: &C, name: &str) -> Result<NavModel, DbEr
     Ok(NavModel { dataset: name.to_string(), srid: d.srid, spaces, doors, nodes, edges })
 }
 
+/// What the extraction ([`crate::extract::run`]) works on: a loaded dataset.
+#[derive(Debug, Clone)]
+pub struct ExtractionInput {
+    /// Dataset id.
+    pub id: i32,
+    /// CRS.
+    pub srid: i32,
+    /// The dataset's grid.
+    pub grid: Grid,
+    /// Occupied voxels with their stats.
+    pub voxels: Vec<(crate::grid::VoxelKey, VoxelStat)>,
+    /// Trajectory (world coordinates).
+    pub trajectory: Vec<Sample>,
+    /// Thinned cloud, local coordinates (relative to the grid origin); empty when the MAT is not rerun.
+    pub thinned: Vec<[f64; 3]>,
+}
+
 /// Voxels, trajectory and (when `thin_to` is given) the thinned cloud of dataset `id`, streamed.
 pub async fn extraction_input(
     c: &tokio_postgres::Client,
     d: DatasetGrid,
     thin_to: Option<f64>,
-) -> Result<crate::extract::Input, DbError> {
+) -> Result<ExtractionInput, DbError> {
     let id = d.id;
     let voxels = c
         .query("SELECT i, j, k, n_points, t_first, t_last FROM indoor.voxel WHERE dataset_id = $1", &[&id])
@@ -179,5 +196,5 @@ pub async fn extraction_input(
         super::points::for_each_point(c, id, |p| acc.add(p)).await?;
         thinned = acc.finish_local();
     }
-    Ok(crate::extract::Input { id, srid: d.srid, grid: d.grid, voxels, trajectory, thinned })
+    Ok(ExtractionInput { id, srid: d.srid, grid: d.grid, voxels, trajectory, thinned })
 }

@@ -27,38 +27,13 @@ use crate::db::dataset;
 use crate::db::{DbError, QueryContext, ewkb};
 use crate::doors::{self, DoorFound, Method};
 use crate::grid::{Grid, VoxelKey};
-use crate::model::Sample;
 use crate::mat;
 use crate::model::SpaceKind;
 use crate::pipeline::RunStats;
-use crate::voxel::VoxelStat;
 use crate::walkable::{self, Occupancy, StairEnd, Surface};
 
-/// Where a rerun starts (`process --from`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, clap::ValueEnum)]
-pub enum Stage {
-    /// Everything: normals, medial axis, wall sheets, then the rest.
-    Mat,
-    /// Keep the wall sheets; doors, walkable space, spaces and graphs again.
-    Doors,
-}
-
-/// What the extraction works on.
-#[derive(Debug, Clone)]
-pub struct Input {
-    /// Dataset id.
-    pub id: i32,
-    /// CRS.
-    pub srid: i32,
-    /// The dataset's grid.
-    pub grid: Grid,
-    /// Occupied voxels with their stats.
-    pub voxels: Vec<(VoxelKey, VoxelStat)>,
-    /// Trajectory (world coordinates).
-    pub trajectory: Vec<Sample>,
-    /// Thinned cloud, local coordinates (relative to the grid origin); empty when the MAT is not rerun.
-    pub thinned: Vec<[f64; 3]>,
-}
+pub use crate::pipeline::Stage;
+pub use crate::db::read::ExtractionInput as Input;
 
 /// An extraction that failed.
 #[derive(Debug, thiserror::Error)]
@@ -68,16 +43,16 @@ pub enum ExtractError {
     #[error(transparent)]
     Db(#[from] DbError),
     /// The medial axis stage.
-    #[error("stage mat: {0}")]
+    #[error(transparent)]
     Mat(#[from] mat::MatError),
     /// Ctrl-C or SIGTERM (crate::interrupt) stopped the extraction before stage `stage`.
-    #[error("interrupted before stage {stage}")]
+    #[error("interrupted before the stage ran")]
     Interrupted {
         /// The stage that did not run.
         stage: &'static str,
     },
     /// A stage found nothing to work with.
-    #[error("stage {stage}: {message}")]
+    #[error("{message}")]
     Empty {
         /// The stage.
         stage: &'static str,
@@ -110,9 +85,24 @@ fn what<T>(r: Result<T, tokio_postgres::Error>, w: &str) -> Result<T, ExtractErr
     r.what(w).map_err(ExtractError::from)
 }
 
-/// Remove everything derived of dataset `id` (inside the transaction), keep the raw data.
-pub async fn clear_derived(tx: &Transaction<'_>, id: i32, keep_mat: bool) -> Result<(), ExtractError> {
-    if !keep_mat {
+/// Remove what the stages from `from` on (its [`Stage::resume_point`]) derive of dataset `id`
+/// (inside the transaction); the raw data and what earlier stages stored stay.
+pub async fn clear_derived(tx: &Transaction<'_>, id: i32, from: Stage) -> Result<(), ExtractError> {
+    let from = from.resume_point();
+    if from >= Stage::Graph {
+        // Stair ends and both graphs (graph), or only the navigation graph (subspace); storeys rewrite their own rows.
+        if from <= Stage::Graph {
+            what(tx.execute("DELETE FROM indoor.stair_end WHERE dataset_id = $1", &[&id]).await, "clearing stair_end")?;
+        }
+        if from <= Stage::Subspace {
+            let graph = if from <= Stage::Graph { "%" } else { "navigation" };
+            for t in ["edge", "node"] {
+                what(tx.execute(&format!("DELETE FROM indoor.{t} WHERE dataset_id = $1 AND graph LIKE $2"), &[&id, &graph]).await, &format!("clearing {t}"))?;
+            }
+        }
+        return Ok(());
+    }
+    if from <= Stage::Mat {
         // Rows, not partitions: dropping a partition would lock its parent (every
         // dataset's readers) until this transaction ends; readers see the old rows till then.
         for t in dataset::DERIVED_PARTITIONED {
@@ -135,13 +125,30 @@ pub async fn clear_derived(tx: &Transaction<'_>, id: i32, keep_mat: bool) -> Res
     Ok(())
 }
 
-/// Run the extraction from `from` on, writing into `tx`.
-pub async fn run(tx: &Transaction<'_>, input: &Input, config: &Config, from: Stage, stats: &mut RunStats) -> Result<Summary, ExtractError> {
+/// Run the extraction from `from` on (from its [`Stage::resume_point`]:
+/// what earlier stages stored is read back), writing into `tx`; the stages
+/// run in [`Stage::ALL`] order. An error names the stage it happened in.
+pub async fn run(tx: &Transaction<'_>, input: &Input, config: &Config, from: Stage, stats: &mut RunStats) -> crate::error::Result<Summary> {
+    let mut at = Stage::Mat;
+    run_stages(tx, input, config, from.resume_point(), stats, &mut at)
+        .await
+        .map_err(|source| crate::error::Error::Stage { stage: at, source })
+}
+
+/// Start stage `s`: note it for errors, stop when interrupted, log it.
+fn enter(at: &mut Stage, s: Stage) -> Result<(), ExtractError> {
+    *at = s;
+    check_interrupt(s.name())?;
+    tracing::debug!("stage {} ({})", s.name(), s.thesis());
+    Ok(())
+}
+
+async fn run_stages(tx: &Transaction<'_>, input: &Input, config: &Config, from: Stage, stats: &mut RunStats, at: &mut Stage) -> Result<Summary, ExtractError> {
     let id = input.id;
     let grid = &input.grid;
     let mut summary = Summary::default();
 
-    check_interrupt("mat")?;
+    enter(at, Stage::Mat)?;
     // --- mat: normals, shrinking balls, sheets, wall sheets (§2.4.2, §4.1).
     let wall: HashSet<VoxelKey> = if from <= Stage::Mat {
         let t = Instant::now();
@@ -153,10 +160,11 @@ pub async fn run(tx: &Transaction<'_>, input: &Input, config: &Config, from: Sta
         let wv = mat::wall_voxels(&out, &local);
         write_mat(tx, input, &out, &wv).await?;
         let tm = &out.timings;
-        stats.record("normals", tm.thin + tm.normals, tm.input_points as u64, tm.thinned_points as u64);
-        stats.record("mat", tm.shrink, tm.thinned_points as u64, tm.balls as u64);
-        stats.record("sheets", tm.sheets + tm.filter, tm.balls as u64, tm.wall_sheets as u64);
-        stats.record("wall_voxels", t.elapsed().as_secs_f64() - tm.total(), tm.wall_balls as u64, wv.len() as u64);
+        let [normals, mat_key, sheets, wall_key] = Stage::Mat.stats_keys() else { unreachable!() };
+        stats.record(normals, tm.thin + tm.normals, tm.input_points as u64, tm.thinned_points as u64);
+        stats.record(mat_key, tm.shrink, tm.thinned_points as u64, tm.balls as u64);
+        stats.record(sheets, tm.sheets + tm.filter, tm.balls as u64, tm.wall_sheets as u64);
+        stats.record(wall_key, t.elapsed().as_secs_f64() - tm.total(), tm.wall_balls as u64, wv.len() as u64);
         wv.into_iter().collect()
     } else {
         let rows = what(tx.query("SELECT i, j, k FROM indoor.wall_voxel WHERE dataset_id = $1", &[&id]).await, "reading wall voxels")?;
@@ -164,28 +172,106 @@ pub async fn run(tx: &Transaction<'_>, input: &Input, config: &Config, from: Sta
     };
     summary.wall_voxels = wall.len();
 
-    check_interrupt("walkable")?;
+    enter(at, Stage::Walkable)?;
     // --- walkable: trajectory surfaces, dynamic objects, growth (§2.2.2, §5.2.1).
+    // The occupancy and the surfaces are also what the stair ends (graph) need.
     let t = Instant::now();
     let wp = &config.walkable;
-    let dynamic = walkable::dynamic_voxels(grid, &input.voxels, &input.trajectory, wp);
-    let occ = Occupancy::new(input.voxels.iter().map(|(k, _)| *k).filter(|k| !dynamic.contains(k)).collect(), grid, wp)
-        .with_not_floor(walkable::seen_from_below(grid, &input.voxels, &input.trajectory));
-    let surfaces = walkable::classify_trajectory(&input.trajectory, wp);
-    let seeds = walkable::seeds(grid, &occ, &input.trajectory, &surfaces, wp);
-    let walk = walkable::grow(grid, &occ, &seeds, wp);
-    if walk.is_empty() {
-        return Err(ExtractError::Empty {
-            stage: "walkable",
-            message: format!(
-                "no floor found {:.1}–{:.1} m under the trajectory; is the trajectory in the cloud's coordinates?",
-                wp.seed_min, wp.seed_max
-            ),
-        });
-    }
-    stats.record("walkable", t.elapsed().as_secs_f64(), input.voxels.len() as u64, walk.len() as u64);
+    let needs_occupancy = from <= Stage::Graph;
+    let dynamic = if needs_occupancy { walkable::dynamic_voxels(grid, &input.voxels, &input.trajectory, wp) } else { HashSet::new() };
+    let occ = Occupancy::new(input.voxels.iter().map(|(k, _)| *k).filter(|k| needs_occupancy && !dynamic.contains(k)).collect(), grid, wp)
+        .with_not_floor(if needs_occupancy { walkable::seen_from_below(grid, &input.voxels, &input.trajectory) } else { HashSet::new() });
+    let surfaces = if needs_occupancy { walkable::classify_trajectory(&input.trajectory, wp) } else { Vec::new() };
 
-    check_interrupt("doors")?;
+    let spaces: Vec<SpaceOut> = if from <= Stage::Walkable {
+        let seeds = walkable::seeds(grid, &occ, &input.trajectory, &surfaces, wp);
+        let walk = walkable::grow(grid, &occ, &seeds, wp);
+        if walk.is_empty() {
+            return Err(ExtractError::Empty {
+                stage: "walkable",
+                message: format!(
+                    "no floor found {:.1}–{:.1} m under the trajectory; is the trajectory in the cloud's coordinates?",
+                    wp.seed_min, wp.seed_max
+                ),
+            });
+        }
+        stats.record(Stage::Walkable.name(), t.elapsed().as_secs_f64(), input.voxels.len() as u64, walk.len() as u64);
+        let found = doors_to_spaces(tx, input, config, &wall, &occ, &walk, &dynamic, &surfaces, stats, at).await?;
+        summary.doors = found.0;
+        found.1
+    } else {
+        summary.doors = count(tx, "door", id).await?;
+        if from <= Stage::Subspace { read_spaces(tx, id).await? } else { Vec::new() }
+    };
+    summary.spaces = if from <= Stage::Walkable { spaces.len() } else { count(tx, "space", id).await? };
+
+    enter(at, Stage::Graph)?;
+    // --- graph (§4.3.2, §4.4.2): stair ends, connectivity graph.
+    if from <= Stage::Graph {
+        let t = Instant::now();
+        let ends = walkable::stair_ends(grid, &occ, &input.trajectory, &surfaces, wp);
+        write_stair_ends(tx, input, &ends).await?;
+        let n: i32 = what(
+            tx.query_one(
+                "SELECT indoor.build_connectivity($1, $2, $3)",
+                &[&id, &config.access.min_door_width, &config.access.min_door_height],
+            )
+            .await,
+            "indoor.build_connectivity",
+        )?
+        .get(0);
+        stats.record(Stage::Graph.name(), t.elapsed().as_secs_f64(), (summary.spaces + summary.doors) as u64, n as u64);
+    }
+
+    enter(at, Stage::Subspace)?;
+    // --- subspace (§4.4): the navigation graph.
+    if from <= Stage::Subspace {
+        let t = Instant::now();
+        let (_, ne) = navigation::build_navigation(tx, input, config, &spaces).await?;
+        stats.record(Stage::Subspace.name(), t.elapsed().as_secs_f64(), spaces.len() as u64, ne as u64);
+    }
+
+    enter(at, Stage::Storeys)?;
+    // --- storeys (issue 15): indoor.storey and every row's storey.
+    crate::storeys::db::assign(tx, id, &config.storeys).await?;
+
+    let counts = what(
+        tx.query_one(
+            "SELECT (SELECT count(*) FROM indoor.node WHERE dataset_id = $1), (SELECT count(*) FROM indoor.edge WHERE dataset_id = $1)",
+            &[&id],
+        )
+        .await,
+        "counting",
+    )?;
+    summary.nodes = counts.get::<_, i64>(0) as usize;
+    summary.edges = counts.get::<_, i64>(1) as usize;
+    Ok(summary)
+}
+
+/// Rows of dataset `id` in table `indoor.<table>`.
+async fn count(tx: &Transaction<'_>, table: &str, id: i32) -> Result<usize, ExtractError> {
+    let n: i64 = what(tx.query_one(&format!("SELECT count(*) FROM indoor.{table} WHERE dataset_id = $1"), &[&id]).await, &format!("counting {table}"))?.get(0);
+    Ok(n as usize)
+}
+
+/// The stages doors … spaces on the walkable floor `walk`: returns the number of doors and the spaces.
+#[allow(clippy::too_many_arguments)]
+async fn doors_to_spaces(
+    tx: &Transaction<'_>,
+    input: &Input,
+    config: &Config,
+    wall: &HashSet<VoxelKey>,
+    occ: &Occupancy,
+    walk: &walkable::Walkable,
+    dynamic: &HashSet<VoxelKey>,
+    surfaces: &[Surface],
+    stats: &mut RunStats,
+    at: &mut Stage,
+) -> Result<(usize, Vec<SpaceOut>), ExtractError> {
+    let id = input.id;
+    let grid = &input.grid;
+    let wp = &config.walkable;
+    enter(at, Stage::Doors)?;
     // --- doors (§4.2.2): SQL candidates, passages, fallback, measure, merge.
     let t = Instant::now();
     let dp = &config.doors;
@@ -201,12 +287,12 @@ pub async fn run(tx: &Transaction<'_>, input: &Input, config: &Config, from: Sta
         rows.iter().filter_map(|r| Method::parse(r.get::<_, &str>(3)).map(|m| ((r.get(0), r.get(1), r.get(2)), m))).collect();
     let mut passages = doors::crossings(grid, &input.trajectory, &cand, dp);
     if dp.fallback {
-        passages.extend(doors::fallback_crossings(grid, &occ, &input.trajectory, dp, wp.seed_max));
+        passages.extend(doors::fallback_crossings(grid, occ, &input.trajectory, dp, wp.seed_max));
     }
     // Doorways are walked on a floor: a flight passing under the storey above is not one.
     passages.retain(|c| surfaces[(c.seq.0 + c.seq.1) / 2] == Surface::Floor);
     let found: Vec<DoorFound> =
-        passages.iter().filter_map(|c| doors::measure(grid, &occ, &wall, c, dp, wp.seed_max)).collect();
+        passages.iter().filter_map(|c| doors::measure(grid, occ, wall, c, dp, wp.seed_max)).collect();
     // Measured again on the thinned points (world frame), finer than the voxels.
     let world: Vec<[f64; 3]> = input.thinned.iter().map(|q| grid.to_world(*q)).collect();
     let index = doors::PointIndex::new(&world, 0.25);
@@ -219,10 +305,9 @@ pub async fn run(tx: &Transaction<'_>, input: &Input, config: &Config, from: Sta
         "indoor.mark_door_voxels",
     )?
     .get(0);
-    summary.doors = found.len();
-    stats.record("doors", t.elapsed().as_secs_f64(), cand.len() as u64, found.len() as u64);
+    stats.record(Stage::Doors.name(), t.elapsed().as_secs_f64(), cand.len() as u64, found.len() as u64);
 
-    check_interrupt("clusters")?;
+    enter(at, Stage::Clusters)?;
     // --- clusters (§4.3.1): components with door voxels as barriers, merged in SQL.
     let t = Instant::now();
     let door_vox: HashSet<VoxelKey> = what(
@@ -232,10 +317,10 @@ pub async fn run(tx: &Transaction<'_>, input: &Input, config: &Config, from: Sta
     .iter()
     .map(|r| (r.get(0), r.get(1), r.get(2)))
     .collect();
-    let clusters = walkable::clusters(grid, &walk, &door_vox, wp);
-    stats.record("clusters", t.elapsed().as_secs_f64(), walk.len() as u64, clusters.values().collect::<HashSet<_>>().len() as u64);
+    let clusters = walkable::clusters(grid, walk, &door_vox, wp);
+    stats.record(Stage::Clusters.name(), t.elapsed().as_secs_f64(), walk.len() as u64, clusters.values().collect::<HashSet<_>>().len() as u64);
 
-    check_interrupt("leaks")?;
+    enter(at, Stage::Leaks)?;
     // --- leaks: gaps no walk went through separate spaces (beyond §4.3.1, see walkable::leaks).
     let t = Instant::now();
     let door_lines: Vec<walkable::leaks::DoorLine> = found
@@ -243,22 +328,22 @@ pub async fn run(tx: &Transaction<'_>, input: &Input, config: &Config, from: Sta
         .map(|d| walkable::leaks::DoorLine { center: [d.center[0], d.center[1]], normal: d.normal, half_width: d.width / 2.0 })
         .collect();
     let (clusters, cut_voxels, mut leaks) =
-        walkable::leaks::cut_leaks(grid, &walk, &clusters, &door_vox, &door_lines, &wall, &input.trajectory, wp);
+        walkable::leaks::cut_leaks(grid, walk, &clusters, &door_vox, &door_lines, wall, &input.trajectory, wp);
     tracing::debug!("leaks: {leaks:?}");
-    stats.record("leaks", t.elapsed().as_secs_f64(), leaks.regions as u64, leaks.cuts as u64);
+    let [leaks_key, merge_key] = Stage::Leaks.stats_keys() else { unreachable!() };
+    stats.record(leaks_key, t.elapsed().as_secs_f64(), leaks.regions as u64, leaks.cuts as u64);
     let t = Instant::now();
-    write_walkable(tx, id, &walk, &clusters, &dynamic, &surfaces).await?;
+    write_walkable(tx, id, walk, &clusters, dynamic, surfaces).await?;
     let rounds: i32 = what(tx.query_one("SELECT indoor.merge_clusters($1)", &[&id]).await, "indoor.merge_clusters")?.get(0);
     tracing::debug!("{marked} door voxels; clusters merged in {rounds} rounds");
-    stats.record("merge", t.elapsed().as_secs_f64(), walk.len() as u64, clusters.values().collect::<HashSet<_>>().len() as u64);
+    stats.record(merge_key, t.elapsed().as_secs_f64(), walk.len() as u64, clusters.values().collect::<HashSet<_>>().len() as u64);
 
-    check_interrupt("spaces")?;
+    enter(at, Stage::Spaces)?;
     // --- spaces (§4.3.3): polygons, kinds, interior points; the doors' spaces.
     let t = Instant::now();
     what(tx.query_one("SELECT indoor.assign_door_spaces($1, $2)", &[&id, &(dp.frame_depth + 0.4)]).await, "indoor.assign_door_spaces")?;
     let barriers: HashSet<VoxelKey> = door_vox.union(&cut_voxels).copied().collect();
     let spaces = spaces::build_spaces(tx, input, config, occ.set(), &barriers).await?;
-    summary.spaces = spaces.len();
     // A leak that is left: a walked door whose two sides are one space.
     leaks.suspect_door_ids = what(
         tx.query("SELECT id FROM indoor.door WHERE dataset_id = $1 AND space_a = space_b ORDER BY id", &[&id]).await,
@@ -276,46 +361,32 @@ pub async fn run(tx: &Transaction<'_>, input: &Input, config: &Config, from: Sta
         );
     }
     stats.leaks = Some(leaks);
-    stats.record("spaces", t.elapsed().as_secs_f64(), walk.len() as u64, spaces.len() as u64);
+    stats.record(Stage::Spaces.name(), t.elapsed().as_secs_f64(), walk.len() as u64, spaces.len() as u64);
+    Ok((found.len(), spaces))
+}
 
-    check_interrupt("graph")?;
-    // --- graph (§4.3.2, §4.4.2): stair ends, connectivity graph.
-    let t = Instant::now();
-    let ends = walkable::stair_ends(grid, &occ, &input.trajectory, &surfaces, wp);
-    write_stair_ends(tx, input, &ends).await?;
-    let n: i32 = what(
-        tx.query_one(
-            "SELECT indoor.build_connectivity($1, $2, $3)",
-            &[&id, &config.access.min_door_width, &config.access.min_door_height],
-        )
-        .await,
-        "indoor.build_connectivity",
-    )?
-    .get(0);
-    stats.record("graph", t.elapsed().as_secs_f64(), (spaces.len() + found.len()) as u64, n as u64);
-
-    check_interrupt("subspace")?;
-    // --- subspace (§4.4): the navigation graph.
-    let t = Instant::now();
-    let (nn, ne) = navigation::build_navigation(tx, input, config, &spaces).await?;
-    stats.record("subspace", t.elapsed().as_secs_f64(), spaces.len() as u64, ne as u64);
-
-    check_interrupt("storeys")?;
-    // --- storeys (issue 15): indoor.storey and every row's storey.
-    crate::storeys::db::assign(tx, id, &config.storeys).await?;
-
-    let counts = what(
-        tx.query_one(
-            "SELECT (SELECT count(*) FROM indoor.node WHERE dataset_id = $1), (SELECT count(*) FROM indoor.edge WHERE dataset_id = $1)",
-            &[&id],
-        )
-        .await,
-        "counting",
+/// The spaces of dataset `id` as the later stages need them, read back (by id, the order they were built in).
+async fn read_spaces(tx: &Transaction<'_>, id: i32) -> Result<Vec<SpaceOut>, ExtractError> {
+    let rows = what(
+        tx.query("SELECT id, kind, floor_z, ST_AsEWKB(geom), ST_X(node_geom), ST_Y(node_geom) FROM indoor.space WHERE dataset_id = $1 ORDER BY id", &[&id]).await,
+        "reading spaces",
     )?;
-    summary.nodes = counts.get::<_, i64>(0) as usize;
-    summary.edges = counts.get::<_, i64>(1) as usize;
-    let _ = nn;
-    Ok(summary)
+    let ring = |r: &Vec<[f64; 3]>| geo::LineString::from(r.iter().map(|p| (p[0], p[1])).collect::<Vec<_>>());
+    let polygon = |rings: &Vec<Vec<[f64; 3]>>| {
+        geo::Polygon::new(rings.first().map(ring).unwrap_or_else(|| geo::LineString::new(vec![])), rings.iter().skip(1).map(ring).collect())
+    };
+    let mut out = Vec::with_capacity(rows.len());
+    for r in &rows {
+        let kind = SpaceKind::parse(r.get(1)).unwrap_or(SpaceKind::Room);
+        let geom: Vec<u8> = r.get(3);
+        let polygon = match ewkb::read(&geom) {
+            Ok(ewkb::Geometry::MultiPolygon(ps)) => geo::MultiPolygon(ps.iter().map(polygon).collect()),
+            Ok(ewkb::Geometry::Polygon(p)) => geo::MultiPolygon(vec![polygon(&p)]),
+            _ => geo::MultiPolygon(vec![]),
+        };
+        out.push(SpaceOut { id: r.get(0), kind, floor_z: r.get(2), polygon, node: [r.get(4), r.get(5)] });
+    }
+    Ok(out)
 }
 
 /// Rows written between two checks of [`crate::interrupt`] in a long COPY.

@@ -30,9 +30,7 @@
 //! [`MAX_BUFFERED`] points wait in open blocks, the fullest half is written.
 
 use bytes::{BufMut, Bytes, BytesMut};
-use serde::{Deserialize, Serialize};
 
-use crate::params::{ParamError, check_range};
 use crate::db::pcpatch::{self, PatchColumns, PatchFormat};
 use crate::keyhash::KeyMap;
 
@@ -41,46 +39,7 @@ pub const MAX_BUFFERED: usize = 8 << 20;
 /// A COPY chunk is handed over at about this size.
 const CHUNK: usize = 1 << 20;
 
-/// Which points share a patch.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum PatchLayout {
-    /// The points of one cube of `block` metres (up to `max_points` a patch).
-    Block,
-    /// `max_points` consecutive points of the file.
-    Time,
-}
-
-/// How the raw cloud is stored (`[points]` in params.toml).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct PointParams {
-    /// Patch layout: `block` (default) or `time`.
-    pub layout: PatchLayout,
-    /// Edge of a block, metres (layout `block`). 1 m: a patch is a piece of
-    /// one or two surfaces, ~10 bits per coordinate at 1 mm.
-    pub block: f64,
-    /// Points per patch (at most; the last patch of a block or the file has
-    /// fewer). pgpointcloud suggests a few hundred to a few thousand.
-    pub max_points: u32,
-}
-
-impl Default for PointParams {
-    fn default() -> Self {
-        Self { layout: PatchLayout::Block, block: 1.0, max_points: 2000 }
-    }
-}
-
-impl PointParams {
-    /// Cross-field checks.
-    pub fn validate(&self) -> Result<(), ParamError> {
-        check_range("points.block", self.block, 0.05, 100.0)?;
-        if !(16..=65_535).contains(&self.max_points) {
-            return Err(ParamError::new("points.max_points", self.max_points, "must be in [16, 65535]"));
-        }
-        Ok(())
-    }
-}
+pub use crate::config::{PatchLayout, PointParams};
 
 /// Columns of the COPY into `indoor.point_patch`.
 pub const COPY_COLUMNS: [&str; 5] = ["dataset_id", "id", "first_point", "n_points", "pa"];
