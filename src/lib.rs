@@ -21,7 +21,7 @@
 //! | floor-plan SVG/PNG | [`plot`] | |
 //! | QGIS project per dataset, stored in the database | [`project`] | |
 //! | synthetic scans with ground truth | [`simulate`] | §5.1.2 |
-#![warn(missing_docs)]
+#![deny(missing_docs)]
 
 pub mod config;
 pub mod db;

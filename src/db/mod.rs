@@ -172,7 +172,7 @@ async fn connect_cfg(cfg: &Config, tls: &postgres_native_tls::MakeTlsConnector) 
 }
 
 /// Connect to `url` (a libpq URL or `key=value` words, completed from the
-/// `PG*` environment; TLS per `sslmode`, see [`conninfo`]); when the database
+/// `PG*` environment; TLS per `sslmode`, see [`conninfo`](mod@conninfo)); when the database
 /// does not exist yet, create it (so any command works against a fresh server).
 pub async fn connect(url: &str) -> Result<Client, DbError> {
     let info = conninfo(url)?;

@@ -6,8 +6,8 @@
 //! | file | algorithm | thesis |
 //! |---|---|---|
 //! | [`alpha`] | α-shape of a space's floor voxel centres, automatic α, Douglas-Peucker, half-voxel offset | §2.3, §4.3.3, §5.2.5 |
-//! | [`pole`] | pole of inaccessibility: the space node (never the centroid) | §4.3.2, Figure 4.13 |
-//! | [`partition`] | adjacent spaces made non-overlapping and meeting at their doors | §4.3.3, §7.4 |
+//! | [`pole`](mod@pole) | pole of inaccessibility: the space node (never the centroid) | §4.3.2, Figure 4.13 |
+//! | [`partition`](mod@partition) | adjacent spaces made non-overlapping and meeting at their doors | §4.3.3, §7.4 |
 //!
 //! # Example
 //! ```
@@ -116,7 +116,7 @@ pub struct SpaceParams {
     /// standard 0.93 m leaf gives about 0.85-0.9 m clear width).
     pub door_width: f64,
     /// Largest gap in metres between a door line and a space's polygon that
-    /// [`partition`] closes by extending the polygon (the wall thickness plus
+    /// [`partition()`] closes by extending the polygon (the wall thickness plus
     /// the door voxels removed around the opening; interior walls are
     /// 0.1-0.3 m).
     pub door_max_gap: f64,

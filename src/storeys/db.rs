@@ -1,5 +1,5 @@
 //! Glue of the storey stage: the floor spaces of a dataset read back,
-//! [`derive`](super::derive)d into storeys, written to `indoor.storey`, and
+//! [`derive()`](super::derive)d into storeys, written to `indoor.storey`, and
 //! every space, door, stair end, node and edge given its storey by
 //! `indoor.assign_storeys` (sql/34_storeys.sql, set-based).
 
@@ -31,7 +31,7 @@ pub async fn assign<C: GenericClient>(client: &C, dataset_id: i32, params: &Stor
 
 /// The storeys of dataset `dataset_id` from `indoor.storey`; for a dataset
 /// processed before storeys existed, derived from its `spaces` by the same
-/// rule ([`derive`], default parameters).
+/// rule ([`derive()`], default parameters).
 pub async fn read_or_derive<C: GenericClient>(client: &C, dataset_id: i32, spaces: &[crate::model::Space]) -> Result<Vec<Storey>, DbError> {
     let s = read(client, dataset_id).await?;
     if !s.is_empty() {

@@ -220,7 +220,7 @@ pub fn derive(floors: &[Floor], params: &StoreyParams) -> Vec<Storey> {
 }
 
 /// The storey (index into `storeys`, which is its id) whose band holds
-/// height `z` (step 3 of the module's rule). `storeys` as [`derive`] made
+/// height `z` (step 3 of the module's rule). `storeys` as [`derive()`] made
 /// them (sorted, bands contiguous); NaN goes to storey 0.
 pub fn storey_at(storeys: &[Storey], z: f64) -> usize {
     storeys.iter().rposition(|s| z >= s.z_min).unwrap_or(0)

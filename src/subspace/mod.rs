@@ -60,11 +60,11 @@ pub struct SubspaceParams {
     pub line_simplify: f64,
     /// A straight segment between two nodes of a space's graph becomes a
     /// shortcut edge when it is shorter than this share of the way along the
-    /// graph ([`shortcuts`]; 0.9: at least 10 % shorter, so a walk across a
+    /// graph ([`shortcuts()`]; 0.9: at least 10 % shorter, so a walk across a
     /// room is not forced round the axis, while near-straight axis runs get none).
     pub shortcut_gain: f64,
     /// Spaces whose graph has more nodes than this get no shortcuts
-    /// ([`shortcuts`]: the all-pairs search is cubic; 80 nodes take about a
+    /// ([`shortcuts()`]: the all-pairs search is cubic; 80 nodes take about a
     /// millisecond).
     pub shortcut_max_nodes: usize,
     /// How far inside its space, along its normal, a door node's graph

@@ -97,14 +97,14 @@ pub struct WalkableParams {
     /// Shortest stretch of stair or slope kept, m of walk (shorter ones are noise).
     pub min_run: f64,
     /// Stair or slope ends of several passes closer than this are one end, m
-    /// ([`stair_ends`]; a flight is at least 0.9 m wide, passes up and down
+    /// ([`stair_ends()`]; a flight is at least 0.9 m wide, passes up and down
     /// it end within a stride of each other).
     pub stair_end_merge: f64,
     /// How far beyond a stair or slope end, in m of horizontal walk, its
-    /// approach point lies on the floor ([`stair_ends`]; about one stride).
+    /// approach point lies on the floor ([`stair_ends()`]; about one stride).
     pub stair_approach: f64,
     /// Floor height under a stair end with no floor voxel found, m below the
-    /// scanner ([`stair_ends`]; a hand-held scanner is carried 1.2–1.5 m up).
+    /// scanner ([`stair_ends()`]; a hand-held scanner is carried 1.2–1.5 m up).
     pub stair_floor_fallback: f64,
     /// Longest time a voxel of a moving object is seen, s (§5.2.1).
     pub dynamic_span: f64,
