@@ -65,9 +65,6 @@ pub mod filter;
 pub mod normals;
 pub mod sheets;
 pub mod shrink;
-/// Synthetic building scenes with exact ground truth, scanned into point
-/// clouds: a test fixture, compiled only for tests and with the `testkit`
-/// feature (the integration tests and examples enable it).
 #[cfg(any(test, feature = "testkit"))]
 pub mod testscene;
 pub mod thin;

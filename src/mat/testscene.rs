@@ -1,4 +1,6 @@
 //! Synthetic indoor scenes with known walls, for tests and benchmarks of the MAT.
+//! A test fixture: compiled only for tests and with the `testkit` feature
+//! (the integration tests, examples and doctests enable it).
 //!
 //! A [`Scene`] is constructive solid geometry of axis-aligned boxes: solid
 //! boxes (walls, floor slabs) minus empty boxes (rooms, door openings). A
