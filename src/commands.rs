@@ -122,10 +122,7 @@ async fn publish_extracted(client: &mut tokio_postgres::Client, url: &str, input
     use indoorload::db::QueryContext;
     let tx = client.transaction().await.what("begin").context("ingest")?;
     let summary = extract::run(&tx, input, config, Stage::Mat, stats).await.context("extraction")?;
-    tx.execute("UPDATE indoor.dataset SET stats = $2, updated_at = now() WHERE id = $1", &[&input.id, &stats.to_json()])
-        .await
-        .what("recording stats")
-        .context("extraction")?;
+    db::dataset::record_stats(&tx, input.id, &stats.to_json()).await.context("extraction")?;
     tx.commit().await.what("commit").context("extraction")?;
     let extra = LayersAndProject { id: input.id, connection: indoorload::project::Connection::from_url(url)? };
     indoorload::db::dataset::publish(client, input.id, name, "ready", &extra).await.context("publishing")?;
@@ -180,8 +177,7 @@ async fn process_locked(client: &mut tokio_postgres::Client, url: &str, a: &Proc
     if d.id != id {
         anyhow::bail!("dataset {} was replaced while this command waited for it; run it again", a.dataset);
     }
-    let status: String = client.query_one("SELECT status FROM indoor.dataset WHERE id = $1", &[&d.id]).await.what("dataset status")?.get(0);
-    let has_traj: i64 = client.query_one("SELECT count(*) FROM indoor.trajectory WHERE dataset_id = $1", &[&d.id]).await.what("trajectory")?.get(0);
+    let (status, has_traj, _) = db::dataset::status_and_sizes(&*client, d.id).await?;
     if has_traj == 0 {
         anyhow::bail!("dataset {} (status {status}) has no trajectory; load it again with --trajectory to extract", a.dataset);
     }
@@ -195,14 +191,9 @@ async fn process_locked(client: &mut tokio_postgres::Client, url: &str, a: &Proc
     let summary = extract::run(&tx, &input, config, a.from, &mut stats).await.context("process")?;
     indoorload::db::layers::publish_layers(&tx, d.id).await.context("QGIS layers")?;
     indoorload::project::db::store(&tx, d.id, &indoorload::project::Connection::from_url(url)?).await.context("QGIS project")?;
-    tx.execute(
-        "UPDATE indoor.dataset SET status = 'ready', params = $2, stats = stats || $3, updated_at = now() WHERE id = $1",
-        &[&d.id, &config.to_json(), &stats.to_json()],
-    )
-    .await
-    .what("recording stats")?;
+    db::dataset::mark_processed(&tx, d.id, &config.to_json(), &stats.to_json()).await?;
     tx.commit().await.what("commit")?;
-    let n: i64 = client.query_one("SELECT coalesce(n_points, 0) FROM indoor.dataset WHERE id = $1", &[&d.id]).await.what("counts")?.get(0);
+    let (_, _, n) = db::dataset::status_and_sizes(&*client, d.id).await?;
     print_summary(&a.dataset, n as u64, input.voxels.len(), &summary, &stats)?;
     Ok(ExitCode::SUCCESS)
 }
@@ -250,7 +241,7 @@ pub async fn export_cmd(url: &str, a: ExportArgs) -> Result<ExitCode> {
     let client = db::open(url).await.context("database")?;
     if a.format == ExportFormat::Gpkg {
         let d = indoorload::db::read::grid(&client, &a.dataset).await?;
-        let schema: String = client.query_one("SELECT indoor._il_layer_schema($1)", &[&a.dataset]).await.map_err(|e| indoorload::db::DbError::Query { what: "layer schema".into(), error: e })?.get(0);
+        let schema = db::dataset::layer_schema(&client, &a.dataset).await?;
         let storeys = indoorload::storeys::db::read(&client, d.id).await?;
         let tmp = a.output.with_extension("partial.gpkg");
         let names = indoorload::project::gpkg::export(url, &schema, &a.dataset, &storeys, &tmp).context("export")?;
@@ -283,7 +274,6 @@ pub fn plot_title(dataset: &str, storey: Option<&indoorload::storeys::Storey>) -
 
 /// Render dataset `dataset` (one storey of `indoor.storey`, or all) to `path` (.png/.svg).
 pub async fn plot_to(client: &tokio_postgres::Client, dataset: &str, storey: Option<usize>, path: &std::path::Path, size: (u32, u32)) -> Result<()> {
-    use indoorload::db::QueryContext;
     let format = indoorload::plot::PlotFormat::from_path(path).with_context(|| format!("{}: the picture must be .png or .svg", path.display()))?;
     let model = indoorload::db::read::model(client, dataset).await?;
     let d = indoorload::db::read::grid(client, dataset).await?;
@@ -297,24 +287,16 @@ pub async fn plot_to(client: &tokio_postgres::Client, dataset: &str, storey: Opt
     let mut scene = indoorload::plot::PlotScene::from_model(&model, range.clone(), d.grid.size);
     scene.title = plot_title(dataset, chosen);
     let inside = |z: f64| range.as_ref().is_none_or(|r| r.contains(&z));
-    for r in client
-        .query("SELECT ST_X(geom), ST_Y(geom), ST_Z(geom), space_id FROM indoor.voxel WHERE dataset_id = $1 AND walkable", &[&d.id])
-        .await
-        .what("reading walkable voxels")?
-    {
-        if inside(r.get(2)) {
-            scene.walkable.push(([r.get(0), r.get(1)], r.get::<_, Option<i32>>(3).map(i64::from)));
+    for (p, space) in db::read::walkable_voxels(client, d.id).await? {
+        if inside(p[2]) {
+            scene.walkable.push(([p[0], p[1]], space.map(i64::from)));
         }
     }
-    for r in client
-        .query("SELECT ST_X(geom), ST_Y(geom), ST_Z(geom) FROM indoor.wall_voxel WHERE dataset_id = $1", &[&d.id])
-        .await
-        .what("reading wall voxels")?
-    {
+    for p in db::read::wall_voxel_centres(client, d.id).await? {
         // Wall sheets of this storey: from 0.3 to 2.2 m above its floor, inside its band (not the storey below's).
-        let z: f64 = r.get(2);
+        let z = p[2];
         if chosen.is_none_or(|s| z >= s.floor_z + 0.3 && z < (s.floor_z + 2.2).min(s.z_max)) {
-            scene.wall_voxels.push([r.get(0), r.get(1)]);
+            scene.wall_voxels.push([p[0], p[1]]);
         }
     }
     let opts = indoorload::plot::PlotOptions { width: size.0, height: size.1, ..Default::default() };
@@ -419,11 +401,11 @@ async fn cancel_backends(url: &str) {
     }
     if let Ok(c) = db::connect(url).await {
         // Not the connection just made (its pid was registered last).
-        let mine = c.query_one("SELECT pg_backend_pid()", &[]).await.map(|r| r.get::<_, i32>(0)).unwrap_or(0);
+        let mine = db::backend_pid(&c).await.unwrap_or(0);
         let pids: Vec<i32> = pids.into_iter().filter(|p| *p != mine).collect();
-        match c.query_one("SELECT count(*) FILTER (WHERE pg_cancel_backend(p)) FROM unnest($1::int4[]) p WHERE p IN (SELECT pid FROM pg_stat_activity WHERE state = 'active')", &[&pids]).await {
-            Ok(r) => tracing::debug!("cancelled {} running statement(s)", r.get::<_, i64>(0)),
-            Err(e) => tracing::debug!("cancelling running statements: {e}"),
+        match db::cancel_running(&c, &pids).await {
+            Ok(n) => tracing::debug!("cancelled {n} running statement(s)"),
+            Err(e) => tracing::debug!("{e}"),
         }
     }
 }
@@ -434,12 +416,7 @@ pub async fn cleanup_after_interrupt(url: &str) {
     let Some(id) = indoorload::interrupt::loading() else { return };
     let Ok(mut client) = db::connect(url).await else { return };
     for _ in 0..50 {
-        let free = client
-            .query_one("SELECT pg_try_advisory_lock($1, $2)", &[&db::LOCK_NS, &id])
-            .await
-            .map(|r| r.get::<_, bool>(0))
-            .unwrap_or(false);
-        if free {
+        if db::dataset::try_lock(&client, id).await {
             db::dataset::abort(&mut client, id).await;
             return;
         }

@@ -533,3 +533,43 @@ pub async fn ensure_srid<C: GenericClient>(client: &C, srid: i32) -> Result<(), 
     }
     Ok(())
 }
+
+/// Set the run stats of dataset `id` (`indoor.dataset.stats`).
+pub async fn record_stats<C: GenericClient>(c: &C, id: i32, stats: &Value) -> Result<(), DbError> {
+    c.execute("UPDATE indoor.dataset SET stats = $2, updated_at = now() WHERE id = $1", &[&id, stats]).await.what("recording stats")?;
+    Ok(())
+}
+
+/// After a rerun: dataset `id` is ready, with the parameters used and the
+/// rerun's stats merged over the earlier ones (top-level keys).
+pub async fn mark_processed<C: GenericClient>(c: &C, id: i32, params: &Value, stats: &Value) -> Result<(), DbError> {
+    c.execute(
+        "UPDATE indoor.dataset SET status = 'ready', params = $2, stats = stats || $3, updated_at = now() WHERE id = $1",
+        &[&id, params, stats],
+    )
+    .await
+    .what("recording stats")?;
+    Ok(())
+}
+
+/// Status (`loading`, `ready`, …), trajectory samples and points of dataset `id`.
+pub async fn status_and_sizes<C: GenericClient>(c: &C, id: i32) -> Result<(String, i64, i64), DbError> {
+    let r = c
+        .query_one(
+            "SELECT status, (SELECT count(*) FROM indoor.trajectory WHERE dataset_id = $1), coalesce(n_points, 0) FROM indoor.dataset WHERE id = $1",
+            &[&id],
+        )
+        .await
+        .what("dataset status")?;
+    Ok((r.get(0), r.get(1), r.get(2)))
+}
+
+/// The `ds_<name>` layer schema of dataset `name` (`indoor._il_layer_schema`).
+pub async fn layer_schema<C: GenericClient>(c: &C, name: &str) -> Result<String, DbError> {
+    Ok(c.query_one("SELECT indoor._il_layer_schema($1)", &[&name]).await.what("layer schema")?.get(0))
+}
+
+/// Try to take the advisory lock of dataset `id` (free once the session holding it is gone).
+pub async fn try_lock(c: &Client, id: i32) -> bool {
+    c.query_one("SELECT pg_try_advisory_lock($1, $2)", &[&LOCK_NS, &id]).await.map(|r| r.get::<_, bool>(0)).unwrap_or(false)
+}

@@ -321,3 +321,20 @@ mod test {
         check_name(&name_from_stem("2019 ü")).unwrap();
     }
 }
+
+/// This session's server process id.
+pub async fn backend_pid(c: &Client) -> Result<i32, DbError> {
+    Ok(c.query_one("SELECT pg_backend_pid()", &[]).await.what("backend pid")?.get(0))
+}
+
+/// Cancel the running statements of the server processes `pids` (those still active); returns how many.
+pub async fn cancel_running(c: &Client, pids: &[i32]) -> Result<i64, DbError> {
+    Ok(c
+        .query_one(
+            "SELECT count(*) FILTER (WHERE pg_cancel_backend(p)) FROM unnest($1::int4[]) p WHERE p IN (SELECT pid FROM pg_stat_activity WHERE state = 'active')",
+            &[&pids],
+        )
+        .await
+        .what("cancelling running statements")?
+        .get(0))
+}

@@ -198,3 +198,21 @@ pub async fn extraction_input(
     }
     Ok(ExtractionInput { id, srid: d.srid, grid: d.grid, voxels, trajectory, thinned })
 }
+
+/// Walkable voxel centres of dataset `id` (world) with their space.
+pub async fn walkable_voxels<C: GenericClient>(c: &C, id: i32) -> Result<Vec<([f64; 3], Option<i32>)>, DbError> {
+    let rows = c
+        .query("SELECT ST_X(geom), ST_Y(geom), ST_Z(geom), space_id FROM indoor.voxel WHERE dataset_id = $1 AND walkable", &[&id])
+        .await
+        .what("reading walkable voxels")?;
+    Ok(rows.iter().map(|r| ([r.get(0), r.get(1), r.get(2)], r.get(3))).collect())
+}
+
+/// Wall-sheet voxel centres of dataset `id` (world).
+pub async fn wall_voxel_centres<C: GenericClient>(c: &C, id: i32) -> Result<Vec<[f64; 3]>, DbError> {
+    let rows = c
+        .query("SELECT ST_X(geom), ST_Y(geom), ST_Z(geom) FROM indoor.wall_voxel WHERE dataset_id = $1", &[&id])
+        .await
+        .what("reading wall voxels")?;
+    Ok(rows.iter().map(|r| [r.get(0), r.get(1), r.get(2)]).collect())
+}

@@ -532,31 +532,40 @@ async fn write_walkable(
 }
 
 async fn write_stair_ends(tx: &Transaction<'_>, input: &Input, ends: &[StairEnd]) -> Result<(), ExtractError> {
+    what(
+        tx.batch_execute("CREATE TEMP TABLE _il_stair_end (id integer, surface text, \"end\" text, geom geometry, approach geometry) ON COMMIT DROP").await,
+        "creating temp tables",
+    )?;
+    let cols = ["id", "surface", "\"end\"", "geom", "approach"];
+    let mut w = what(CopyWriter::start(tx, "_il_stair_end", &cols).await, "COPY stair ends")?;
+    for (n, e) in ends.iter().enumerate() {
+        w.row(5);
+        w.i32(n as i32 + 1);
+        w.text(e.surface.as_str());
+        w.text(if e.top { "top" } else { "bottom" });
+        w.point_z(input.srid, e.at);
+        w.point_z(input.srid, e.approach);
+    }
+    what(w.finish().await, "COPY stair ends")?;
     // The stair space is the stair/slope space with walkable voxels nearest the end;
     // the floor space the nearest floor space beside it (both by SQL on the voxels).
-    for (n, e) in ends.iter().enumerate() {
-        let mut g = Vec::new();
-        ewkb::point_z(&mut g, input.srid, e.at);
-        let mut q = Vec::new();
-        ewkb::point_z(&mut q, input.srid, e.approach);
-        what(
-            tx.execute(
-                "WITH p AS (SELECT ST_GeomFromEWKB($3) AS g)
-                 INSERT INTO indoor.stair_end (dataset_id, id, stair_space, floor_space, \"end\", geom, approach)
-                 SELECT $1, $2,
-                   (SELECT v.space_id FROM indoor.voxel v, p WHERE v.dataset_id = $1 AND v.space_id IS NOT NULL AND v.surface = $4
-                      AND ST_DWithin(v.geom, p.g, 1.5) ORDER BY ST_3DDistance(v.geom, p.g) LIMIT 1),
-                   (SELECT v.space_id FROM indoor.voxel v, p WHERE v.dataset_id = $1 AND v.space_id IS NOT NULL AND v.surface = 'floor'
-                      AND ST_DWithin(v.geom, p.g, 1.5) AND abs(ST_Z(v.geom) - ST_Z(p.g)) < 0.3 ORDER BY ST_3DDistance(v.geom, p.g) LIMIT 1),
-                   $5, p.g, ST_GeomFromEWKB($6)
-                 FROM p
-                 WHERE EXISTS (SELECT 1 FROM indoor.voxel v WHERE v.dataset_id = $1 AND v.space_id IS NOT NULL AND v.surface = $4 AND ST_DWithin(v.geom, p.g, 1.5))",
-                &[&input.id, &(n as i32 + 1), &g, &e.surface.as_str(), &(if e.top { "top" } else { "bottom" }), &q],
-            )
-            .await,
-            "writing stair ends",
-        )?;
-    }
+    what(
+        tx.execute(
+            "INSERT INTO indoor.stair_end (dataset_id, id, stair_space, floor_space, \"end\", geom, approach)
+             SELECT $1, p.id,
+               (SELECT v.space_id FROM indoor.voxel v WHERE v.dataset_id = $1 AND v.space_id IS NOT NULL AND v.surface = p.surface
+                  AND ST_DWithin(v.geom, p.geom, 1.5) ORDER BY ST_3DDistance(v.geom, p.geom) LIMIT 1),
+               (SELECT v.space_id FROM indoor.voxel v WHERE v.dataset_id = $1 AND v.space_id IS NOT NULL AND v.surface = 'floor'
+                  AND ST_DWithin(v.geom, p.geom, 1.5) AND abs(ST_Z(v.geom) - ST_Z(p.geom)) < 0.3 ORDER BY ST_3DDistance(v.geom, p.geom) LIMIT 1),
+               p.\"end\", p.geom, p.approach
+             FROM _il_stair_end p
+             WHERE EXISTS (SELECT 1 FROM indoor.voxel v WHERE v.dataset_id = $1 AND v.space_id IS NOT NULL AND v.surface = p.surface AND ST_DWithin(v.geom, p.geom, 1.5))
+             ORDER BY p.id",
+            &[&input.id],
+        )
+        .await,
+        "writing stair ends",
+    )?;
     Ok(())
 }
 

@@ -11,6 +11,7 @@ use tokio_postgres::Transaction;
 
 use super::{ExtractError, Input, SpaceOut, what};
 use crate::config::Config;
+use crate::db::copy::CopyWriter;
 use crate::db::ewkb;
 use crate::grid::VoxelKey;
 use crate::model::SpaceKind;
@@ -124,6 +125,8 @@ pub async fn build_spaces(
     let polys = partition::partition_by_level(&levels, &door_list, &config.spaces);
 
     let mut out = Vec::new();
+    let cols = ["dataset_id", "id", "kind", "class", "floor_z", "height_m", "area_m2", "n_voxels", "geom", "node_geom"];
+    let mut w = what(CopyWriter::start(tx, "indoor.space", &cols).await, "COPY into space")?;
     for (sid, poly) in polys {
         let Some(&(kind, floor_z, height, n_vox)) = meta.get(&sid) else { continue };
         if poly.0.is_empty() {
@@ -144,20 +147,21 @@ pub async fn build_spaces(
             .collect();
         let mut g = Vec::new();
         ewkb::multipolygon_z(&mut g, input.srid, &rings);
-        let mut n = Vec::new();
-        ewkb::point_z(&mut n, input.srid, [node[0], node[1], floor_z]);
         let area = world_poly.unsigned_area();
-        what(
-            tx.execute(
-                "INSERT INTO indoor.space (dataset_id, id, kind, class, floor_z, height_m, area_m2, n_voxels, geom, node_geom)
-                 VALUES ($1, $2, $3, $4, $5, $6, $7, $8, ST_GeomFromEWKB($9), ST_GeomFromEWKB($10))",
-                &[&id, &(sid as i32), &kind.as_str(), &kind.class(), &floor_z, &height, &area, &(n_vox as i32), &g, &n],
-            )
-            .await,
-            "writing spaces",
-        )?;
+        w.row(10);
+        w.i32(id);
+        w.i32(sid as i32);
+        w.text(kind.as_str());
+        w.text(kind.class());
+        w.f64(floor_z);
+        w.f64(height);
+        w.f64(area);
+        w.i32(n_vox as i32);
+        w.geom(&g);
+        w.point_z(input.srid, [node[0], node[1], floor_z]);
         out.push(SpaceOut { id: sid as i32, kind, floor_z, polygon: world_poly, node });
     }
+    what(w.finish().await, "COPY into space")?;
     // Walkable voxels carry their space (§4.3.1: a space is a merged cluster).
     what(
         tx.execute(
