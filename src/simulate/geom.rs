@@ -121,22 +121,7 @@ pub fn area(ring: &[P2]) -> f64 {
 }
 
 /// Even-odd point-in-polygon test (points on the boundary may go either way).
-pub fn point_in_ring(p: P2, ring: &[P2]) -> bool {
-    let n = ring.len();
-    let mut inside = false;
-    let mut j = n - 1;
-    for i in 0..n {
-        let (a, b) = (ring[i], ring[j]);
-        if (a[1] > p[1]) != (b[1] > p[1]) {
-            let x = a[0] + (p[1] - a[1]) * (b[0] - a[0]) / (b[1] - a[1]);
-            if p[0] < x {
-                inside = !inside;
-            }
-        }
-        j = i;
-    }
-    inside
-}
+pub use crate::geom::point_in_ring;
 
 /// Distance from `p` to the segment `a`–`b`.
 pub fn dist_point_segment(p: P2, a: P2, b: P2) -> f64 {

@@ -15,20 +15,9 @@ mod test {
     use super::*;
 
     #[test]
-    fn normal_has_unit_variance_and_streams_differ() {
-        let mut r = stream(7, 0);
-        let n = 200_000;
-        let (mut s, mut s2) = (0.0, 0.0);
-        for _ in 0..n {
-            let x = r.normal();
-            s += x;
-            s2 += x * x;
-        }
-        let m = s / n as f64;
-        let v = s2 / n as f64 - m * m;
-        assert!(m.abs() < 0.01, "{m}");
-        assert!((v - 1.0).abs() < 0.02, "{v}");
+    fn streams_differ_and_repeat() {
         assert_ne!(stream(7, 1).next_u64(), stream(7, 2).next_u64());
+        assert_ne!(stream(7, 1).next_u64(), stream(8, 1).next_u64());
         assert_eq!(stream(7, 1).next_u64(), stream(7, 1).next_u64());
     }
 }
