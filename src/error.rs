@@ -14,7 +14,7 @@ pub enum Error {
         stage: Stage,
         /// The cause.
         #[source]
-        source: crate::extract::ExtractError,
+        source: ExtractError,
     },
     /// Reading, checking or loading the input files ([`crate::ingest`]).
     #[error("ingest: {0}")]
@@ -40,6 +40,32 @@ impl Error {
     }
 }
 
+/// An extraction that failed.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum ExtractError {
+    /// The database.
+    #[error(transparent)]
+    Db(#[from] crate::db::DbError),
+    /// The medial axis stage.
+    #[error(transparent)]
+    Mat(#[from] crate::mat::MatError),
+    /// Ctrl-C or SIGTERM (crate::interrupt) stopped the extraction before stage `stage`.
+    #[error("interrupted before the stage ran")]
+    Interrupted {
+        /// The stage that did not run.
+        stage: &'static str,
+    },
+    /// A stage found nothing to work with.
+    #[error("{message}")]
+    Empty {
+        /// The stage.
+        stage: &'static str,
+        /// What was missing.
+        message: String,
+    },
+}
+
 /// Result with the top-level [`Error`].
 pub type Result<T> = std::result::Result<T, Error>;
 
@@ -51,7 +77,7 @@ mod test {
     fn the_stage_leads_the_message() {
         let e = Error::Stage {
             stage: Stage::Walkable,
-            source: crate::extract::ExtractError::Empty { stage: "walkable", message: "no floor found".into() },
+            source: ExtractError::Empty { stage: "walkable", message: "no floor found".into() },
         };
         assert_eq!(e.to_string(), "stage walkable: no floor found");
         assert_eq!(e.stage(), Some(Stage::Walkable));

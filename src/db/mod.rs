@@ -9,6 +9,7 @@ pub mod conninfo;
 pub mod copy;
 pub mod dataset;
 pub mod ewkb;
+pub mod extraction;
 pub mod install;
 pub mod layers;
 pub mod pcpatch;

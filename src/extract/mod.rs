@@ -24,42 +24,18 @@ use tokio_postgres::Transaction;
 use crate::config::Config;
 use crate::db::copy::CopyWriter;
 use crate::db::dataset;
-use crate::db::{DbError, QueryContext, ewkb};
+use crate::db::{QueryContext, ewkb};
 use crate::doors::{self, DoorFound, Method};
 use crate::grid::{Grid, VoxelKey};
 use crate::mat;
 use crate::model::SpaceKind;
 use crate::pipeline::RunStats;
-use crate::walkable::{self, Occupancy, StairEnd, Surface};
+use crate::walkable::{self, Occupancy, Surface};
 
 pub use crate::pipeline::Stage;
 pub use crate::db::read::ExtractionInput as Input;
 
-/// An extraction that failed.
-#[derive(Debug, thiserror::Error)]
-#[non_exhaustive]
-pub enum ExtractError {
-    /// The database.
-    #[error(transparent)]
-    Db(#[from] DbError),
-    /// The medial axis stage.
-    #[error(transparent)]
-    Mat(#[from] mat::MatError),
-    /// Ctrl-C or SIGTERM (crate::interrupt) stopped the extraction before stage `stage`.
-    #[error("interrupted before the stage ran")]
-    Interrupted {
-        /// The stage that did not run.
-        stage: &'static str,
-    },
-    /// A stage found nothing to work with.
-    #[error("{message}")]
-    Empty {
-        /// The stage.
-        stage: &'static str,
-        /// What was missing.
-        message: String,
-    },
-}
+pub use crate::error::ExtractError;
 
 /// Counts of the result, for the summary.
 #[derive(Debug, Clone, Default)]
@@ -210,7 +186,7 @@ async fn run_stages(tx: &Transaction<'_>, input: &Input, config: &Config, from: 
     if from <= Stage::Graph {
         let t = Instant::now();
         let ends = walkable::stair_ends(grid, &occ, &input.trajectory, &surfaces, wp);
-        write_stair_ends(tx, input, &ends).await?;
+        crate::db::extraction::write_stair_ends(tx, input, &ends).await?;
         let n: i32 = what(
             tx.query_one(
                 "SELECT indoor.build_connectivity($1, $2, $3)",
@@ -299,7 +275,7 @@ async fn doors_to_spaces(
     drop(world);
     let found: Vec<DoorFound> = if index.is_empty() { found } else { found.iter().map(|d| doors::refine(d, &index, dp)).collect() };
     let found = doors::merge(found, dp);
-    write_doors(tx, input, &found).await?;
+    crate::db::extraction::write_doors(tx, input, &found).await?;
     let marked: i32 = what(
         tx.query_one("SELECT indoor.mark_door_voxels($1, $2, $3)", &[&id, &dp.frame_depth, &dp.frame_margin]).await,
         "indoor.mark_door_voxels",
@@ -333,7 +309,7 @@ async fn doors_to_spaces(
     let [leaks_key, merge_key] = Stage::Leaks.stats_keys() else { unreachable!() };
     stats.record(leaks_key, t.elapsed().as_secs_f64(), leaks.regions as u64, leaks.cuts as u64);
     let t = Instant::now();
-    write_walkable(tx, id, walk, &clusters, dynamic, surfaces).await?;
+    crate::db::extraction::write_walkable(tx, id, walk, &clusters, dynamic, surfaces).await?;
     let rounds: i32 = what(tx.query_one("SELECT indoor.merge_clusters($1)", &[&id]).await, "indoor.merge_clusters")?.get(0);
     tracing::debug!("{marked} door voxels; clusters merged in {rounds} rounds");
     stats.record(merge_key, t.elapsed().as_secs_f64(), walk.len() as u64, clusters.values().collect::<HashSet<_>>().len() as u64);
@@ -442,130 +418,6 @@ async fn write_mat(tx: &Transaction<'_>, input: &Input, out: &mat::MatOutput, wv
         what(w.maybe_flush().await, "COPY into wall_voxel")?;
     }
     what(w.finish().await, "COPY into wall_voxel")?;
-    Ok(())
-}
-
-async fn write_doors(tx: &Transaction<'_>, input: &Input, doors: &[DoorFound]) -> Result<(), ExtractError> {
-    let cols = ["dataset_id", "id", "geom", "width_m", "height_m", "method", "normal_x", "normal_y", "n_crossings"];
-    let mut w = what(CopyWriter::start(tx, "indoor.door", &cols).await, "COPY into door")?;
-    for (n, d) in doors.iter().enumerate() {
-        w.row(9);
-        w.i32(input.id);
-        w.i32(n as i32 + 1);
-        w.point_z(input.srid, d.center);
-        w.f64(d.width);
-        w.f64(d.height);
-        w.text(d.method.as_str());
-        w.f64(d.normal[0]);
-        w.f64(d.normal[1]);
-        w.i32(d.crossings as i32);
-    }
-    what(w.finish().await, "COPY into door")?;
-    Ok(())
-}
-
-async fn write_walkable(
-    tx: &Transaction<'_>,
-    id: i32,
-    walk: &walkable::Walkable,
-    clusters: &HashMap<VoxelKey, i32>,
-    dynamic: &HashSet<VoxelKey>,
-    surfaces: &[Surface],
-) -> Result<(), ExtractError> {
-    what(
-        tx.batch_execute(
-            "CREATE TEMP TABLE _il_walk (i integer, j integer, k integer, surface text, cluster_id integer, dynamic boolean) ON COMMIT DROP;
-             CREATE TEMP TABLE _il_trajsurf (seq integer, surface text) ON COMMIT DROP;",
-        )
-        .await,
-        "creating temp tables",
-    )?;
-    let mut w = what(CopyWriter::start(tx, "_il_walk", &["i", "j", "k", "surface", "cluster_id", "dynamic"]).await, "COPY walkable")?;
-    for (k, s) in walk {
-        w.row(6);
-        w.i32(k.0);
-        w.i32(k.1);
-        w.i32(k.2);
-        w.text(s.as_str());
-        w.opt_i32(clusters.get(k).copied());
-        w.bool(false);
-        what(w.maybe_flush().await, "COPY walkable")?;
-    }
-    for k in dynamic {
-        w.row(6);
-        w.i32(k.0);
-        w.i32(k.1);
-        w.i32(k.2);
-        w.null();
-        w.null();
-        w.bool(true);
-        what(w.maybe_flush().await, "COPY walkable")?;
-    }
-    what(w.finish().await, "COPY walkable")?;
-    // Walkable voxels: surface and cluster (§2.2.2, §4.3.1); dynamic voxels (§5.2.1).
-    what(
-        tx.execute(
-            "UPDATE indoor.voxel v SET walkable = w.surface IS NOT NULL, surface = w.surface, cluster_id = w.cluster_id, dynamic = w.dynamic
-             FROM _il_walk w WHERE v.dataset_id = $1 AND (v.i, v.j, v.k) = (w.i, w.j, w.k)",
-            &[&id],
-        )
-        .await,
-        "marking walkable voxels",
-    )?;
-    let mut w = what(CopyWriter::start(tx, "_il_trajsurf", &["seq", "surface"]).await, "COPY trajectory surfaces")?;
-    for (n, s) in surfaces.iter().enumerate() {
-        w.row(2);
-        w.i32(n as i32);
-        w.text(s.as_str());
-        what(w.maybe_flush().await, "COPY trajectory surfaces")?;
-    }
-    what(w.finish().await, "COPY trajectory surfaces")?;
-    what(
-        tx.execute(
-            "UPDATE indoor.trajectory t SET surface = s.surface FROM _il_trajsurf s WHERE t.dataset_id = $1 AND t.seq = s.seq AND t.surface IS DISTINCT FROM s.surface",
-            &[&id],
-        )
-        .await,
-        "marking trajectory surfaces",
-    )?;
-    Ok(())
-}
-
-async fn write_stair_ends(tx: &Transaction<'_>, input: &Input, ends: &[StairEnd]) -> Result<(), ExtractError> {
-    what(
-        tx.batch_execute("CREATE TEMP TABLE _il_stair_end (id integer, surface text, \"end\" text, geom geometry, approach geometry) ON COMMIT DROP").await,
-        "creating temp tables",
-    )?;
-    let cols = ["id", "surface", "\"end\"", "geom", "approach"];
-    let mut w = what(CopyWriter::start(tx, "_il_stair_end", &cols).await, "COPY stair ends")?;
-    for (n, e) in ends.iter().enumerate() {
-        w.row(5);
-        w.i32(n as i32 + 1);
-        w.text(e.surface.as_str());
-        w.text(if e.top { "top" } else { "bottom" });
-        w.point_z(input.srid, e.at);
-        w.point_z(input.srid, e.approach);
-    }
-    what(w.finish().await, "COPY stair ends")?;
-    // The stair space is the stair/slope space with walkable voxels nearest the end;
-    // the floor space the nearest floor space beside it (both by SQL on the voxels).
-    what(
-        tx.execute(
-            "INSERT INTO indoor.stair_end (dataset_id, id, stair_space, floor_space, \"end\", geom, approach)
-             SELECT $1, p.id,
-               (SELECT v.space_id FROM indoor.voxel v WHERE v.dataset_id = $1 AND v.space_id IS NOT NULL AND v.surface = p.surface
-                  AND ST_DWithin(v.geom, p.geom, 1.5) ORDER BY ST_3DDistance(v.geom, p.geom) LIMIT 1),
-               (SELECT v.space_id FROM indoor.voxel v WHERE v.dataset_id = $1 AND v.space_id IS NOT NULL AND v.surface = 'floor'
-                  AND ST_DWithin(v.geom, p.geom, 1.5) AND abs(ST_Z(v.geom) - ST_Z(p.geom)) < 0.3 ORDER BY ST_3DDistance(v.geom, p.geom) LIMIT 1),
-               p.\"end\", p.geom, p.approach
-             FROM _il_stair_end p
-             WHERE EXISTS (SELECT 1 FROM indoor.voxel v WHERE v.dataset_id = $1 AND v.space_id IS NOT NULL AND v.surface = p.surface AND ST_DWithin(v.geom, p.geom, 1.5))
-             ORDER BY p.id",
-            &[&input.id],
-        )
-        .await,
-        "writing stair ends",
-    )?;
     Ok(())
 }
 
