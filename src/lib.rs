@@ -21,16 +21,14 @@
 //! | floor-plan SVG/PNG | [`plot`] | |
 //! | QGIS project per dataset, stored in the database | [`project`] | |
 //! | synthetic scans with ground truth | [`simulate`] | §5.1.2 |
-#![warn(missing_docs)]
+#![deny(missing_docs)]
 
-pub mod cli;
-pub mod commands;
 pub mod config;
 pub mod db;
-pub mod demo;
 pub mod doors;
 pub mod error;
 pub mod extract;
+pub mod geom;
 pub mod grid;
 pub mod indoorgml;
 pub mod interrupt;
@@ -38,6 +36,7 @@ pub mod ingest;
 pub mod keyhash;
 pub mod mat;
 pub mod model;
+pub mod params;
 pub mod pipeline;
 pub mod plot;
 pub mod progress;

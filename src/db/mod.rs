@@ -9,6 +9,7 @@ pub mod conninfo;
 pub mod copy;
 pub mod dataset;
 pub mod ewkb;
+pub mod extraction;
 pub mod install;
 pub mod layers;
 pub mod pcpatch;
@@ -172,7 +173,7 @@ async fn connect_cfg(cfg: &Config, tls: &postgres_native_tls::MakeTlsConnector) 
 }
 
 /// Connect to `url` (a libpq URL or `key=value` words, completed from the
-/// `PG*` environment; TLS per `sslmode`, see [`conninfo`]); when the database
+/// `PG*` environment; TLS per `sslmode`, see [`conninfo`](mod@conninfo)); when the database
 /// does not exist yet, create it (so any command works against a fresh server).
 pub async fn connect(url: &str) -> Result<Client, DbError> {
     let info = conninfo(url)?;
@@ -320,4 +321,21 @@ mod test {
         assert_eq!(name_from_stem("2019"), "_2019");
         check_name(&name_from_stem("2019 ü")).unwrap();
     }
+}
+
+/// This session's server process id.
+pub async fn backend_pid(c: &Client) -> Result<i32, DbError> {
+    Ok(c.query_one("SELECT pg_backend_pid()", &[]).await.what("backend pid")?.get(0))
+}
+
+/// Cancel the running statements of the server processes `pids` (those still active); returns how many.
+pub async fn cancel_running(c: &Client, pids: &[i32]) -> Result<i64, DbError> {
+    Ok(c
+        .query_one(
+            "SELECT count(*) FILTER (WHERE pg_cancel_backend(p)) FROM unnest($1::int4[]) p WHERE p IN (SELECT pid FROM pg_stat_activity WHERE state = 'active')",
+            &[&pids],
+        )
+        .await
+        .what("cancelling running statements")?
+        .get(0))
 }

@@ -6,7 +6,7 @@ use tokio_postgres::GenericClient;
 use super::ewkb::{self, Geometry};
 use super::{DbError, QueryContext};
 use crate::grid::Grid;
-use crate::ingest::trajectory::Sample;
+use crate::model::Sample;
 use crate::model::{Door, Edge, GraphKind, NavModel, Node, NodeKind, Polygon2, Space, SpaceKind};
 use crate::voxel::{CentroidAccumulator, VoxelStat};
 
@@ -145,12 +145,29 @@ pub async fn model<C: GenericClient>(c: &C, name: &str) -> Result<NavModel, DbEr
     Ok(NavModel { dataset: name.to_string(), srid: d.srid, spaces, doors, nodes, edges })
 }
 
+/// What the extraction ([`crate::extract::run`]) works on: a loaded dataset.
+#[derive(Debug, Clone)]
+pub struct ExtractionInput {
+    /// Dataset id.
+    pub id: i32,
+    /// CRS.
+    pub srid: i32,
+    /// The dataset's grid.
+    pub grid: Grid,
+    /// Occupied voxels with their stats.
+    pub voxels: Vec<(crate::grid::VoxelKey, VoxelStat)>,
+    /// Trajectory (world coordinates).
+    pub trajectory: Vec<Sample>,
+    /// Thinned cloud, local coordinates (relative to the grid origin); empty when the MAT is not rerun.
+    pub thinned: Vec<[f64; 3]>,
+}
+
 /// Voxels, trajectory and (when `thin_to` is given) the thinned cloud of dataset `id`, streamed.
 pub async fn extraction_input(
     c: &tokio_postgres::Client,
     d: DatasetGrid,
     thin_to: Option<f64>,
-) -> Result<crate::extract::Input, DbError> {
+) -> Result<ExtractionInput, DbError> {
     let id = d.id;
     let voxels = c
         .query("SELECT i, j, k, n_points, t_first, t_last FROM indoor.voxel WHERE dataset_id = $1", &[&id])
@@ -179,5 +196,23 @@ pub async fn extraction_input(
         super::points::for_each_point(c, id, |p| acc.add(p)).await?;
         thinned = acc.finish_local();
     }
-    Ok(crate::extract::Input { id, srid: d.srid, grid: d.grid, voxels, trajectory, thinned })
+    Ok(ExtractionInput { id, srid: d.srid, grid: d.grid, voxels, trajectory, thinned })
+}
+
+/// Walkable voxel centres of dataset `id` (world) with their space.
+pub async fn walkable_voxels<C: GenericClient>(c: &C, id: i32) -> Result<Vec<([f64; 3], Option<i32>)>, DbError> {
+    let rows = c
+        .query("SELECT ST_X(geom), ST_Y(geom), ST_Z(geom), space_id FROM indoor.voxel WHERE dataset_id = $1 AND walkable", &[&id])
+        .await
+        .what("reading walkable voxels")?;
+    Ok(rows.iter().map(|r| ([r.get(0), r.get(1), r.get(2)], r.get(3))).collect())
+}
+
+/// Wall-sheet voxel centres of dataset `id` (world).
+pub async fn wall_voxel_centres<C: GenericClient>(c: &C, id: i32) -> Result<Vec<[f64; 3]>, DbError> {
+    let rows = c
+        .query("SELECT ST_X(geom), ST_Y(geom), ST_Z(geom) FROM indoor.wall_voxel WHERE dataset_id = $1", &[&id])
+        .await
+        .what("reading wall voxels")?;
+    Ok(rows.iter().map(|r| [r.get(0), r.get(1), r.get(2)]).collect())
 }

@@ -51,7 +51,7 @@ pub mod db;
 
 use serde::{Deserialize, Serialize};
 
-use crate::config::{ParamError, check_range};
+use crate::params::{ParamError, check_range};
 
 /// How floors are grouped into storeys (config table `[storeys]`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -151,6 +151,17 @@ pub fn group_levels(z: &[f64], gap: f64) -> Vec<usize> {
     out
 }
 
+/// The floors of a model's spaces: rooms, corridors and halls (stairs and
+/// slopes join storeys, they have none of their own).
+pub fn floors_of(spaces: &[crate::model::Space]) -> Vec<Floor> {
+    use crate::model::SpaceKind;
+    spaces
+        .iter()
+        .filter(|s| !matches!(s.kind, SpaceKind::Stair | SpaceKind::Slope))
+        .map(|s| Floor { z: s.floor_z, height: s.height_m })
+        .collect()
+}
+
 /// Storeys of a building from its floor spaces (the module's rule, steps 1
 /// and 2, with the bands of step 3). No floors: one storey `"0"` at 0 m
 /// owning every height, so every feature still has a storey.
@@ -209,7 +220,7 @@ pub fn derive(floors: &[Floor], params: &StoreyParams) -> Vec<Storey> {
 }
 
 /// The storey (index into `storeys`, which is its id) whose band holds
-/// height `z` (step 3 of the module's rule). `storeys` as [`derive`] made
+/// height `z` (step 3 of the module's rule). `storeys` as [`derive()`] made
 /// them (sorted, bands contiguous); NaN goes to storey 0.
 pub fn storey_at(storeys: &[Storey], z: f64) -> usize {
     storeys.iter().rposition(|s| z >= s.z_min).unwrap_or(0)
