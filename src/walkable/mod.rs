@@ -65,71 +65,96 @@ impl Surface {
 #[serde(default, deny_unknown_fields)]
 pub struct WalkableParams {
     /// Nearest the floor may be below the scanner, m (hand-held: 1.2–1.5 m).
+    /// Default 0.6 (set by hand, below any scanner height).
     pub seed_min: f64,
     /// Farthest the floor may be below the scanner, m.
+    /// Default 2.0 (above any scanner height).
     pub seed_max: f64,
     /// Largest height step between neighbouring walkable voxels, m (a stair riser is ≤ 0.2 m).
+    /// Default 0.22 (a riser of up to 0.2 m and a voxel's noise).
     pub max_step: f64,
     /// Free height above a voxel for it to be a walking surface, m.
+    /// Default 0.14 (two voxels of 7 cm).
     pub clearance: f64,
     /// Height above a walking surface that must be mostly free, m (a person).
+    /// Default 1.8 (a person).
     pub headroom: f64,
     /// Largest share of occupied voxels in that headroom: a floor has a
     /// table top or a lamp above it, a gap in a wall's points has the rest
     /// of the wall.
+    /// Default 0.35 (set by hand).
     pub max_fill: f64,
     /// Farthest a walkable stair or slope voxel may lie above or below the
     /// seed it grew from, m: gaps in a wall's points behind furniture make
     /// "top" voxels up the wall, and without this band the growth climbs them.
+    /// Default 0.5 (set by hand).
     pub max_rise: f64,
     /// The same band for floors, m: a floor is level, and a looser band lets
     /// the growth step from a floor down onto the ceiling of the storey below
     /// at a stairwell's edge (and along it under the walls above).
+    /// Default 0.10 (a voxel and a half).
     pub floor_band: f64,
     /// xy connectivity of the growth: 4 or 8.
+    /// Default 4, not the thesis's 8 (see the module docs).
     pub connectivity: u8,
     /// Walk angle above which the walker is on a stair, degrees.
+    /// Default 18 (a stair's pitch is 30–40°; ramps stay under 10°).
     pub stair_angle_deg: f64,
     /// Walk angle above which the walker is on a slope, degrees (a 1:12 ramp is 4.8°).
+    /// Default 2.5 (half a 1:12 ramp's angle).
     pub slope_angle_deg: f64,
     /// Horizontal walk over which the angle is measured, m.
+    /// Default 0.8 (about three treads).
     pub angle_window: f64,
     /// Shortest stretch of stair or slope kept, m of walk (shorter ones are noise).
+    /// Default 0.6 (set by hand).
     pub min_run: f64,
     /// Stair or slope ends of several passes closer than this are one end, m
     /// ([`stair_ends()`]; a flight is at least 0.9 m wide, passes up and down
     /// it end within a stride of each other).
+    /// Default 1.0.
     pub stair_end_merge: f64,
     /// How far beyond a stair or slope end, in m of horizontal walk, its
     /// approach point lies on the floor ([`stair_ends()`]; about one stride).
+    /// Default 0.5.
     pub stair_approach: f64,
     /// Floor height under a stair end with no floor voxel found, m below the
     /// scanner ([`stair_ends()`]; a hand-held scanner is carried 1.2–1.5 m up).
+    /// Default 1.3.
     pub stair_floor_fallback: f64,
     /// Longest time a voxel of a moving object is seen, s (§5.2.1).
+    /// Default 3.0 (§5.2.1).
     pub dynamic_span: f64,
     /// Time gap that makes two passes of the scanner "different", s (§5.2.1).
+    /// Default 10.0 (§5.2.1).
     pub dynamic_gap: f64,
     /// Distance within which a pass of the scanner sees a voxel, m.
+    /// Default 6.0 (set by hand: well inside the scanner's 30 m range, §5.1.2).
     pub dynamic_range: f64,
     /// Smallest cluster kept as its own space, m².
+    /// Default 0.6 (set by hand: under the smallest toilet).
     pub min_cluster_area: f64,
     /// Half-width of the walked band that a leak cut may not cross, m (the
     /// walker's path; [`leaks`]).
+    /// Default 0.2 (a walker's half width).
     pub leak_walk_radius: f64,
     /// Runs of the walk in one cluster closer than this over its floor are
     /// one walked region, m ([`leaks`]).
+    /// Default 0.6 (a stride).
     pub leak_join: f64,
     /// Widest unwalked gap between two walked regions that is cut as a wall
     /// gap, m: the widest glass pane or unwalked doorway (doors here are
     /// 0.8–1.6 m, [`crate::doors::DoorParams::max_width`]); a wider cross-section is one open
     /// space entered twice ([`leaks`]).
+    /// Default 1.8 (`doors.max_width`).
     pub leak_max_gap: f64,
     /// Share of a leak cut's voxels that must lie under a wall sheet (a
     /// lintel or head over the gap) for the cut to be made ([`leaks`]).
+    /// Default 0.5 (set by hand).
     pub leak_min_wall_share: f64,
     /// How far in xy from a cut voxel that wall sheet may be, m (half the
     /// thickest wall: the sheet is the wall's middle, the cut may run along a face).
+    /// Default 0.25 (half a 50 cm wall).
     pub leak_wall_reach: f64,
 }
 
