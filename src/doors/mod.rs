@@ -688,12 +688,16 @@ pub fn measure(grid: &Grid, occ: &Occupancy, wall: &HashSet<VoxelKey>, c: &Cross
         Method::Fallback | Method::Above | Method::Both => true,
         Method::Around => alongside(1.0) && alongside(-1.0),
     };
+    // Found by the fallback and open to the ceiling (set below: the fallback is always checked).
+    let mut open_fallback = false;
     if checked {
+        // The opening's top is a lintel when it is at least `fallback_lintel`
+        // below the ceiling beside it (or no ceiling is seen there).
         let ceiling = ceiling_beside(grid, occ, centre, normal, fk, p.fallback_lintel_probe);
         if ceiling.is_none() && c.method == Method::Fallback {
             return None;
         }
-        let lintel = lintel_over(grid, occ, centre, normal, fk, height, p);
+        let lintel = ceiling.is_none_or(|ceiling| height <= ceiling - p.fallback_lintel);
         let in_wall = [1.0, -1.0].iter().all(|&sign| {
             wall_beyond(grid, occ, centre, [u[0] * sign, u[1] * sign], width / 2.0, fk, p) >= p.fallback_wall_share
         });
@@ -706,16 +710,9 @@ pub fn measure(grid: &Grid, occ: &Occupancy, wall: &HashSet<VoxelKey>, c: &Cross
         if !lintel && c.needs_lintel {
             return None;
         }
+        open_fallback = c.method == Method::Fallback && !lintel;
     }
-    let open_fallback = c.method == Method::Fallback && !lintel_over(grid, occ, centre, normal, fk, height, p);
     Some(DoorFound { center: [centre[0], centre[1], floor_z], normal, width, height, method: c.method, crossings: 1, open_fallback })
-}
-
-/// Is the opening's top (`height` above floor layer `fk`) a lintel, at
-/// least `fallback_lintel` below the ceiling beside it? (Yes when no
-/// ceiling is seen beside it.)
-fn lintel_over(grid: &Grid, occ: &Occupancy, centre: [f64; 2], normal: [f64; 2], fk: i32, height: f64, p: &DoorParams) -> bool {
-    ceiling_beside(grid, occ, centre, normal, fk, p.fallback_lintel_probe).is_none_or(|ceiling| height <= ceiling - p.fallback_lintel)
 }
 
 /// Does a wall sheet run along the walk beside the opening (on side
