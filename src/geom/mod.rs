@@ -80,9 +80,26 @@ pub fn point_in_ring(p: [f64; 2], ring: &[[f64; 2]]) -> bool {
     inside
 }
 
+/// Even–odd test over several rings at once (a polygon's exterior and its
+/// holes, or any set of rings): inside when inside an odd number of them.
+pub fn point_in_rings<'a>(p: [f64; 2], rings: impl IntoIterator<Item = &'a [[f64; 2]]>) -> bool {
+    rings.into_iter().fold(false, |inside, ring| inside ^ point_in_ring(p, ring))
+}
+
 #[cfg(test)]
 mod test {
     use super::*;
+
+    #[test]
+    fn point_in_rings_counts_holes() {
+        let outer = [[0.0, 0.0], [4.0, 0.0], [4.0, 4.0], [0.0, 4.0]];
+        let hole = [[1.0, 1.0], [3.0, 1.0], [3.0, 3.0], [1.0, 3.0]];
+        let rings = || [&outer[..], &hole[..]];
+        assert!(point_in_rings([0.5, 0.5], rings()));
+        assert!(!point_in_rings([2.0, 2.0], rings()));
+        assert!(!point_in_rings([5.0, 2.0], rings()));
+        assert!(!point_in_rings([0.5, 0.5], std::iter::empty()));
+    }
 
     #[test]
     fn distances() {

@@ -94,17 +94,7 @@ pub fn ray_entry(c: [f64; 2], dir: [f64; 2], spaces: &[&Space], max: f64) -> Opt
 
 /// Even-odd point in polygon (holes included).
 fn contains(p: &Polygon2, q: [f64; 2]) -> bool {
-    let mut inside = false;
-    for ring in std::iter::once(&p.exterior).chain(&p.holes) {
-        let n = ring.len();
-        for i in 0..n {
-            let (a, b) = (ring[i], ring[(i + 1) % n]);
-            if (a[1] > q[1]) != (b[1] > q[1]) && q[0] < a[0] + (q[1] - a[1]) / (b[1] - a[1]) * (b[0] - a[0]) {
-                inside = !inside;
-            }
-        }
-    }
-    inside
+    crate::geom::point_in_rings(q, std::iter::once(&p.exterior).chain(&p.holes).map(Vec::as_slice))
 }
 
 /// The reach box of a door (see the module doc): `width` along the wall;

@@ -20,7 +20,7 @@ use serde_json::{Value, json};
 use super::GmlError;
 use super::layers::edge_line;
 use super::options::GmlOptions;
-use super::solid::normalise_polygon;
+use super::writer::{checked_polygon, finite};
 use crate::model::{NavModel, Polygon2};
 
 /// Write `model` as one GeoJSON FeatureCollection to `out`.
@@ -70,13 +70,6 @@ pub fn write_geojson(model: &NavModel, out: impl Write) -> Result<(), GmlError> 
     Ok(())
 }
 
-fn check_finite(what: &'static str, id: i64, field: &'static str, vals: &[f64]) -> Result<(), GmlError> {
-    match vals.iter().find(|v| !v.is_finite()) {
-        Some(&value) => Err(GmlError::NonFinite { what, id, field, value }),
-        None => Ok(()),
-    }
-}
-
 fn check_unique(what: &'static str, ids: impl Iterator<Item = i64>) -> Result<(), GmlError> {
     let mut seen = BTreeSet::new();
     for id in ids {
@@ -118,19 +111,10 @@ fn features(model: &NavModel) -> Result<impl Iterator<Item = Value> + '_, GmlErr
     check_unique("edge", model.edges.iter().map(|e| e.id))?;
     let mut spaces = Vec::with_capacity(model.spaces.len());
     for s in &model.spaces {
-        check_finite("space", s.id, "floor_z", &[s.floor_z])?;
+        finite("space", s.id, "floor_z", &[s.floor_z])?;
         let mut polys = Vec::with_capacity(s.polygons.len());
         for (k, p) in s.polygons.iter().enumerate() {
-            for ring in std::iter::once(&p.exterior).chain(&p.holes) {
-                check_finite("space", s.id, "polygon", &ring.concat())?;
-            }
-            let p = normalise_polygon(p).map_err(|e| GmlError::DegenerateRing {
-                space_id: s.id,
-                polygon: k,
-                ring: e.ring,
-                distinct: e.distinct,
-            })?;
-            polys.push(rings(&p, s.floor_z));
+            polys.push(rings(&checked_polygon(s.id, k, p)?, s.floor_z));
         }
         let geometry = match polys.len() {
             0 => Value::Null,
@@ -140,13 +124,13 @@ fn features(model: &NavModel) -> Result<impl Iterator<Item = Value> + '_, GmlErr
         spaces.push((s.id, geometry, s));
     }
     for d in &model.doors {
-        check_finite("door", d.id, "center", &d.center)?;
+        finite("door", d.id, "center", &d.center)?;
     }
     for n in &model.nodes {
-        check_finite("node", n.id, "pos", &n.pos)?;
+        finite("node", n.id, "pos", &n.pos)?;
     }
     for e in &model.edges {
-        check_finite("edge", e.id, "line", &e.line.concat())?;
+        finite("edge", e.id, "line", &e.line.concat())?;
     }
     spaces.sort_by_key(|s| s.0);
     let mut doors: Vec<_> = model.doors.iter().collect();

@@ -245,17 +245,7 @@ fn crosses(a: [f64; 2], b: [f64; 2], c: [f64; 2], d: [f64; 2]) -> bool {
 }
 
 fn inside(region: &[Vec<[f64; 2]>], q: [f64; 2]) -> bool {
-    let mut inside = false;
-    for ring in region {
-        let n = ring.len();
-        for i in 0..n {
-            let (a, b) = (ring[i], ring[(i + 1) % n]);
-            if (a[1] > q[1]) != (b[1] > q[1]) && q[0] < a[0] + (q[1] - a[1]) / (b[1] - a[1]) * (b[0] - a[0]) {
-                inside = !inside;
-            }
-        }
-    }
-    inside
+    crate::geom::point_in_rings(q, region.iter().map(Vec::as_slice))
 }
 
 /// Most corners a region may have for the visibility graph (O(n³) work).

@@ -258,11 +258,21 @@ impl Bounds {
     }
 }
 
-fn finite(what: &'static str, id: i64, field: &'static str, vals: &[f64]) -> Result<(), GmlError> {
+/// `Err(NonFinite)` naming the first value of `vals` that is not finite.
+pub(super) fn finite(what: &'static str, id: i64, field: &'static str, vals: &[f64]) -> Result<(), GmlError> {
     match vals.iter().find(|v| !v.is_finite()) {
         Some(&value) => Err(GmlError::NonFinite { what, id, field, value }),
         None => Ok(()),
     }
+}
+
+/// Space `space_id`'s polygon number `k`, checked (every coordinate finite)
+/// and normalised ([`normalise_polygon`]); the GML and GeoJSON writers share it.
+pub(super) fn checked_polygon(space_id: i64, k: usize, p: &Polygon2) -> Result<Polygon2, GmlError> {
+    for ring in std::iter::once(&p.exterior).chain(&p.holes) {
+        finite("space", space_id, "polygon", &ring.concat())?;
+    }
+    normalise_polygon(p).map_err(|e| GmlError::DegenerateRing { space_id, polygon: k, ring: e.ring, distinct: e.distinct })
 }
 
 fn positive(what: &'static str, id: i64, field: &'static str, value: f64) -> Result<(), GmlError> {
@@ -344,16 +354,7 @@ fn plan_cells(model: &NavModel, opts: &GmlOptions) -> Result<Vec<CellPlan>, GmlE
                 positive("space", s.id, "height_m", s.height_m)?;
             }
             for (k, p) in s.polygons.iter().enumerate() {
-                for ring in std::iter::once(&p.exterior).chain(&p.holes) {
-                    finite("space", s.id, "polygon", &ring.concat())?;
-                }
-                let p = normalise_polygon(p).map_err(|e| GmlError::DegenerateRing {
-                    space_id: s.id,
-                    polygon: k,
-                    ring: e.ring,
-                    distinct: e.distinct,
-                })?;
-                parts.extend(simplify_polygon(&p, tol));
+                parts.extend(simplify_polygon(&checked_polygon(s.id, k, p)?, tol));
             }
         }
         let (element, codes) = space_codes(s.kind);
