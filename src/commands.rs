@@ -199,7 +199,12 @@ async fn process_locked(client: &mut tokio_postgres::Client, url: &str, a: &Proc
 }
 
 /// Write `bytes` to `path` through a temporary file, so a failed export never leaves half a file.
+/// A path that exists and is not a regular file (`/dev/null`, `/dev/stdout`, a FIFO) is written
+/// in place: renaming a file over it would replace the device with a plain file.
 pub fn write_atomic(path: &std::path::Path, bytes: &[u8]) -> Result<()> {
+    if is_special_file(path) {
+        return std::fs::write(path, bytes).with_context(|| format!("writing {}", path.display()));
+    }
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     }
@@ -207,6 +212,11 @@ pub fn write_atomic(path: &std::path::Path, bytes: &[u8]) -> Result<()> {
     std::fs::write(&tmp, bytes).with_context(|| format!("writing {}", tmp.display()))?;
     std::fs::rename(&tmp, path).with_context(|| format!("renaming to {}", path.display()))?;
     Ok(())
+}
+
+/// True when `path` exists and is not a regular file or directory (a device, FIFO or socket).
+fn is_special_file(path: &std::path::Path) -> bool {
+    std::fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir())
 }
 
 /// Export a dataset's model to `path`.
@@ -243,6 +253,9 @@ pub async fn export_cmd(url: &str, a: ExportArgs) -> Result<ExitCode> {
         let d = indoorload::db::read::grid(&client, &a.dataset).await?;
         let schema = db::dataset::layer_schema(&client, &a.dataset).await?;
         let storeys = indoorload::storeys::db::read(&client, d.id).await?;
+        if is_special_file(&a.output) {
+            anyhow::bail!("{}: --format gpkg needs a regular file (a GeoPackage is a database, not a stream)", a.output.display());
+        }
         let tmp = a.output.with_extension("partial.gpkg");
         let names = indoorload::project::gpkg::export(url, &schema, &a.dataset, &storeys, &tmp).context("export")?;
         std::fs::rename(&tmp, &a.output).with_context(|| format!("renaming to {}", a.output.display()))?;
@@ -423,4 +436,34 @@ pub async fn cleanup_after_interrupt(url: &str) {
         tokio::time::sleep(std::time::Duration::from_millis(100)).await;
     }
     tracing::warn!("the interrupted load {id} is still locked; the next command will remove it");
+}
+
+#[cfg(test)]
+mod tests {
+    use super::write_atomic;
+
+    #[test]
+    fn write_atomic_replaces_a_regular_file_and_writes_into_a_fifo_in_place() {
+        let dir = std::env::temp_dir().join(format!("indoorload-write-atomic-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let file = dir.join("plan.png");
+        std::fs::write(&file, b"old").unwrap();
+        write_atomic(&file, b"new").unwrap();
+        assert_eq!(std::fs::read(&file).unwrap(), b"new");
+        assert!(!dir.join("plan.partial").exists(), "the temporary file is renamed away");
+        // A FIFO stands in for /dev/null or /dev/stdout: it must still be a FIFO afterwards.
+        let fifo = dir.join("out.fifo");
+        let made = std::process::Command::new("mkfifo").arg(&fifo).status().expect("mkfifo runs");
+        assert!(made.success());
+        let reader = {
+            let fifo = fifo.clone();
+            std::thread::spawn(move || std::fs::read(fifo).unwrap())
+        };
+        write_atomic(&fifo, b"through the pipe").unwrap();
+        assert_eq!(reader.join().unwrap(), b"through the pipe");
+        use std::os::unix::fs::FileTypeExt;
+        assert!(std::fs::metadata(&fifo).unwrap().file_type().is_fifo(), "a rename would have replaced the FIFO by a file");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }
