@@ -405,32 +405,36 @@ pub fn cut_leaks(
                     labels.remove(&members[v]);
                     cut_set.insert(members[v]);
                 }
-                // The cluster falls apart: its components, each with the regions it holds.
+                // The cluster falls apart into its walked parts, each with the regions it holds.
                 let comps = components(members.len(), &nbrs, &cut);
-                let mut by_comp: HashMap<usize, Vec<usize>> = HashMap::new();
-                for (r, w) in walked.iter().enumerate() {
-                    if let Some(&v) = w.iter().find(|v| !cut.contains(v)) {
-                        by_comp.entry(comps[v]).or_default().push(r);
+                let n_comps = comps.iter().filter(|&&x| x != usize::MAX).max().map_or(0, |m| m + 1);
+                let walked_comps: Vec<Vec<usize>> =
+                    walked.iter().map(|w| w.iter().filter(|v| !cut.contains(v)).map(|&v| comps[v]).collect()).collect();
+                let (part_of_comp, part_of_region) = walked_parts(n_comps, &walked_comps, a, b);
+                let mut by_part: HashMap<usize, Vec<usize>> = HashMap::new();
+                for (r, part) in part_of_region.iter().enumerate() {
+                    if let Some(part) = part {
+                        by_part.entry(*part).or_default().push(r);
                     }
                 }
-                let n_comps = comps.iter().filter(|&&x| x != usize::MAX).max().map_or(0, |m| m + 1);
-                let mut comp_label = vec![None; n_comps];
-                let mut first = true;
-                let mut keys: Vec<usize> = by_comp.keys().copied().collect();
-                keys.sort_unstable();
-                for comp in keys {
-                    let l = if first { c } else { next_label };
-                    if !first {
+                let mut part_label: HashMap<usize, i32> = HashMap::new();
+                let mut parts: Vec<usize> = part_of_comp.iter().flatten().copied().collect();
+                parts.sort_unstable();
+                parts.dedup();
+                for (n, part) in parts.into_iter().enumerate() {
+                    let l = if n == 0 { c } else { next_label };
+                    if n > 0 {
                         next_label += 1;
                     }
-                    first = false;
                     visited.insert(l);
-                    comp_label[comp] = Some(l);
-                    let rs: Vec<Region> = by_comp[&comp].iter().map(|&r| std::mem::take(&mut regs[r])).collect();
+                    part_label.insert(part, l);
+                    let rs: Vec<Region> = by_part.get(&part).into_iter().flatten().map(|&r| std::mem::take(&mut regs[r])).collect();
                     if rs.len() > 1 {
                         work.push((l, rs));
                     }
                 }
+                let comp_label: Vec<Option<i32>> = part_of_comp.iter().map(|p| p.and_then(|p| part_label.get(&p).copied())).collect();
+                tracing::debug!("leak cut splits cluster {c} into {n_comps} parts, labels {comp_label:?}");
                 for (v, &comp) in comps.iter().enumerate() {
                     if comp == usize::MAX {
                         continue;
@@ -543,6 +547,59 @@ fn cluster_levels(labels: &HashMap<VoxelKey, i32>) -> HashMap<i32, (i32, i32)> {
 
 /// Connected components of the graph without the `removed` vertices
 /// (`usize::MAX` for those).
+/// The walked parts of a cluster after a cut: the connected components
+/// (`0..n_comps`) that the walk went through, joined where one walked region
+/// runs through several of them (the walk went from one to the other without
+/// a door: the floor between them was missing, not a wall), but never so that
+/// the two regions the cut separated (`a`, `b`) end up in one part.
+///
+/// `walked_comps[r]` lists the component of each walked voxel of region `r`.
+/// Returns each component's part (`None`: no walk went through it) and each
+/// region's part (the one holding most of its walked voxels).
+fn walked_parts(n_comps: usize, walked_comps: &[Vec<usize>], a: usize, b: usize) -> (Vec<Option<usize>>, Vec<Option<usize>>) {
+    let mut uf = UnionFind::new(n_comps);
+    // Side of each root: 1 holds region a, 2 holds region b, 0 neither.
+    let mut side = vec![0u8; n_comps];
+    let order = [a, b].into_iter().chain((0..walked_comps.len()).filter(|&r| r != a && r != b));
+    for r in order {
+        let Some(&first) = walked_comps.get(r).and_then(|w| w.first()) else { continue };
+        for &comp in &walked_comps[r] {
+            let (x, y) = (uf.find(first), uf.find(comp));
+            if x == y || (side[x] | side[y]) == 3 {
+                continue;
+            }
+            let s = side[x] | side[y];
+            uf.union(x, y);
+            let root = uf.find(x);
+            side[root] = s;
+        }
+        let root = uf.find(first);
+        if r == a {
+            side[root] |= 1;
+        } else if r == b {
+            side[root] |= 2;
+        }
+    }
+    let mut touched = vec![false; n_comps];
+    for w in walked_comps {
+        for &comp in w {
+            touched[comp] = true;
+        }
+    }
+    let part_of_comp: Vec<Option<usize>> = (0..n_comps).map(|comp| touched[comp].then(|| uf.find(comp))).collect();
+    let part_of_region = walked_comps
+        .iter()
+        .map(|w| {
+            let mut count: HashMap<usize, usize> = HashMap::new();
+            for &comp in w {
+                *count.entry(uf.find(comp)).or_default() += 1;
+            }
+            count.into_iter().max_by_key(|&(part, n)| (n, std::cmp::Reverse(part))).map(|(part, _)| part)
+        })
+        .collect();
+    (part_of_comp, part_of_region)
+}
+
 fn components(n: usize, nbrs: &dyn Fn(usize) -> Vec<usize>, removed: &HashSet<usize>) -> Vec<usize> {
     let mut comp = vec![usize::MAX; n];
     let mut next = 0;
@@ -706,6 +763,23 @@ mod test {
 
     fn grid() -> Grid {
         Grid::new([0.0; 3], 0.1)
+    }
+
+    #[test]
+    fn a_walked_region_keeps_the_parts_it_runs_through_together_but_never_the_two_cut_apart() {
+        // Components 0..5: region 0 (a) walks through 0 and 2 (the floor between them was not seen),
+        // region 1 (b) is in 1, region 2 runs from 2 into 1 (would rejoin a and b), region 3 is in 3,
+        // nobody walked component 4.
+        let walked = vec![vec![0, 0, 2, 2, 2], vec![1, 1], vec![2, 1, 1, 1], vec![3]];
+        let (comp, region) = walked_parts(5, &walked, 0, 1);
+        assert_eq!(comp[0], comp[2], "one walk, no door between: one part");
+        assert_ne!(comp[0], comp[1], "the cut stays a cut");
+        assert!(comp[3].is_some() && comp[3] != comp[0] && comp[3] != comp[1]);
+        assert_eq!(comp[4], None, "an unwalked component is not a space");
+        assert_eq!(region[0], comp[0]);
+        assert_eq!(region[1], comp[1]);
+        assert_eq!(region[2], comp[1], "a region goes to the part holding most of its walk");
+        assert_eq!(region[3], comp[3]);
     }
 
     /// Two 3 m rooms side by side (i < 30 and i > 30), a wall at i = 30 with
