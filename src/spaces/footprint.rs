@@ -13,7 +13,9 @@
 //! voxels from `wall_low` to `wall_high` above the floor occupied: a wall or a
 //! full-height cabinet, which stop the growth), for at most `fill_distance`.
 //! Barrier columns (door frames, cut leaks) and other spaces' columns are
-//! never taken, and stairs and ramps keep their own cells. Walls' interiors
+//! never taken, and stairs and ramps keep their own cells; the growth of a
+//! level never enters the columns of a stair or ramp that reaches it (the
+//! floor under a stair's upper flight belongs to the stairwell). Walls' interiors
 //! and the outside have no points, so they stop the growth too.
 
 use std::collections::{HashMap, HashSet, VecDeque};
@@ -99,6 +101,14 @@ pub fn fill_footprints(
         for b in barriers.iter().filter(|b| b.2 >= klo - rule.level_gap && b.2 <= khi + rule.level_gap) {
             taken.insert((b.0, b.1), -1);
         }
+        // A stair or ramp that reaches this level blocks the growth under all of it: the floor
+        // under its upper flight is the stairwell's, not the landing's (its own voxels there lie
+        // above the band). A space's own walkable voxels there stay its own.
+        let blocked: HashSet<(i32, i32)> = spaces
+            .iter()
+            .filter(|s| s.keep && reaches_level(s, klo - rule.level_gap, khi + rule.level_gap))
+            .flat_map(|s| s.cells.iter().map(|c| (c.0, c.1)))
+            .collect();
         // Breadth first from every space of the level at once.
         let mut queue: VecDeque<((i32, i32), i64, i32, u32)> = VecDeque::new();
         for s in &members {
@@ -116,7 +126,7 @@ pub fn fill_footprints(
             }
             for (di, dj) in [(1, 0), (-1, 0), (0, 1), (0, -1)] {
                 let c = (i + di, j + dj);
-                if taken.contains_key(&c) || !fillable(occupied, c, kf, rule) {
+                if taken.contains_key(&c) || blocked.contains(&c) || !fillable(occupied, c, kf, rule) {
                     continue;
                 }
                 taken.insert(c, id);
@@ -133,6 +143,11 @@ pub fn fill_footprints(
         }
     }
     out
+}
+
+/// Whether some voxel of `s` lies between layers `lo` and `hi`.
+fn reaches_level(s: &SpaceCells, lo: i32, hi: i32) -> bool {
+    s.cells.iter().any(|c| c.2 >= lo && c.2 <= hi)
 }
 
 /// Inside (something seen from just under the floor up to `inside_high`) and
@@ -222,5 +237,45 @@ mod test {
         assert!(!out.contains_key(&3));
         // The wall itself belongs to nobody.
         assert!(!ga.contains(&(10, 0)) && !gb.contains(&(10, 0)));
+    }
+
+    #[test]
+    fn the_floor_under_a_stairs_upper_flight_stays_the_stairwells() {
+        // A landing i in 0..10, j in 0..8 (floor k = 0) and a dog-leg stair beyond it: the first flight
+        // (j in 0..4) climbs from k = 1 at i = 10 to k = 19 at i = 19, the second (j in 4..8) from k = 21
+        // at i = 19 back to k = 39 at i = 10. The floor (k = 0) runs on under the whole stairwell.
+        let mut occ = HashSet::new();
+        for i in 0..20 {
+            for j in 0..8 {
+                occ.insert((i, j, 0));
+            }
+        }
+        let mut stair = Vec::new();
+        for i in 10..20 {
+            for j in 0..4 {
+                stair.push((i, j, 1 + 2 * (i - 10)));
+            }
+            for j in 4..8 {
+                stair.push((i, j, 21 + 2 * (19 - i)));
+            }
+        }
+        occ.extend(stair.iter().copied());
+        // Another storey's stair, far above the landing's columns (k 100..120), blocks nothing here.
+        let high: Vec<VoxelKey> = (0..4).map(|i| (i, 4, 100 + 5 * i)).collect();
+        occ.extend(high.iter().copied());
+        let landing: Vec<VoxelKey> = (0..8).flat_map(|i| (0..8).map(move |j| (i, j, 0))).collect();
+        let out = fill_footprints(
+            &occ,
+            &[
+                SpaceCells { id: 1, cells: landing, keep: false },
+                SpaceCells { id: 2, cells: stair, keep: true },
+                SpaceCells { id: 3, cells: high, keep: true },
+            ],
+            &HashSet::new(),
+            &rule(),
+        );
+        let got: HashSet<(i32, i32)> = out[&1].iter().copied().collect();
+        assert!(got.contains(&(9, 4)) && got.contains(&(0, 4)), "the landing's own floor, and up to the stair's foot");
+        assert!(!got.iter().any(|c| c.0 >= 10), "not under either flight: {:?}", got.iter().filter(|c| c.0 >= 10).collect::<Vec<_>>());
     }
 }
