@@ -117,7 +117,12 @@ pub struct DoorParams {
     pub fallback_lintel_probe: f64,
     /// A fallback door open to the ceiling must lie in a wall: along the door
     /// line beyond each jamb, up to this far, the wall is seen, m.
-    /// Default 0.5 (set by hand: a wall beside a door runs on for at least that).
+    /// Default 0.8: at `fallback_wall_share` the wall must run on for about
+    /// half a metre beyond the jamb, farther than a side wall is thick
+    /// (interior walls 0.1–0.3 m). A stretch of corridor between a door and
+    /// a glass pane facing it has, beyond its "jambs", only the ends of its
+    /// side walls at the openings (measured on simscan R 1–40: such false
+    /// doors filled 0.67 of a 0.5 m probe, every real door ≥ 0.83).
     pub fallback_wall_probe: f64,
     /// Share of the positions beyond each jamb where the wall is seen.
     /// Default 0.6 (set by hand).
@@ -168,7 +173,7 @@ impl Default for DoorParams {
             measure_high: 1.8,
             fallback_lintel: 0.1,
             fallback_lintel_probe: 0.8,
-            fallback_wall_probe: 0.5,
+            fallback_wall_probe: 0.8,
             fallback_wall_share: 0.6,
             fallback_plane_band: 0.2,
             facing_reach: 1.5,
@@ -698,11 +703,15 @@ pub fn measure(grid: &Grid, occ: &Occupancy, wall: &HashSet<VoxelKey>, c: &Cross
             return None;
         }
         let lintel = ceiling.is_none_or(|ceiling| height <= ceiling - p.fallback_lintel);
-        let in_wall = [1.0, -1.0].iter().all(|&sign| {
-            wall_beyond(grid, occ, centre, [u[0] * sign, u[1] * sign], width / 2.0, fk, p) >= p.fallback_wall_share
-        });
+        let beyond = [1.0, -1.0].map(|sign| wall_beyond(grid, occ, centre, [u[0] * sign, u[1] * sign], width / 2.0, fk, p));
+        let in_wall = beyond.iter().all(|&share| share >= p.fallback_wall_share);
         let any_alongside = alongside(1.0) || alongside(-1.0);
-        tracing::debug!("{} door at {centre:?}: width {width:.2}, lintel {lintel}, in wall {in_wall}, sheet alongside {any_alongside}", c.method.as_str());
+        tracing::debug!(
+            "{} door at {centre:?}: width {width:.2}, lintel {lintel}, in wall {in_wall} ({:.2}, {:.2}), sheet alongside {any_alongside}",
+            c.method.as_str(),
+            beyond[0],
+            beyond[1]
+        );
         if !lintel && (!in_wall || (c.method == Method::Fallback && any_alongside)) {
             return None;
         }
@@ -1055,6 +1064,23 @@ mod test {
         let occ = Occupancy::new(across, &g, &wp);
         let share = wall_beyond(&g, &occ, [0.0, 0.0], [0.0, 1.0], 0.5, 0, &p);
         assert!(share < p.fallback_wall_share, "a side wall across the line: {share}");
+        // (c) A corridor's side wall that ends at an opening beside the "door" (a door or a
+        // glass pane facing another across the corridor): beyond the jamb only its end,
+        // 0.3 m of wall and 0.1 m of frame (y 0.5..0.9), with the opening on one side
+        // (x > 0) and the room behind it. Not a wall in the door line.
+        let mut end = HashSet::new();
+        let mut x = -1.0;
+        while x < 0.0 {
+            let mut y = 0.525;
+            while y < 0.9 {
+                column(&mut end, x + 0.025, y);
+                y += 0.05;
+            }
+            x += 0.05;
+        }
+        let occ = Occupancy::new(end, &g, &wp);
+        let share = wall_beyond(&g, &occ, [0.0, 0.0], [0.0, 1.0], 0.5, 0, &p);
+        assert!(share < p.fallback_wall_share, "a side wall's end at an opening: {share}");
     }
 
     #[test]
