@@ -75,3 +75,40 @@ pub enum GmlError {
     #[error("GeoJSON encoding failed: {0}")]
     Json(#[from] serde_json::Error),
 }
+
+/// `Err(DuplicateId)` naming the smallest of `ids` that occurs more than
+/// once (`what`: `space`, `door`, `node` or `edge`); the GML and GeoJSON
+/// writers and [`DualSpace::new`](super::layers::DualSpace::new) share it.
+pub(super) fn unique_ids(what: &'static str, ids: impl IntoIterator<Item = i64>) -> Result<(), GmlError> {
+    let mut v: Vec<i64> = ids.into_iter().collect();
+    v.sort_unstable();
+    match v.windows(2).find(|w| w[0] == w[1]) {
+        Some(w) => Err(GmlError::DuplicateId { what, id: w[0] }),
+        None => Ok(()),
+    }
+}
+
+#[cfg(test)]
+mod test {
+    use super::*;
+
+    fn dup(r: Result<(), GmlError>) -> Option<(&'static str, i64)> {
+        match r {
+            Err(GmlError::DuplicateId { what, id }) => Some((what, id)),
+            Ok(()) => None,
+            Err(e) => panic!("{e}"),
+        }
+    }
+
+    #[test]
+    fn unique_ids_names_the_smallest_repeated_id() {
+        assert_eq!(dup(unique_ids("space", [3, 1, 2])), None);
+        assert_eq!(dup(unique_ids("door", [])), None);
+        // 9 repeats first in input order, 4 is the smallest repeated: the answer does not depend on the order.
+        assert_eq!(dup(unique_ids("node", [9, 5, 9, 4, 7, 4])), Some(("node", 4)));
+        assert_eq!(dup(unique_ids("node", [4, 7, 4, 9, 5, 9])), Some(("node", 4)));
+        assert_eq!(dup(unique_ids("edge", [-1, -1])), Some(("edge", -1)));
+        let e = unique_ids("space", [2, 2]).unwrap_err();
+        assert_eq!(e.to_string(), "duplicate space id 2: gml:ids must be unique");
+    }
+}

@@ -12,7 +12,7 @@
 //! (`space`, `door`, `node`, `edge`), `id` and its table's columns, and a
 //! feature id `"<layer>_<id>"`. Features are ordered by layer, then id.
 
-use std::collections::{BTreeSet, HashMap};
+use std::collections::HashMap;
 use std::io::{BufWriter, Write};
 
 use serde_json::{Value, json};
@@ -20,6 +20,7 @@ use serde_json::{Value, json};
 use super::GmlError;
 use super::layers::edge_line;
 use super::options::GmlOptions;
+use super::error::unique_ids;
 use super::writer::{checked_polygon, finite};
 use crate::model::{NavModel, Polygon2};
 
@@ -70,16 +71,6 @@ pub fn write_geojson(model: &NavModel, out: impl Write) -> Result<(), GmlError> 
     Ok(())
 }
 
-fn check_unique(what: &'static str, ids: impl Iterator<Item = i64>) -> Result<(), GmlError> {
-    let mut seen = BTreeSet::new();
-    for id in ids {
-        if !seen.insert(id) {
-            return Err(GmlError::DuplicateId { what, id });
-        }
-    }
-    Ok(())
-}
-
 /// Closed 3D rings of a normalised polygon at height `z`.
 fn rings(p: &Polygon2, z: f64) -> Vec<Vec<[f64; 3]>> {
     std::iter::once(&p.exterior)
@@ -105,10 +96,10 @@ fn props(v: Value) -> serde_json::Map<String, Value> {
 
 /// Check the model and return its features in output order.
 fn features(model: &NavModel) -> Result<impl Iterator<Item = Value> + '_, GmlError> {
-    check_unique("space", model.spaces.iter().map(|s| s.id))?;
-    check_unique("door", model.doors.iter().map(|d| d.id))?;
-    check_unique("node", model.nodes.iter().map(|n| n.id))?;
-    check_unique("edge", model.edges.iter().map(|e| e.id))?;
+    unique_ids("space", model.spaces.iter().map(|s| s.id))?;
+    unique_ids("door", model.doors.iter().map(|d| d.id))?;
+    unique_ids("node", model.nodes.iter().map(|n| n.id))?;
+    unique_ids("edge", model.edges.iter().map(|e| e.id))?;
     let mut spaces = Vec::with_capacity(model.spaces.len());
     for s in &model.spaces {
         finite("space", s.id, "floor_z", &[s.floor_z])?;

@@ -28,6 +28,7 @@
 use std::collections::{BTreeMap, BTreeSet, HashMap};
 
 use super::GmlError;
+use super::error::unique_ids;
 use crate::model::{Edge, GraphKind, NavModel, Node, NodeKind};
 
 /// One of the three space layers written.
@@ -156,17 +157,10 @@ impl<'a> DualSpace<'a> {
     /// [`GmlError::DanglingEdge`] when an edge names a node that is not in
     /// its own graph.
     pub fn new(model: &'a NavModel) -> Result<Self, GmlError> {
-        let mut by_id: HashMap<i64, &Node> = HashMap::with_capacity(model.nodes.len());
-        for n in &model.nodes {
-            if by_id.insert(n.id, n).is_some() {
-                return Err(GmlError::DuplicateId { what: "node", id: n.id });
-            }
-        }
-        let mut seen = BTreeSet::new();
+        unique_ids("node", model.nodes.iter().map(|n| n.id))?;
+        unique_ids("edge", model.edges.iter().map(|e| e.id))?;
+        let by_id: HashMap<i64, &Node> = model.nodes.iter().map(|n| (n.id, n)).collect();
         for e in &model.edges {
-            if !seen.insert(e.id) {
-                return Err(GmlError::DuplicateId { what: "edge", id: e.id });
-            }
             for end in [e.source, e.target] {
                 if by_id.get(&end).is_none_or(|n| n.graph != e.graph) {
                     return Err(GmlError::DanglingEdge { graph: e.graph.as_str(), edge_id: e.id, node_id: end });

@@ -33,6 +33,7 @@ use super::solid::{Face3, extrude, normalise_polygon, simplify_polygon, up_face}
 use super::transition_lines::{CellExtent, LineParams, LineReport, check_transitions};
 use super::xml::XmlWriter;
 use super::GmlError;
+use super::error::unique_ids;
 use crate::model::{Door, Edge, GraphKind, NavModel, Node, NodeKind, Polygon2, Space, SpaceKind};
 
 const NS_CORE: &str = "http://www.opengis.net/indoorgml/1.0/core";
@@ -338,13 +339,9 @@ fn plan_cells(model: &NavModel, opts: &GmlOptions) -> Result<Vec<CellPlan>, GmlE
     let tol = opts.min_vertex_distance_m;
     let mut cells = Vec::with_capacity(model.spaces.len() + model.doors.len());
 
+    unique_ids("space", model.spaces.iter().map(|s| s.id))?;
     let mut spaces: Vec<&Space> = model.spaces.iter().collect();
     spaces.sort_by_key(|s| s.id);
-    for pair in spaces.windows(2) {
-        if pair[0].id == pair[1].id {
-            return Err(GmlError::DuplicateId { what: "space", id: pair[0].id });
-        }
-    }
     for s in spaces {
         finite("space", s.id, "floor_z", &[s.floor_z])?;
         finite("space", s.id, "height_m", &[s.height_m])?;
@@ -405,13 +402,9 @@ fn plan_cells(model: &NavModel, opts: &GmlOptions) -> Result<Vec<CellPlan>, GmlE
         });
     }
 
+    unique_ids("door", model.doors.iter().map(|d| d.id))?;
     let mut doors: Vec<&Door> = model.doors.iter().collect();
     doors.sort_by_key(|d| d.id);
-    for pair in doors.windows(2) {
-        if pair[0].id == pair[1].id {
-            return Err(GmlError::DuplicateId { what: "door", id: pair[0].id });
-        }
-    }
     for d in doors {
         finite("door", d.id, "center", &d.center)?;
         let width = d.width_m.unwrap_or(opts.door_width_m);
