@@ -12,8 +12,9 @@
 //! - [`doors_of`]: the doors a space's kind counts are those within
 //!   [`SpaceParams::door_reach`] of its polygon and
 //!   [`SpaceParams::door_height_tolerance`] of its floor.
-//! - [`clear_height`]: the median over a sample of the floor's columns of the
-//!   first occupied voxel between [`SpaceParams::ceiling_min`] and
+//! - [`clear_height`]: the median over a sample of the floor's columns
+//!   (every [`SpaceParams::ceiling_sample_every`]-th floor voxel in `(i, j, k)`
+//!   order) of the first occupied voxel between [`SpaceParams::ceiling_min`] and
 //!   [`SpaceParams::ceiling_max`] above the floor (the ceiling, unless a
 //!   lamp or a shelf is in the way, which the median ignores).
 
@@ -81,14 +82,25 @@ pub fn doors_of(polygon: &MultiPolygon<f64>, floor_z: f64, doors: &[[f64; 3]], p
         .count()
 }
 
-/// Median free height over a space's floor voxels `cells` (every
-/// [`SpaceParams::ceiling_sample_every`]-th), in metres; 0 when no column
-/// has a ceiling in range. `occ` are the occupied voxels, `size` the voxel edge.
+/// Median free height over a space's floor voxels `cells`, in metres; 0
+/// when no sampled column has a ceiling in range.
+///
+/// # Parameters
+/// - `occ`: the occupied voxels.
+/// - `cells`: the space's floor voxels, in any order: the sample is every
+///   [`SpaceParams::ceiling_sample_every`]-th of them in `(i, j, k)` order
+///   (the first, then every n-th), so the result does not depend on the
+///   order they were read in.
+/// - `size`: the voxel edge, m.
+/// - `p`: [`SpaceParams::ceiling_min`], [`SpaceParams::ceiling_max`],
+///   [`SpaceParams::ceiling_sample_every`].
 pub fn clear_height(occ: &HashSet<VoxelKey>, cells: &[VoxelKey], size: f64, p: &SpaceParams) -> f64 {
     let start = (p.ceiling_min / size).ceil() as i32;
     let stop = (p.ceiling_max / size).ceil() as i32;
-    let mut h: Vec<f64> = cells
-        .iter()
+    let mut sorted: Vec<&VoxelKey> = cells.iter().collect();
+    sorted.sort_unstable();
+    let mut h: Vec<f64> = sorted
+        .into_iter()
         .step_by(p.ceiling_sample_every)
         .filter_map(|c| (start..stop).find(|d| occ.contains(&(c.0, c.1, c.2 + d))).map(|d| d as f64 * size))
         .collect();
@@ -151,5 +163,24 @@ mod test {
         // A ceiling above ceiling_max is not found.
         let high: HashSet<VoxelKey> = cells.iter().map(|c| (c.0, 0, 90)).collect();
         assert_eq!(clear_height(&high, &cells, size, &p), 0.0);
+    }
+
+    #[test]
+    fn clear_height_samples_in_voxel_order_whatever_the_input_order() {
+        // 21 floor voxels in a row: the ceiling is 2.0 m up over i < 10, 3.0 m over i >= 10.
+        let size = 0.1;
+        let p = SpaceParams::default();
+        assert_eq!(p.ceiling_sample_every, 7);
+        let cells: Vec<VoxelKey> = (0..21).map(|i| (i, 0, 0)).collect();
+        let occ: HashSet<VoxelKey> = cells.iter().map(|c| (c.0, 0, if c.0 < 10 { 20 } else { 30 })).collect();
+        // The sample is i = 0, 7, 14: heights 2.0, 2.0, 3.0, median 2.0.
+        assert!((clear_height(&occ, &cells, size, &p) - 2.0).abs() < 1e-9);
+        // Read in another order (reversed, it would sample i = 20, 13, 6 and give 3.0): the same.
+        let mut shuffled = cells.clone();
+        shuffled.reverse();
+        assert!((clear_height(&occ, &shuffled, size, &p) - 2.0).abs() < 1e-9);
+        shuffled.swap(3, 17);
+        shuffled.rotate_left(5);
+        assert!((clear_height(&occ, &shuffled, size, &p) - 2.0).abs() < 1e-9);
     }
 }

@@ -163,14 +163,18 @@ pub struct SpaceParams {
     /// the storey gap, `storeys.gap`).
     pub door_height_tolerance: f64,
     /// Lowest height above the floor at which an occupied voxel is the
-    /// ceiling, m ([`classify::clear_height`]; under it are furniture and
-    /// people, over it lamps, which the median ignores).
+    /// ceiling, m ([`classify::clear_height`]).
+    /// Default 1.5 (set by hand: under it are furniture and people, over it
+    /// lamps, which the median ignores).
     pub ceiling_min: f64,
     /// Highest height above the floor searched for the ceiling, m
-    /// ([`classify::clear_height`]; above the highest hall).
+    /// ([`classify::clear_height`]).
+    /// Default 8.0 (set by hand, above the highest hall of the test buildings).
     pub ceiling_max: f64,
-    /// Every how many-th floor voxel of a space is a column of the clear-height
-    /// median ([`classify::clear_height`]; a sample, for speed).
+    /// Every how many-th floor voxel of a space, in `(i, j, k)` order, is a
+    /// column of the clear-height median ([`classify::clear_height`]).
+    /// Default 7 (set by hand, for speed: one floor voxel in seven is about
+    /// 29 columns a square metre at 7 cm voxels).
     pub ceiling_sample_every: usize,
 }
 
