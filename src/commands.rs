@@ -27,12 +27,6 @@ pub fn resolve_config(file: Option<&std::path::Path>, voxel_size: Option<f64>, m
     Ok(c)
 }
 
-/// Size of the voxel-centroid copy of the cloud kept for the MAT
-/// (`mat.thin_to`; 0 means no thinning, kept at a quarter voxel).
-fn mat_thin_size(config: &Config) -> f64 {
-    if config.mat.thin_to > 0.0 { config.mat.thin_to } else { config.voxel.size / 4.0 }
-}
-
 /// What an ingest did.
 #[derive(Debug, Clone)]
 pub struct IngestOutcome {
@@ -55,7 +49,8 @@ pub async fn ingest_cmd(url: &str, a: IngestArgs) -> Result<IngestOutcome> {
         }
         None => ingest::default_name(&a.cloud),
     };
-    let thin_to = (!a.load_only).then(|| mat_thin_size(&config));
+    // The cloud is thinned once, while it streams in (the MAT does not thin it again).
+    let thin_to = (!a.load_only).then(|| config.mat.thin_cell(config.voxel.size));
     let req = IngestRequest {
         cloud: a.cloud.clone(),
         trajectory: a.trajectory.clone(),
@@ -96,6 +91,7 @@ pub async fn ingest_cmd(url: &str, a: IngestArgs) -> Result<IngestOutcome> {
         voxels: loaded.voxels,
         trajectory: loaded.trajectory,
         thinned: loaded.thinned,
+        thin_cell: thin_to.unwrap_or(0.0),
     };
     let r = publish_extracted(&mut client, url, &input, &name, &config, &mut stats).await;
     drop(input);
@@ -183,7 +179,7 @@ async fn process_locked(client: &mut tokio_postgres::Client, url: &str, a: &Proc
     }
     db::dataset::ensure_derived(client, d.id).await.context("process")?;
     // The thinned cloud: for the MAT, and for measuring doors on the points.
-    let thin = Some(mat_thin_size(config));
+    let thin = Some(config.mat.thin_cell(config.voxel.size));
     let input = indoorload::db::read::extraction_input(&*client, d, thin).await.context("reading the dataset")?;
     let mut stats = RunStats::default();
     let tx = client.transaction().await.what("begin")?;

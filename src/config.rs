@@ -9,7 +9,7 @@
 //! size = 0.07
 //!
 //! [mat]
-//! thin_to = 0.05
+//! thin_to = 0.05   # m; 0 = a quarter of voxel.size (crate::mat::MatParams::thin_to)
 //! ```
 //!
 //! Unknown keys are rejected, so a typo does not silently run with defaults.

@@ -158,8 +158,11 @@ pub struct ExtractionInput {
     pub voxels: Vec<(crate::grid::VoxelKey, VoxelStat)>,
     /// Trajectory (world coordinates).
     pub trajectory: Vec<Sample>,
-    /// Thinned cloud, local coordinates (relative to the grid origin); empty when the MAT is not rerun.
+    /// Thinned cloud, local coordinates (relative to the grid origin): one
+    /// centroid per occupied cube of `thin_cell`; empty when the MAT is not rerun.
     pub thinned: Vec<[f64; 3]>,
+    /// Edge of the cubes `thinned` was thinned to, m ([`crate::mat::MatParams::thin_cell`]; 0 when it is empty).
+    pub thin_cell: f64,
 }
 
 /// Voxels, trajectory and (when `thin_to` is given) the thinned cloud of dataset `id`, streamed.
@@ -196,7 +199,7 @@ pub async fn extraction_input(
         super::points::for_each_point(c, id, |p| acc.add(p)).await?;
         thinned = acc.finish_local();
     }
-    Ok(ExtractionInput { id, srid: d.srid, grid: d.grid, voxels, trajectory, thinned })
+    Ok(ExtractionInput { id, srid: d.srid, grid: d.grid, voxels, trajectory, thinned, thin_cell: thin_to.unwrap_or(0.0) })
 }
 
 /// Walkable voxel centres of dataset `id` (world) with their space.

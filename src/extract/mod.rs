@@ -5,7 +5,7 @@
 //!
 //! | stage | compute | SQL |
 //! |---|---|---|
-//! | `mat` | [`crate::mat::run`] | COPY into `mat_point`, `mat_sheet`, `wall_voxel` |
+//! | `mat` | [`crate::mat::run_thinned`] | COPY into `mat_point`, `mat_sheet`, `wall_voxel` |
 //! | `walkable` | [`crate::walkable`]: trajectory surfaces, dynamic voxels, growth | |
 //! | `doors` | [`crate::doors`]: passages, fallback, measuring, merging | `indoor.door_candidates`, `indoor.mark_door_voxels` |
 //! | `clusters` | [`crate::walkable::clusters`] | `indoor.merge_clusters` |
@@ -131,7 +131,8 @@ async fn run_stages(tx: &Transaction<'_>, input: &Input, config: &Config, from: 
         if input.thinned.len() < 100 {
             return Err(ExtractError::Empty { stage: "mat", message: format!("{} points in the thinned cloud; a scan needs thousands", input.thinned.len()) });
         }
-        let out = mat::run(&input.thinned, &config.mat)?;
+        // Thinned while streaming (ingest, db::read::extraction_input): not thinned again.
+        let out = mat::run_thinned(&input.thinned, input.thin_cell, &config.mat)?;
         let local = Grid::new([0.0; 3], grid.size);
         let wv = mat::wall_voxels(&out, &local);
         write_mat(tx, input, &out, &wv).await?;

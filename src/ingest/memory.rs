@@ -5,8 +5,8 @@
 //! # Algorithm
 //! What an ingest keeps in memory grows with the occupied voxels, not with
 //! the points (they stream through): the voxel map, the thinned cloud for the
-//! MAT (about two centroids a voxel at the default `mat.thin_to` of a quarter
-//! voxel), its medial balls and k-d trees. An indoor scan's occupied voxels are
+//! MAT (one centroid per occupied cube of `mat.thin_to`, 5 cm by default:
+//! about two a voxel on the built-in scenes), its medial balls and k-d trees. An indoor scan's occupied voxels are
 //! its surfaces: floors, ceilings, walls and furniture, about
 //! [`OCCUPANCY_FACTOR`] voxel layers over the footprint of each storey. So
 //!

@@ -62,8 +62,8 @@ pub struct IngestRequest {
     pub ignore_time: bool,
     /// Every parameter.
     pub config: Config,
-    /// Voxel size for the thinned copy of the cloud kept in memory for the MAT
-    /// (`None`: keep none).
+    /// Cube edge of the thinned copy of the cloud kept in memory for the MAT
+    /// ([`crate::mat::MatParams::thin_cell`]; `None`: keep none).
     pub thin_to: Option<f64>,
     /// Georeferencing applied to points and trajectory as they are read.
     pub transform: Option<georef::Georef>,

@@ -10,7 +10,7 @@
 //! # Method
 //! | step | module | what |
 //! |---|---|---|
-//! | 1 | [`thin`] | voxel-centroid thinning to `thin_to` |
+//! | 1 | [`thin`] | voxel-centroid thinning to `thin_to` ([`run`]; the pipeline thins while streaming and calls [`run_thinned`]) |
 //! | 2 | [`normals`] | k-NN PCA normals, robust refit, projection onto the local plane |
 //! | 3 | [`shrink`] | shrinking balls (Ma et al. 2012) along +n and −n, with a noise-band guard |
 //! | 4 | [`sheets`] | region growing into medial sheets (Peters 2018, adapted for θ ≈ π) |
@@ -86,8 +86,14 @@ pub(crate) type KdTree3 = kiddo::ImmutableKdTree<f64, 3>;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct MatParams {
-    /// Voxel-centroid thinning cube edge (m), applied inside [`run`] (pass
-    /// the raw cloud); 0 disables thinning (for input already thinned).
+    /// Cube edge of the voxel-centroid thinning of the cloud the MAT runs
+    /// on, m ([`thin`]); 0 means a quarter of the dataset's voxel edge
+    /// (`voxel.size / 4`, 0.0175 m at the default 7 cm voxels; see
+    /// [`MatParams::thin_cell`]); negative values and values over 1 m are
+    /// rejected. The pipeline thins once, while the points stream in
+    /// ([`crate::voxel::CentroidAccumulator`], at ingest and when `process`
+    /// reads the points back), so the raw cloud is never held in memory, and
+    /// runs [`run_thinned`] on the result; [`run`] thins a cloud in memory.
     /// Default 0.05 m, measured with `examples/mat_bench.rs` on the
     /// synthetic two-storey office (1.6 M raw points, σ = 1.5 cm):
     ///
@@ -126,10 +132,22 @@ impl Default for MatParams {
 }
 
 impl MatParams {
+    /// The thinning cube edge on a grid of `voxel_size` metres: `thin_to`,
+    /// or a quarter voxel when `thin_to` is 0.
+    ///
+    /// ```
+    /// use indoorload::mat::MatParams;
+    /// assert_eq!(MatParams::default().thin_cell(0.07), 0.05);
+    /// assert_eq!(MatParams { thin_to: 0.0, ..MatParams::default() }.thin_cell(0.08), 0.02);
+    /// ```
+    pub fn thin_cell(&self, voxel_size: f64) -> f64 {
+        if self.thin_to > 0.0 { self.thin_to } else { voxel_size / 4.0 }
+    }
+
     /// Check every value.
     pub fn validate(&self) -> Result<(), ParamError> {
         if !(self.thin_to.is_finite() && (0.0..=1.0).contains(&self.thin_to)) {
-            return Err(ParamError::new("mat.thin_to", self.thin_to, "must be in [0, 1] m (0 = no thinning)"));
+            return Err(ParamError::new("mat.thin_to", self.thin_to, "must be in [0, 1] m (0 = a quarter of voxel.size)"));
         }
         self.normals.validate()?;
         self.shrink.validate()?;
@@ -251,13 +269,33 @@ pub enum MatError {
     },
 }
 
-/// Run the whole MAT stage on `points` (local metres, relative to the
-/// dataset's grid origin).
+/// Run the whole MAT stage on the raw cloud `points` (local metres,
+/// relative to the dataset's grid origin), thinned here to cubes of
+/// `params.thin_to` ([`thin::voxel_centroids`]). Without a voxel grid here,
+/// a `thin_to` of 0 keeps every point (the pipeline resolves 0 to a quarter
+/// voxel, [`MatParams::thin_cell`], and calls [`run_thinned`]).
 ///
 /// # Errors
 /// [`MatError`] for invalid parameters, non-finite coordinates, or a cloud
 /// too small or too large.
 pub fn run(points: &[[f64; 3]], params: &MatParams) -> Result<MatOutput, MatError> {
+    run_on(points, params.thin_to, false, params)
+}
+
+/// Run the whole MAT stage on `points` already thinned to cubes of `cell`
+/// (at most one point a cube: the pipeline's streaming thinning,
+/// [`crate::voxel::CentroidAccumulator`]): they are not thinned again (it
+/// would merge nothing), only put in the Morton order of their cubes
+/// ([`thin::morton_order`]) that [`run`]'s thinning gives, which the ball
+/// ids and the sheet growing follow.
+///
+/// # Errors
+/// As [`run`].
+pub fn run_thinned(points: &[[f64; 3]], cell: f64, params: &MatParams) -> Result<MatOutput, MatError> {
+    run_on(points, cell, true, params)
+}
+
+fn run_on(points: &[[f64; 3]], cell: f64, thinned: bool, params: &MatParams) -> Result<MatOutput, MatError> {
     params.validate()?;
     if let Some(index) = points.iter().position(|p| !p.iter().all(|v| v.is_finite())) {
         return Err(MatError::NonFinite { index, point: points[index] });
@@ -265,21 +303,21 @@ pub fn run(points: &[[f64; 3]], params: &MatParams) -> Result<MatOutput, MatErro
     let mut t = MatTimings { input_points: points.len(), ..MatTimings::default() };
 
     let clock = Instant::now();
-    let thinned = thin::voxel_centroids(points, params.thin_to);
+    let thinned = if thinned { thin::morton_order(points, cell) } else { thin::voxel_centroids(points, cell).points };
     t.thin = clock.elapsed().as_secs_f64();
-    t.thinned_points = thinned.points.len();
-    if thinned.points.len() < params.normals.k {
-        return Err(MatError::TooFewPoints { got: thinned.points.len(), need: params.normals.k, thin_to: params.thin_to });
+    t.thinned_points = thinned.len();
+    if thinned.len() < params.normals.k {
+        return Err(MatError::TooFewPoints { got: thinned.len(), need: params.normals.k, thin_to: cell });
     }
-    if thinned.points.len() > u32::MAX as usize {
-        return Err(MatError::TooManyPoints { got: thinned.points.len(), max: u32::MAX as usize });
+    if thinned.len() > u32::MAX as usize {
+        return Err(MatError::TooManyPoints { got: thinned.len(), max: u32::MAX as usize });
     }
 
     // Each step returns early once interrupted (crate::interrupt); say so here.
     let stop = || crate::interrupt::check().map_err(|_| MatError::Interrupted);
     stop()?;
     let clock = Instant::now();
-    let surface = normals::estimate(&thinned.points, &params.normals);
+    let surface = normals::estimate(&thinned, &params.normals);
     drop(thinned);
     stop()?;
     t.normals = clock.elapsed().as_secs_f64();
@@ -338,5 +376,39 @@ mod test {
         assert!(matches!(e, MatError::TooFewPoints { got: 1, .. }), "{e}");
         let e = run(&[[0.0; 3]; 5], &MatParams { thin_to: -1.0, ..MatParams::default() }).unwrap_err();
         assert!(matches!(e, MatError::Params(ParamError { ref param, .. }) if param == "mat.thin_to"), "{e}");
+        assert!(e.to_string().contains("0 = a quarter of voxel.size"), "{e}");
+    }
+
+    #[test]
+    fn thin_to_zero_is_a_quarter_voxel() {
+        let zero = MatParams { thin_to: 0.0, ..MatParams::default() };
+        zero.validate().unwrap();
+        assert_eq!(zero.thin_cell(0.07), 0.07 / 4.0);
+        assert_eq!(MatParams::default().thin_cell(0.07), 0.05);
+        assert!(MatParams { thin_to: 1.5, ..MatParams::default() }.validate().is_err());
+        assert!(MatParams { thin_to: f64::NAN, ..MatParams::default() }.validate().is_err());
+    }
+
+    #[test]
+    fn run_thinned_is_run_on_a_cloud_thinned_before() {
+        // Two walls' faces 0.2 m apart, 3 m x 2.5 m, points every 2 cm with a little jitter.
+        let mut rng = crate::geom::SplitMix64::from_state(5);
+        let mut raw = Vec::new();
+        for x in 0..150 {
+            for z in 0..125 {
+                for y in [0.0, 0.2] {
+                    raw.push([x as f64 * 0.02 + 0.004 * rng.uniform(), y + 0.002 * rng.uniform(), z as f64 * 0.02 + 0.004 * rng.uniform()]);
+                }
+            }
+        }
+        let p = MatParams::default();
+        let direct = run(&raw, &p).unwrap();
+        // Thinned first in another order (as the streaming accumulator's voxel-key order).
+        let mut pre = thin::voxel_centroids(&raw, p.thin_to).points;
+        pre.reverse();
+        let after = run_thinned(&pre, p.thin_to, &p).unwrap();
+        assert_eq!(after.points, direct.points);
+        assert_eq!(after.balls, direct.balls);
+        assert_eq!(after.timings.thinned_points, after.timings.input_points);
     }
 }

@@ -68,23 +68,7 @@ pub fn voxel_centroids(points: &[[f64; 3]], cell: f64) -> Thinned {
         return Thinned::default();
     }
     let keep_all = cell <= 0.0;
-    // Cubes of the order key: the thinning cube, or 1 cm when keeping all points.
-    let mut edge = if keep_all { 0.01 } else { cell };
-    let (lo, hi) = bounds(points);
-    // Coarsen the order key (not the thinning) if the extent would overflow it.
-    let extent = (0..3).map(|a| hi[a] - lo[a]).fold(0.0, f64::max);
-    while extent / edge + 1.0 > MAX_AXIS as f64 {
-        edge *= 2.0;
-    }
-    // Cubes are aligned with the local origin: cube index floor(p / edge),
-    // offset by the index of the minimum corner so keys start at 0.
-    let base = lo.map(|v| (v / edge).floor());
-    let key_of = |p: &[f64; 3]| {
-        let c = |a: usize| (((p[a] / edge).floor() - base[a]) as i64).clamp(0, MAX_AXIS) as u64;
-        morton(c(0), c(1), c(2))
-    };
-    let mut keyed: Vec<(u64, u32)> = points.par_iter().enumerate().map(|(i, p)| (key_of(p), i as u32)).collect();
-    keyed.par_sort_unstable();
+    let (keyed, edge) = morton_keys(points, cell);
     if keep_all || edge != cell {
         // Either no thinning, or the cube grid had to be coarsened: fall back to
         // exact cubes of `cell` within each coarse key run (rare: > 100 km extent).
@@ -109,6 +93,50 @@ pub fn voxel_centroids(points: &[[f64; 3]], cell: f64) -> Thinned {
         })
         .unzip();
     Thinned { points: pts, counts }
+}
+
+/// The points' Morton keys of cubes of `cell` (1 cm when `cell <= 0`, coarser
+/// when the extent would overflow the key), with the points' indices, sorted;
+/// and the cube edge used.
+fn morton_keys(points: &[[f64; 3]], cell: f64) -> (Vec<(u64, u32)>, f64) {
+    // Cubes of the order key: the thinning cube, or 1 cm when keeping all points.
+    let mut edge = if cell <= 0.0 { 0.01 } else { cell };
+    let (lo, hi) = bounds(points);
+    // Coarsen the order key (not the thinning) if the extent would overflow it.
+    let extent = (0..3).map(|a| hi[a] - lo[a]).fold(0.0, f64::max);
+    while extent / edge + 1.0 > MAX_AXIS as f64 {
+        edge *= 2.0;
+    }
+    // Cubes are aligned with the local origin: cube index floor(p / edge),
+    // offset by the index of the minimum corner so keys start at 0.
+    let base = lo.map(|v| (v / edge).floor());
+    let key_of = |p: &[f64; 3]| {
+        let c = |a: usize| (((p[a] / edge).floor() - base[a]) as i64).clamp(0, MAX_AXIS) as u64;
+        morton(c(0), c(1), c(2))
+    };
+    let mut keyed: Vec<(u64, u32)> = points.par_iter().enumerate().map(|(i, p)| (key_of(p), i as u32)).collect();
+    keyed.par_sort_unstable();
+    (keyed, edge)
+}
+
+/// The points of a cloud already thinned to cubes of `cell` (at most one
+/// point a cube, e.g. by [`crate::voxel::CentroidAccumulator`] while
+/// streaming), in the order [`voxel_centroids`] would give them: Morton
+/// order of their cubes. Thinning such a cloud again would merge nothing;
+/// only its order matters (the MAT numbers its balls and grows its sheets in
+/// point order).
+///
+/// # Examples
+/// ```
+/// use indoorload::mat::thin::{morton_order, voxel_centroids};
+/// let pts = [[0.51, 0.0, 0.0], [0.01, 0.01, 0.01], [0.0, 0.3, 0.0]];
+/// assert_eq!(morton_order(&pts, 0.05), voxel_centroids(&pts, 0.05).points);
+/// ```
+pub fn morton_order(points: &[[f64; 3]], cell: f64) -> Vec<[f64; 3]> {
+    if points.is_empty() {
+        return Vec::new();
+    }
+    morton_keys(points, cell).0.iter().map(|&(_, i)| points[i as usize]).collect()
 }
 
 /// Min and max corner of `points`.
@@ -193,6 +221,28 @@ mod test {
                 assert!((r - r.round()).abs() < 1e-9, "{p:?}");
             }
         }
+    }
+
+    #[test]
+    fn morton_order_of_a_thinned_cloud_is_its_second_thinning() {
+        let mut pts = Vec::new();
+        for i in 0..7 {
+            for j in 0..5 {
+                for k in 0..3 {
+                    pts.push([0.1 * i as f64 + 0.013 * j as f64, 0.1 * j as f64 + 0.02, 0.1 * k as f64 + 0.007 * i as f64]);
+                }
+            }
+        }
+        let once = voxel_centroids(&pts, 0.05).points;
+        // In a scrambled order, as a streaming accumulator sorted by voxel key would give them.
+        let mut scrambled = once.clone();
+        scrambled.reverse();
+        scrambled.rotate_left(11);
+        let twice = voxel_centroids(&scrambled, 0.05);
+        assert!(twice.counts.iter().all(|&n| n == 1), "a second thinning merges nothing");
+        assert_eq!(morton_order(&scrambled, 0.05), twice.points);
+        assert_eq!(morton_order(&scrambled, 0.05), once);
+        assert!(morton_order(&[], 0.05).is_empty());
     }
 
     #[test]
