@@ -15,6 +15,7 @@ pub mod layers;
 pub mod pcpatch;
 pub mod points;
 pub mod read;
+pub mod storeys;
 
 use tokio_postgres::{Client, Config};
 

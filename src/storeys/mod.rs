@@ -27,7 +27,7 @@
 //!    edge) references the storeys of its bottom and its top (`storey`,
 //!    `storey_to`).
 //!
-//! The pure functions here take slices and return values; [`db`] writes
+//! The pure functions here take slices and return values; [`crate::db::storeys`] writes
 //! `indoor.storey` and the storey references (set-based SQL,
 //! `migrations/V12__storeys.sql`, functions in `sql/34_storeys.sql`).
 //!
@@ -46,8 +46,6 @@
 //! assert_eq!(storey_at(&s, 3.05), 2);
 //! assert_eq!(s[2].level, 1);
 //! ```
-
-pub mod db;
 
 use serde::{Deserialize, Serialize};
 

@@ -1,12 +1,12 @@
-//! Glue of the storey stage: the floor spaces of a dataset read back,
-//! [`derive()`](super::derive)d into storeys, written to `indoor.storey`, and
+//! Reader and writer of the storey stage ([`crate::storeys`]): the floor
+//! spaces of a dataset read back, [`derive()`](crate::storeys::derive)d into storeys, written to `indoor.storey`, and
 //! every space, door, stair end, node and edge given its storey by
 //! `indoor.assign_storeys` (sql/34_storeys.sql, set-based).
 
 use tokio_postgres::GenericClient;
 
-use super::{Floor, Storey, StoreyParams, derive};
-use crate::db::{DbError, QueryContext};
+use super::{DbError, QueryContext};
+use crate::storeys::{Floor, Storey, StoreyParams, derive};
 
 /// Derive and write the storeys of dataset `dataset_id` (replacing earlier
 /// ones) and set the storey references of its rows. Runs after the spaces and
@@ -37,7 +37,7 @@ pub async fn read_or_derive<C: GenericClient>(client: &C, dataset_id: i32, space
     if !s.is_empty() {
         return Ok(s);
     }
-    Ok(derive(&super::floors_of(spaces), &StoreyParams::default()))
+    Ok(derive(&crate::storeys::floors_of(spaces), &StoreyParams::default()))
 }
 
 /// Replace the `indoor.storey` rows of dataset `dataset_id` by `storeys` and
