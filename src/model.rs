@@ -235,6 +235,23 @@ pub struct NavModel {
     pub edges: Vec<Edge>,
 }
 
+/// A space as the extraction stages after `spaces` need it (the navigation
+/// graph, [`crate::subspace::graph`]): the spaces stage's output, written to
+/// `indoor.space`, or read back from it.
+#[derive(Debug, Clone)]
+pub struct SpaceOut {
+    /// Id (= cluster id).
+    pub id: i32,
+    /// Kind.
+    pub kind: SpaceKind,
+    /// Floor height.
+    pub floor_z: f64,
+    /// Floor polygon (world xy).
+    pub polygon: geo::MultiPolygon<f64>,
+    /// Interior point (world xy).
+    pub node: [f64; 2],
+}
+
 /// Length of a polyline in 3D.
 pub fn polyline_length(line: &[[f64; 3]]) -> f64 {
     line.windows(2)

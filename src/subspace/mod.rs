@@ -1,12 +1,15 @@
 //! Subspacing along the 2D medial axis and the navigation graph (thesis §4.4).
 //!
-//! Pure geometry: the integrator reads each space's polygon and doors, calls
-//! [`navigate_space`], and writes the nodes and edges (`graph = 'navigation'`).
+//! Pure geometry: the glue ([`crate::extract`]) reads the spaces, doors and
+//! stair ends, calls [`graph::navigation_graph`] (which calls
+//! [`navigate_space`] per space), and writes its nodes and edges
+//! (`graph = 'navigation'`, [`crate::db::extraction::write_navigation`]).
 //!
 //! | file | algorithm | thesis |
 //! |---|---|---|
 //! | [`medial`] | chordal medial axis from a constrained Delaunay triangulation (spade), pruned | §2.4.1, §4.4.1 |
 //! | [`navigate`] | door projections, junctions, axis chains, node merging, door-to-door edges | §4.4.1 (Alg. 4.3-4.5), §6.3.4, §7.4 |
+//! | [`graph`] | the dataset's navigation graph: every space's graph joined at doors and stair ends, flights bottom to top, node and edge ids | §4.4, §4.4.2 |
 //!
 //! # Example
 //! ```
@@ -23,6 +26,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::params::{ParamError, check_count, check_nonneg, check_range};
 
+pub mod graph;
 pub mod medial;
 pub mod navigate;
 pub mod portal;

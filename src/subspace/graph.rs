@@ -1,0 +1,431 @@
+//! The navigation graph of a whole dataset (§4.4, §4.4.2): every space's
+//! subspace graph ([`navigate_space`] plus [`shortcuts()`]) joined at the
+//! doors and stair ends, and every stair or slope as one edge from its
+//! bottom to its top along the flight.
+//!
+//! # Ids
+//! Node ids: doors [`DOOR_BASE`]` + door id`, stair ends
+//! [`STAIR_BASE`]` + stair end id`, subspace and space nodes from
+//! [`SUB_BASE`] on in the order they are made (spaces in input order, each
+//! space's nodes in [`navigate_space`]'s order); edge ids from
+//! [`EDGE_BASE`] in the order they are made. The connectivity graph's ids
+//! stay below these.
+//!
+//! # Algorithm
+//! 1. A node per door (shared by its two spaces) and per stair end. A door
+//!    is a portal of each of its spaces, open to wheelchairs when its
+//!    measured width and height (if measured) reach the access limits; a
+//!    stair end is a portal of the floor space it leads to.
+//! 2. A stair or slope space: an edge from each bottom end to each top end
+//!    (wheelchair for a slope only); a door into it joins its nearest end.
+//! 3. Any other space: its portals' anchors ([`anchor`]) start its
+//!    subspace graph, computed relative to `origin` (so the triangulation
+//!    stays precise); its shortcuts are added; a door's or stair end's node
+//!    is the portal's own node, the others are new. Each edge's line starts
+//!    (ends) at the portal's own position where the graph starts at an
+//!    anchor, at the height of its end nodes; an edge is open to wheelchairs
+//!    when both its ends are.
+
+use std::collections::HashMap;
+
+use super::portal::{Portal, Toward, anchor};
+use super::{SubNodeKind, SubspaceParams, navigate_space, shortcuts};
+use crate::geom::sq_dist3d;
+use crate::model::{NodeKind, SpaceKind};
+use crate::model::SpaceOut;
+
+/// First node id of the door nodes (`+ door id`).
+pub const DOOR_BASE: i32 = 1_000_000;
+/// First node id of the stair-end nodes (`+ stair end id`).
+pub const STAIR_BASE: i32 = 1_200_000;
+/// First id of the subspace and space nodes.
+pub const SUB_BASE: i32 = 1_400_000;
+/// First edge id.
+pub const EDGE_BASE: i32 = 1_000_000;
+
+/// A door (`indoor.door`).
+#[derive(Debug, Clone)]
+pub struct NavDoor {
+    /// Door id.
+    pub id: i32,
+    /// Centre of the opening at floor level, world.
+    pub at: [f64; 3],
+    /// Clear width, m, when measured.
+    pub width: Option<f64>,
+    /// Clear height, m, when measured.
+    pub height: Option<f64>,
+    /// The spaces on its two sides, when known.
+    pub spaces: [Option<i32>; 2],
+    /// Horizontal unit vector across the opening, when known.
+    pub normal: Option<[f64; 2]>,
+}
+
+/// A stair end (`indoor.stair_end`).
+#[derive(Debug, Clone)]
+pub struct NavStairEnd {
+    /// Stair end id.
+    pub id: i32,
+    /// Its position, world.
+    pub at: [f64; 3],
+    /// The stair or slope space it ends.
+    pub stair_space: i32,
+    /// The floor space it leads to, when found.
+    pub floor_space: Option<i32>,
+    /// Top (else bottom) of the flight.
+    pub top: bool,
+    /// Where the walk continues on the floor, when known.
+    pub approach: Option<[f64; 3]>,
+}
+
+/// Wheelchair limits of a door (`access.min_door_width`, `access.min_door_height`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DoorLimits {
+    /// A door narrower than this is closed to wheelchairs, m.
+    pub min_width: f64,
+    /// A door lower than this is closed to wheelchairs, m.
+    pub min_height: f64,
+}
+
+impl DoorLimits {
+    /// A door is open to wheelchairs unless a measured width or height is below the limit.
+    pub fn accessible(&self, d: &NavDoor) -> bool {
+        d.width.is_none_or(|w| w >= self.min_width) && d.height.is_none_or(|h| h >= self.min_height)
+    }
+}
+
+/// A navigation node (`indoor.node`, `graph = 'navigation'`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct NavNode {
+    /// Node id (see the module docs).
+    pub id: i32,
+    /// Door, stair, subspace or space.
+    pub kind: NodeKind,
+    /// The space it lies in (doors: none).
+    pub space: Option<i32>,
+    /// The door of a door node.
+    pub door: Option<i32>,
+    /// Position, world.
+    pub at: [f64; 3],
+}
+
+/// A navigation edge (`indoor.edge`, `graph = 'navigation'`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct NavEdge {
+    /// Edge id (see the module docs).
+    pub id: i32,
+    /// Source node id.
+    pub source: i32,
+    /// Target node id.
+    pub target: i32,
+    /// Open to wheelchairs.
+    pub wheelchair: bool,
+    /// The route, source first, world.
+    pub line: Vec<[f64; 3]>,
+}
+
+/// The navigation graph of a dataset.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct NavGraph {
+    /// Door nodes, stair-end nodes, then each space's own nodes.
+    pub nodes: Vec<NavNode>,
+    /// Edges, ids in order.
+    pub edges: Vec<NavEdge>,
+}
+
+/// Build the navigation graph of `spaces` joined at `doors` and `ends` (see the module docs).
+///
+/// # Parameters
+/// - `spaces`, `doors`, `ends`: the dataset's spaces, doors and stair ends, world coordinates.
+/// - `origin`: the dataset's grid origin; each space is triangulated relative to it.
+/// - `limits`: the doors' wheelchair limits.
+/// - `p`: subspacing parameters.
+///
+/// # Returns
+/// The nodes and edges with their ids.
+///
+/// # Examples
+/// ```
+/// use geo::{MultiPolygon, polygon};
+/// use indoorload::model::SpaceKind;
+/// use indoorload::subspace::SubspaceParams;
+/// use indoorload::model::SpaceOut;
+/// use indoorload::subspace::graph::{DoorLimits, NavDoor, navigation_graph};
+/// // two 4 m x 3 m rooms side by side, one door in the wall between them
+/// let room = |x0: f64| MultiPolygon(vec![polygon![(x: x0, y: 0.0), (x: x0 + 4.0, y: 0.0), (x: x0 + 4.0, y: 3.0), (x: x0, y: 3.0)]]);
+/// let spaces = [1, 2].map(|id| SpaceOut { id, kind: SpaceKind::Room, floor_z: 0.0, polygon: room(4.0 * (id - 1) as f64), node: [0.0; 2] });
+/// let door = NavDoor { id: 1, at: [4.0, 1.5, 0.0], width: Some(0.9), height: Some(2.0), spaces: [Some(1), Some(2)], normal: Some([1.0, 0.0]) };
+/// let limits = DoorLimits { min_width: 0.8, min_height: 1.9 };
+/// let g = navigation_graph(&spaces, &[door], &[], [0.0; 3], limits, &SubspaceParams::default());
+/// // the door node and each room's space node, joined by one edge per room
+/// assert_eq!(g.nodes.len(), 3);
+/// assert_eq!(g.edges.len(), 2);
+/// ```
+pub fn navigation_graph(
+    spaces: &[SpaceOut],
+    doors: &[NavDoor],
+    ends: &[NavStairEnd],
+    origin: [f64; 3],
+    limits: DoorLimits,
+    p: &SubspaceParams,
+) -> NavGraph {
+    let mut nodes: Vec<NavNode> = Vec::new();
+    let mut edges: Vec<NavEdge> = Vec::new();
+    let mut portals: HashMap<i32, Vec<Portal>> = HashMap::new();
+    // Edge ids in the order the edges are made.
+    fn edge(edges: &mut Vec<NavEdge>, source: i32, target: i32, wheelchair: bool, line: Vec<[f64; 3]>) {
+        let id = EDGE_BASE + edges.len() as i32;
+        edges.push(NavEdge { id, source, target, wheelchair, line });
+    }
+
+    // Door nodes, shared by the door's two spaces.
+    for d in doors {
+        let node = DOOR_BASE + d.id;
+        nodes.push(NavNode { id: node, kind: NodeKind::Door, space: None, door: Some(d.id), at: d.at });
+        let toward = d.normal.map_or(Toward::Unknown, Toward::Normal);
+        let accessible = limits.accessible(d);
+        for s in d.spaces.into_iter().flatten() {
+            portals.entry(s).or_default().push(Portal { node, at: d.at, toward, accessible });
+        }
+    }
+    // Stair ends: a portal of the floor space they lead to, and an end of their flight.
+    let mut flights: HashMap<i32, Vec<(i32, [f64; 3], bool)>> = HashMap::new();
+    for e in ends {
+        let node = STAIR_BASE + e.id;
+        nodes.push(NavNode { id: node, kind: NodeKind::Stair, space: Some(e.stair_space), door: None, at: e.at });
+        let toward = e.approach.map_or(Toward::Unknown, Toward::Point);
+        if let Some(f) = e.floor_space {
+            portals.entry(f).or_default().push(Portal { node, at: e.at, toward, accessible: true });
+        }
+        flights.entry(e.stair_space).or_default().push((node, e.at, e.top));
+    }
+
+    let mut next = SUB_BASE;
+    for s in spaces {
+        let ps = portals.get(&s.id).cloned().unwrap_or_default();
+        if matches!(s.kind, SpaceKind::Stair | SpaceKind::Slope) {
+            // Bottom to top along the flight (§4.4.2).
+            let f = flights.get(&s.id).cloned().unwrap_or_default();
+            let wheel = s.kind == SpaceKind::Slope;
+            for (b, bat, _) in f.iter().filter(|x| !x.2) {
+                for (t, tat, _) in f.iter().filter(|x| x.2) {
+                    edge(&mut edges, *b, *t, wheel, vec![*bat, *tat]);
+                }
+            }
+            // Doors into a stair space join its nearest end.
+            for q in &ps {
+                if let Some((n, at, _)) = f.iter().min_by(|a, b| sq_dist3d(a.1, q.at).total_cmp(&sq_dist3d(b.1, q.at))) {
+                    edge(&mut edges, q.node, *n, false, vec![q.at, *at]);
+                }
+            }
+            continue;
+        }
+        // In local coordinates (relative to the grid origin), so the triangulation stays precise.
+        let o = origin;
+        let anchors: Vec<[f64; 3]> = ps.iter().map(|q| anchor(q, &s.polygon, p.door_approach)).collect();
+        let local: Vec<(i64, [f64; 2])> = anchors.iter().enumerate().map(|(n, a)| (n as i64, [a[0] - o[0], a[1] - o[1]])).collect();
+        let poly = {
+            use geo::MapCoords;
+            s.polygon.map_coords(|c| geo::Coord { x: c.x - o[0], y: c.y - o[1] })
+        };
+        let mut g = navigate_space(&poly, &local, p);
+        for n in &mut g.nodes {
+            n.pos = [n.pos[0] + o[0], n.pos[1] + o[1]];
+        }
+        for e in &mut g.edges {
+            for q in &mut e.line {
+                *q = [q[0] + o[0], q[1] + o[1]];
+            }
+        }
+        let extra = shortcuts(&g, &s.polygon, p);
+        g.edges.extend(extra);
+        let mut ids = Vec::with_capacity(g.nodes.len());
+        // The portal's own position where its graph starts at an approach point.
+        let mut lead: HashMap<i32, [f64; 3]> = HashMap::new();
+        for n in &g.nodes {
+            match n.kind {
+                SubNodeKind::Door(k) => {
+                    let q = &ps[k as usize];
+                    ids.push(q.node);
+                    lead.insert(q.node, q.at);
+                }
+                other => {
+                    let kind = if matches!(other, SubNodeKind::Space) { NodeKind::Space } else { NodeKind::Subspace };
+                    nodes.push(NavNode { id: next, kind, space: Some(s.id), door: None, at: [n.pos[0], n.pos[1], s.floor_z] });
+                    ids.push(next);
+                    next += 1;
+                }
+            }
+        }
+        let z_of = |nid: i32| nodes.iter().find(|n| n.id == nid).map(|n| n.at[2]).unwrap_or(s.floor_z);
+        for e in &g.edges {
+            let (a, b) = (ids[e.a], ids[e.b]);
+            if a == b {
+                continue;
+            }
+            let mut line: Vec<[f64; 3]> = e.line.iter().map(|q| [q[0], q[1], s.floor_z]).collect();
+            if let Some(at) = lead.get(&a) {
+                line.insert(0, *at);
+            }
+            if let Some(at) = lead.get(&b) {
+                line.push(*at);
+            }
+            line.dedup_by(|x, y| (x[0] - y[0]).abs() < 1e-9 && (x[1] - y[1]).abs() < 1e-9);
+            if let Some(f) = line.first_mut() {
+                f[2] = z_of(a);
+            }
+            if let Some(l) = line.last_mut() {
+                l[2] = z_of(b);
+            }
+            let wheel = [a, b].iter().all(|n| ps.iter().find(|q| q.node == *n).is_none_or(|q| q.accessible));
+            edge(&mut edges, a, b, wheel, line);
+        }
+    }
+    NavGraph { nodes, edges }
+}
+
+#[cfg(test)]
+mod test {
+    use super::*;
+    use geo::{MultiPolygon, polygon};
+
+    fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> MultiPolygon<f64> {
+        MultiPolygon(vec![polygon![(x: x0, y: y0), (x: x1, y: y0), (x: x1, y: y1), (x: x0, y: y1)]])
+    }
+
+    fn space(id: i32, kind: SpaceKind, floor_z: f64, polygon: MultiPolygon<f64>) -> SpaceOut {
+        SpaceOut { id, kind, floor_z, polygon, node: [0.0; 2] }
+    }
+
+    fn door(id: i32, at: [f64; 3], width: f64, spaces: [Option<i32>; 2], normal: [f64; 2]) -> NavDoor {
+        NavDoor { id, at, width: Some(width), height: Some(2.0), spaces, normal: Some(normal) }
+    }
+
+    const LIMITS: DoorLimits = DoorLimits { min_width: 0.8, min_height: 1.9 };
+
+    fn close(a: [f64; 3], b: [f64; 3], tol: f64) -> bool {
+        (0..3).all(|i| (a[i] - b[i]).abs() <= tol)
+    }
+
+    /// Two 4 m x 3 m rooms side by side (x 0–4 and 4–8), one door in the wall between them.
+    fn two_rooms(width: f64) -> (Vec<SpaceOut>, Vec<NavDoor>) {
+        let spaces = vec![space(1, SpaceKind::Room, 0.0, rect(0.0, 0.0, 4.0, 3.0)), space(2, SpaceKind::Room, 0.0, rect(4.0, 0.0, 8.0, 3.0))];
+        (spaces, vec![door(7, [4.0, 1.5, 0.0], width, [Some(1), Some(2)], [1.0, 0.0])])
+    }
+
+    #[test]
+    fn two_rooms_joined_by_a_door() {
+        let (spaces, doors) = two_rooms(0.9);
+        // Far from the origin, as a projected CRS would be: the graph is built relative to it.
+        let o = [500_000.0, 6_000_000.0, 0.0];
+        let shift = |s: &SpaceOut| {
+            use geo::MapCoords;
+            SpaceOut { polygon: s.polygon.map_coords(|c| geo::Coord { x: c.x + o[0], y: c.y + o[1] }), ..s.clone() }
+        };
+        let spaces: Vec<SpaceOut> = spaces.iter().map(shift).collect();
+        let doors: Vec<NavDoor> = doors.into_iter().map(|d| NavDoor { at: [d.at[0] + o[0], d.at[1] + o[1], 0.0], ..d }).collect();
+        let g = navigation_graph(&spaces, &doors, &[], o, LIMITS, &SubspaceParams::default());
+        // The door node (its id after the door's), then one space node per room (one door each).
+        let ids: Vec<(i32, NodeKind, Option<i32>, Option<i32>)> = g.nodes.iter().map(|n| (n.id, n.kind, n.space, n.door)).collect();
+        assert_eq!(
+            ids,
+            [(1_000_007, NodeKind::Door, None, Some(7)), (1_400_000, NodeKind::Space, Some(1), None), (1_400_001, NodeKind::Space, Some(2), None)]
+        );
+        // Each room's space node lies near its pole, the room's centre.
+        for (n, cx) in g.nodes[1..].iter().zip([2.0, 6.0]) {
+            assert!(close(n.at, [cx + o[0], 1.5 + o[1], 0.0], 0.05), "{n:?}");
+        }
+        // One edge per room from the door to its space node, the line from the door itself.
+        let ends: Vec<(i32, i32, i32, bool)> = g.edges.iter().map(|e| (e.id, e.source, e.target, e.wheelchair)).collect();
+        assert_eq!(ends, [(1_000_000, 1_000_007, 1_400_000, true), (1_000_001, 1_000_007, 1_400_001, true)]);
+        for (e, n) in g.edges.iter().zip(&g.nodes[1..]) {
+            assert_eq!(e.line[0], doors[0].at);
+            assert!(close(*e.line.last().unwrap(), n.at, 1e-9), "{:?} ends at {:?}", e.line, n.at);
+        }
+        // The line enters the room door_approach (0.3 m) along the door's normal.
+        assert!(close(g.edges[0].line[1], [3.7 + o[0], 1.5 + o[1], 0.0], 0.011), "{:?}", g.edges[0].line);
+        assert!(close(g.edges[1].line[1], [4.3 + o[0], 1.5 + o[1], 0.0], 0.011), "{:?}", g.edges[1].line);
+    }
+
+    #[test]
+    fn a_narrow_door_closes_its_edges_to_wheelchairs() {
+        let (spaces, doors) = two_rooms(0.7);
+        let g = navigation_graph(&spaces, &doors, &[], [0.0; 3], LIMITS, &SubspaceParams::default());
+        assert_eq!(g.edges.len(), 2);
+        assert!(g.edges.iter().all(|e| !e.wheelchair));
+        // Unmeasured width and height: open.
+        let doors = vec![NavDoor { width: None, height: None, ..doors[0].clone() }];
+        let g = navigation_graph(&spaces, &doors, &[], [0.0; 3], LIMITS, &SubspaceParams::default());
+        assert!(g.edges.iter().all(|e| e.wheelchair));
+    }
+
+    #[test]
+    fn a_door_without_spaces_is_a_lone_node() {
+        let (spaces, _) = two_rooms(0.9);
+        let doors = [door(3, [20.0, 0.0, 0.0], 0.9, [None, None], [1.0, 0.0])];
+        let g = navigation_graph(&spaces, &doors, &[], [0.0; 3], LIMITS, &SubspaceParams::default());
+        assert_eq!(g.nodes[0].id, 1_000_003);
+        // The rooms have no portal: each is one space node, no edge.
+        assert_eq!(g.nodes.len(), 3);
+        assert!(g.edges.is_empty());
+    }
+
+    /// A room at floor 0 (x 0–4), a flight (x 4–8) from z 0 up to z 3, a room at floor 3 (x 8–12).
+    fn two_storeys(kind: SpaceKind) -> (Vec<SpaceOut>, Vec<NavStairEnd>) {
+        let spaces = vec![
+            space(10, SpaceKind::Room, 0.0, rect(0.0, 0.0, 4.0, 3.0)),
+            space(11, kind, 0.0, rect(4.0, 0.0, 8.0, 3.0)),
+            space(12, SpaceKind::Room, 3.0, rect(8.0, 0.0, 12.0, 3.0)),
+        ];
+        let ends = vec![
+            NavStairEnd { id: 1, at: [4.2, 1.5, 0.0], stair_space: 11, floor_space: Some(10), top: false, approach: Some([3.5, 1.5, 0.0]) },
+            NavStairEnd { id: 2, at: [7.8, 1.5, 3.0], stair_space: 11, floor_space: Some(12), top: true, approach: Some([8.5, 1.5, 3.0]) },
+        ];
+        (spaces, ends)
+    }
+
+    #[test]
+    fn a_flight_is_one_edge_from_bottom_to_top() {
+        let (spaces, ends) = two_storeys(SpaceKind::Stair);
+        let g = navigation_graph(&spaces, &[], &ends, [0.0; 3], LIMITS, &SubspaceParams::default());
+        let ids: Vec<(i32, NodeKind, Option<i32>)> = g.nodes.iter().map(|n| (n.id, n.kind, n.space)).collect();
+        assert_eq!(
+            ids,
+            [
+                (1_200_001, NodeKind::Stair, Some(11)),
+                (1_200_002, NodeKind::Stair, Some(11)),
+                (1_400_000, NodeKind::Space, Some(10)),
+                (1_400_001, NodeKind::Space, Some(12)),
+            ]
+        );
+        // Spaces in order: the lower room's edge, the flight, the upper room's edge.
+        let ends_of: Vec<(i32, i32, i32, bool)> = g.edges.iter().map(|e| (e.id, e.source, e.target, e.wheelchair)).collect();
+        assert_eq!(
+            ends_of,
+            [(1_000_000, 1_200_001, 1_400_000, true), (1_000_001, 1_200_001, 1_200_002, false), (1_000_002, 1_200_002, 1_400_001, true)]
+        );
+        assert_eq!(g.edges[1].line, vec![ends[0].at, ends[1].at]);
+        // A room's edge starts at the stair end (its height), then its approach point, at the room's floor.
+        let up = &g.edges[2];
+        assert_eq!(up.line[0], ends[1].at);
+        assert!(close(up.line[1], [8.5, 1.5, 3.0], 0.011), "{:?}", up.line);
+        assert!(up.line[1..].iter().all(|p| p[2] == 3.0));
+        // A ramp is open to wheelchairs.
+        let (spaces, ends) = two_storeys(SpaceKind::Slope);
+        let g = navigation_graph(&spaces, &[], &ends, [0.0; 3], LIMITS, &SubspaceParams::default());
+        assert!(g.edges[1].wheelchair);
+    }
+
+    #[test]
+    fn a_door_into_a_flight_joins_its_nearest_end() {
+        let (spaces, ends) = two_storeys(SpaceKind::Stair);
+        // A door from the upper room straight into the flight, near its top.
+        let doors = [door(4, [8.0, 2.5, 3.0], 0.9, [Some(11), Some(12)], [1.0, 0.0])];
+        let g = navigation_graph(&spaces, &doors, &ends, [0.0; 3], LIMITS, &SubspaceParams::default());
+        // The flight (second space) makes its bottom-to-top edge, then the door's straight join to the top end,
+        // closed to wheelchairs (a stair); the upper room's graph joins the door and the top end again, through the room.
+        let join = NavEdge { id: 1_000_002, source: 1_000_004, target: 1_200_002, wheelchair: false, line: vec![doors[0].at, ends[1].at] };
+        assert_eq!(g.edges[2], join, "{:?}", g.edges);
+        assert!(!g.edges.iter().any(|e| e.source == 1_000_004 && e.target == 1_200_001), "{:?}", g.edges);
+        assert!(g.edges[3..].iter().all(|e| e.line.len() > 2 && e.wheelchair), "{:?}", g.edges);
+    }
+}
