@@ -1,5 +1,6 @@
-//! Reading a dataset back: the navigation model (for export, plot, route)
-//! and the extraction input (for `process`).
+//! Reading a dataset back: the navigation model (for export, plot, route),
+//! the extraction input (for `process`), and what later extraction stages
+//! read of earlier ones (spaces, doors, stair ends).
 
 use tokio_postgres::GenericClient;
 
@@ -8,6 +9,8 @@ use super::{DbError, QueryContext};
 use crate::grid::Grid;
 use crate::model::Sample;
 use crate::model::{Door, Edge, GraphKind, NavModel, Node, NodeKind, Polygon2, Space, SpaceKind};
+use crate::model::SpaceOut;
+use crate::subspace::graph::{NavDoor, NavStairEnd};
 use crate::voxel::{CentroidAccumulator, VoxelStat};
 
 /// A dataset's grid and CRS.
@@ -218,4 +221,81 @@ pub async fn wall_voxel_centres<C: GenericClient>(c: &C, id: i32) -> Result<Vec<
         .await
         .what("reading wall voxels")?;
     Ok(rows.iter().map(|r| [r.get(0), r.get(1), r.get(2)]).collect())
+}
+
+/// The spaces of dataset `id` as the stages after `spaces` need them, read
+/// back by id (the order they were built in); a space whose polygon cannot
+/// be read has an empty one.
+pub async fn extraction_spaces<C: GenericClient>(c: &C, id: i32) -> Result<Vec<SpaceOut>, DbError> {
+    let rows = c
+        .query("SELECT id, kind, floor_z, ST_AsEWKB(geom), ST_X(node_geom), ST_Y(node_geom) FROM indoor.space WHERE dataset_id = $1 ORDER BY id", &[&id])
+        .await
+        .what("reading spaces")?;
+    let ring = |r: &Vec<[f64; 3]>| geo::LineString::from(r.iter().map(|p| (p[0], p[1])).collect::<Vec<_>>());
+    let polygon = |rings: &Vec<Vec<[f64; 3]>>| {
+        geo::Polygon::new(rings.first().map(ring).unwrap_or_else(|| geo::LineString::new(vec![])), rings.iter().skip(1).map(ring).collect())
+    };
+    let mut out = Vec::with_capacity(rows.len());
+    for r in &rows {
+        let kind = SpaceKind::parse(r.get(1)).unwrap_or(SpaceKind::Room);
+        let geom: Vec<u8> = r.get(3);
+        let polygon = match ewkb::read(&geom) {
+            Ok(Geometry::MultiPolygon(ps)) => geo::MultiPolygon(ps.iter().map(polygon).collect()),
+            Ok(Geometry::Polygon(p)) => geo::MultiPolygon(vec![polygon(&p)]),
+            _ => geo::MultiPolygon(vec![]),
+        };
+        out.push(SpaceOut { id: r.get(0), kind, floor_z: r.get(2), polygon, node: [r.get(4), r.get(5)] });
+    }
+    Ok(out)
+}
+
+/// The doors of dataset `id` as the navigation graph needs them, by id.
+pub async fn navigation_doors<C: GenericClient>(c: &C, id: i32) -> Result<Vec<NavDoor>, DbError> {
+    let rows = c
+        .query(
+            "SELECT id, ST_X(geom), ST_Y(geom), ST_Z(geom), width_m, height_m, space_a, space_b, normal_x, normal_y FROM indoor.door WHERE dataset_id = $1 ORDER BY id",
+            &[&id],
+        )
+        .await
+        .what("reading doors")?;
+    Ok(rows
+        .iter()
+        .map(|r| NavDoor {
+            id: r.get(0),
+            at: [r.get(1), r.get(2), r.get(3)],
+            width: r.get(4),
+            height: r.get(5),
+            spaces: [r.get(6), r.get(7)],
+            normal: match (r.get::<_, Option<f64>>(8), r.get::<_, Option<f64>>(9)) {
+                (Some(x), Some(y)) => Some([x, y]),
+                _ => None,
+            },
+        })
+        .collect())
+}
+
+/// The stair ends of dataset `id` as the navigation graph needs them, by id.
+pub async fn navigation_stair_ends<C: GenericClient>(c: &C, id: i32) -> Result<Vec<NavStairEnd>, DbError> {
+    let rows = c
+        .query(
+            "SELECT id, ST_X(geom), ST_Y(geom), ST_Z(geom), stair_space, floor_space, \"end\",
+                    ST_X(approach), ST_Y(approach), ST_Z(approach) FROM indoor.stair_end WHERE dataset_id = $1 ORDER BY id",
+            &[&id],
+        )
+        .await
+        .what("reading stair ends")?;
+    Ok(rows
+        .iter()
+        .map(|r| NavStairEnd {
+            id: r.get(0),
+            at: [r.get(1), r.get(2), r.get(3)],
+            stair_space: r.get(4),
+            floor_space: r.get(5),
+            top: r.get::<_, &str>(6) == "top",
+            approach: match (r.get::<_, Option<f64>>(7), r.get::<_, Option<f64>>(8), r.get::<_, Option<f64>>(9)) {
+                (Some(x), Some(y), Some(z)) => Some([x, y, z]),
+                _ => None,
+            },
+        })
+        .collect())
 }

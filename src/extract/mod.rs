@@ -22,13 +22,11 @@ use std::time::Instant;
 use tokio_postgres::Transaction;
 
 use crate::config::Config;
-use crate::db::copy::CopyWriter;
 use crate::db::dataset;
-use crate::db::{QueryContext, ewkb};
+use crate::db::QueryContext;
 use crate::doors::{self, DoorFound, Method};
 use crate::grid::{Grid, VoxelKey};
 use crate::mat;
-use crate::model::SpaceKind;
 use crate::pipeline::RunStats;
 use crate::walkable::{self, Occupancy, Surface};
 
@@ -36,6 +34,7 @@ pub use crate::pipeline::Stage;
 pub use crate::db::read::ExtractionInput as Input;
 
 pub use crate::error::ExtractError;
+pub use crate::model::SpaceOut;
 
 /// Counts of the result, for the summary.
 #[derive(Debug, Clone, Default)]
@@ -135,7 +134,7 @@ async fn run_stages(tx: &Transaction<'_>, input: &Input, config: &Config, from: 
         let out = mat::run_thinned(&input.thinned, input.thin_cell, &config.mat)?;
         let local = Grid::new([0.0; 3], grid.size);
         let wv = mat::wall_voxels(&out, &local);
-        write_mat(tx, input, &out, &wv).await?;
+        crate::db::extraction::write_mat(tx, input, &out, &wv, || check_interrupt("mat")).await?;
         let tm = &out.timings;
         let [normals, mat_key, sheets, wall_key] = Stage::Mat.stats_keys() else { unreachable!() };
         stats.record(normals, tm.thin + tm.normals, tm.input_points as u64, tm.thinned_points as u64);
@@ -178,7 +177,7 @@ async fn run_stages(tx: &Transaction<'_>, input: &Input, config: &Config, from: 
         found.1
     } else {
         summary.doors = count(tx, "door", id).await?;
-        if from <= Stage::Subspace { read_spaces(tx, id).await? } else { Vec::new() }
+        if from <= Stage::Subspace { crate::db::read::extraction_spaces(tx, id).await? } else { Vec::new() }
     };
     summary.spaces = if from <= Stage::Walkable { spaces.len() } else { count(tx, "space", id).await? };
 
@@ -340,99 +339,4 @@ async fn doors_to_spaces(
     stats.leaks = Some(leaks);
     stats.record(Stage::Spaces.name(), t.elapsed().as_secs_f64(), walk.len() as u64, spaces.len() as u64);
     Ok((found.len(), spaces))
-}
-
-/// The spaces of dataset `id` as the later stages need them, read back (by id, the order they were built in).
-async fn read_spaces(tx: &Transaction<'_>, id: i32) -> Result<Vec<SpaceOut>, ExtractError> {
-    let rows = what(
-        tx.query("SELECT id, kind, floor_z, ST_AsEWKB(geom), ST_X(node_geom), ST_Y(node_geom) FROM indoor.space WHERE dataset_id = $1 ORDER BY id", &[&id]).await,
-        "reading spaces",
-    )?;
-    let ring = |r: &Vec<[f64; 3]>| geo::LineString::from(r.iter().map(|p| (p[0], p[1])).collect::<Vec<_>>());
-    let polygon = |rings: &Vec<Vec<[f64; 3]>>| {
-        geo::Polygon::new(rings.first().map(ring).unwrap_or_else(|| geo::LineString::new(vec![])), rings.iter().skip(1).map(ring).collect())
-    };
-    let mut out = Vec::with_capacity(rows.len());
-    for r in &rows {
-        let kind = SpaceKind::parse(r.get(1)).unwrap_or(SpaceKind::Room);
-        let geom: Vec<u8> = r.get(3);
-        let polygon = match ewkb::read(&geom) {
-            Ok(ewkb::Geometry::MultiPolygon(ps)) => geo::MultiPolygon(ps.iter().map(polygon).collect()),
-            Ok(ewkb::Geometry::Polygon(p)) => geo::MultiPolygon(vec![polygon(&p)]),
-            _ => geo::MultiPolygon(vec![]),
-        };
-        out.push(SpaceOut { id: r.get(0), kind, floor_z: r.get(2), polygon, node: [r.get(4), r.get(5)] });
-    }
-    Ok(out)
-}
-
-/// Rows written between two checks of [`crate::interrupt`] in a long COPY.
-const INTERRUPT_EVERY: usize = 1 << 16;
-
-async fn write_mat(tx: &Transaction<'_>, input: &Input, out: &mat::MatOutput, wv: &[VoxelKey]) -> Result<(), ExtractError> {
-    let id = input.id;
-    let (srid, grid) = (input.srid, &input.grid);
-    // Into the attached (empty or just cleared) partitions: dataset::attach_new, dataset::ensure_derived.
-    let cols = ["dataset_id", "id", "geom", "radius", "theta", "nz", "sheet_id", "is_wall"];
-    let mut w = what(CopyWriter::start(tx, &dataset::partition("mat_point", id), &cols).await, "COPY into mat_point")?;
-    for (n, b) in out.balls.iter().enumerate() {
-        if n % INTERRUPT_EVERY == 0 {
-            check_interrupt("mat")?;
-        }
-        w.row(8);
-        w.i32(id);
-        w.i64(n as i64);
-        w.point_z(srid, grid.to_world(b.centre));
-        w.f32(b.radius as f32);
-        w.f32(b.theta as f32);
-        w.f32(b.nz() as f32);
-        w.opt_i32(b.sheet.map(|s| s as i32));
-        w.bool(b.is_wall);
-        what(w.maybe_flush().await, "COPY into mat_point")?;
-    }
-    what(w.finish().await, "COPY into mat_point")?;
-    let cols = ["dataset_id", "id", "n_points", "median_radius", "std_radius", "median_theta", "median_nz", "area_m2", "is_wall"];
-    let mut w = what(CopyWriter::start(tx, "indoor.mat_sheet", &cols).await, "COPY into mat_sheet")?;
-    for s in &out.sheets {
-        w.row(9);
-        w.i32(id);
-        w.i32(s.id as i32);
-        w.i32(s.stats.n_points as i32);
-        w.f32(s.stats.median_radius as f32);
-        w.f32(s.stats.std_radius as f32);
-        w.f32(s.stats.median_theta as f32);
-        w.f32(s.stats.median_nz as f32);
-        w.f32(s.stats.area_m2 as f32);
-        w.bool(s.is_wall);
-        what(w.maybe_flush().await, "COPY into mat_sheet")?;
-    }
-    what(w.finish().await, "COPY into mat_sheet")?;
-    let cols = ["dataset_id", "i", "j", "k", "geom"];
-    let mut w = what(CopyWriter::start(tx, &dataset::partition("wall_voxel", id), &cols).await, "COPY into wall_voxel")?;
-    for k in wv {
-        w.row(5);
-        w.i32(id);
-        w.i32(k.0);
-        w.i32(k.1);
-        w.i32(k.2);
-        w.point_z(srid, grid.center(*k));
-        what(w.maybe_flush().await, "COPY into wall_voxel")?;
-    }
-    what(w.finish().await, "COPY into wall_voxel")?;
-    Ok(())
-}
-
-/// A space as the later stages need it.
-#[derive(Debug, Clone)]
-pub struct SpaceOut {
-    /// Id (= cluster id).
-    pub id: i32,
-    /// Kind.
-    pub kind: SpaceKind,
-    /// Floor height.
-    pub floor_z: f64,
-    /// Floor polygon (world xy).
-    pub polygon: geo::MultiPolygon<f64>,
-    /// Interior point (world xy).
-    pub node: [f64; 2],
 }

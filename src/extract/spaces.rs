@@ -2,7 +2,7 @@
 //! `indoor.voxel`, one α-shape floor polygon per cluster
 //! ([`crate::spaces::alpha`]), overlaps removed ([`crate::spaces::partition`](mod@crate::spaces::partition)),
 //! kind, floor height, clear height and interior point; written to
-//! `indoor.space` and `voxel.space_id`.
+//! `indoor.space` and `voxel.space_id` ([`crate::db::extraction::write_spaces`]).
 
 use std::collections::{HashMap, HashSet};
 
@@ -11,8 +11,7 @@ use tokio_postgres::Transaction;
 
 use super::{ExtractError, Input, SpaceOut, what};
 use crate::config::Config;
-use crate::db::copy::CopyWriter;
-use crate::db::ewkb;
+use crate::db::extraction::{self, SpaceRow};
 use crate::grid::VoxelKey;
 use crate::model::SpaceKind;
 use crate::geom::median;
@@ -124,9 +123,7 @@ pub async fn build_spaces(
         .collect();
     let polys = partition::partition_by_level(&levels, &door_list, &config.spaces);
 
-    let mut out = Vec::new();
-    let cols = ["dataset_id", "id", "kind", "class", "floor_z", "height_m", "area_m2", "n_voxels", "geom", "node_geom"];
-    let mut w = what(CopyWriter::start(tx, "indoor.space", &cols).await, "COPY into space")?;
+    let mut rows = Vec::new();
     for (sid, poly) in polys {
         let Some(&(kind, floor_z, height, n_vox)) = meta.get(&sid) else { continue };
         if poly.0.is_empty() {
@@ -135,44 +132,11 @@ pub async fn build_spaces(
         let node_local = pole::pole_of_inaccessibility(&poly, grid.size / 2.0);
         let world_poly = to_world(&poly, grid.origin);
         let node = [node_local[0] + grid.origin[0], node_local[1] + grid.origin[1]];
-        let rings: Vec<Vec<Vec<[f64; 3]>>> = world_poly
-            .0
-            .iter()
-            .map(|p| {
-                std::iter::once(p.exterior())
-                    .chain(p.interiors())
-                    .map(|r| r.0.iter().map(|c| [c.x, c.y, floor_z]).collect())
-                    .collect()
-            })
-            .collect();
-        let mut g = Vec::new();
-        ewkb::multipolygon_z(&mut g, input.srid, &rings);
-        let area = world_poly.unsigned_area();
-        w.row(10);
-        w.i32(id);
-        w.i32(sid as i32);
-        w.text(kind.as_str());
-        w.text(kind.class());
-        w.f64(floor_z);
-        w.f64(height);
-        w.f64(area);
-        w.i32(n_vox as i32);
-        w.geom(&g);
-        w.point_z(input.srid, [node[0], node[1], floor_z]);
-        out.push(SpaceOut { id: sid as i32, kind, floor_z, polygon: world_poly, node });
+        let area_m2 = world_poly.unsigned_area();
+        rows.push(SpaceRow { space: SpaceOut { id: sid as i32, kind, floor_z, polygon: world_poly, node }, height_m: height, area_m2, n_voxels: n_vox });
     }
-    what(w.finish().await, "COPY into space")?;
-    // Walkable voxels carry their space (§4.3.1: a space is a merged cluster).
-    what(
-        tx.execute(
-            "UPDATE indoor.voxel v SET space_id = v.cluster_id FROM indoor.space s
-             WHERE v.dataset_id = $1 AND s.dataset_id = $1 AND s.id = v.cluster_id",
-            &[&id],
-        )
-        .await,
-        "setting voxel.space_id",
-    )?;
-    Ok(out)
+    extraction::write_spaces(tx, input, &rows).await?;
+    Ok(rows.into_iter().map(|r| r.space).collect())
 }
 
 fn to_world(p: &MultiPolygon<f64>, o: [f64; 3]) -> MultiPolygon<f64> {
