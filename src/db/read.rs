@@ -6,7 +6,7 @@ use tokio_postgres::GenericClient;
 
 use super::ewkb::{self, Geometry};
 use super::{DbError, QueryContext};
-use crate::grid::Grid;
+use crate::grid::{Grid, VoxelKey};
 use crate::model::Sample;
 use crate::model::{Door, Edge, GraphKind, NavModel, Node, NodeKind, Polygon2, Space, SpaceKind};
 use crate::model::SpaceOut;
@@ -298,4 +298,65 @@ pub async fn navigation_stair_ends<C: GenericClient>(c: &C, id: i32) -> Result<V
             },
         })
         .collect())
+}
+
+/// The wall-sheet voxels of dataset `id` (`indoor.wall_voxel`), for the stages after `mat` when it is not rerun.
+pub async fn wall_voxel_keys<C: GenericClient>(c: &C, id: i32) -> Result<Vec<VoxelKey>, DbError> {
+    let rows = c.query("SELECT i, j, k FROM indoor.wall_voxel WHERE dataset_id = $1", &[&id]).await.what("reading wall voxels")?;
+    Ok(rows.iter().map(|r| (r.get(0), r.get(1), r.get(2))).collect())
+}
+
+/// The door voxels of dataset `id` (`voxel.in_door`, marked by `indoor.mark_door_voxels`).
+pub async fn door_voxel_keys<C: GenericClient>(c: &C, id: i32) -> Result<Vec<VoxelKey>, DbError> {
+    let rows = c.query("SELECT i, j, k FROM indoor.voxel WHERE dataset_id = $1 AND in_door", &[&id]).await.what("reading door voxels")?;
+    Ok(rows.iter().map(|r| (r.get(0), r.get(1), r.get(2))).collect())
+}
+
+/// The doors of dataset `id` whose two sides are one space (`space_a = space_b`), by id.
+pub async fn self_joining_doors<C: GenericClient>(c: &C, id: i32) -> Result<Vec<i32>, DbError> {
+    let rows = c
+        .query("SELECT id FROM indoor.door WHERE dataset_id = $1 AND space_a = space_b ORDER BY id", &[&id])
+        .await
+        .what("checking doors for leaks")?;
+    Ok(rows.iter().map(|r| r.get(0)).collect())
+}
+
+/// A walkable voxel of a merged cluster (`indoor.voxel` with a `cluster_id`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ClusterVoxel {
+    /// Its merged cluster.
+    pub cluster: i32,
+    /// The voxel.
+    pub key: VoxelKey,
+    /// `floor`, `stair` or `slope`, when set.
+    pub surface: Option<String>,
+}
+
+/// The merged clusters' voxels of dataset `id`, in the table's order.
+pub async fn cluster_voxels<C: GenericClient>(c: &C, id: i32) -> Result<Vec<ClusterVoxel>, DbError> {
+    let rows = c
+        .query("SELECT cluster_id, i, j, k, surface FROM indoor.voxel WHERE dataset_id = $1 AND cluster_id IS NOT NULL", &[&id])
+        .await
+        .what("reading clusters")?;
+    Ok(rows.iter().map(|r| ClusterVoxel { cluster: r.get(0), key: (r.get(1), r.get(2), r.get(3)), surface: r.get(4) }).collect())
+}
+
+/// A door as the spaces stage needs it: its point (world), width if measured, and the spaces on its sides.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpaceDoor {
+    /// Centre of the opening at floor level, world.
+    pub at: [f64; 3],
+    /// Clear width, m, when measured.
+    pub width: Option<f64>,
+    /// The spaces on its two sides, when known.
+    pub spaces: [Option<i32>; 2],
+}
+
+/// The doors of dataset `id` for the spaces stage, in the table's order.
+pub async fn space_doors<C: GenericClient>(c: &C, id: i32) -> Result<Vec<SpaceDoor>, DbError> {
+    let rows = c
+        .query("SELECT ST_X(geom), ST_Y(geom), ST_Z(geom), width_m, space_a, space_b FROM indoor.door WHERE dataset_id = $1", &[&id])
+        .await
+        .what("reading doors")?;
+    Ok(rows.iter().map(|r| SpaceDoor { at: [r.get(0), r.get(1), r.get(2)], width: r.get(3), spaces: [r.get(4), r.get(5)] }).collect())
 }

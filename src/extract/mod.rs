@@ -143,8 +143,7 @@ async fn run_stages(tx: &Transaction<'_>, input: &Input, config: &Config, from: 
         stats.record(wall_key, t.elapsed().as_secs_f64() - tm.total(), tm.wall_balls as u64, wv.len() as u64);
         wv.into_iter().collect()
     } else {
-        let rows = what(tx.query("SELECT i, j, k FROM indoor.wall_voxel WHERE dataset_id = $1", &[&id]).await, "reading wall voxels")?;
-        rows.iter().map(|r| (r.get(0), r.get(1), r.get(2))).collect()
+        crate::db::read::wall_voxel_keys(tx, id).await?.into_iter().collect()
     };
     summary.wall_voxels = wall.len();
 
@@ -286,13 +285,7 @@ async fn doors_to_spaces(
     enter(at, Stage::Clusters)?;
     // --- clusters (§4.3.1): components with door voxels as barriers, merged in SQL.
     let t = Instant::now();
-    let door_vox: HashSet<VoxelKey> = what(
-        tx.query("SELECT i, j, k FROM indoor.voxel WHERE dataset_id = $1 AND in_door", &[&id]).await,
-        "reading door voxels",
-    )?
-    .iter()
-    .map(|r| (r.get(0), r.get(1), r.get(2)))
-    .collect();
+    let door_vox: HashSet<VoxelKey> = crate::db::read::door_voxel_keys(tx, id).await?.into_iter().collect();
     let clusters = walkable::clusters(grid, walk, &door_vox, wp);
     stats.record(Stage::Clusters.name(), t.elapsed().as_secs_f64(), walk.len() as u64, clusters.values().collect::<HashSet<_>>().len() as u64);
 
@@ -321,13 +314,7 @@ async fn doors_to_spaces(
     let barriers: HashSet<VoxelKey> = door_vox.union(&cut_voxels).copied().collect();
     let spaces = spaces::build_spaces(tx, input, config, occ.set(), &barriers).await?;
     // A leak that is left: a walked door whose two sides are one space.
-    leaks.suspect_door_ids = what(
-        tx.query("SELECT id FROM indoor.door WHERE dataset_id = $1 AND space_a = space_b ORDER BY id", &[&id]).await,
-        "checking doors for leaks",
-    )?
-    .iter()
-    .map(|r| r.get(0))
-    .collect();
+    leaks.suspect_door_ids = crate::db::read::self_joining_doors(tx, id).await?;
     leaks.suspect_doors = leaks.suspect_door_ids.len();
     if leaks.suspect_doors > 0 {
         tracing::warn!(

@@ -9,9 +9,10 @@ use std::collections::{HashMap, HashSet};
 use geo::{Area, MultiPolygon};
 use tokio_postgres::Transaction;
 
-use super::{ExtractError, Input, SpaceOut, what};
+use super::{ExtractError, Input, SpaceOut};
 use crate::config::Config;
 use crate::db::extraction::{self, SpaceRow};
+use crate::db::read;
 use crate::grid::VoxelKey;
 use crate::model::SpaceKind;
 use crate::geom::median;
@@ -39,32 +40,21 @@ pub async fn build_spaces(
 ) -> Result<Vec<SpaceOut>, ExtractError> {
     let id = input.id;
     let grid = &input.grid;
-    let rows = what(
-        tx.query("SELECT cluster_id, i, j, k, surface FROM indoor.voxel WHERE dataset_id = $1 AND cluster_id IS NOT NULL", &[&id]).await,
-        "reading clusters",
-    )?;
     let mut clusters: HashMap<i32, Cluster> = HashMap::new();
-    for r in &rows {
-        let c = clusters.entry(r.get(0)).or_default();
-        c.cells.push((r.get(1), r.get(2), r.get(3)));
-        match r.get::<_, Option<&str>>(4) {
+    for v in read::cluster_voxels(tx, id).await? {
+        let c = clusters.entry(v.cluster).or_default();
+        c.cells.push(v.key);
+        match v.surface.as_deref() {
             Some("stair") => c.stair += 1,
             Some("slope") => c.slope += 1,
             _ => {}
         }
     }
     let all_voxels: HashSet<VoxelKey> = input.voxels.iter().map(|(k, _)| *k).collect();
-    let doors = what(
-        tx.query("SELECT ST_X(geom), ST_Y(geom), ST_Z(geom), width_m, space_a, space_b FROM indoor.door WHERE dataset_id = $1", &[&id]).await,
-        "reading doors",
-    )?;
-    let door_pts: Vec<([f64; 3], f64)> =
-        doors.iter().map(|r| ([r.get(0), r.get(1), r.get(2)], r.get::<_, Option<f64>>(3).unwrap_or(0.9))).collect();
+    let doors = read::space_doors(tx, id).await?;
+    let door_pts: Vec<([f64; 3], f64)> = doors.iter().map(|d| (d.at, d.width.unwrap_or(0.9))).collect();
     let doors_local: Vec<[f64; 3]> = door_pts.iter().map(|(p, _)| grid.to_local(*p)).collect();
-    let door_sides: Vec<(i64, i64)> = doors
-        .iter()
-        .map(|r| (r.get::<_, Option<i32>>(4).map_or(-1, i64::from), r.get::<_, Option<i32>>(5).map_or(-1, i64::from)))
-        .collect();
+    let door_sides: Vec<(i64, i64)> = doors.iter().map(|d| (d.spaces[0].map_or(-1, i64::from), d.spaces[1].map_or(-1, i64::from))).collect();
 
     // Polygons per cluster in local coordinates (relative to the grid origin: spade and geo stay precise).
     let mut polys: Vec<(i64, MultiPolygon<f64>)> = Vec::new();
