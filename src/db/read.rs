@@ -1,13 +1,16 @@
-//! Reading a dataset back: the navigation model (for export, plot, route)
-//! and the extraction input (for `process`).
+//! Reading a dataset back: the navigation model (for export, plot, route),
+//! the extraction input (for `process`), and what later extraction stages
+//! read of earlier ones (spaces, doors, stair ends).
 
 use tokio_postgres::GenericClient;
 
 use super::ewkb::{self, Geometry};
 use super::{DbError, QueryContext};
-use crate::grid::Grid;
+use crate::grid::{Grid, VoxelKey};
 use crate::model::Sample;
 use crate::model::{Door, Edge, GraphKind, NavModel, Node, NodeKind, Polygon2, Space, SpaceKind};
+use crate::model::SpaceOut;
+use crate::subspace::graph::{NavDoor, NavStairEnd};
 use crate::voxel::{CentroidAccumulator, VoxelStat};
 
 /// A dataset's grid and CRS.
@@ -158,8 +161,11 @@ pub struct ExtractionInput {
     pub voxels: Vec<(crate::grid::VoxelKey, VoxelStat)>,
     /// Trajectory (world coordinates).
     pub trajectory: Vec<Sample>,
-    /// Thinned cloud, local coordinates (relative to the grid origin); empty when the MAT is not rerun.
+    /// Thinned cloud, local coordinates (relative to the grid origin): one
+    /// centroid per occupied cube of `thin_cell`; empty when the MAT is not rerun.
     pub thinned: Vec<[f64; 3]>,
+    /// Edge of the cubes `thinned` was thinned to, m ([`crate::mat::MatParams::thin_cell`]; 0 when it is empty).
+    pub thin_cell: f64,
 }
 
 /// Voxels, trajectory and (when `thin_to` is given) the thinned cloud of dataset `id`, streamed.
@@ -196,7 +202,7 @@ pub async fn extraction_input(
         super::points::for_each_point(c, id, |p| acc.add(p)).await?;
         thinned = acc.finish_local();
     }
-    Ok(ExtractionInput { id, srid: d.srid, grid: d.grid, voxels, trajectory, thinned })
+    Ok(ExtractionInput { id, srid: d.srid, grid: d.grid, voxels, trajectory, thinned, thin_cell: thin_to.unwrap_or(0.0) })
 }
 
 /// Walkable voxel centres of dataset `id` (world) with their space.
@@ -215,4 +221,142 @@ pub async fn wall_voxel_centres<C: GenericClient>(c: &C, id: i32) -> Result<Vec<
         .await
         .what("reading wall voxels")?;
     Ok(rows.iter().map(|r| [r.get(0), r.get(1), r.get(2)]).collect())
+}
+
+/// The spaces of dataset `id` as the stages after `spaces` need them, read
+/// back by id (the order they were built in); a space whose polygon cannot
+/// be read has an empty one.
+pub async fn extraction_spaces<C: GenericClient>(c: &C, id: i32) -> Result<Vec<SpaceOut>, DbError> {
+    let rows = c
+        .query("SELECT id, kind, floor_z, ST_AsEWKB(geom), ST_X(node_geom), ST_Y(node_geom) FROM indoor.space WHERE dataset_id = $1 ORDER BY id", &[&id])
+        .await
+        .what("reading spaces")?;
+    let ring = |r: &Vec<[f64; 3]>| geo::LineString::from(r.iter().map(|p| (p[0], p[1])).collect::<Vec<_>>());
+    let polygon = |rings: &Vec<Vec<[f64; 3]>>| {
+        geo::Polygon::new(rings.first().map(ring).unwrap_or_else(|| geo::LineString::new(vec![])), rings.iter().skip(1).map(ring).collect())
+    };
+    let mut out = Vec::with_capacity(rows.len());
+    for r in &rows {
+        let kind = SpaceKind::parse(r.get(1)).unwrap_or(SpaceKind::Room);
+        let geom: Vec<u8> = r.get(3);
+        let polygon = match ewkb::read(&geom) {
+            Ok(Geometry::MultiPolygon(ps)) => geo::MultiPolygon(ps.iter().map(polygon).collect()),
+            Ok(Geometry::Polygon(p)) => geo::MultiPolygon(vec![polygon(&p)]),
+            _ => geo::MultiPolygon(vec![]),
+        };
+        out.push(SpaceOut { id: r.get(0), kind, floor_z: r.get(2), polygon, node: [r.get(4), r.get(5)] });
+    }
+    Ok(out)
+}
+
+/// The doors of dataset `id` as the navigation graph needs them, by id.
+pub async fn navigation_doors<C: GenericClient>(c: &C, id: i32) -> Result<Vec<NavDoor>, DbError> {
+    let rows = c
+        .query(
+            "SELECT id, ST_X(geom), ST_Y(geom), ST_Z(geom), width_m, height_m, space_a, space_b, normal_x, normal_y FROM indoor.door WHERE dataset_id = $1 ORDER BY id",
+            &[&id],
+        )
+        .await
+        .what("reading doors")?;
+    Ok(rows
+        .iter()
+        .map(|r| NavDoor {
+            id: r.get(0),
+            at: [r.get(1), r.get(2), r.get(3)],
+            width: r.get(4),
+            height: r.get(5),
+            spaces: [r.get(6), r.get(7)],
+            normal: match (r.get::<_, Option<f64>>(8), r.get::<_, Option<f64>>(9)) {
+                (Some(x), Some(y)) => Some([x, y]),
+                _ => None,
+            },
+        })
+        .collect())
+}
+
+/// The stair ends of dataset `id` as the navigation graph needs them, by id.
+pub async fn navigation_stair_ends<C: GenericClient>(c: &C, id: i32) -> Result<Vec<NavStairEnd>, DbError> {
+    let rows = c
+        .query(
+            "SELECT id, ST_X(geom), ST_Y(geom), ST_Z(geom), stair_space, floor_space, \"end\",
+                    ST_X(approach), ST_Y(approach), ST_Z(approach) FROM indoor.stair_end WHERE dataset_id = $1 ORDER BY id",
+            &[&id],
+        )
+        .await
+        .what("reading stair ends")?;
+    Ok(rows
+        .iter()
+        .map(|r| NavStairEnd {
+            id: r.get(0),
+            at: [r.get(1), r.get(2), r.get(3)],
+            stair_space: r.get(4),
+            floor_space: r.get(5),
+            top: r.get::<_, &str>(6) == "top",
+            approach: match (r.get::<_, Option<f64>>(7), r.get::<_, Option<f64>>(8), r.get::<_, Option<f64>>(9)) {
+                (Some(x), Some(y), Some(z)) => Some([x, y, z]),
+                _ => None,
+            },
+        })
+        .collect())
+}
+
+/// The wall-sheet voxels of dataset `id` (`indoor.wall_voxel`), for the stages after `mat` when it is not rerun.
+pub async fn wall_voxel_keys<C: GenericClient>(c: &C, id: i32) -> Result<Vec<VoxelKey>, DbError> {
+    let rows = c.query("SELECT i, j, k FROM indoor.wall_voxel WHERE dataset_id = $1", &[&id]).await.what("reading wall voxels")?;
+    Ok(rows.iter().map(|r| (r.get(0), r.get(1), r.get(2))).collect())
+}
+
+/// The door voxels of dataset `id` (`voxel.in_door`, marked by `indoor.mark_door_voxels`).
+pub async fn door_voxel_keys<C: GenericClient>(c: &C, id: i32) -> Result<Vec<VoxelKey>, DbError> {
+    let rows = c.query("SELECT i, j, k FROM indoor.voxel WHERE dataset_id = $1 AND in_door", &[&id]).await.what("reading door voxels")?;
+    Ok(rows.iter().map(|r| (r.get(0), r.get(1), r.get(2))).collect())
+}
+
+/// The doors of dataset `id` whose two sides are one space (`space_a = space_b`), by id.
+pub async fn self_joining_doors<C: GenericClient>(c: &C, id: i32) -> Result<Vec<i32>, DbError> {
+    let rows = c
+        .query("SELECT id FROM indoor.door WHERE dataset_id = $1 AND space_a = space_b ORDER BY id", &[&id])
+        .await
+        .what("checking doors for leaks")?;
+    Ok(rows.iter().map(|r| r.get(0)).collect())
+}
+
+/// A walkable voxel of a merged cluster (`indoor.voxel` with a `cluster_id`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ClusterVoxel {
+    /// Its merged cluster.
+    pub cluster: i32,
+    /// The voxel.
+    pub key: VoxelKey,
+    /// `floor`, `stair` or `slope`, when set.
+    pub surface: Option<String>,
+}
+
+/// The merged clusters' voxels of dataset `id`, in the table's order.
+pub async fn cluster_voxels<C: GenericClient>(c: &C, id: i32) -> Result<Vec<ClusterVoxel>, DbError> {
+    let rows = c
+        .query("SELECT cluster_id, i, j, k, surface FROM indoor.voxel WHERE dataset_id = $1 AND cluster_id IS NOT NULL", &[&id])
+        .await
+        .what("reading clusters")?;
+    Ok(rows.iter().map(|r| ClusterVoxel { cluster: r.get(0), key: (r.get(1), r.get(2), r.get(3)), surface: r.get(4) }).collect())
+}
+
+/// A door as the spaces stage needs it: its point (world), width if measured, and the spaces on its sides.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpaceDoor {
+    /// Centre of the opening at floor level, world.
+    pub at: [f64; 3],
+    /// Clear width, m, when measured.
+    pub width: Option<f64>,
+    /// The spaces on its two sides, when known.
+    pub spaces: [Option<i32>; 2],
+}
+
+/// The doors of dataset `id` for the spaces stage, in the table's order.
+pub async fn space_doors<C: GenericClient>(c: &C, id: i32) -> Result<Vec<SpaceDoor>, DbError> {
+    let rows = c
+        .query("SELECT ST_X(geom), ST_Y(geom), ST_Z(geom), width_m, space_a, space_b FROM indoor.door WHERE dataset_id = $1", &[&id])
+        .await
+        .what("reading doors")?;
+    Ok(rows.iter().map(|r| SpaceDoor { at: [r.get(0), r.get(1), r.get(2)], width: r.get(3), spaces: [r.get(4), r.get(5)] }).collect())
 }

@@ -2,17 +2,17 @@
 //! `indoor.voxel`, one α-shape floor polygon per cluster
 //! ([`crate::spaces::alpha`]), overlaps removed ([`crate::spaces::partition`](mod@crate::spaces::partition)),
 //! kind, floor height, clear height and interior point; written to
-//! `indoor.space` and `voxel.space_id`.
+//! `indoor.space` and `voxel.space_id` ([`crate::db::extraction::write_spaces`]).
 
 use std::collections::{HashMap, HashSet};
 
 use geo::{Area, MultiPolygon};
 use tokio_postgres::Transaction;
 
-use super::{ExtractError, Input, SpaceOut, what};
+use super::{ExtractError, Input, SpaceOut};
 use crate::config::Config;
-use crate::db::copy::CopyWriter;
-use crate::db::ewkb;
+use crate::db::extraction::{self, SpaceRow};
+use crate::db::read;
 use crate::grid::VoxelKey;
 use crate::model::SpaceKind;
 use crate::geom::median;
@@ -40,32 +40,21 @@ pub async fn build_spaces(
 ) -> Result<Vec<SpaceOut>, ExtractError> {
     let id = input.id;
     let grid = &input.grid;
-    let rows = what(
-        tx.query("SELECT cluster_id, i, j, k, surface FROM indoor.voxel WHERE dataset_id = $1 AND cluster_id IS NOT NULL", &[&id]).await,
-        "reading clusters",
-    )?;
     let mut clusters: HashMap<i32, Cluster> = HashMap::new();
-    for r in &rows {
-        let c = clusters.entry(r.get(0)).or_default();
-        c.cells.push((r.get(1), r.get(2), r.get(3)));
-        match r.get::<_, Option<&str>>(4) {
+    for v in read::cluster_voxels(tx, id).await? {
+        let c = clusters.entry(v.cluster).or_default();
+        c.cells.push(v.key);
+        match v.surface.as_deref() {
             Some("stair") => c.stair += 1,
             Some("slope") => c.slope += 1,
             _ => {}
         }
     }
     let all_voxels: HashSet<VoxelKey> = input.voxels.iter().map(|(k, _)| *k).collect();
-    let doors = what(
-        tx.query("SELECT ST_X(geom), ST_Y(geom), ST_Z(geom), width_m, space_a, space_b FROM indoor.door WHERE dataset_id = $1", &[&id]).await,
-        "reading doors",
-    )?;
-    let door_pts: Vec<([f64; 3], f64)> =
-        doors.iter().map(|r| ([r.get(0), r.get(1), r.get(2)], r.get::<_, Option<f64>>(3).unwrap_or(0.9))).collect();
+    let doors = read::space_doors(tx, id).await?;
+    let door_pts: Vec<([f64; 3], f64)> = doors.iter().map(|d| (d.at, d.width.unwrap_or(0.9))).collect();
     let doors_local: Vec<[f64; 3]> = door_pts.iter().map(|(p, _)| grid.to_local(*p)).collect();
-    let door_sides: Vec<(i64, i64)> = doors
-        .iter()
-        .map(|r| (r.get::<_, Option<i32>>(4).map_or(-1, i64::from), r.get::<_, Option<i32>>(5).map_or(-1, i64::from)))
-        .collect();
+    let door_sides: Vec<(i64, i64)> = doors.iter().map(|d| (d.spaces[0].map_or(-1, i64::from), d.spaces[1].map_or(-1, i64::from))).collect();
 
     // Polygons per cluster in local coordinates (relative to the grid origin: spade and geo stay precise).
     let mut polys: Vec<(i64, MultiPolygon<f64>)> = Vec::new();
@@ -124,9 +113,7 @@ pub async fn build_spaces(
         .collect();
     let polys = partition::partition_by_level(&levels, &door_list, &config.spaces);
 
-    let mut out = Vec::new();
-    let cols = ["dataset_id", "id", "kind", "class", "floor_z", "height_m", "area_m2", "n_voxels", "geom", "node_geom"];
-    let mut w = what(CopyWriter::start(tx, "indoor.space", &cols).await, "COPY into space")?;
+    let mut rows = Vec::new();
     for (sid, poly) in polys {
         let Some(&(kind, floor_z, height, n_vox)) = meta.get(&sid) else { continue };
         if poly.0.is_empty() {
@@ -135,44 +122,11 @@ pub async fn build_spaces(
         let node_local = pole::pole_of_inaccessibility(&poly, grid.size / 2.0);
         let world_poly = to_world(&poly, grid.origin);
         let node = [node_local[0] + grid.origin[0], node_local[1] + grid.origin[1]];
-        let rings: Vec<Vec<Vec<[f64; 3]>>> = world_poly
-            .0
-            .iter()
-            .map(|p| {
-                std::iter::once(p.exterior())
-                    .chain(p.interiors())
-                    .map(|r| r.0.iter().map(|c| [c.x, c.y, floor_z]).collect())
-                    .collect()
-            })
-            .collect();
-        let mut g = Vec::new();
-        ewkb::multipolygon_z(&mut g, input.srid, &rings);
-        let area = world_poly.unsigned_area();
-        w.row(10);
-        w.i32(id);
-        w.i32(sid as i32);
-        w.text(kind.as_str());
-        w.text(kind.class());
-        w.f64(floor_z);
-        w.f64(height);
-        w.f64(area);
-        w.i32(n_vox as i32);
-        w.geom(&g);
-        w.point_z(input.srid, [node[0], node[1], floor_z]);
-        out.push(SpaceOut { id: sid as i32, kind, floor_z, polygon: world_poly, node });
+        let area_m2 = world_poly.unsigned_area();
+        rows.push(SpaceRow { space: SpaceOut { id: sid as i32, kind, floor_z, polygon: world_poly, node }, height_m: height, area_m2, n_voxels: n_vox });
     }
-    what(w.finish().await, "COPY into space")?;
-    // Walkable voxels carry their space (§4.3.1: a space is a merged cluster).
-    what(
-        tx.execute(
-            "UPDATE indoor.voxel v SET space_id = v.cluster_id FROM indoor.space s
-             WHERE v.dataset_id = $1 AND s.dataset_id = $1 AND s.id = v.cluster_id",
-            &[&id],
-        )
-        .await,
-        "setting voxel.space_id",
-    )?;
-    Ok(out)
+    extraction::write_spaces(tx, input, &rows).await?;
+    Ok(rows.into_iter().map(|r| r.space).collect())
 }
 
 fn to_world(p: &MultiPolygon<f64>, o: [f64; 3]) -> MultiPolygon<f64> {
