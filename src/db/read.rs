@@ -312,6 +312,34 @@ pub async fn door_voxel_keys<C: GenericClient>(c: &C, id: i32) -> Result<Vec<Vox
     Ok(rows.iter().map(|r| (r.get(0), r.get(1), r.get(2))).collect())
 }
 
+/// Rows of dataset `id` in table `indoor.<table>`.
+pub async fn count_rows<C: GenericClient>(c: &C, table: &str, id: i32) -> Result<usize, DbError> {
+    let n: i64 = c
+        .query_one(&format!("SELECT count(*) FROM indoor.{table} WHERE dataset_id = $1"), &[&id])
+        .await
+        .what(&format!("counting {table}"))?
+        .get(0);
+    Ok(n as usize)
+}
+
+/// The door-candidate voxels of dataset `id` and how each was found
+/// (`indoor.door_candidates`, thesis §4.2.2: the walk under a wall sheet, or
+/// between sheets around it).
+pub async fn door_candidates<C: GenericClient>(
+    c: &C,
+    id: i32,
+    p: &crate::doors::DoorParams,
+) -> Result<std::collections::HashMap<VoxelKey, crate::doors::Method>, DbError> {
+    let rows = c
+        .query(
+            "SELECT i, j, k, method FROM indoor.door_candidates($1, $2, $3, $4, $5)",
+            &[&id, &p.above_min, &p.above_max, &p.around_radius, &p.sectors],
+        )
+        .await
+        .what("indoor.door_candidates")?;
+    Ok(rows.iter().filter_map(|r| crate::doors::Method::parse(r.get::<_, &str>(3)).map(|m| ((r.get(0), r.get(1), r.get(2)), m))).collect())
+}
+
 /// The doors of dataset `id` whose two sides are one space (`space_a = space_b`), by id.
 pub async fn self_joining_doors<C: GenericClient>(c: &C, id: i32) -> Result<Vec<i32>, DbError> {
     let rows = c

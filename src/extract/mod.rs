@@ -16,15 +16,14 @@
 pub mod navigation;
 pub mod spaces;
 
-use std::collections::{HashMap, HashSet};
+use std::collections::HashSet;
 use std::time::Instant;
 
 use tokio_postgres::Transaction;
 
 use crate::config::Config;
-use crate::db::dataset;
 use crate::db::QueryContext;
-use crate::doors::{self, DoorFound, Method};
+use crate::doors::{self, DoorFound};
 use crate::grid::{Grid, VoxelKey};
 use crate::mat;
 use crate::pipeline::RunStats;
@@ -60,44 +59,9 @@ fn what<T>(r: Result<T, tokio_postgres::Error>, w: &str) -> Result<T, ExtractErr
     r.what(w).map_err(ExtractError::from)
 }
 
-/// Remove what the stages from `from` on (its [`Stage::resume_point`]) derive of dataset `id`
-/// (inside the transaction); the raw data and what earlier stages stored stay.
+/// Remove what the stages from `from` on derive of dataset `id`: [`crate::db::extraction::clear_derived`].
 pub async fn clear_derived(tx: &Transaction<'_>, id: i32, from: Stage) -> Result<(), ExtractError> {
-    let from = from.resume_point();
-    if from >= Stage::Graph {
-        // Stair ends and both graphs (graph), or only the navigation graph (subspace); storeys rewrite their own rows.
-        if from <= Stage::Graph {
-            what(tx.execute("DELETE FROM indoor.stair_end WHERE dataset_id = $1", &[&id]).await, "clearing stair_end")?;
-        }
-        if from <= Stage::Subspace {
-            let graph = if from <= Stage::Graph { "%" } else { "navigation" };
-            for t in ["edge", "node"] {
-                what(tx.execute(&format!("DELETE FROM indoor.{t} WHERE dataset_id = $1 AND graph LIKE $2"), &[&id, &graph]).await, &format!("clearing {t}"))?;
-            }
-        }
-        return Ok(());
-    }
-    if from <= Stage::Mat {
-        // Rows, not partitions: dropping a partition would lock its parent (every
-        // dataset's readers) until this transaction ends; readers see the old rows till then.
-        for t in dataset::DERIVED_PARTITIONED {
-            what(tx.execute(&format!("DELETE FROM indoor.{t} WHERE dataset_id = $1"), &[&id]).await, "clearing derived partitions")?;
-        }
-        what(tx.execute("DELETE FROM indoor.mat_sheet WHERE dataset_id = $1", &[&id]).await, "clearing mat_sheet")?;
-    }
-    for t in ["door", "space", "node", "edge", "stair_end"] {
-        what(tx.execute(&format!("DELETE FROM indoor.{t} WHERE dataset_id = $1"), &[&id]).await, &format!("clearing {t}"))?;
-    }
-    what(
-        tx.execute(
-            "UPDATE indoor.voxel SET walkable = false, surface = NULL, in_door = false, cluster_id = NULL, space_id = NULL, dynamic = false
-             WHERE dataset_id = $1 AND (walkable OR in_door OR dynamic OR cluster_id IS NOT NULL OR space_id IS NOT NULL)",
-            &[&id],
-        )
-        .await,
-        "resetting voxel flags",
-    )?;
-    Ok(())
+    Ok(crate::db::extraction::clear_derived(tx, id, from).await?)
 }
 
 /// Run the extraction from `from` on (from its [`Stage::resume_point`]:
@@ -175,10 +139,10 @@ async fn run_stages(tx: &Transaction<'_>, input: &Input, config: &Config, from: 
         summary.doors = found.0;
         found.1
     } else {
-        summary.doors = count(tx, "door", id).await?;
+        summary.doors = crate::db::read::count_rows(tx, "door", id).await?;
         if from <= Stage::Subspace { crate::db::read::extraction_spaces(tx, id).await? } else { Vec::new() }
     };
-    summary.spaces = if from <= Stage::Walkable { spaces.len() } else { count(tx, "space", id).await? };
+    summary.spaces = if from <= Stage::Walkable { spaces.len() } else { crate::db::read::count_rows(tx, "space", id).await? };
 
     enter(at, Stage::Graph)?;
     // --- graph (§4.3.2, §4.4.2): stair ends, connectivity graph.
@@ -223,12 +187,6 @@ async fn run_stages(tx: &Transaction<'_>, input: &Input, config: &Config, from: 
     Ok(summary)
 }
 
-/// Rows of dataset `id` in table `indoor.<table>`.
-async fn count(tx: &Transaction<'_>, table: &str, id: i32) -> Result<usize, ExtractError> {
-    let n: i64 = what(tx.query_one(&format!("SELECT count(*) FROM indoor.{table} WHERE dataset_id = $1"), &[&id]).await, &format!("counting {table}"))?.get(0);
-    Ok(n as usize)
-}
-
 /// The stages doors … spaces on the walkable floor `walk`: returns the number of doors and the spaces.
 #[allow(clippy::too_many_arguments)]
 async fn doors_to_spaces(
@@ -250,16 +208,7 @@ async fn doors_to_spaces(
     // --- doors (§4.2.2): SQL candidates, passages, fallback, measure, merge.
     let t = Instant::now();
     let dp = &config.doors;
-    let rows = what(
-        tx.query(
-            "SELECT i, j, k, method FROM indoor.door_candidates($1, $2, $3, $4, $5)",
-            &[&id, &dp.above_min, &dp.above_max, &dp.around_radius, &dp.sectors],
-        )
-        .await,
-        "indoor.door_candidates",
-    )?;
-    let cand: HashMap<VoxelKey, Method> =
-        rows.iter().filter_map(|r| Method::parse(r.get::<_, &str>(3)).map(|m| ((r.get(0), r.get(1), r.get(2)), m))).collect();
+    let cand = crate::db::read::door_candidates(tx, id, dp).await?;
     let mut passages = doors::crossings(grid, &input.trajectory, &cand, dp);
     if dp.fallback {
         passages.extend(doors::fallback_crossings(grid, occ, &input.trajectory, dp, wp.seed_max));
