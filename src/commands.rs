@@ -183,7 +183,7 @@ async fn process_locked(client: &mut tokio_postgres::Client, url: &str, a: &Proc
     let input = indoorload::db::read::extraction_input(&*client, d, thin).await.context("reading the dataset")?;
     let mut stats = RunStats::default();
     let tx = client.transaction().await.what("begin")?;
-    extract::clear_derived(&tx, d.id, a.from).await.context("process")?;
+    db::extraction::clear_derived(&tx, d.id, a.from).await.context("process")?;
     let summary = extract::run(&tx, &input, config, a.from, &mut stats).await.context("process")?;
     indoorload::db::layers::publish_layers(&tx, d.id).await.context("QGIS layers")?;
     indoorload::project::db::store(&tx, d.id, &indoorload::project::Connection::from_url(url)?).await.context("QGIS project")?;

@@ -60,7 +60,7 @@ fn every_statement_touches_only_one_datasets_partitions() {
         "SELECT count(*) FROM indoor.point WHERE dataset_id = $1",
         "SELECT count(*) FROM indoor.point_patch WHERE dataset_id = $1",
         "SELECT count(*) FROM indoor.trajectory_voxel WHERE dataset_id = $1",
-        // extract::clear_derived (process)
+        // db::extraction::clear_derived (process)
         "DELETE FROM indoor.mat_point WHERE dataset_id = $1",
         "DELETE FROM indoor.wall_voxel WHERE dataset_id = $1",
         "UPDATE indoor.voxel SET walkable = false, surface = NULL, in_door = false, cluster_id = NULL, space_id = NULL, dynamic = false

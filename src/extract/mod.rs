@@ -59,11 +59,6 @@ fn what<T>(r: Result<T, tokio_postgres::Error>, w: &str) -> Result<T, ExtractErr
     r.what(w).map_err(ExtractError::from)
 }
 
-/// Remove what the stages from `from` on derive of dataset `id`: [`crate::db::extraction::clear_derived`].
-pub async fn clear_derived(tx: &Transaction<'_>, id: i32, from: Stage) -> Result<(), ExtractError> {
-    Ok(crate::db::extraction::clear_derived(tx, id, from).await?)
-}
-
 /// Run the extraction from `from` on (from its [`Stage::resume_point`]:
 /// what earlier stages stored is read back), writing into `tx`; the stages
 /// run in [`Stage::ALL`] order. An error names the stage it happened in.
