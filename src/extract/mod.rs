@@ -240,8 +240,14 @@ async fn doors_to_spaces(
         .iter()
         .map(|d| walkable::leaks::DoorLine { center: [d.center[0], d.center[1]], normal: d.normal, half_width: d.width / 2.0 })
         .collect();
-    let (clusters, cut_voxels, mut leaks) =
+    let (clusters, mut cut_voxels, mut leaks) =
         walkable::leaks::cut_leaks(grid, walk, &clusters, &door_vox, &door_lines, wall, &input.trajectory, wp);
+    let mut clusters = clusters;
+    let graph = walkable::FloorGraph::new(grid, walk, wp);
+    let (lintel_barrier, lintel) =
+        walkable::lintels::cut_unwalked_doorways(grid, &graph, &|v| occ.occupied(v) || dynamic.contains(&v), &mut clusters, &input.trajectory, wp);
+    (leaks.lintel_cuts, leaks.lintel_voxels) = (lintel.doorways, lintel.voxels);
+    cut_voxels.extend(lintel_barrier);
     tracing::debug!("leaks: {leaks:?}");
     let [leaks_key, merge_key] = Stage::Leaks.stats_keys() else { unreachable!() };
     stats.record(leaks_key, t.elapsed().as_secs_f64(), leaks.regions as u64, leaks.cuts as u64);

@@ -70,6 +70,12 @@ pub struct LeakReport {
     pub unvisited_voxels: usize,
     /// Pairs of regions found to be one open space (cut wider than `leak_max_gap`).
     pub joined: usize,
+    /// Unwalked doorways cut under their lintels ([`super::lintels`]).
+    #[serde(default)]
+    pub lintel_cuts: usize,
+    /// Voxels those cuts removed: the floor under the lintels and the unvisited floor beyond them.
+    #[serde(default)]
+    pub lintel_voxels: usize,
     /// Doors whose two sides ended in one space: the rooms leak around
     /// them (set after the spaces are built; a warning is logged).
     pub suspect_doors: usize,

@@ -33,6 +33,7 @@ use crate::model::Sample;
 use crate::voxel::VoxelStat;
 
 pub mod leaks;
+pub mod lintels;
 pub mod stair_ends;
 
 pub use stair_ends::{StairEnd, stair_ends};
@@ -156,6 +157,20 @@ pub struct WalkableParams {
     /// thickest wall: the sheet is the wall's middle, the cut may run along a face).
     /// Default 0.25 (half a 50 cm wall).
     pub leak_wall_reach: f64,
+    /// Highest a ceiling or lintel is looked for above a floor, m
+    /// ([`lintels`]; above it a column has no ceiling).
+    /// Default 4.0 (a storey of the scenes and of office buildings is 2.6–3.6 m).
+    pub lintel_reach: f64,
+    /// How far at least a lintel's underside lies below its space's ceiling,
+    /// m ([`lintels`]). Default 0.3 (doors here are 2.0–2.2 m high under
+    /// ceilings of 2.6 m and more; a ceiling's own noise is one or two voxels).
+    pub lintel_drop: f64,
+    /// Shortest head over an unwalked doorway, m ([`lintels`]; a lamp or a
+    /// sprinkler is shorter). Default 0.5 (the narrowest door, `doors.min_width`).
+    pub lintel_min_span: f64,
+    /// Deepest head over an unwalked doorway across the opening, m
+    /// ([`lintels`]; a lowered ceiling is deeper). Default 0.6 (a thick wall with its frames).
+    pub lintel_max_depth: f64,
 }
 
 impl Default for WalkableParams {
@@ -186,6 +201,10 @@ impl Default for WalkableParams {
             leak_max_gap: 1.8,
             leak_min_wall_share: 0.5,
             leak_wall_reach: 0.25,
+            lintel_reach: 4.0,
+            lintel_drop: 0.3,
+            lintel_min_span: 0.5,
+            lintel_max_depth: 0.6,
         }
     }
 }
@@ -220,6 +239,10 @@ impl WalkableParams {
         check_range("walkable.leak_max_gap", self.leak_max_gap, 0.0, 20.0)?;
         check_range("walkable.leak_min_wall_share", self.leak_min_wall_share, 0.0, 1.0)?;
         check_range("walkable.leak_wall_reach", self.leak_wall_reach, 0.0, 2.0)?;
+        check_range("walkable.lintel_reach", self.lintel_reach, self.headroom, 20.0)?;
+        check_range("walkable.lintel_drop", self.lintel_drop, 0.0, 5.0)?;
+        check_range("walkable.lintel_min_span", self.lintel_min_span, 0.0, self.leak_max_gap)?;
+        check_range("walkable.lintel_max_depth", self.lintel_max_depth, 0.0, 5.0)?;
         Ok(())
     }
 }
