@@ -55,6 +55,28 @@ const CODESPACE_USAGE: &str = "urn:x-indoorload:codes:usage";
 /// `core:class` of every SpaceLayer: all three describe physical space.
 const LAYER_CLASS: &str = "TOPOGRAPHIC";
 
+/// `srsDimension` of every geometry: all coordinates are x y z.
+const SRS_DIMENSION: &str = "3";
+
+/// A GML composite of several parts: its element and the element wrapping each part.
+struct Composite {
+    element: &'static str,
+    member: &'static str,
+}
+
+/// The parts of a cell's solid (several floor polygons).
+const COMPOSITE_SOLID: Composite = Composite { element: "gml:CompositeSolid", member: "gml:solidMember" };
+/// The parts of a cell's floor surface or a boundary's wall faces.
+const COMPOSITE_SURFACE: Composite = Composite { element: "gml:CompositeSurface", member: "gml:surfaceMember" };
+
+/// The attributes of a GML geometry: `gml:id = id`, then `srs` (the
+/// `srsName`/`srsDimension` pair on an outermost geometry, none on a part).
+fn with_id<'a>(id: &'a str, srs: &[(&'a str, &'a str)]) -> Vec<(&'a str, &'a str)> {
+    let mut attrs = vec![("gml:id", id)];
+    attrs.extend_from_slice(srs);
+    attrs
+}
+
 /// Write `model` as one IndoorGML 1.0 document to `out`.
 ///
 /// # Parameters
@@ -698,6 +720,35 @@ impl<'a> Plan<'a> {
         s
     }
 
+    /// `srsName` and `srsDimension` of an outermost geometry.
+    fn srs_attrs(&self) -> [(&str, &str); 2] {
+        [("srsName", &self.srs), ("srsDimension", SRS_DIMENSION)]
+    }
+
+    /// `parts` as one geometry `id` when there is one, else as a
+    /// `composite` `id` of members `{id}_P{k}`; `write_part` writes one part
+    /// with its id and attributes (the srs only on the outermost geometry).
+    fn write_parts<W: Write, T>(
+        &self,
+        w: &mut XmlWriter<W>,
+        id: &str,
+        parts: &[T],
+        composite: &Composite,
+        write_part: impl Fn(&mut XmlWriter<W>, &str, &T, &[(&str, &str)]) -> Result<(), GmlError>,
+    ) -> Result<(), GmlError> {
+        let srs = self.srs_attrs();
+        if let [p] = parts {
+            return write_part(w, id, p, &srs);
+        }
+        w.start(composite.element, &with_id(id, &srs))?;
+        for (k, p) in parts.iter().enumerate() {
+            w.start(composite.member, &[])?;
+            write_part(w, &format!("{id}_P{k}"), p, &[])?;
+            w.end()?;
+        }
+        Ok(w.end()?)
+    }
+
     fn write<W: Write>(&self, w: &mut XmlWriter<W>) -> Result<(), GmlError> {
         w.start(
             "core:IndoorFeatures",
@@ -724,7 +775,7 @@ impl<'a> Plan<'a> {
         w.text("gml:name", &[], &self.model.dataset)?;
         if let Some((lo, hi)) = self.bounds.0 {
             w.start("gml:boundedBy", &[])?;
-            w.start("gml:Envelope", &[("srsName", &self.srs), ("srsDimension", "3")])?;
+            w.start("gml:Envelope", &self.srs_attrs())?;
             w.text("gml:lowerCorner", &[], &self.coords(&[lo], false))?;
             w.text("gml:upperCorner", &[], &self.coords(&[hi], false))?;
             w.end()?;
@@ -754,35 +805,14 @@ impl<'a> Plan<'a> {
         if !c.parts.is_empty() {
             w.start("core:cellSpaceGeometry", &[])?;
             let gid = ids::cell_geometry(c.cell);
-            let srs: [(&str, &str); 2] = [("srsName", &self.srs), ("srsDimension", "3")];
             match self.opts.cell_geometry {
                 CellGeometry::Solid => {
                     w.start("core:Geometry3D", &[])?;
-                    if let [p] = c.parts.as_slice() {
-                        self.write_solid(w, &gid, p, c.z0, c.z1, &srs)?;
-                    } else {
-                        w.start("gml:CompositeSolid", &[("gml:id", &gid), srs[0], srs[1]])?;
-                        for (k, p) in c.parts.iter().enumerate() {
-                            w.start("gml:solidMember", &[])?;
-                            self.write_solid(w, &format!("{gid}_P{k}"), p, c.z0, c.z1, &[])?;
-                            w.end()?;
-                        }
-                        w.end()?;
-                    }
+                    self.write_parts(w, &gid, &c.parts, &COMPOSITE_SOLID, |w, id, p, srs| self.write_solid(w, id, p, c.z0, c.z1, srs))?;
                 }
                 CellGeometry::Surface => {
                     w.start("core:Geometry2D", &[])?;
-                    if let [p] = c.parts.as_slice() {
-                        self.write_polygon(w, &gid, &up_face(p, c.z0), &srs)?;
-                    } else {
-                        w.start("gml:CompositeSurface", &[("gml:id", &gid), srs[0], srs[1]])?;
-                        for (k, p) in c.parts.iter().enumerate() {
-                            w.start("gml:surfaceMember", &[])?;
-                            self.write_polygon(w, &format!("{gid}_P{k}"), &up_face(p, c.z0), &[])?;
-                            w.end()?;
-                        }
-                        w.end()?;
-                    }
+                    self.write_parts(w, &gid, &c.parts, &COMPOSITE_SURFACE, |w, id, p, srs| self.write_polygon(w, id, &up_face(p, c.z0), srs))?;
                 }
                 CellGeometry::None => unreachable!("no parts are prepared without geometry"),
             }
@@ -820,9 +850,7 @@ impl<'a> Plan<'a> {
         z1: f64,
         srs: &[(&str, &str)],
     ) -> Result<(), GmlError> {
-        let mut attrs = vec![("gml:id", id)];
-        attrs.extend_from_slice(srs);
-        w.start("gml:Solid", &attrs)?;
+        w.start("gml:Solid", &with_id(id, srs))?;
         w.start("gml:exterior", &[])?;
         w.start("gml:Shell", &[("gml:id", &format!("{id}_SH"))])?;
         for (f, face) in extrude(p, z0, z1).iter().enumerate() {
@@ -843,9 +871,7 @@ impl<'a> Plan<'a> {
         face: &Face3,
         srs: &[(&str, &str)],
     ) -> Result<(), GmlError> {
-        let mut attrs = vec![("gml:id", id)];
-        attrs.extend_from_slice(srs);
-        w.start("gml:Polygon", &attrs)?;
+        w.start("gml:Polygon", &with_id(id, srs))?;
         for (r, ring) in std::iter::once(&face.exterior).chain(&face.holes).enumerate() {
             w.start(if r == 0 { "gml:exterior" } else { "gml:interior" }, &[])?;
             w.start("gml:LinearRing", &[("gml:id", &format!("{id}_R{r}"))])?;
@@ -890,7 +916,6 @@ impl<'a> Plan<'a> {
             w.empty("core:duality", &[("xlink:href", &ids::href(&ids::transition(LayerKind::Connectivity, e)))])?;
         }
         let gid = format!("{}_G", b.id);
-        let srs: [(&str, &str); 2] = [("srsName", &self.srs), ("srsDimension", "3")];
         w.start("core:cellSpaceBoundaryGeometry", &[])?;
         match self.opts.cell_geometry {
             CellGeometry::Solid => {
@@ -908,21 +933,11 @@ impl<'a> Plan<'a> {
                         holes: vec![],
                     })
                     .collect();
-                if let [q] = quads.as_slice() {
-                    self.write_polygon(w, &gid, q, &srs)?;
-                } else {
-                    w.start("gml:CompositeSurface", &[("gml:id", &gid), srs[0], srs[1]])?;
-                    for (k, q) in quads.iter().enumerate() {
-                        w.start("gml:surfaceMember", &[])?;
-                        self.write_polygon(w, &format!("{gid}_P{k}"), q, &[])?;
-                        w.end()?;
-                    }
-                    w.end()?;
-                }
+                self.write_parts(w, &gid, &quads, &COMPOSITE_SURFACE, |w, id, q, srs| self.write_polygon(w, id, q, srs))?;
             }
             _ => {
                 w.start("core:geometry2D", &[])?;
-                w.start("gml:LineString", &[("gml:id", &gid), srs[0], srs[1]])?;
+                w.start("gml:LineString", &with_id(&gid, &self.srs_attrs()))?;
                 let line: Vec<[f64; 3]> = b.line.iter().map(|p| [p[0], p[1], b.z0]).collect();
                 self.write_positions(w, &line, false)?;
                 w.end()?;
@@ -1003,7 +1018,7 @@ impl<'a> Plan<'a> {
                 w.empty("core:connects", &[("xlink:href", &ids::href(&ids::transition(k, *e)))])?;
             }
             w.start("core:geometry", &[])?;
-            w.start("gml:Point", &[("gml:id", &format!("{sid}_G")), ("srsName", &self.srs), ("srsDimension", "3")])?;
+            w.start("gml:Point", &with_id(&format!("{sid}_G"), &self.srs_attrs()))?;
             w.text("gml:pos", &[], &self.coords(&[n.pos], false))?;
             w.end()?;
             w.end()?;
@@ -1043,10 +1058,7 @@ impl<'a> Plan<'a> {
                 let line = edge_line(e, &self.dual.node_pos);
                 if line.len() >= 2 && !self.no_geometry.contains(&(e.graph, e.id)) {
                     w.start("core:geometry", &[])?;
-                    w.start(
-                        "gml:LineString",
-                        &[("gml:id", &format!("{tid}_G")), ("srsName", &self.srs), ("srsDimension", "3")],
-                    )?;
+                    w.start("gml:LineString", &with_id(&format!("{tid}_G"), &self.srs_attrs()))?;
                     self.write_positions(w, &line, false)?;
                     w.end()?;
                     w.end()?;
