@@ -16,34 +16,25 @@ checks that the image is not blank. Prints one line per check; exit status 0
 only when every check passed.
 """
 
-import argparse
 import json
-import os
 import sys
-import time
 
-os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
-
-from qgis.core import (  # noqa: E402
-    QgsApplication,
-    QgsDataSourceUri,
-    QgsMapRendererSequentialJob,
-    QgsMapSettings,
-    QgsRectangle,
-    QgsVectorLayer,
-    QgsWkbTypes,
+# qgis_common first: it sets QT_QPA_PLATFORM before QGIS is loaded.
+from qgis_common import (
+    MIN_NONBLANK_PIXELS,
+    MIN_RED_PIXELS,
+    PIXEL_STEP,
+    arg_parser,
+    check,
+    count_pixels,
+    extent_of,
+    finish,
+    is_red,
+    render,
+    start_qgis,
 )
-from qgis.PyQt.QtCore import QSize  # noqa: E402
-from qgis.PyQt.QtGui import QColor  # noqa: E402
-
-FAILURES = []
-
-
-def check(ok, what):
-    print(("ok   " if ok else "FAIL ") + what, flush=True)
-    if not ok:
-        FAILURES.append(what)
-    return ok
+from qgis.core import QgsDataSourceUri, QgsVectorLayer, QgsWkbTypes
+from qgis.PyQt.QtGui import QColor
 
 
 def open_layer(args, name):
@@ -51,10 +42,6 @@ def open_layer(args, name):
     uri.setConnection(args.host, str(args.port), args.dbname, args.user, "")
     uri.setDataSource(args.schema, name, "geom", "", "id")
     return QgsVectorLayer(uri.uri(False), name, "postgres")
-
-
-def is_red(c):
-    return c.red() >= 200 and c.green() <= 60 and c.blue() <= 60
 
 
 def is_orange(c):
@@ -67,11 +54,7 @@ def symbol_for(renderer, feature, context):
 
 
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--host", default="127.0.0.1")
-    ap.add_argument("--port", type=int, default=5432)
-    ap.add_argument("--user", default="postgres")
-    ap.add_argument("--dbname", required=True)
+    ap = arg_parser()
     ap.add_argument("--schema", required=True)
     ap.add_argument("--srid", type=int, required=True)
     ap.add_argument("--expect", required=True)
@@ -79,9 +62,7 @@ def main():
     args = ap.parse_args()
     expect = json.load(open(args.expect))
 
-    QgsApplication.setPrefixPath("/usr", True)
-    app = QgsApplication([], False)
-    app.initQgis()
+    app = start_qgis()
     from qgis.core import Qgis, QgsProviderRegistry
 
     check("postgres" in QgsProviderRegistry.instance().providerList(),
@@ -150,43 +131,18 @@ def main():
     # Render every layer (polygons at the bottom, points on top).
     order = [n for n in ["navigation_nodes", "doors", "stair_nodes", "navigation_edges", "connectivity_edges",
                          "wall_voxels", "walkable_voxels", "spaces"] if n in layers]
-    settings = QgsMapSettings()
-    settings.setLayers([layers[n] for n in order])
-    extent = QgsRectangle()
-    extent.setMinimal()
-    for n in order:
-        extent.combineExtentWith(layers[n].extent())
-    extent.scale(1.1)
-    settings.setExtent(extent)
-    settings.setOutputSize(QSize(1000, 600))
-    settings.setBackgroundColor(QColor(255, 255, 255))
-    if order:
-        settings.setDestinationCrs(layers[order[0]].crs())
-    t0 = time.time()
-    job = QgsMapRendererSequentialJob(settings)
-    job.start()
-    job.waitForFinished()
-    img = job.renderedImage()
-    seconds = time.time() - t0
+    extent = extent_of([layers[n] for n in order], 1.1)
+    crs = layers[order[0]].crs() if order else None
+    img, seconds = render([layers[n] for n in order], extent, (1000, 600), crs)
     check(img.save(args.png, "PNG"), "rendered %s in %.2f s" % (args.png, seconds))
     # Not blank: count the pixels that differ from the white background; doors must show red.
-    nonwhite = red = 0
-    for y in range(0, img.height(), 2):
-        for x in range(0, img.width(), 2):
-            c = QColor(img.pixel(x, y))
-            if (c.red(), c.green(), c.blue()) != (255, 255, 255):
-                nonwhite += 1
-            if is_red(c):
-                red += 1
-    check(nonwhite > 2000, "render: %d non-background pixels (of %d sampled)" % (nonwhite, img.width() * img.height() // 4))
-    check(red > 10, "render: %d red (door) pixels" % red)
+    nonwhite, red = count_pixels(img)
+    check(nonwhite > MIN_NONBLANK_PIXELS,
+          "render: %d non-background pixels (of %d sampled)" % (nonwhite, img.width() * img.height() // PIXEL_STEP**2))
+    check(red > MIN_RED_PIXELS, "render: %d red (door) pixels" % red)
     print("render_seconds=%.3f nonblank_pixels=%d" % (seconds, nonwhite), flush=True)
 
-    app.exitQgis()
-    if FAILURES:
-        print("%d check(s) failed" % len(FAILURES), file=sys.stderr)
-        return 1
-    return 0
+    return finish(app)
 
 
 if __name__ == "__main__":

@@ -19,46 +19,17 @@ image is not blank and shows doors (red). One line per check; exit status 0
 only when every check passed.
 """
 
-import argparse
 import json
-import os
 import sys
 import time
 
-os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
-
-from qgis.core import (  # noqa: E402
-    QgsApplication,
-    QgsLayerTreeGroup,
-    QgsLayerTreeLayer,
-    QgsMapRendererSequentialJob,
-    QgsMapSettings,
-    QgsProject,
-    QgsRectangle,
-)
-from qgis.PyQt.QtCore import QSize  # noqa: E402
-from qgis.PyQt.QtGui import QColor  # noqa: E402
-
-FAILURES = []
-
-
-def check(ok, what):
-    print(("ok   " if ok else "FAIL ") + what, flush=True)
-    if not ok:
-        FAILURES.append(what)
-    return ok
-
-
-def is_red(c):
-    return c.red() >= 200 and c.green() <= 60 and c.blue() <= 60
+# qgis_common first: it sets QT_QPA_PLATFORM before QGIS is loaded.
+from qgis_common import MIN_NONBLANK_PIXELS, MIN_RED_PIXELS, arg_parser, check, count_pixels, extent_of, finish, is_red, render, start_qgis
+from qgis.core import QgsApplication, QgsLayerTreeGroup, QgsLayerTreeLayer, QgsProject
 
 
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--host", default="127.0.0.1")
-    ap.add_argument("--port", type=int, default=5432)
-    ap.add_argument("--user", default="postgres")
-    ap.add_argument("--dbname", required=True)
+    ap = arg_parser()
     ap.add_argument("--schema", default="public")
     ap.add_argument("--project", required=True)
     ap.add_argument("--expect", required=True)
@@ -66,9 +37,7 @@ def main():
     args = ap.parse_args()
     expect = json.load(open(args.expect))
 
-    QgsApplication.setPrefixPath("/usr", True)
-    app = QgsApplication([], False)
-    app.initQgis()
+    app = start_qgis()
 
     uri = "postgresql://%s@%s:%d?sslmode=disable&dbname=%s&schema=%s&project=%s" % (
         args.user, args.host, args.port, args.dbname, args.schema, args.project)
@@ -149,44 +118,18 @@ def main():
     nav_ids = set(themes.mapThemeVisibleLayerIds("navigation"))
     for k, g in enumerate(groups):
         lyrs = [n.layer() for n in g.children() if isinstance(n, QgsLayerTreeLayer) and n.layer() is not None and n.layer().id() in nav_ids]
-        settings = QgsMapSettings()
-        settings.setLayers(lyrs)
-        extent = QgsRectangle()
-        extent.setMinimal()
-        for lyr in lyrs:
-            if lyr.featureCount() > 0:
-                extent.combineExtentWith(lyr.extent())
-        extent.scale(1.08)
-        settings.setExtent(extent)
-        settings.setOutputSize(QSize(1200, 800))
-        settings.setBackgroundColor(QColor(255, 255, 255))
-        settings.setDestinationCrs(project.crs() if project.crs().isValid() else lyrs[0].crs())
-        settings.setFlag(QgsMapSettings.DrawLabeling, True)
-        t0 = time.time()
-        job = QgsMapRendererSequentialJob(settings)
-        job.start()
-        job.waitForFinished()
-        img = job.renderedImage()
+        extent = extent_of([lyr for lyr in lyrs if lyr.featureCount() > 0], 1.08)
+        crs = project.crs() if project.crs().isValid() else lyrs[0].crs()
+        img, seconds = render(lyrs, extent, (1200, 800), crs, labels=True)
         png = "%s%d.png" % (args.png_prefix, k)
-        check(img.save(png, "PNG"), "%s: rendered %s in %.2f s" % (g.name(), png, time.time() - t0))
-        nonwhite = red = 0
-        for y in range(0, img.height(), 2):
-            for x in range(0, img.width(), 2):
-                c = QColor(img.pixel(x, y))
-                if (c.red(), c.green(), c.blue()) != (255, 255, 255):
-                    nonwhite += 1
-                if is_red(c):
-                    red += 1
-        check(nonwhite > 2000, "%s: %d non-background pixels" % (g.name(), nonwhite))
-        check(red > 10 or sum(1 for lyr in lyrs if lyr.name() == "doors" and lyr.featureCount() > 0) == 0,
+        check(img.save(png, "PNG"), "%s: rendered %s in %.2f s" % (g.name(), png, seconds))
+        nonwhite, red = count_pixels(img)
+        check(nonwhite > MIN_NONBLANK_PIXELS, "%s: %d non-background pixels" % (g.name(), nonwhite))
+        check(red > MIN_RED_PIXELS or sum(1 for lyr in lyrs if lyr.name() == "doors" and lyr.featureCount() > 0) == 0,
               "%s: %d red (door) pixels" % (g.name(), red))
         print("group=%d nonblank_pixels=%d" % (k, nonwhite), flush=True)
 
-    app.exitQgis()
-    if FAILURES:
-        print("%d check(s) failed" % len(FAILURES), file=sys.stderr)
-        return 1
-    return 0
+    return finish(app)
 
 
 if __name__ == "__main__":
