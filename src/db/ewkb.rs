@@ -7,6 +7,8 @@
 //! Also a reader for (E)WKB coming back from `ST_AsEWKB`/`ST_AsBinary`, for
 //! the exporters.
 
+use super::le_bytes::{ByteCursor, LITTLE_ENDIAN, put_count, put_f64, put_u32};
+
 const WKB_POINT: u32 = 1;
 const WKB_LINESTRING: u32 = 2;
 const WKB_POLYGON: u32 = 3;
@@ -16,17 +18,16 @@ const EWKB_SRID: u32 = 0x2000_0000;
 const ISO_Z: u32 = 1000;
 
 fn header(buf: &mut Vec<u8>, ty: u32, srid: Option<i32>) {
-    buf.push(1); // little endian
-    let code = ty | EWKB_Z | if srid.is_some() { EWKB_SRID } else { 0 };
-    buf.extend_from_slice(&code.to_le_bytes());
+    buf.push(LITTLE_ENDIAN);
+    put_u32(buf, ty | EWKB_Z | if srid.is_some() { EWKB_SRID } else { 0 });
     if let Some(s) = srid {
-        buf.extend_from_slice(&(s as u32).to_le_bytes());
+        put_u32(buf, s as u32);
     }
 }
 
 fn coords(buf: &mut Vec<u8>, p: [f64; 3]) {
     for v in p {
-        buf.extend_from_slice(&v.to_le_bytes());
+        put_f64(buf, v);
     }
 }
 
@@ -39,18 +40,18 @@ pub fn point_z(buf: &mut Vec<u8>, srid: i32, p: [f64; 3]) {
 /// EWKB of a LineStringZ.
 pub fn linestring_z(buf: &mut Vec<u8>, srid: i32, pts: &[[f64; 3]]) {
     header(buf, WKB_LINESTRING, Some(srid));
-    buf.extend_from_slice(&(pts.len() as u32).to_le_bytes());
+    put_count(buf, pts.len());
     for p in pts {
         coords(buf, *p);
     }
 }
 
 fn rings(buf: &mut Vec<u8>, rings: &[Vec<[f64; 3]>]) {
-    buf.extend_from_slice(&(rings.len() as u32).to_le_bytes());
+    put_count(buf, rings.len());
     for r in rings {
         let closed = r.len() > 1 && r.first() == r.last();
         let n = r.len() + usize::from(!closed && !r.is_empty());
-        buf.extend_from_slice(&(n as u32).to_le_bytes());
+        put_count(buf, n);
         for p in r {
             coords(buf, *p);
         }
@@ -69,7 +70,7 @@ pub fn polygon_z(buf: &mut Vec<u8>, srid: i32, ring_list: &[Vec<[f64; 3]>]) {
 /// EWKB of a MultiPolygonZ: a list of polygons, each a list of rings (exterior first).
 pub fn multipolygon_z(buf: &mut Vec<u8>, srid: i32, polys: &[Vec<Vec<[f64; 3]>>]) {
     header(buf, WKB_MULTIPOLYGON, Some(srid));
-    buf.extend_from_slice(&(polys.len() as u32).to_le_bytes());
+    put_count(buf, polys.len());
     for p in polys {
         header(buf, WKB_POLYGON, None);
         rings(buf, p);
@@ -99,37 +100,34 @@ pub struct WkbError {
     pub what: String,
 }
 
+/// A read position in (E)WKB of either byte order (the last geometry
+/// header's, [`read_geom`]).
 struct Cursor<'a> {
-    b: &'a [u8],
-    at: usize,
+    bytes: ByteCursor<'a>,
     le: bool,
 }
 
-impl Cursor<'_> {
+impl<'a> Cursor<'a> {
     fn err(&self, what: &str) -> WkbError {
-        WkbError { offset: self.at, what: what.to_string() }
+        WkbError { offset: self.bytes.at, what: what.to_string() }
     }
-    fn take(&mut self, n: usize) -> Result<&[u8], WkbError> {
-        if self.at + n > self.b.len() {
-            return Err(self.err("truncated"));
-        }
-        let s = &self.b[self.at..self.at + n];
-        self.at += n;
-        Ok(s)
+    fn take(&mut self, n: usize) -> Result<&'a [u8], WkbError> {
+        self.bytes.take(n).ok_or_else(|| self.err("truncated"))
+    }
+    fn array<const N: usize>(&mut self) -> Result<[u8; N], WkbError> {
+        self.bytes.array().ok_or_else(|| self.err("truncated"))
     }
     fn u32(&mut self) -> Result<u32, WkbError> {
-        let le = self.le;
-        let s: [u8; 4] = self.take(4)?.try_into().unwrap();
-        Ok(if le { u32::from_le_bytes(s) } else { u32::from_be_bytes(s) })
+        let s = self.array()?;
+        Ok(if self.le { u32::from_le_bytes(s) } else { u32::from_be_bytes(s) })
     }
     fn f64(&mut self) -> Result<f64, WkbError> {
-        let le = self.le;
-        let s: [u8; 8] = self.take(8)?.try_into().unwrap();
-        Ok(if le { f64::from_le_bytes(s) } else { f64::from_be_bytes(s) })
+        let s = self.array()?;
+        Ok(if self.le { f64::from_le_bytes(s) } else { f64::from_be_bytes(s) })
     }
     fn count(&mut self, item_bytes: usize) -> Result<usize, WkbError> {
         let n = self.u32()? as usize;
-        if n.saturating_mul(item_bytes) > self.b.len() - self.at {
+        if n.saturating_mul(item_bytes) > self.bytes.remaining() {
             return Err(self.err("element count exceeds the data"));
         }
         Ok(n)
@@ -187,7 +185,7 @@ fn read_geom(c: &mut Cursor<'_>) -> Result<Geometry, WkbError> {
 
 /// Decode one (E)WKB or ISO WKB geometry.
 pub fn read(bytes: &[u8]) -> Result<Geometry, WkbError> {
-    let mut c = Cursor { b: bytes, at: 0, le: true };
+    let mut c = Cursor { bytes: ByteCursor::new(bytes), le: true };
     read_geom(&mut c)
 }
 

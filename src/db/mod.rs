@@ -12,6 +12,7 @@ pub mod ewkb;
 pub mod extraction;
 pub mod install;
 pub mod layers;
+mod le_bytes;
 pub mod pcpatch;
 pub mod points;
 pub mod read;

@@ -53,6 +53,8 @@
 //! assert!((w[0] - 85001.236).abs() < 1e-9 && w[1] == 446002.5 && (w[2] - 1.3).abs() < 1e-9);
 //! ```
 
+use super::le_bytes::{ByteCursor, LITTLE_ENDIAN, put_count, put_f64, put_u32};
+
 /// Patch compression 0 (pgpointcloud `PC_NONE`).
 const PC_NONE: u32 = 0;
 /// Patch compression 1 (pgpointcloud `PC_DIMENSIONAL`).
@@ -215,10 +217,10 @@ impl PatchColumns {
 }
 
 fn header(out: &mut Vec<u8>, pcid: u32, compression: u32, n: usize) {
-    out.push(1);
-    out.extend_from_slice(&pcid.to_le_bytes());
-    out.extend_from_slice(&compression.to_le_bytes());
-    out.extend_from_slice(&(n as u32).to_le_bytes());
+    out.push(LITTLE_ENDIAN);
+    put_u32(out, pcid);
+    put_u32(out, compression);
+    put_count(out, n);
 }
 
 /// Append the uncompressed patch WKB of `c` (23 bytes a point) to `out`.
@@ -228,7 +230,7 @@ pub fn encode_uncompressed(pcid: u32, c: &PatchColumns, out: &mut Vec<u8>) {
         out.extend_from_slice(&c.x[i].to_le_bytes());
         out.extend_from_slice(&c.y[i].to_le_bytes());
         out.extend_from_slice(&c.z[i].to_le_bytes());
-        out.extend_from_slice(&c.t[i].to_le_bytes());
+        put_f64(out, c.t[i]);
         out.extend_from_slice(&c.intensity[i].to_le_bytes());
         out.push(c.class[i]);
     }
@@ -282,7 +284,7 @@ fn dimension<I: Iterator<Item = u64> + Clone>(out: &mut Vec<u8>, w: u32, values:
     let sig = if nbits == 0 || w == 8 { usize::MAX } else { sigbits_size(w, nbits, n) };
     if rle <= none && rle <= sig {
         out.push(DIM_RLE);
-        out.extend_from_slice(&(rle as u32).to_le_bytes());
+        put_count(out, rle);
         let mut it = values.peekable();
         while let Some(v) = it.next() {
             let mut count = 1u8;
@@ -295,7 +297,7 @@ fn dimension<I: Iterator<Item = u64> + Clone>(out: &mut Vec<u8>, w: u32, values:
         }
     } else if sig < none {
         out.push(DIM_SIGBITS);
-        out.extend_from_slice(&(sig as u32).to_le_bytes());
+        put_count(out, sig);
         let wmask = if w == 64 { u64::MAX } else { (1u64 << w) - 1 };
         let mask = if nbits == 64 { u64::MAX } else { (1u64 << nbits) - 1 };
         let common = and & !mask & wmask;
@@ -329,26 +331,25 @@ fn dimension<I: Iterator<Item = u64> + Clone>(out: &mut Vec<u8>, w: u32, values:
         }
     } else {
         out.push(DIM_NONE);
-        out.extend_from_slice(&(none as u32).to_le_bytes());
+        put_count(out, none);
         for v in values {
             out.extend_from_slice(&v.to_le_bytes()[..wb]);
         }
     }
 }
 
-struct Cursor<'a> {
-    b: &'a [u8],
-    at: usize,
-}
+/// A read position in a (little-endian) patch.
+struct Cursor<'a>(ByteCursor<'a>);
 
 impl<'a> Cursor<'a> {
+    fn truncated(&self) -> PatchError {
+        PatchError::Format(format!("truncated at byte {}", self.0.at))
+    }
     fn take(&mut self, n: usize) -> Result<&'a [u8], PatchError> {
-        let s = self.b.get(self.at..self.at + n).ok_or_else(|| PatchError::Format(format!("truncated at byte {}", self.at)))?;
-        self.at += n;
-        Ok(s)
+        self.0.take(n).ok_or_else(|| self.truncated())
     }
     fn u32(&mut self) -> Result<u32, PatchError> {
-        Ok(u32::from_le_bytes(self.take(4)?.try_into().expect("4 bytes")))
+        Ok(u32::from_le_bytes(self.0.array().ok_or_else(|| self.truncated())?))
     }
 }
 
@@ -423,8 +424,8 @@ fn decode_dimension(c: &mut Cursor<'_>, wb: usize, n: usize, out: &mut Vec<u64>)
 
 /// Decode a patch WKB (uncompressed or dimensional) of the six-dimension format.
 pub fn decode(wkb: &[u8]) -> Result<(u32, PatchColumns), PatchError> {
-    let mut c = Cursor { b: wkb, at: 0 };
-    if c.take(1)?[0] != 1 {
+    let mut c = Cursor(ByteCursor::new(wkb));
+    if c.take(1)?[0] != LITTLE_ENDIAN {
         return Err(PatchError::Format("big-endian patches are not read".into()));
     }
     let pcid = c.u32()?;
@@ -461,8 +462,8 @@ pub fn decode(wkb: &[u8]) -> Result<(u32, PatchColumns), PatchError> {
         }
         other => return Err(PatchError::Format(format!("compression {other} is not read (only none and dimensional)"))),
     }
-    if c.at != wkb.len() {
-        return Err(PatchError::Format(format!("{} bytes after the last dimension", wkb.len() - c.at)));
+    if c.0.remaining() != 0 {
+        return Err(PatchError::Format(format!("{} bytes after the last dimension", c.0.remaining())));
     }
     Ok((pcid, p))
 }
