@@ -58,13 +58,5 @@ fn main() {
     let grid = Grid::new([0.0; 3], 0.07);
     let vox = wall_voxels(&out, &grid);
     let m = scene.wall_metrics(&scan, &vox, &grid);
-    println!(
-        "wall-sheet voxels: coverage {:.3} ({} of {} both-sides cells), precision {:.3} ({} of {})",
-        m.coverage(),
-        m.covered_cells,
-        m.both_side_cells,
-        m.precision(),
-        m.voxels_in_wall,
-        m.voxels
-    );
+    println!("wall-sheet voxels: {m}");
 }

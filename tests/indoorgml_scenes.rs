@@ -12,17 +12,6 @@ mod gml_checks;
 use common::*;
 use std::process::Command;
 
-fn ok(out: &std::process::Output) -> (String, String) {
-    assert!(
-        out.status.success(),
-        "command failed ({}):\nstdout:\n{}\nstderr:\n{}",
-        out.status,
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    (String::from_utf8_lossy(&out.stdout).into_owned(), String::from_utf8_lossy(&out.stderr).into_owned())
-}
-
 fn scene(name: &str) -> gml_checks::Defects {
     scene_with(name, None)
 }
@@ -31,25 +20,13 @@ fn scene(name: &str) -> gml_checks::Defects {
 /// given; returns the defects and that second document.
 fn scene_with(name: &str, options: Option<&str>) -> gml_checks::Defects {
     let db = ScratchDb::new(&format!("gml_{name}"));
-    let dir = temp_dir(&format!("gml_{name}"));
-    ok(&run("", &["-q", "simulate", name, "-o", dir.to_str().unwrap()]));
-    ok(&run(
-        &db.url,
-        &[
-            "-q",
-            "ingest",
-            dir.join("cloud.laz").to_str().unwrap(),
-            "--trajectory",
-            dir.join("trajectory.txt").to_str().unwrap(),
-            "--dataset",
-            name,
-        ],
-    ));
+    let dir = simulate_scene(name, &format!("gml_{name}"), true);
+    ingest_scene(&db, &dir, name, true);
     let gml = dir.join("model.gml");
-    let (_, log) = ok(&run(&db.url, &["export", "--dataset", name, "--format", "indoorgml", "-o", gml.to_str().unwrap()]));
+    let (_, log) = ok_output(&run(&db.url, &["export", "--dataset", name, "--format", "indoorgml", "-o", gml.to_str().unwrap()]));
     let summary = log.lines().find(|l| l.starts_with("indoorgml: ")).expect("the export's repair summary").to_string();
     println!("{name}: {summary}");
-    let xsd = shared().join("schemas/schemas.opengis.net/indoorgml/1.0/indoorgmlnavi.xsd");
+    let xsd = indoorgml_xsd();
     match Command::new("xmllint").args(["--nonet", "--noout", "--schema"]).arg(&xsd).arg(&gml).output() {
         Ok(v) => assert!(v.status.success(), "{}: {}", gml.display(), String::from_utf8_lossy(&v.stderr)),
         Err(e) => skip(&format!("indoorgml_scenes {name} (xmllint part)"), &format!("cannot run xmllint ({e}); apt-get install -y libxml2-utils")),
@@ -65,7 +42,10 @@ fn scene_with(name: &str, options: Option<&str>) -> gml_checks::Defects {
         let file = dir.join("gml-options.toml");
         std::fs::write(&file, opts).unwrap();
         let gml2 = dir.join("model-options.gml");
-        ok(&run(&db.url, &["export", "--dataset", name, "--format", "indoorgml", "-o", gml2.to_str().unwrap(), "--gml-options", file.to_str().unwrap()]));
+        ok_output(&run(
+            &db.url,
+            &["export", "--dataset", name, "--format", "indoorgml", "-o", gml2.to_str().unwrap(), "--gml-options", file.to_str().unwrap()],
+        ));
         let v = Command::new("xmllint").args(["--nonet", "--noout", "--schema"]).arg(&xsd).arg(&gml2).output();
         if let Ok(v) = v {
             assert!(v.status.success(), "{}: {}", gml2.display(), String::from_utf8_lossy(&v.stderr));

@@ -18,40 +18,11 @@ mod common;
 
 use common::*;
 use std::collections::HashMap;
-use std::path::Path;
 use std::process::Command;
-
-fn py() -> std::path::PathBuf {
-    let py = root().join(".venv-score/bin/python");
-    assert!(py.exists(), "{} is missing: run `bash scripts/setup-scorer.sh` (scripts/test.sh does)", py.display());
-    py
-}
-
-fn ok(out: &std::process::Output) -> String {
-    assert!(out.status.success(), "failed ({}):\n{}\n{}", out.status, String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
-    String::from_utf8_lossy(&out.stdout).into_owned()
-}
-
-/// The scorer's SUMMARY line as key → value.
-fn score(db: &ScratchDb, truth: &Path, dataset: &str) -> HashMap<String, f64> {
-    let out = Command::new(py())
-        .arg(shared().join("bench/score.py"))
-        .args(["--truth", truth.to_str().unwrap(), "--dataset", dataset, "--database", &db.url])
-        .output()
-        .expect("score.py runs");
-    let text = ok(&out);
-    let line = text.lines().rev().find(|l| l.starts_with("SUMMARY")).expect("a SUMMARY line");
-    println!("{dataset}: {line}");
-    line.split_whitespace()
-        .skip(1)
-        .filter_map(|kv| kv.split_once('='))
-        .map(|(k, v)| (k.to_string(), v.parse::<f64>().unwrap_or(f64::NAN)))
-        .collect()
-}
 
 fn scan_and_score(seed: u32) -> (ScratchDb, HashMap<String, f64>) {
     let dir = temp_dir(&format!("simscan{seed}"));
-    ok(&Command::new(py())
+    ok(&Command::new(scorer_python())
         .arg(shared().join("bench/simscan.py"))
         .args(["--scene", "R", "--seed", &seed.to_string(), "-o", dir.to_str().unwrap(), "--quiet"])
         .output()
@@ -59,10 +30,7 @@ fn scan_and_score(seed: u32) -> (ScratchDb, HashMap<String, f64>) {
     let cloud = ["cloud.las", "cloud.laz"].iter().map(|f| dir.join(f)).find(|p| p.exists()).expect("simscan wrote a cloud");
     let db = ScratchDb::new(&format!("leak{seed}"));
     let name = format!("r{seed}");
-    ok(&run(
-        &db.url,
-        &["ingest", cloud.to_str().unwrap(), "--trajectory", dir.join("trajectory.txt").to_str().unwrap(), "--dataset", &name],
-    ));
+    ok(&run(&db.url, &["ingest", cloud.to_str().unwrap(), "--trajectory", dir.join("trajectory.txt").to_str().unwrap(), "--dataset", &name]));
     let s = score(&db, &dir.join("truth.json"), &name);
     (db, s)
 }

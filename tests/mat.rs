@@ -68,15 +68,7 @@ fn coverage_and_precision_on_the_test_building() {
     let f = fixture();
     let vox = wall_voxels(&f.out, &f.grid);
     let m = f.scene.wall_metrics(&f.scan, &vox, &f.grid);
-    println!(
-        "coverage {:.3} ({} of {} both-sides cells), precision {:.3} ({} of {} wall voxels)",
-        m.coverage(),
-        m.covered_cells,
-        m.both_side_cells,
-        m.precision(),
-        m.voxels_in_wall,
-        m.voxels
-    );
+    println!("{m}");
     assert!(m.both_side_cells > 2000, "{m:?}");
     // Measured 0.79 (see the crate report); the margin absorbs seed changes.
     assert!(m.coverage() > 0.72, "{m:?}");

@@ -5,73 +5,20 @@
 mod common;
 
 use common::*;
-use std::collections::HashMap;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
-
-fn ok(out: &std::process::Output) -> String {
-    assert!(
-        out.status.success(),
-        "command failed ({}):\nstdout:\n{}\nstderr:\n{}",
-        out.status,
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8_lossy(&out.stdout).into_owned()
-}
-
-/// The scorer's SUMMARY line as key → value.
-fn score(db: &ScratchDb, truth: &Path, dataset: &str) -> HashMap<String, f64> {
-    let py = root().join(".venv-score/bin/python");
-    assert!(py.exists(), "{} is missing: run `bash scripts/setup-scorer.sh` (scripts/test.sh does)", py.display());
-    let out = Command::new(&py)
-        .arg(shared().join("bench/score.py"))
-        .args(["--truth", truth.to_str().unwrap(), "--dataset", dataset, "--database", &db.url])
-        .output()
-        .expect("score.py runs");
-    let text = String::from_utf8_lossy(&out.stdout).into_owned();
-    assert!(out.status.success(), "score.py failed: {text}\n{}", String::from_utf8_lossy(&out.stderr));
-    let line = text.lines().rev().find(|l| l.starts_with("SUMMARY")).expect("a SUMMARY line");
-    println!("{dataset}: {line}");
-    line.split_whitespace()
-        .skip(1)
-        .filter_map(|kv| kv.split_once('='))
-        .map(|(k, v)| (k.to_string(), v.parse::<f64>().unwrap_or(f64::NAN)))
-        .collect()
-}
 
 /// Validate an IndoorGML file against the offline OGC schemas.
 fn validate_gml(gml: &Path) {
-    let xsd = shared().join("schemas/schemas.opengis.net/indoorgml/1.0/indoorgmlnavi.xsd");
-    let v = Command::new("xmllint").args(["--nonet", "--noout", "--schema"]).arg(&xsd).arg(gml).output().expect("xmllint runs");
+    let v = Command::new("xmllint").args(["--nonet", "--noout", "--schema"]).arg(indoorgml_xsd()).arg(gml).output().expect("xmllint runs");
     assert!(v.status.success(), "{}: {}", gml.display(), String::from_utf8_lossy(&v.stderr));
-}
-
-fn simulate(scene: &str, tag: &str) -> PathBuf {
-    let dir = temp_dir(tag);
-    ok(&run("", &["simulate", scene, "-o", dir.to_str().unwrap()]));
-    dir
-}
-
-fn ingest(db: &ScratchDb, dir: &Path, name: &str) -> String {
-    ok(&run(
-        &db.url,
-        &[
-            "ingest",
-            dir.join("cloud.laz").to_str().unwrap(),
-            "--trajectory",
-            dir.join("trajectory.txt").to_str().unwrap(),
-            "--dataset",
-            name,
-        ],
-    ))
 }
 
 #[test]
 fn tiny_scene_end_to_end() {
     let db = ScratchDb::new("tiny");
-    let dir = simulate("tiny", "tiny");
-    let summary = ingest(&db, &dir, "tiny");
+    let dir = simulate_scene("tiny", "tiny", false);
+    let summary = ingest_scene(&db, &dir, "tiny", false);
     assert!(summary.contains("doors"), "{summary}");
 
     // The dataset is ready, with stats for every stage.
@@ -162,8 +109,8 @@ fn tiny_scene_end_to_end() {
 #[test]
 fn process_reruns_with_new_parameters_and_a_failed_rerun_keeps_the_old_result() {
     let db = ScratchDb::new("rerun");
-    let dir = simulate("tiny", "rerun");
-    ingest(&db, &dir, "t");
+    let dir = simulate_scene("tiny", "rerun", false);
+    ingest_scene(&db, &dir, "t", false);
     let doors = db.scalar("SELECT count(*) FROM indoor.door");
     let nodes = db.scalar("SELECT count(*) FROM indoor.node");
     let first_walk = db.scalar("SELECT count(*) FROM indoor.voxel WHERE walkable");
@@ -254,8 +201,8 @@ fn demo_runs_the_two_storey_building_with_the_hard_cases() {
 #[test]
 fn office_floor_scores() {
     let db = ScratchDb::new("office");
-    let dir = simulate("office", "office");
-    ingest(&db, &dir, "office");
+    let dir = simulate_scene("office", "office", false);
+    ingest_scene(&db, &dir, "office", false);
     let s = score(&db, &dir.join("truth.json"), "office");
     assert_eq!(s["door_recall"], 1.0, "{s:?}");
     assert_eq!(s["door_precision"], 1.0, "{s:?}");
@@ -271,7 +218,11 @@ fn office_floor_scores() {
 /// Every row of the graph layers, for comparing two runs.
 fn graph_rows(db: &ScratchDb) -> Vec<String> {
     let mut rows = db.query("SELECT 'node', id, graph, kind, space_id, door_id, ST_AsText(geom), storey FROM indoor.node ORDER BY graph, id");
-    rows.extend(db.query("SELECT 'edge', id, graph, source, target, cost, wheelchair, ST_AsText(geom), storey, storey_to FROM indoor.edge ORDER BY graph, id"));
+    rows.extend(
+        db.query(
+            "SELECT 'edge', id, graph, source, target, cost, wheelchair, ST_AsText(geom), storey, storey_to FROM indoor.edge ORDER BY graph, id",
+        ),
+    );
     rows.extend(db.query("SELECT 'stair_end', id, stair_space, floor_space, \"end\", ST_AsText(geom) FROM indoor.stair_end ORDER BY id"));
     rows.extend(db.query("SELECT 'storey', id, level, name, floor_z FROM indoor.storey ORDER BY id"));
     rows
@@ -281,8 +232,8 @@ fn graph_rows(db: &ScratchDb) -> Vec<String> {
 fn process_from_a_later_stage_reads_back_the_earlier_ones_and_gives_the_same_graphs() {
     // Issue 12: `--from` takes every stage of the registry (pipeline::Stage).
     let db = ScratchDb::new("from");
-    let dir = simulate("two_storey", "from");
-    ingest(&db, &dir, "t");
+    let dir = simulate_scene("two_storey", "from", false);
+    ingest_scene(&db, &dir, "t", false);
     let first = graph_rows(&db);
     let doors = db.query("SELECT id, ST_AsText(geom), width_m FROM indoor.door ORDER BY id");
     for from in ["graph", "subspace", "storeys"] {

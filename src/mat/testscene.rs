@@ -190,6 +190,22 @@ impl WallMetrics {
     }
 }
 
+/// `coverage 0.790 (1580 of 2000 both-sides cells), precision 0.990 (990 of 1000 wall voxels)`.
+impl std::fmt::Display for WallMetrics {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "coverage {:.3} ({} of {} both-sides cells), precision {:.3} ({} of {} wall voxels)",
+            self.coverage(),
+            self.covered_cells,
+            self.both_side_cells,
+            self.precision(),
+            self.voxels_in_wall,
+            self.voxels
+        )
+    }
+}
+
 /// The scenes' random source ([`crate::geom::SplitMix64`]).
 pub type Rng = crate::geom::SplitMix64;
 
@@ -575,6 +591,12 @@ pub struct TestSolids {
 #[cfg(test)]
 mod test {
     use super::*;
+
+    #[test]
+    fn wall_metrics_print_both_ratios_with_their_counts() {
+        let m = WallMetrics { both_side_cells: 2000, covered_cells: 1580, voxels: 1000, voxels_in_wall: 990 };
+        assert_eq!(m.to_string(), "coverage 0.790 (1580 of 2000 both-sides cells), precision 0.990 (990 of 1000 wall voxels)");
+    }
 
     #[test]
     fn samples_lie_on_material_faces_with_the_given_noise() {

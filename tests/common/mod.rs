@@ -1,6 +1,7 @@
 //! Shared test helpers: a scratch PostGIS database per test, the binary, synthetic LAS files.
 #![allow(dead_code)]
 
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -82,6 +83,69 @@ pub fn root() -> PathBuf {
 /// `../shared` beside the project (where CI has it).
 pub fn shared() -> PathBuf {
     root().join("../shared")
+}
+
+/// Assert that a command succeeded (else fail with its status, stdout and
+/// stderr); returns its stdout and stderr.
+pub fn ok_output(out: &Output) -> (String, String) {
+    assert!(
+        out.status.success(),
+        "command failed ({}):\nstdout:\n{}\nstderr:\n{}",
+        out.status,
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    (String::from_utf8_lossy(&out.stdout).into_owned(), String::from_utf8_lossy(&out.stderr).into_owned())
+}
+
+/// [`ok_output`]'s stdout.
+pub fn ok(out: &Output) -> String {
+    ok_output(out).0
+}
+
+/// The binary's arguments `args`, after `-q` (no progress output) when `quiet`.
+fn quiet_args<'a>(quiet: bool, args: &[&'a str]) -> Vec<&'a str> {
+    let mut v = if quiet { vec!["-q"] } else { vec![] };
+    v.extend_from_slice(args);
+    v
+}
+
+/// `simulate` the built-in `scene` into a fresh temp dir named after `tag`; returns the dir.
+pub fn simulate_scene(scene: &str, tag: &str, quiet: bool) -> PathBuf {
+    let dir = temp_dir(tag);
+    ok(&run("", &quiet_args(quiet, &["simulate", scene, "-o", dir.to_str().unwrap()])));
+    dir
+}
+
+/// `ingest` (full extraction) what `simulate` wrote to `dir` into `db` as dataset `name`; returns stdout.
+pub fn ingest_scene(db: &ScratchDb, dir: &Path, name: &str, quiet: bool) -> String {
+    let (cloud, trajectory) = (dir.join("cloud.laz"), dir.join("trajectory.txt"));
+    ok(&run(&db.url, &quiet_args(quiet, &["ingest", cloud.to_str().unwrap(), "--trajectory", trajectory.to_str().unwrap(), "--dataset", name])))
+}
+
+/// The IndoorGML 1.0 navigation schema among the offline OGC schemas in `../shared`.
+pub fn indoorgml_xsd() -> PathBuf {
+    shared().join("schemas/schemas.opengis.net/indoorgml/1.0/indoorgmlnavi.xsd")
+}
+
+/// The scorer's Python (`.venv-score`, made by scripts/setup-scorer.sh, which scripts/test.sh runs).
+pub fn scorer_python() -> PathBuf {
+    let py = root().join(".venv-score/bin/python");
+    assert!(py.exists(), "{} is missing: run `bash scripts/setup-scorer.sh` (scripts/test.sh does)", py.display());
+    py
+}
+
+/// Score `dataset` in `db` against `truth` (`../shared/bench/score.py`): its
+/// SUMMARY line as key → value (NaN for a value that is not a number).
+pub fn score(db: &ScratchDb, truth: &Path, dataset: &str) -> HashMap<String, f64> {
+    let text = ok(&Command::new(scorer_python())
+        .arg(shared().join("bench/score.py"))
+        .args(["--truth", truth.to_str().unwrap(), "--dataset", dataset, "--database", &db.url])
+        .output()
+        .expect("score.py runs"));
+    let line = text.lines().rev().find(|l| l.starts_with("SUMMARY")).expect("a SUMMARY line");
+    println!("{dataset}: {line}");
+    line.split_whitespace().skip(1).filter_map(|kv| kv.split_once('=')).map(|(k, v)| (k.to_string(), v.parse::<f64>().unwrap_or(f64::NAN))).collect()
 }
 
 /// A temp directory under target/, unique per call.
