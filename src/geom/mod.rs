@@ -47,6 +47,24 @@ pub fn hdist(a: [f64; 3], b: [f64; 3]) -> f64 {
     dist2d([a[0], a[1]], [b[0], b[1]])
 }
 
+/// Twice the signed area of the triangle `a b c`: positive when `c` lies
+/// left of `a → b`, negative right of it, zero on its line.
+#[inline]
+pub fn orient(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
+    (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+}
+
+/// Squared distance from `p` to the segment `a b` (to `a` when the segment
+/// has no length).
+#[inline]
+pub fn sq_dist_point_segment(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
+    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+    let l2 = dx * dx + dy * dy;
+    let t = if l2 > 0.0 { (((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / l2).clamp(0.0, 1.0) } else { 0.0 };
+    let (qx, qy) = (a[0] + t * dx, a[1] + t * dy);
+    (p[0] - qx).powi(2) + (p[1] - qy).powi(2)
+}
+
 /// Median of `v` (reordered): the element at index `len / 2` of the sorted
 /// slice (the upper middle for an even length); `None` for an empty slice.
 pub fn median(v: &mut [f64]) -> Option<f64> {
@@ -89,6 +107,22 @@ pub fn point_in_rings<'a>(p: [f64; 2], rings: impl IntoIterator<Item = &'a [[f64
 #[cfg(test)]
 mod test {
     use super::*;
+
+    #[test]
+    fn orient_is_the_side_and_twice_the_area() {
+        assert_eq!(orient([0.0, 0.0], [2.0, 0.0], [1.0, 3.0]), 6.0);
+        assert_eq!(orient([0.0, 0.0], [2.0, 0.0], [1.0, -3.0]), -6.0);
+        assert_eq!(orient([0.0, 0.0], [2.0, 0.0], [5.0, 0.0]), 0.0);
+    }
+
+    #[test]
+    fn point_segment_distance_clamps_to_the_ends_and_a_point_segment() {
+        let (a, b) = ([0.0, 0.0], [4.0, 0.0]);
+        assert_eq!(sq_dist_point_segment([1.0, 2.0], a, b), 4.0);
+        assert_eq!(sq_dist_point_segment([7.0, 4.0], a, b), 25.0);
+        assert_eq!(sq_dist_point_segment([-3.0, 0.0], a, b), 9.0);
+        assert_eq!(sq_dist_point_segment([3.0, 4.0], a, a), 25.0);
+    }
 
     #[test]
     fn point_in_rings_counts_holes() {

@@ -34,6 +34,7 @@ use std::collections::{BTreeMap, BTreeSet, BinaryHeap, HashMap};
 use geo::{BooleanOps, Euclidean, Length};
 
 use super::layers::CellRef;
+use crate::geom::orient;
 use crate::model::{Edge, GraphKind, NavModel, Node, Polygon2};
 
 /// Parameters of [`check_transitions`].
@@ -229,11 +230,6 @@ pub fn check_transitions(model: &NavModel, cells: &BTreeMap<CellRef, CellExtent>
         out.edges.push(edge);
     }
     out
-}
-
-/// Orientation of `c` relative to `a → b` (twice the signed area).
-fn orient(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
-    (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
 }
 
 /// Do segments `a b` and `c d` cross at a point interior to both?

@@ -6,6 +6,8 @@
 
 use std::ops::{Add, Mul, Neg, Sub};
 
+use crate::geom::orient;
+
 /// A 3D vector / point.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct V3 {
@@ -125,21 +127,12 @@ pub use crate::geom::point_in_ring;
 
 /// Distance from `p` to the segment `a`–`b`.
 pub fn dist_point_segment(p: P2, a: P2, b: P2) -> f64 {
-    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-    let l2 = dx * dx + dy * dy;
-    let t = if l2 > 0.0 { (((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / l2).clamp(0.0, 1.0) } else { 0.0 };
-    let (qx, qy) = (a[0] + t * dx, a[1] + t * dy);
-    ((p[0] - qx).powi(2) + (p[1] - qy).powi(2)).sqrt()
+    crate::geom::sq_dist_point_segment(p, a, b).sqrt()
 }
 
 /// Distance from `p` to the boundary of `ring`.
 pub fn dist_point_ring(p: P2, ring: &[P2]) -> f64 {
     (0..ring.len()).map(|i| dist_point_segment(p, ring[i], ring[(i + 1) % ring.len()])).fold(f64::INFINITY, f64::min)
-}
-
-#[inline]
-fn orient(a: P2, b: P2, c: P2) -> f64 {
-    (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
 }
 
 /// Whether the closed segments `p1`–`p2` and `q1`–`q2` intersect (touching counts).

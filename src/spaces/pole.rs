@@ -134,11 +134,7 @@ pub(crate) fn signed_distance(mp: &MultiPolygon<f64>, p: Coord<f64>) -> f64 {
 
 /// Squared distance from `p` to segment `ab`.
 pub(crate) fn segment_dist2(p: Coord<f64>, a: Coord<f64>, b: Coord<f64>) -> f64 {
-    let (dx, dy) = (b.x - a.x, b.y - a.y);
-    let l2 = dx * dx + dy * dy;
-    let t = if l2 > 0.0 { (((p.x - a.x) * dx + (p.y - a.y) * dy) / l2).clamp(0.0, 1.0) } else { 0.0 };
-    let (qx, qy) = (a.x + t * dx, a.y + t * dy);
-    (p.x - qx).powi(2) + (p.y - qy).powi(2)
+    crate::geom::sq_dist_point_segment([p.x, p.y], [a.x, a.y], [b.x, b.y])
 }
 
 /// A square search cell.
