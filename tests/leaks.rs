@@ -8,6 +8,8 @@
 //! | 3 | an opening up to the ceiling (walked), a floor-to-door-height glass pane beside a door, a door in a 6 cm partition across the corridor with its leaf at 90° |
 //! | 14 | a 1.4 m door whose leaf stands flat against the corridor wall, a glass pane |
 //! | 2 | a door in a partition across a corridor narrower than `doors.fallback_max_width` (no wall sheet: found by the fallback, by its lintel), a glass pane whose head gave a false *above* door open to the ceiling |
+//! | 24 | an unwalked door in a thin partition across the corridor (no wall sheet, nothing walked beyond it: cut under its lintel, `walkable::lintels`) |
+//! | 22 | a 1.6 m glass pane beside a walked door upstairs, whose room's floor reached through under the pane (its head bars the footprint) |
 //!
 //! Each is scanned, ingested with the full extraction and scored: no space
 //! may hold two rooms (`undersegmented = 0`), none may be split, every
@@ -35,7 +37,8 @@ fn scan_and_score(seed: u32) -> (ScratchDb, HashMap<String, f64>) {
     (db, s)
 }
 
-fn assert_rooms_apart(seed: u32) {
+/// Scans, ingests and checks seed `seed`; returns its scratch database for more checks.
+fn assert_rooms_apart(seed: u32) -> ScratchDb {
     let (db, s) = scan_and_score(seed);
     assert_eq!(s["undersegmented"], 0.0, "seed {seed}: a space holds two rooms");
     assert_eq!(s["oversegmented"], 0.0, "seed {seed}: a room is split");
@@ -51,6 +54,7 @@ fn assert_rooms_apart(seed: u32) {
     assert_eq!(self_joined, "0");
     let flagged = db.scalar(&format!("SELECT coalesce(stats->'leaks'->>'suspect_doors', 'missing') FROM indoor.dataset WHERE name = '{name}'"));
     assert_eq!(flagged, "0", "seed {seed}: stats.leaks.suspect_doors");
+    db
 }
 
 #[test]
@@ -66,4 +70,21 @@ fn a_wide_door_with_its_leaf_flat_against_the_corridor_wall() {
 #[test]
 fn a_partition_door_in_a_narrow_corridor_and_a_glass_pane_head() {
     assert_rooms_apart(2);
+}
+
+/// The run cut at least one unwalked doorway under its lintel (`stats.leaks.lintel_cuts`).
+fn assert_lintel_cut(db: &ScratchDb, seed: u32) {
+    let cuts = db.scalar(&format!("SELECT coalesce(stats->'leaks'->>'lintel_cuts', 'missing') FROM indoor.dataset WHERE name = 'r{seed}'"));
+    assert!(cuts.parse::<u32>().is_ok_and(|n| n >= 1), "seed {seed}: stats.leaks.lintel_cuts = {cuts}");
+}
+
+#[test]
+fn an_unwalked_door_in_a_thin_partition_keeps_the_unvisited_corridor_out() {
+    let db = assert_rooms_apart(24);
+    assert_lintel_cut(&db, 24);
+}
+
+#[test]
+fn a_glass_pane_beside_a_door_upstairs_keeps_the_room_to_its_side_of_the_wall() {
+    assert_rooms_apart(22);
 }
