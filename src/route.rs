@@ -20,9 +20,20 @@ pub struct Route {
     pub line: Vec<[f64; 3]>,
 }
 
-#[derive(PartialEq, PartialOrd)]
+/// A path length as a heap key: ordered by `f64::total_cmp`, and equal, ordered and
+/// partially ordered the same way.
 struct Cost(f64);
+impl PartialEq for Cost {
+    fn eq(&self, o: &Self) -> bool {
+        self.cmp(o) == std::cmp::Ordering::Equal
+    }
+}
 impl Eq for Cost {}
+impl PartialOrd for Cost {
+    fn partial_cmp(&self, o: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(o))
+    }
+}
 impl Ord for Cost {
     fn cmp(&self, o: &Self) -> std::cmp::Ordering {
         self.0.total_cmp(&o.0)

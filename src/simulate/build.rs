@@ -73,7 +73,7 @@ impl Mover {
             }
         }
         let k = match self.cum.iter().position(|&c| c >= s) {
-            Some(0) | None => 1.min(self.path.len() - 1).max(1),
+            Some(0) | None => 1,
             Some(k) => k,
         };
         let (a, b) = (self.path[k - 1], self.path[k]);
