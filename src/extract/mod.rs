@@ -240,9 +240,8 @@ async fn doors_to_spaces(
         .iter()
         .map(|d| walkable::leaks::DoorLine { center: [d.center[0], d.center[1]], normal: d.normal, half_width: d.width / 2.0 })
         .collect();
-    let (clusters, mut cut_voxels, mut leaks) =
+    let (mut clusters, mut cut_voxels, mut leaks) =
         walkable::leaks::cut_leaks(grid, walk, &clusters, &door_vox, &door_lines, wall, &input.trajectory, wp);
-    let mut clusters = clusters;
     let graph = walkable::FloorGraph::new(grid, walk, wp);
     let (lintel_barrier, lintel) =
         walkable::lintels::cut_unwalked_doorways(grid, &graph, &|v| occ.occupied(v) || dynamic.contains(&v), &mut clusters, &input.trajectory, wp);

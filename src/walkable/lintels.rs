@@ -105,10 +105,9 @@ const HEAD_LINK: i32 = 3;
 
 /// Groups of voxels within [`HEAD_LINK`] voxels (Chebyshev, xy) of each other.
 fn heads(voxels: &[VoxelKey]) -> Vec<Vec<VoxelKey>> {
-    let set: HashSet<(i32, i32)> = voxels.iter().map(|v| (v.0, v.1)).collect();
     let by_col: HashMap<(i32, i32), VoxelKey> = voxels.iter().map(|v| ((v.0, v.1), *v)).collect();
     let mut seen: HashSet<(i32, i32)> = HashSet::new();
-    let mut cols: Vec<(i32, i32)> = set.iter().copied().collect();
+    let mut cols: Vec<(i32, i32)> = by_col.keys().copied().collect();
     cols.sort_unstable();
     let mut out = Vec::new();
     for start in cols {
@@ -121,7 +120,7 @@ fn heads(voxels: &[VoxelKey]) -> Vec<Vec<VoxelKey>> {
             for di in -HEAD_LINK..=HEAD_LINK {
                 for dj in -HEAD_LINK..=HEAD_LINK {
                     let c = (i + di, j + dj);
-                    if set.contains(&c) && seen.insert(c) {
+                    if by_col.contains_key(&c) && seen.insert(c) {
                         group.push(by_col[&c]);
                         q.push_back(c);
                     }
@@ -200,12 +199,11 @@ pub fn cut_unwalked_doorways(
     for (v, c) in labels.iter() {
         by_cluster.entry(*c).or_default().push(*v);
     }
-    let mut ids: Vec<i32> = by_cluster.keys().copied().collect();
-    ids.sort_unstable();
+    let mut by_cluster: Vec<(i32, Vec<VoxelKey>)> = by_cluster.into_iter().collect();
+    by_cluster.sort_unstable_by_key(|(c, _)| *c);
     let mut barrier = HashSet::new();
     let mut done = LintelCuts::default();
-    for c in ids {
-        let mut members = by_cluster.remove(&c).expect("cluster");
+    for (c, mut members) in by_cluster {
         members.sort_unstable();
         let Some(ceil) = ceiling(solid, &members, &h) else { continue };
         let lintel: Vec<VoxelKey> = members.iter().copied().filter(|&v| under_lintel(solid, v, ceil, &h)).collect();
