@@ -30,13 +30,14 @@ struct Cluster {
 ///
 /// `occupied` are the occupied voxels without moving objects; `barriers` the
 /// walkable voxels in no space (door frames, cut leaks), which no footprint
-/// takes.
+/// takes; `walls` the wall-sheet voxels, which no footprint is pushed across.
 pub async fn build_spaces(
     tx: &Transaction<'_>,
     input: &Input,
     config: &Config,
     occupied: &HashSet<VoxelKey>,
     barriers: &HashSet<VoxelKey>,
+    walls: &HashSet<VoxelKey>,
 ) -> Result<Vec<SpaceOut>, ExtractError> {
     let id = input.id;
     let grid = &input.grid;
@@ -67,7 +68,7 @@ pub async fn build_spaces(
         .iter()
         .map(|&cid| footprint::SpaceCells { id: cid as i64, cells: clusters[&cid].cells.clone(), keep: is_vertical(&clusters[&cid]) })
         .collect();
-    let filled = footprint::fill_footprints(occupied, &cells, barriers, &config.spaces.fill_rule(grid.size));
+    let filled = footprint::fill_footprints(occupied, &cells, barriers, walls, &config.spaces.fill_rule(grid.size));
     for cid in ids {
         let c = &clusters[&cid];
         let centre = |i: i32, j: i32, k: i32| {

@@ -17,6 +17,23 @@
 //! level never enters the columns of a stair or ramp that reaches it (the
 //! floor under a stair's upper flight belongs to the stairwell). Walls' interiors
 //! and the outside have no points, so they stop the growth too.
+//!
+//! # Reaching the walls ([`snap_to_walls`])
+//! Where the scan showed little floor (a sparse far side of a room, a row of
+//! desks along a wall) the growth stops `fill_distance` short of the wall, and
+//! raising that limit lets it run on through openings and into stairwells.
+//! So each space is then pushed out to its walls along its own axes (the
+//! sides of its footprint's minimum rotated rectangle: a room's walls): a ray
+//! from each footprint column outwards along ±u, ±v over free columns takes
+//! them all when, within `snap_steps`, it ends on a *wall* column (or on the
+//! space's own footprint again); it takes nothing when it meets anything else:
+//! the outside or a wall's hollow (more than `snap_gap` columns in a row with
+//! no points: a sparse scan leaves holes of a few), another space, a barrier
+//! (a door, a cut leak) or a stair. A ray through an opening therefore takes
+//! nothing unless a wall closes it within reach, and a space's outline is
+//! filled out to the straight line of the wall it faces. Further passes cast
+//! from the columns the last one added (`snap_passes`): a strip filled along
+//! one wall reaches into the corners beside it.
 
 use std::collections::{HashMap, HashSet, VecDeque};
 
@@ -48,14 +65,24 @@ pub struct FillRule {
     pub max_steps: u32,
     /// Floors within this many layers are one level and compete for cells.
     pub level_gap: i32,
+    /// Longest ray of [`snap_to_walls`], in steps (voxels); 0 turns it off.
+    pub snap_steps: u32,
+    /// Most unseen columns in a row a ray of [`snap_to_walls`] crosses.
+    pub snap_gap: u32,
+    /// Passes of [`snap_to_walls`] (each casts from what the last one added).
+    pub snap_passes: u32,
 }
 
 /// The grown footprint of every space that is not `keep`: space id → its
 /// columns (its own and the added ones), each once.
+///
+/// `walls` are the wall-sheet voxels: [`snap_to_walls`] never casts through them
+/// (a wall seen too sparsely to pass the wall test is still a wall).
 pub fn fill_footprints(
     occupied: &HashSet<VoxelKey>,
     spaces: &[SpaceCells],
     barriers: &HashSet<VoxelKey>,
+    walls: &HashSet<VoxelKey>,
     rule: &FillRule,
 ) -> HashMap<i64, Vec<(i32, i32)>> {
     // Floor layer of each space: the median height of its voxels.
@@ -133,6 +160,17 @@ pub fn fill_footprints(
                 queue.push_back((c, id, kf, d + 1));
             }
         }
+        // The level's wall directions, and its wall sheets as columns.
+        let groups: Vec<Vec<(i32, i32)>> = members.iter().map(|s| taken.iter().filter(|(_, id)| **id == s.id).map(|(c, _)| *c).collect()).collect();
+        let axes = level_axes(&groups);
+        let sheets: HashSet<(i32, i32)> =
+            walls.iter().filter(|w| w.2 >= klo + rule.wall_low && w.2 <= khi + rule.wall_high).map(|w| (w.0, w.1)).collect();
+        let scene = Obstacles { occupied, blocked: &blocked, sheets: &sheets };
+        if let Some(axes) = axes {
+            for s in &members {
+                snap_to_walls(&scene, &mut taken, s.id, floor_k[&s.id], axes, rule);
+            }
+        }
         for s in &members {
             out.insert(s.id, Vec::new());
         }
@@ -145,21 +183,204 @@ pub fn fill_footprints(
     out
 }
 
+/// What a ray of [`snap_to_walls`] finds in a column.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Column {
+    /// The space's own footprint.
+    Own,
+    /// Inside and not a wall, nobody's yet: the ray goes on.
+    Free,
+    /// A wall (or full-height furniture): the ray ends and takes what it crossed.
+    Wall,
+    /// Nothing seen: a hole in a sparse scan (the ray goes on over up to `snap_gap`
+    /// of them in a row), a wall's hollow or the outside (more).
+    Unseen,
+    /// Another space, a barrier or a stair: the ray takes nothing.
+    Stop,
+}
+
+/// What [`snap_to_walls`] casts its rays against, besides the footprints.
+#[derive(Debug, Clone, Copy)]
+pub struct Obstacles<'a> {
+    /// Occupied voxels (the wall and inside tests).
+    pub occupied: &'a HashSet<VoxelKey>,
+    /// Columns no ray crosses and no ray ends on: stairs and ramps of the level.
+    pub blocked: &'a HashSet<(i32, i32)>,
+    /// Wall-sheet columns of the level: a wall, however sparsely it was seen.
+    pub sheets: &'a HashSet<(i32, i32)>,
+}
+
+/// Pushes space `id`'s footprint out to its walls along the level's wall
+/// directions `(u, v)` (module docs, *Reaching the walls*): the columns a ray
+/// crosses are `id`'s when the ray ends on a wall (a wall column or a wall
+/// sheet) or on `id`'s footprint within `rule.snap_steps`.
+pub fn snap_to_walls(scene: &Obstacles, taken: &mut HashMap<(i32, i32), i64>, id: i64, kf: i32, (u, v): ([f64; 2], [f64; 2]), rule: &FillRule) {
+    if rule.snap_steps == 0 {
+        return;
+    }
+    let mut own: Vec<(i32, i32)> = taken.iter().filter(|(_, s)| **s == id).map(|(c, _)| *c).collect();
+    own.sort_unstable();
+    // Each pass casts from the columns the last one added: rays along a wall from a
+    // filled strip close the corners that the first rays could not see across.
+    let mut from = own;
+    for _ in 0..rule.snap_passes {
+        from = snap_pass(scene, taken, id, kf, rule, &from, (u, v));
+        if from.is_empty() {
+            break;
+        }
+    }
+}
+
+/// One pass of [`snap_to_walls`]: rays from `from` along `axes`; returns the columns added.
+fn snap_pass(
+    scene: &Obstacles,
+    taken: &mut HashMap<(i32, i32), i64>,
+    id: i64,
+    kf: i32,
+    rule: &FillRule,
+    from: &[(i32, i32)],
+    (u, v): ([f64; 2], [f64; 2]),
+) -> Vec<(i32, i32)> {
+    let column = |taken: &HashMap<(i32, i32), i64>, c: (i32, i32)| match taken.get(&c) {
+        Some(&s) if s == id => Column::Own,
+        Some(_) => Column::Stop,
+        None if scene.blocked.contains(&c) => Column::Stop,
+        None if scene.sheets.contains(&c) => Column::Wall,
+        None => match column_kind(scene.occupied, c, kf, rule) {
+            Kind::Free => Column::Free,
+            Kind::Wall => Column::Wall,
+            Kind::Outside => Column::Unseen,
+        },
+    };
+    let mut add: Vec<(i32, i32)> = Vec::new();
+    for &c in from {
+        for d in [u, [-u[0], -u[1]], v, [-v[0], -v[1]]] {
+            add.extend(cast(c, d, rule.snap_steps, rule.snap_gap, |q| column(taken, q)));
+        }
+    }
+    add.sort_unstable();
+    add.dedup();
+    add.retain(|c| !taken.contains_key(c));
+    for &c in &add {
+        taken.insert(c, id);
+    }
+    add
+}
+
+/// The columns a ray from `start` along unit vector `d` crosses before it ends on a
+/// [`Column::Wall`] or [`Column::Own`] column within `steps` columns; empty when it
+/// starts inside the footprint, meets a [`Column::Stop`], more than `gap`
+/// [`Column::Unseen`] ones in a row, or runs out of reach.
+fn cast(start: (i32, i32), d: [f64; 2], steps: u32, gap: u32, column: impl Fn((i32, i32)) -> Column) -> Vec<(i32, i32)> {
+    let mut crossed: Vec<(i32, i32)> = Vec::new();
+    let mut unseen = 0;
+    let mut last = start;
+    // Half-column steps, and a diagonal step taken as two 4-connected ones, so that a ray
+    // never slips between the columns of a wall one voxel thick.
+    for t in 1..=(2 * steps) {
+        let f = t as f64 / 2.0;
+        let c = ((start.0 as f64 + f * d[0]).round() as i32, (start.1 as f64 + f * d[1]).round() as i32);
+        if c == last {
+            continue;
+        }
+        let path = if c.0 != last.0 && c.1 != last.1 { vec![(c.0, last.1), c] } else { vec![c] };
+        last = c;
+        for q in path {
+            match column(q) {
+                Column::Free => {
+                    unseen = 0;
+                    crossed.push(q);
+                }
+                Column::Unseen if unseen < gap => {
+                    unseen += 1;
+                    crossed.push(q);
+                }
+                Column::Own | Column::Wall => return crossed,
+                Column::Unseen | Column::Stop => return Vec::new(),
+            }
+        }
+        if crossed.len() as u32 >= steps {
+            break;
+        }
+    }
+    Vec::new()
+}
+
+/// A footprint's direction and how rectangular it is: the angle (radians, modulo
+/// a right angle) of the sides of the minimum rotated rectangle of its columns,
+/// and the share of that rectangle the columns fill. `None` for fewer than three columns.
+fn rect_angle(cols: &[(i32, i32)]) -> Option<(f64, f64)> {
+    use geo::{Area, MinimumRotatedRect};
+    if cols.len() < 3 {
+        return None;
+    }
+    let pts: geo::MultiPoint<f64> = cols.iter().map(|&(i, j)| geo::Point::new(i as f64, j as f64)).collect();
+    let rect = pts.minimum_rotated_rect()?;
+    let ring = &rect.exterior().0;
+    let (a, b) = (ring.first()?, ring.get(1)?);
+    let (dx, dy) = (b.x - a.x, b.y - a.y);
+    if dx.hypot(dy) < 1e-9 {
+        return None;
+    }
+    // Columns are unit squares around their centres: the rectangle is half a column larger each side.
+    let r = rect.unsigned_area() + rect.exterior().0.windows(2).map(|w| (w[1].x - w[0].x).hypot(w[1].y - w[0].y)).sum::<f64>() / 2.0 + 1.0;
+    Some((dy.atan2(dx).rem_euclid(std::f64::consts::FRAC_PI_2), (cols.len() as f64 / r).min(1.0)))
+}
+
+/// The wall directions of one level, unit vectors in grid units: the direction
+/// (modulo a right angle) that most of the level's floor agrees with, each
+/// footprint voting with its columns times the square of how rectangular it
+/// is (rooms are rectangles; an L-shaped corridor or a room cut by a ramp
+/// votes little). `None` when no footprint has three columns.
+fn level_axes(footprints: &[Vec<(i32, i32)>]) -> Option<([f64; 2], [f64; 2])> {
+    let votes: Vec<(f64, f64)> = footprints.iter().filter_map(|f| rect_angle(f).map(|(a, r)| (a, f.len() as f64 * r * r))).collect();
+    let right = std::f64::consts::FRAC_PI_2;
+    let near = |a: f64, b: f64| {
+        let d = (a - b).rem_euclid(right);
+        d.min(right - d) < AXIS_TOLERANCE
+    };
+    let (best, _) = votes
+        .iter()
+        .map(|&(a, _)| (a, votes.iter().filter(|(b, _)| near(a, *b)).map(|(_, w)| w).sum::<f64>()))
+        .max_by(|x, y| x.1.total_cmp(&y.1).then(y.0.total_cmp(&x.0)))?;
+    let u = [best.cos(), best.sin()];
+    Some((u, [-u[1], u[0]]))
+}
+
+/// Footprint directions closer than this (radians, 3°) vote together in [`level_axes`].
+const AXIS_TOLERANCE: f64 = 0.052;
+
 /// Whether some voxel of `s` lies between layers `lo` and `hi`.
 fn reaches_level(s: &SpaceCells, lo: i32, hi: i32) -> bool {
     s.cells.iter().any(|c| c.2 >= lo && c.2 <= hi)
 }
 
+/// A column as the footprint sees it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Kind {
+    /// Inside and not a wall: the footprint may take it.
+    Free,
+    /// Inside, and at least `wall_fill` of `wall_low..=wall_high` occupied.
+    Wall,
+    /// Nothing seen from just under the floor up to `inside_high`.
+    Outside,
+}
+
 /// Inside (something seen from just under the floor up to `inside_high`) and
 /// not a wall (less than `wall_fill` of `wall_low..=wall_high` occupied).
-fn fillable(occupied: &HashSet<VoxelKey>, (i, j): (i32, i32), kf: i32, rule: &FillRule) -> bool {
+fn fillable(occupied: &HashSet<VoxelKey>, c: (i32, i32), kf: i32, rule: &FillRule) -> bool {
+    column_kind(occupied, c, kf, rule) == Kind::Free
+}
+
+/// The [`Kind`] of column `(i, j)` over a floor at layer `kf`.
+fn column_kind(occupied: &HashSet<VoxelKey>, (i, j): (i32, i32), kf: i32, rule: &FillRule) -> Kind {
     let inside = (kf - 2..=kf + rule.inside_high).any(|k| occupied.contains(&(i, j, k)));
     if !inside {
-        return false;
+        return Kind::Outside;
     }
     let layers = (rule.wall_high - rule.wall_low + 1).max(1);
     let filled = (kf + rule.wall_low..=kf + rule.wall_high).filter(|&k| occupied.contains(&(i, j, k))).count();
-    (filled as f64) < rule.wall_fill * layers as f64
+    if (filled as f64) < rule.wall_fill * layers as f64 { Kind::Free } else { Kind::Wall }
 }
 
 #[cfg(test)]
@@ -167,7 +388,17 @@ mod test {
     use super::*;
 
     fn rule() -> FillRule {
-        FillRule { wall_low: 7, wall_high: 26, wall_fill: 0.5, inside_high: 50, max_steps: 14, level_gap: 10 }
+        FillRule {
+            wall_low: 7,
+            wall_high: 26,
+            wall_fill: 0.5,
+            inside_high: 50,
+            max_steps: 14,
+            level_gap: 10,
+            snap_steps: 0,
+            snap_gap: 0,
+            snap_passes: 1,
+        }
     }
 
     /// A 20 × 10 room (floor at k = 0, walls at i = -1, 20 and j = -1, 10 up to k = 40),
@@ -194,9 +425,8 @@ mod test {
     fn the_floor_under_a_cabinet_and_along_the_walls_joins_the_room() {
         let occ = room();
         // Walkable: everything but the cabinet and a one-voxel band along the walls.
-        let cells: Vec<VoxelKey> =
-            (1..19).flat_map(|i| (1..9).map(move |j| (i, j, 0))).filter(|c| !((15..20).contains(&c.0) && c.1 < 3)).collect();
-        let out = fill_footprints(&occ, &[SpaceCells { id: 1, cells, keep: false }], &HashSet::new(), &rule());
+        let cells: Vec<VoxelKey> = (1..19).flat_map(|i| (1..9).map(move |j| (i, j, 0))).filter(|c| !((15..20).contains(&c.0) && c.1 < 3)).collect();
+        let out = fill_footprints(&occ, &[SpaceCells { id: 1, cells, keep: false }], &HashSet::new(), &HashSet::new(), &rule());
         let got: HashSet<(i32, i32)> = out[&1].iter().copied().collect();
         // The whole 20 × 10 interior, not the walls, not beyond them.
         assert_eq!(got.len(), 200);
@@ -225,8 +455,13 @@ mod test {
         let stair: Vec<VoxelKey> = vec![(12, 9, 3)];
         let out = fill_footprints(
             &occ,
-            &[SpaceCells { id: 1, cells: a, keep: false }, SpaceCells { id: 2, cells: b, keep: false }, SpaceCells { id: 3, cells: stair, keep: true }],
+            &[
+                SpaceCells { id: 1, cells: a, keep: false },
+                SpaceCells { id: 2, cells: b, keep: false },
+                SpaceCells { id: 3, cells: stair, keep: true },
+            ],
             &barriers,
+            &HashSet::new(),
             &rule(),
         );
         let (ga, gb): (HashSet<_>, HashSet<_>) = (out[&1].iter().copied().collect(), out[&2].iter().copied().collect());
@@ -272,10 +507,118 @@ mod test {
                 SpaceCells { id: 3, cells: high, keep: true },
             ],
             &HashSet::new(),
+            &HashSet::new(),
             &rule(),
         );
         let got: HashSet<(i32, i32)> = out[&1].iter().copied().collect();
         assert!(got.contains(&(9, 4)) && got.contains(&(0, 4)), "the landing's own floor, and up to the stair's foot");
         assert!(!got.iter().any(|c| c.0 >= 10), "not under either flight: {:?}", got.iter().filter(|c| c.0 >= 10).collect::<Vec<_>>());
+    }
+
+    /// A 40 × 10 room (walls at i = -1, 40 and j = -1, 10; floor at k = 0 and a
+    /// ceiling at k = 40 over it all) whose walkable voxels cover only i < 10.
+    fn long_room() -> (HashSet<VoxelKey>, Vec<VoxelKey>) {
+        let mut s = HashSet::new();
+        for i in -1..=40 {
+            for j in -1..=10 {
+                s.insert((i, j, 0));
+                s.insert((i, j, 40));
+                if i == -1 || i == 40 || j == -1 || j == 10 {
+                    for k in 1..40 {
+                        s.insert((i, j, k));
+                    }
+                }
+            }
+        }
+        let cells = (0..10).flat_map(|i| (0..10).map(move |j| (i, j, 0))).collect();
+        (s, cells)
+    }
+
+    #[test]
+    fn a_footprint_short_of_its_far_wall_is_pushed_out_to_it() {
+        let (mut occ, cells) = long_room();
+        // Two columns across the room where the sparse scan saw nothing at all.
+        occ.retain(|c| !(30..32).contains(&c.0) || c.1 < 0 || c.1 > 9);
+        let space = [SpaceCells { id: 1, cells, keep: false }];
+        // The growth alone stops 14 columns beyond the walkable voxels (i = 23).
+        let grown = fill_footprints(&occ, &space, &HashSet::new(), &HashSet::new(), &rule());
+        assert_eq!(grown[&1].iter().map(|c| c.0).max(), Some(23));
+        // A reach of 20 columns closes the 16 up to the wall; 10 do not reach it and take nothing.
+        let snapped = fill_footprints(&occ, &space, &HashSet::new(), &HashSet::new(), &FillRule { snap_steps: 20, snap_gap: 3, ..rule() });
+        assert_eq!(snapped[&1].len(), 400, "the whole 40 × 10 interior, the unseen columns too");
+        let no_gap = fill_footprints(&occ, &space, &HashSet::new(), &HashSet::new(), &FillRule { snap_steps: 20, snap_gap: 1, ..rule() });
+        assert_eq!(no_gap[&1].len(), grown[&1].len(), "two unseen columns in a row stop a ray that crosses one");
+        let short = fill_footprints(&occ, &space, &HashSet::new(), &HashSet::new(), &FillRule { snap_steps: 10, snap_gap: 3, ..rule() });
+        assert_eq!(short[&1].len(), grown[&1].len());
+    }
+
+    #[test]
+    fn a_ray_through_an_opening_to_the_outside_or_into_another_space_takes_nothing() {
+        // The long room with an opening at i = 40, j in 4..6, to the outside (no points beyond).
+        let (mut occ, cells) = long_room();
+        for j in 4..6 {
+            for k in 1..40 {
+                occ.remove(&(40, j, k));
+            }
+        }
+        // The floor is walkable up to i = 38: the rays across the opening's columns run outside.
+        let cells: Vec<VoxelKey> = cells.iter().flat_map(|c| (0..4).map(move |n| (c.0 + 10 * n, c.1, 0))).filter(|c| c.0 < 39).collect();
+        let out = fill_footprints(
+            &occ,
+            &[SpaceCells { id: 1, cells: cells.clone(), keep: false }],
+            &HashSet::new(),
+            &HashSet::new(),
+            &FillRule { max_steps: 0, snap_steps: 20, snap_gap: 3, ..rule() },
+        );
+        let got: HashSet<(i32, i32)> = out[&1].iter().copied().collect();
+        assert!(got.contains(&(39, 0)) && got.contains(&(39, 9)), "closed by the wall at i = 40");
+        assert!(!got.iter().any(|c| c.0 >= 40), "nothing in or beyond the opening");
+        // Another space three free columns on: the ray that meets it takes nothing.
+        let occ2 = long_room().0;
+        let a: Vec<VoxelKey> = (0..18).flat_map(|i| (0..10).map(move |j| (i, j, 0))).collect();
+        let b: Vec<VoxelKey> = (21..40).flat_map(|i| (0..10).map(move |j| (i, j, 0))).collect();
+        let out = fill_footprints(
+            &occ2,
+            &[SpaceCells { id: 1, cells: a, keep: false }, SpaceCells { id: 2, cells: b, keep: false }],
+            &HashSet::new(),
+            &HashSet::new(),
+            &FillRule { max_steps: 0, snap_steps: 20, snap_gap: 3, ..rule() },
+        );
+        let ga: HashSet<(i32, i32)> = out[&1].iter().copied().collect();
+        assert!(!ga.iter().any(|c| c.0 >= 18), "the columns toward space 2 stay free: {:?}", ga.iter().filter(|c| c.0 >= 18).count());
+        assert!(out[&2].iter().all(|c| c.0 >= 21), "and space 2 does not take them either");
+    }
+
+    #[test]
+    fn a_wall_sheet_stops_a_ray_where_the_wall_was_seen_too_sparsely() {
+        // The long room of the first test, its far wall seen on one layer in three (below `wall_fill`),
+        // but a wall sheet through it.
+        let (mut occ, cells) = long_room();
+        occ.retain(|c| c.0 != 40 || c.2 % 3 == 0 || c.1 < 0 || c.1 > 9);
+        let beyond: Vec<VoxelKey> = (41..50).flat_map(|i| (0..10).flat_map(move |j| [(i, j, 0), (i, j, 40), (i, j, 30)])).collect();
+        occ.extend(beyond);
+        let space = [SpaceCells { id: 1, cells, keep: false }];
+        let snap = FillRule { snap_steps: 30, snap_gap: 3, ..rule() };
+        let sheet: HashSet<VoxelKey> = (0..10).flat_map(|j| (1..40).map(move |k| (40, j, k))).collect();
+        let with = fill_footprints(&occ, &space, &HashSet::new(), &sheet, &snap);
+        assert_eq!(with[&1].len(), 400, "up to the sheet, the whole interior");
+        // Without the sheet the rays run on through the sparse wall into the unseen outside, and take nothing.
+        let without = fill_footprints(&occ, &space, &HashSet::new(), &HashSet::new(), &snap);
+        assert_eq!(without[&1].len(), fill_footprints(&occ, &space, &HashSet::new(), &HashSet::new(), &rule())[&1].len());
+    }
+
+    #[test]
+    fn a_levels_axes_follow_its_rectangular_rooms() {
+        // A 30 x 12 room turned by 30 degrees, and a smaller triangle (a room cut by a ramp) that votes less.
+        let (c, s) = (30f64.to_radians().cos(), 30f64.to_radians().sin());
+        let room: Vec<(i32, i32)> = (0..30)
+            .flat_map(|a| (0..12).map(move |b| ((a as f64 * c - b as f64 * s).round() as i32, (a as f64 * s + b as f64 * c).round() as i32)))
+            .collect();
+        let tri: Vec<(i32, i32)> = (0..15).flat_map(|i| (0..=i).map(move |j| (i + 60, j))).collect();
+        let (u, v) = level_axes(&[room, tri]).unwrap();
+        let a = u[1].atan2(u[0]).rem_euclid(std::f64::consts::FRAC_PI_2).to_degrees();
+        assert!((a - 30.0).abs() < 2.0, "{a}");
+        assert!((u[0] * v[0] + u[1] * v[1]).abs() < 1e-12);
+        assert!(level_axes(&[vec![(0, 0)]]).is_none());
     }
 }

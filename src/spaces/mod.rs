@@ -124,6 +124,18 @@ pub struct SpaceParams {
     /// furniture, along the walls), m ([`footprint`]; a cabinet or desk is up
     /// to 0.9 m deep).
     pub fill_distance: f64,
+    /// Farthest a space's footprint is pushed out to a wall it faces, m
+    /// ([`footprint::snap_to_walls`]: only where a wall closes the ray;
+    /// 0 turns it off).
+    pub snap_reach: f64,
+    /// Widest run of columns with no points that a ray of
+    /// [`footprint::snap_to_walls`] crosses, m (holes in a sparse scan; a
+    /// wall's hollow is behind its seen face, the outside is wider).
+    pub snap_gap: f64,
+    /// Passes of [`footprint::snap_to_walls`]: each casts its rays from the
+    /// columns the last one added, so a strip filled along one wall reaches
+    /// the corners beside it (default 3, set by hand: a room's corner needs 2).
+    pub snap_passes: u32,
     /// Lowest height above the floor of the wall test, m (over desks and
     /// table tops, which are 0.7–0.8 m).
     pub wall_low: f64,
@@ -193,6 +205,9 @@ impl Default for SpaceParams {
             door_width: 0.9,
             door_max_gap: 0.6,
             fill_distance: 1.0,
+            snap_reach: 2.0,
+            snap_gap: 0.3,
+            snap_passes: 3,
             wall_low: 0.5,
             wall_high: 1.8,
             wall_fill: 0.5,
@@ -241,6 +256,9 @@ impl SpaceParams {
         check_range("spaces.door_width", self.door_width, 0.0, 20.0)?;
         check_nonneg("spaces.door_max_gap", self.door_max_gap, 10.0)?;
         check_nonneg("spaces.fill_distance", self.fill_distance, 10.0)?;
+        check_nonneg("spaces.snap_reach", self.snap_reach, 10.0)?;
+        check_nonneg("spaces.snap_gap", self.snap_gap, 2.0)?;
+        check_count("spaces.snap_passes", self.snap_passes as usize, 0, 100)?;
         check_nonneg("spaces.wall_low", self.wall_low, 5.0)?;
         check_range("spaces.wall_high", self.wall_high, self.wall_low, 5.0)?;
         check_range("spaces.wall_fill", self.wall_fill, 0.0, 1.0)?;
@@ -266,6 +284,9 @@ impl SpaceParams {
             inside_high: v(self.inside_high),
             max_steps: (self.fill_distance / voxel).round() as u32,
             level_gap: v(self.level_gap).max(1),
+            snap_steps: (self.snap_reach / voxel).round() as u32,
+            snap_gap: (self.snap_gap / voxel).round() as u32,
+            snap_passes: self.snap_passes,
         }
     }
 }
