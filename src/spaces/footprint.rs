@@ -14,8 +14,9 @@
 //! full-height cabinet, which stop the growth), for at most `fill_distance`.
 //! Barrier columns (door frames, cut leaks) and other spaces' columns are
 //! never taken, and stairs and ramps keep their own cells; the growth of a
-//! level never enters the columns of a stair or ramp that reaches it (the
-//! floor under a stair's upper flight belongs to the stairwell). Walls' interiors
+//! level never enters the columns of a stair or ramp that reaches it, nor
+//! those of one over it within `inside_high` (the floor under a stair's upper
+//! flight belongs to the stairwell). Walls' interiors
 //! and the outside have no points, so they stop the growth too.
 //!
 //! # Reaching the walls ([`snap_to_walls`])
@@ -136,6 +137,14 @@ pub fn fill_footprints(
             .filter(|s| s.keep && reaches_level(s, klo - rule.level_gap, khi + rule.level_gap))
             .flat_map(|s| s.cells.iter().map(|c| (c.0, c.1)))
             .collect();
+        // A stair or ramp over this level, within a storey's height (the upper flight of a stair
+        // that starts at its landing): the floor under it is the stairwell's too.
+        let overhead: HashSet<(i32, i32)> = spaces
+            .iter()
+            .filter(|s| s.keep)
+            .flat_map(|s| s.cells.iter().filter(|c| c.2 > khi + rule.level_gap && c.2 <= khi + rule.inside_high).map(|c| (c.0, c.1)))
+            .collect();
+        let blocked: HashSet<(i32, i32)> = blocked.union(&overhead).copied().collect();
         // Breadth first from every space of the level at once.
         let mut queue: VecDeque<((i32, i32), i64, i32, u32)> = VecDeque::new();
         for s in &members {
@@ -513,6 +522,29 @@ mod test {
         let got: HashSet<(i32, i32)> = out[&1].iter().copied().collect();
         assert!(got.contains(&(9, 4)) && got.contains(&(0, 4)), "the landing's own floor, and up to the stair's foot");
         assert!(!got.iter().any(|c| c.0 >= 10), "not under either flight: {:?}", got.iter().filter(|c| c.0 >= 10).collect::<Vec<_>>());
+    }
+
+    #[test]
+    fn the_floor_under_an_upper_flight_of_its_own_stays_the_stairwells() {
+        // The second flight alone, a stair space that does not reach the landing's level (k 21..39 over
+        // i in 10..20, j in 4..8), over a floor seen everywhere; the rays reach the far wall at i = 20.
+        let mut occ = HashSet::new();
+        for i in 0..=20 {
+            for j in 0..8 {
+                occ.insert((i, j, 0));
+                if i == 20 {
+                    occ.extend((1..40).map(|k| (i, j, k)));
+                }
+            }
+        }
+        let flight: Vec<VoxelKey> = (10..20).flat_map(|i| (4..8).map(move |j| (i, j, 21 + 2 * (19 - i)))).collect();
+        occ.extend(flight.iter().copied());
+        let landing: Vec<VoxelKey> = (0..8).flat_map(|i| (0..8).map(move |j| (i, j, 0))).collect();
+        let spaces = [SpaceCells { id: 1, cells: landing, keep: false }, SpaceCells { id: 2, cells: flight, keep: true }];
+        let out = fill_footprints(&occ, &spaces, &HashSet::new(), &HashSet::new(), &FillRule { snap_steps: 20, snap_gap: 3, ..rule() });
+        let got: HashSet<(i32, i32)> = out[&1].iter().copied().collect();
+        assert!(got.contains(&(19, 0)), "beside the flight the floor is the landing's, up to the wall");
+        assert!(!got.iter().any(|c| c.0 >= 10 && c.1 >= 4), "not under the flight");
     }
 
     /// A 40 × 10 room (walls at i = -1, 40 and j = -1, 10; floor at k = 0 and a
