@@ -15,9 +15,11 @@
 //! Barrier columns (door frames, cut leaks) and other spaces' columns are
 //! never taken, and stairs and ramps keep their own cells; the growth of a
 //! level never enters the columns of a stair or ramp that reaches it, nor
-//! those of one over it within `inside_high` (the floor under a stair's upper
-//! flight belongs to the stairwell). Walls' interiors
-//! and the outside have no points, so they stop the growth too.
+//! those of one over or under it within `inside_high` (the floor under a
+//! stair's upper flight and the void over its lower flight belong to the
+//! stairwell: the void's columns see the roof, so they pass the inside test,
+//! and a rail is too low for the wall test). Walls' interiors and the outside
+//! have no points, so they stop the growth too.
 //!
 //! # Reaching the walls ([`snap_to_walls`])
 //! Where the scan showed little floor (a sparse far side of a room, a row of
@@ -137,12 +139,20 @@ pub fn fill_footprints(
             .filter(|s| s.keep && reaches_level(s, klo - rule.level_gap, khi + rule.level_gap))
             .flat_map(|s| s.cells.iter().map(|c| (c.0, c.1)))
             .collect();
-        // A stair or ramp over this level, within a storey's height (the upper flight of a stair
-        // that starts at its landing): the floor under it is the stairwell's too.
+        // A stair or ramp over this level or under it, within a storey's height (the upper flight
+        // of a stair that starts at its landing; the lower flight seen through the stairwell's
+        // void): the floor under it and the void over it are the stairwell's too.
         let overhead: HashSet<(i32, i32)> = spaces
             .iter()
             .filter(|s| s.keep)
-            .flat_map(|s| s.cells.iter().filter(|c| c.2 > khi + rule.level_gap && c.2 <= khi + rule.inside_high).map(|c| (c.0, c.1)))
+            .flat_map(|s| {
+                s.cells
+                    .iter()
+                    .filter(|c| {
+                        (c.2 > khi + rule.level_gap && c.2 <= khi + rule.inside_high) || (c.2 < klo - rule.level_gap && c.2 >= klo - rule.inside_high)
+                    })
+                    .map(|c| (c.0, c.1))
+            })
             .collect();
         let blocked: HashSet<(i32, i32)> = blocked.union(&overhead).copied().collect();
         // Breadth first from every space of the level at once.
@@ -545,6 +555,34 @@ mod test {
         let got: HashSet<(i32, i32)> = out[&1].iter().copied().collect();
         assert!(got.contains(&(19, 0)), "beside the flight the floor is the landing's, up to the wall");
         assert!(!got.iter().any(|c| c.0 >= 10 && c.1 >= 4), "not under the flight");
+    }
+
+    #[test]
+    fn the_void_over_a_lower_flight_stays_the_stairwells() {
+        // An upper floor at k = 40 (i in 0..8) beside the stairwell's void over a flight that climbs
+        // from k = 2 to k = 20 (i in 8..18); the void's columns are "inside" (the roof over them is
+        // seen), and a rail (k 41..54, below the wall test's share) does not close it.
+        let mut occ = HashSet::new();
+        for i in 0..=18 {
+            for j in 0..6 {
+                occ.insert((i, j, 80));
+                if i < 8 {
+                    occ.insert((i, j, 40));
+                }
+                if i == 8 {
+                    occ.extend((41..48).map(|k| (i, j, k)));
+                }
+                if i == 18 {
+                    occ.extend((0..80).map(|k| (i, j, k)));
+                }
+            }
+        }
+        let flight: Vec<VoxelKey> = (8..18).flat_map(|i| (0..6).map(move |j| (i, j, 2 + 2 * (i - 8)))).collect();
+        occ.extend(flight.iter().copied());
+        let floor: Vec<VoxelKey> = (0..8).flat_map(|i| (0..6).map(move |j| (i, j, 40))).collect();
+        let spaces = [SpaceCells { id: 1, cells: floor, keep: false }, SpaceCells { id: 2, cells: flight, keep: true }];
+        let out = fill_footprints(&occ, &spaces, &HashSet::new(), &HashSet::new(), &FillRule { snap_steps: 20, snap_gap: 3, ..rule() });
+        assert!(out[&1].iter().all(|c| c.0 < 8), "not over the void: {:?}", out[&1].iter().filter(|c| c.0 >= 8).count());
     }
 
     /// A 40 × 10 room (walls at i = -1, 40 and j = -1, 10; floor at k = 0 and a
