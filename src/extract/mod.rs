@@ -261,7 +261,7 @@ async fn doors_to_spaces(
     let t = Instant::now();
     what(tx.query_one("SELECT indoor.assign_door_spaces($1, $2)", &[&id, &(dp.frame_depth + 0.4)]).await, "indoor.assign_door_spaces")?;
     let barriers: HashSet<VoxelKey> = door_vox.union(&cut_voxels).copied().collect();
-    let spaces = spaces::build_spaces(tx, input, config, occ.set(), &barriers, &wall).await?;
+    let spaces = spaces::build_spaces(tx, input, config, occ.set(), &barriers, wall).await?;
     // A leak that is left: a walked door whose two sides are one space.
     leaks.suspect_door_ids = crate::db::read::self_joining_doors(tx, id).await?;
     leaks.suspect_doors = leaks.suspect_door_ids.len();
