@@ -691,4 +691,34 @@ mod test {
         assert!((u[0] * v[0] + u[1] * v[1]).abs() < 1e-12);
         assert!(level_axes(&[vec![(0, 0)]]).is_none());
     }
+
+    #[test]
+    fn a_room_turned_against_the_grid_is_filled_to_its_walls_and_no_further() {
+        // A 30 x 12 room turned by 30 degrees: columns whose centres lie inside are floor under a
+        // ceiling, those within 1.5 columns outside it are wall; walkable only its first third.
+        let (c, s) = (30f64.to_radians().cos(), 30f64.to_radians().sin());
+        let local = |i: i32, j: i32| (i as f64 * c + j as f64 * s, -(i as f64) * s + j as f64 * c);
+        let inside = |(a, b): (f64, f64)| (0.0..30.0).contains(&a) && (0.0..12.0).contains(&b);
+        let near = |(a, b): (f64, f64)| (-1.5..31.5).contains(&a) && (-1.5..13.5).contains(&b);
+        let (mut occ, mut room, mut walked) = (HashSet::new(), HashSet::new(), Vec::new());
+        for i in -20..40 {
+            for j in -10..40 {
+                let l = local(i, j);
+                if inside(l) {
+                    occ.extend([(i, j, 0), (i, j, 40)]);
+                    room.insert((i, j));
+                    if l.0 < 10.0 {
+                        walked.push((i, j, 0));
+                    }
+                } else if near(l) {
+                    occ.extend((0..41).map(|k| (i, j, k)));
+                }
+            }
+        }
+        let rule = FillRule { max_steps: 4, snap_steps: 30, snap_gap: 3, snap_passes: 3, ..rule() };
+        let out = fill_footprints(&occ, &[SpaceCells { id: 1, cells: walked.clone(), keep: false }], &HashSet::new(), &HashSet::new(), &rule);
+        let got: HashSet<(i32, i32)> = out[&1].iter().copied().collect();
+        assert!(got.is_subset(&room), "nothing beyond the walls: {:?}", got.difference(&room).count());
+        assert!(got.len() * 100 >= room.len() * 97, "{} of {} columns (walked {})", got.len(), room.len(), walked.len());
+    }
 }
