@@ -25,8 +25,9 @@
 //! Where the scan showed little floor (a sparse far side of a room, a row of
 //! desks along a wall) the growth stops `fill_distance` short of the wall, and
 //! raising that limit lets it run on through openings and into stairwells.
-//! So each space is then pushed out to its walls along its own axes (the
-//! sides of its footprint's minimum rotated rectangle: a room's walls): a ray
+//! So each space is then pushed out to its walls along the level's wall
+//! directions (the angle its footprints' minimum rotated rectangles agree on,
+//! weighted by how rectangular they are: rooms' walls): a ray
 //! from each footprint column outwards along ±u, ±v over free columns takes
 //! them all when, within `snap_steps`, it ends on a *wall* column (or on the
 //! space's own footprint again); it takes nothing when it meets anything else:
@@ -179,15 +180,20 @@ pub fn fill_footprints(
                 queue.push_back((c, id, kf, d + 1));
             }
         }
-        // The level's wall directions, and its wall sheets as columns.
-        let groups: Vec<Vec<(i32, i32)>> = members.iter().map(|s| taken.iter().filter(|(_, id)| **id == s.id).map(|(c, _)| *c).collect()).collect();
-        let axes = level_axes(&groups);
-        let sheets: HashSet<(i32, i32)> =
-            walls.iter().filter(|w| w.2 >= klo + rule.wall_low && w.2 <= khi + rule.wall_high).map(|w| (w.0, w.1)).collect();
-        let scene = Obstacles { occupied, blocked: &blocked, sheets: &sheets };
-        if let Some(axes) = axes {
-            for s in &members {
-                snap_to_walls(&scene, &mut taken, s.id, floor_k[&s.id], axes, rule);
+        // Each space's grown columns, the level's wall directions and its wall sheets as columns.
+        if rule.snap_steps > 0 {
+            let mut grown: HashMap<i64, Vec<(i32, i32)>> = HashMap::new();
+            for (&c, &id) in &taken {
+                grown.entry(id).or_default().push(c);
+            }
+            let footprints: Vec<Vec<(i32, i32)>> = members.iter().map(|s| grown.remove(&s.id).unwrap_or_default()).collect();
+            if let Some(axes) = level_axes(&footprints) {
+                let sheets: HashSet<(i32, i32)> =
+                    walls.iter().filter(|w| w.2 >= klo + rule.wall_low && w.2 <= khi + rule.wall_high).map(|w| (w.0, w.1)).collect();
+                let scene = Obstacles { occupied, blocked: &blocked, sheets: &sheets };
+                for (s, own) in members.iter().zip(footprints) {
+                    snap_to_walls(&scene, &mut taken, s.id, floor_k[&s.id], own, axes, rule);
+                }
             }
         }
         for s in &members {
@@ -229,16 +235,19 @@ pub struct Obstacles<'a> {
     pub sheets: &'a HashSet<(i32, i32)>,
 }
 
-/// Pushes space `id`'s footprint out to its walls along the level's wall
-/// directions `(u, v)` (module docs, *Reaching the walls*): the columns a ray
-/// crosses are `id`'s when the ray ends on a wall (a wall column or a wall
-/// sheet) or on `id`'s footprint within `rule.snap_steps`.
-pub fn snap_to_walls(scene: &Obstacles, taken: &mut HashMap<(i32, i32), i64>, id: i64, kf: i32, (u, v): ([f64; 2], [f64; 2]), rule: &FillRule) {
-    if rule.snap_steps == 0 {
-        return;
-    }
-    let mut own: Vec<(i32, i32)> = taken.iter().filter(|(_, s)| **s == id).map(|(c, _)| *c).collect();
-    own.sort_unstable();
+/// Pushes space `id`'s footprint `own` (its columns in `taken`) out to its walls
+/// along the level's wall directions `(u, v)` (module docs, *Reaching the
+/// walls*): the columns a ray crosses are `id`'s when the ray ends on a wall (a
+/// wall column or a wall sheet) or on `id`'s footprint within `rule.snap_steps`.
+pub fn snap_to_walls(
+    scene: &Obstacles,
+    taken: &mut HashMap<(i32, i32), i64>,
+    id: i64,
+    kf: i32,
+    own: Vec<(i32, i32)>,
+    (u, v): ([f64; 2], [f64; 2]),
+    rule: &FillRule,
+) {
     // Each pass casts from the columns the last one added: rays along a wall from a
     // filled strip close the corners that the first rays could not see across.
     let mut from = own;
@@ -302,9 +311,10 @@ fn cast(start: (i32, i32), d: [f64; 2], steps: u32, gap: u32, column: impl Fn((i
         if c == last {
             continue;
         }
-        let path = if c.0 != last.0 && c.1 != last.1 { vec![(c.0, last.1), c] } else { vec![c] };
+        let diagonal = [(c.0, last.1), c];
+        let path: &[(i32, i32)] = if c.0 != last.0 && c.1 != last.1 { &diagonal } else { &diagonal[1..] };
         last = c;
-        for q in path {
+        for &q in path {
             match column(q) {
                 Column::Free => {
                     unseen = 0;
@@ -342,7 +352,7 @@ fn rect_angle(cols: &[(i32, i32)]) -> Option<(f64, f64)> {
         return None;
     }
     // Columns are unit squares around their centres: the rectangle is half a column larger each side.
-    let r = rect.unsigned_area() + rect.exterior().0.windows(2).map(|w| (w[1].x - w[0].x).hypot(w[1].y - w[0].y)).sum::<f64>() / 2.0 + 1.0;
+    let r = rect.unsigned_area() + ring.windows(2).map(|w| (w[1].x - w[0].x).hypot(w[1].y - w[0].y)).sum::<f64>() / 2.0 + 1.0;
     Some((dy.atan2(dx).rem_euclid(std::f64::consts::FRAC_PI_2), (cols.len() as f64 / r).min(1.0)))
 }
 
