@@ -211,12 +211,13 @@ COMMENT ON FUNCTION indoor.assign_door_spaces(integer, double precision) IS
 -- interior point, stored by the spaces stage in space.node_x/node_y), one per
 -- door, one per stair end; an edge from each door to each of its spaces, and
 -- from each stair end to its stair space and to the floor space it leads to.
--- Edge cost is the straight length; wheelchair is false at narrow or low doors
--- and on stairs.
+-- Edge cost is the straight length; wheelchair is false at narrow or low doors,
+-- on stairs and on slopes steeper than max_gradient (§4.3.4).
 CREATE OR REPLACE FUNCTION indoor.build_connectivity(
-    ds         integer,                       -- dataset id
-    min_width  double precision DEFAULT 0.80, -- m, narrower doors are not wheelchair accessible
-    min_height double precision DEFAULT 1.90  -- m, lower doors are not wheelchair accessible
+    ds           integer,                       -- dataset id
+    min_width    double precision DEFAULT 0.80, -- m, narrower doors are not wheelchair accessible
+    min_height   double precision DEFAULT 1.90, -- m, lower doors are not wheelchair accessible
+    max_gradient double precision DEFAULT 0.08333333333333333 -- rise/run, steeper slopes are not (1:12)
 ) RETURNS integer
 LANGUAGE plpgsql AS $$
 DECLARE
@@ -246,20 +247,32 @@ BEGIN
     FROM indoor.door d
     JOIN indoor.space s ON s.dataset_id = ds AND s.id IN (d.space_a, d.space_b) AND s.node_geom IS NOT NULL
     WHERE d.dataset_id = ds;
-    -- Stair-end edges: to the stair space and to the space it leads to.
+    -- Stair-end edges: to the stair space and to the space it leads to. Open to
+    -- wheelchairs on a slope whose gradient (rise over run from its lowest to
+    -- its highest end) is at most max_gradient, never on a stair.
     INSERT INTO indoor.edge (dataset_id, id, graph, source, target, cost, reverse_cost, wheelchair, geom)
+    WITH flight AS (
+        SELECT x.id,
+               (SELECT (ST_Z(hi.geom) - ST_Z(lo.geom)) / nullif(ST_Distance(ST_Force2D(hi.geom), ST_Force2D(lo.geom)), 0)
+                FROM (SELECT geom FROM indoor.stair_end WHERE dataset_id = ds AND stair_space = x.id ORDER BY ST_Z(geom), id LIMIT 1) lo,
+                     (SELECT geom FROM indoor.stair_end WHERE dataset_id = ds AND stair_space = x.id ORDER BY ST_Z(geom) DESC, id LIMIT 1) hi
+               ) AS gradient
+        FROM indoor.space x WHERE x.dataset_id = ds AND x.kind = 'slope'
+    )
     SELECT ds, 100000 + row_number() OVER (ORDER BY e.id, s.id), 'connectivity', 200000 + e.id, s.id,
            ST_3DLength(ST_MakeLine(e.geom, s.node_geom)), ST_3DLength(ST_MakeLine(e.geom, s.node_geom)),
-           s.kind <> 'stair' AND (SELECT kind FROM indoor.space x WHERE x.dataset_id = ds AND x.id = e.stair_space) <> 'stair',
+           s.kind <> 'stair' AND (SELECT kind FROM indoor.space x WHERE x.dataset_id = ds AND x.id = e.stair_space) <> 'stair'
+               AND coalesce(f.gradient <= max_gradient, true),
            ST_MakeLine(e.geom, s.node_geom)
     FROM indoor.stair_end e
+    LEFT JOIN flight f ON f.id = e.stair_space
     JOIN indoor.space s ON s.dataset_id = ds AND s.id IN (e.stair_space, e.floor_space) AND s.node_geom IS NOT NULL
     WHERE e.dataset_id = ds;
     SELECT count(*) INTO n_rows FROM indoor.edge WHERE dataset_id = ds AND graph = 'connectivity';
     RETURN n_rows;
 END
 $$;
-COMMENT ON FUNCTION indoor.build_connectivity(integer, double precision, double precision) IS
+COMMENT ON FUNCTION indoor.build_connectivity(integer, double precision, double precision, double precision) IS
   'Rebuilds the thick-wall connectivity graph (graph = connectivity) from spaces, doors and stair ends (thesis §4.3.2). Returns the number of edges.';
 
 -- The connectivity graph again for a dataset named by the analyst, with the
@@ -269,7 +282,8 @@ LANGUAGE sql AS $$
     SELECT indoor.build_connectivity(
         d.id,
         coalesce((d.params->'access'->>'min_door_width')::float8, 0.80),
-        coalesce((d.params->'access'->>'min_door_height')::float8, 1.90))
+        coalesce((d.params->'access'->>'min_door_height')::float8, 1.90),
+        coalesce((d.params->'access'->>'max_ramp_gradient')::float8, 1.0 / 12))
     FROM indoor.dataset d WHERE d.name = dataset
 $$;
 COMMENT ON FUNCTION indoor.rebuild_connectivity(text) IS

@@ -65,11 +65,15 @@ pub struct AccessParams {
     pub min_door_width: f64,
     /// A door lower than this is closed to wheelchairs (m).
     pub min_door_height: f64,
+    /// A slope steeper than this (rise over run between its lowest and
+    /// highest end) is closed to wheelchairs. 1:12 is the usual ramp limit
+    /// (ISO 21542:2021 §9.4, ADA Standards §405.2).
+    pub max_ramp_gradient: f64,
 }
 
 impl Default for AccessParams {
     fn default() -> Self {
-        Self { min_door_width: 0.80, min_door_height: 1.90 }
+        Self { min_door_width: 0.80, min_door_height: 1.90, max_ramp_gradient: 1.0 / 12.0 }
     }
 }
 
@@ -77,7 +81,8 @@ impl AccessParams {
     /// Cross-field checks.
     pub fn validate(&self) -> Result<(), ParamError> {
         check_range("access.min_door_width", self.min_door_width, 0.0, 5.0)?;
-        check_range("access.min_door_height", self.min_door_height, 0.0, 10.0)
+        check_range("access.min_door_height", self.min_door_height, 0.0, 10.0)?;
+        check_range("access.max_ramp_gradient", self.max_ramp_gradient, 0.0, 10.0)
     }
 }
 
@@ -180,6 +185,7 @@ impl Config {
             f("indoor.assign_door_spaces", "reach", d.frame_depth + 0.4, "doors.frame_depth + 0.4"),
             f("indoor.build_connectivity", "min_width", a.min_door_width, "access.min_door_width"),
             f("indoor.build_connectivity", "min_height", a.min_door_height, "access.min_door_height"),
+            f("indoor.build_connectivity", "max_gradient", a.max_ramp_gradient, "access.max_ramp_gradient"),
         ]
     }
 

@@ -147,8 +147,8 @@ async fn run_stages(tx: &Transaction<'_>, input: &Input, config: &Config, from: 
         crate::db::extraction::write_stair_ends(tx, input, &ends).await?;
         let n: i32 = what(
             tx.query_one(
-                "SELECT indoor.build_connectivity($1, $2, $3)",
-                &[&id, &config.access.min_door_width, &config.access.min_door_height],
+                "SELECT indoor.build_connectivity($1, $2, $3, $4)",
+                &[&id, &config.access.min_door_width, &config.access.min_door_height, &config.access.max_ramp_gradient],
             )
             .await,
             "indoor.build_connectivity",

@@ -10,13 +10,17 @@ use super::{ExtractError, Input};
 use crate::config::Config;
 use crate::db::{extraction, read};
 use crate::model::SpaceOut;
-use crate::subspace::graph::{DoorLimits, navigation_graph};
+use crate::subspace::graph::{AccessLimits, navigation_graph};
 
 /// Build and write the navigation graph; returns (nodes, edges).
 pub async fn build_navigation(tx: &Transaction<'_>, input: &Input, config: &Config, spaces: &[SpaceOut]) -> Result<(usize, usize), ExtractError> {
     let doors = read::navigation_doors(tx, input.id).await?;
     let ends = read::navigation_stair_ends(tx, input.id).await?;
-    let limits = DoorLimits { min_width: config.access.min_door_width, min_height: config.access.min_door_height };
+    let limits = AccessLimits {
+        min_width: config.access.min_door_width,
+        min_height: config.access.min_door_height,
+        max_gradient: config.access.max_ramp_gradient,
+    };
     let g = navigation_graph(spaces, &doors, &ends, input.grid.origin, limits, &config.subspace);
     extraction::write_navigation(tx, input, &g).await?;
     Ok((g.nodes.len(), g.edges.len()))

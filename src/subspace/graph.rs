@@ -1,7 +1,7 @@
 //! The navigation graph of a whole dataset (§4.4, §4.4.2): every space's
 //! subspace graph ([`navigate_space`] plus [`shortcuts()`]) joined at the
-//! doors and stair ends, and every stair or slope as one edge from its
-//! bottom to its top along the flight.
+//! doors and stair ends, and every flight of a stair or slope as one edge
+//! from its bottom to its top.
 //!
 //! # Ids
 //! Node ids: doors [`DOOR_BASE`]` + door id`, stair ends
@@ -16,8 +16,10 @@
 //!    is a portal of each of its spaces, open to wheelchairs when its
 //!    measured width and height (if measured) reach the access limits; a
 //!    stair end is a portal of the floor space it leads to.
-//! 2. A stair or slope space: an edge from each bottom end to each top end
-//!    (wheelchair for a slope only); a door into it joins its nearest end.
+//! 2. A stair or slope space: an edge per flight ([`flight_pairs`]: each
+//!    bottom end to the lowest top end above it, each top end to the highest
+//!    bottom end below it), wheelchair for a slope no steeper than the
+//!    gradient limit only; a door into it joins its nearest end.
 //! 3. Any other space: its portals' anchors ([`anchor`]) start its
 //!    subspace graph, computed relative to `origin` (so the triangulation
 //!    stays precise); its shortcuts are added; a door's or stair end's node
@@ -77,19 +79,30 @@ pub struct NavStairEnd {
     pub approach: Option<[f64; 3]>,
 }
 
-/// Wheelchair limits of a door (`access.min_door_width`, `access.min_door_height`).
+/// Wheelchair limits (`access.min_door_width`, `access.min_door_height`,
+/// `access.max_ramp_gradient`).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct DoorLimits {
+pub struct AccessLimits {
     /// A door narrower than this is closed to wheelchairs, m.
     pub min_width: f64,
     /// A door lower than this is closed to wheelchairs, m.
     pub min_height: f64,
+    /// A slope flight steeper than this (rise over run) is closed to wheelchairs.
+    pub max_gradient: f64,
 }
 
-impl DoorLimits {
+impl AccessLimits {
     /// A door is open to wheelchairs unless a measured width or height is below the limit.
     pub fn accessible(&self, d: &NavDoor) -> bool {
         d.width.is_none_or(|w| w >= self.min_width) && d.height.is_none_or(|h| h >= self.min_height)
+    }
+
+    /// A slope flight from `a` to `b` is open to wheelchairs unless it rises
+    /// more than `max_gradient` over its horizontal run (a flight with no
+    /// run cannot be checked and stays open).
+    pub fn ramp_accessible(&self, a: [f64; 3], b: [f64; 3]) -> bool {
+        let run = (b[0] - a[0]).hypot(b[1] - a[1]);
+        run <= 0.0 || (b[2] - a[2]).abs() / run <= self.max_gradient
     }
 }
 
@@ -132,6 +145,43 @@ pub struct NavGraph {
     pub edges: Vec<NavEdge>,
 }
 
+/// The flights of one stair or slope space: which bottom end is joined to
+/// which top end (indices into `ends`, each `(position, top)`).
+///
+/// A stair is walked flight by flight: each bottom end is joined to the
+/// lowest top end above it and each top end to the highest bottom end below
+/// it (ties: the nearer in 3D). A dog-leg stair whose two flights end on a
+/// landing of the same space is then two edges, up to the landing and on
+/// from it, never one from the first step to the last. An end with no end
+/// of the other role above (below) it is joined to the nearest one. Pairs
+/// come in the order of their bottom end, then of their top end, once each.
+pub fn flight_pairs(ends: &[([f64; 3], bool)]) -> Vec<(usize, usize)> {
+    let role = |top: bool| (0..ends.len()).filter(move |&i| ends[i].1 == top);
+    // The best end of the other role for end `i`: above (below) it if any, the lowest (highest), then the nearest.
+    let best = |i: usize| -> Option<usize> {
+        let (p, top) = ends[i];
+        let dist = |j: usize| sq_dist3d(ends[j].0, p);
+        let beyond: Vec<usize> = role(!top).filter(|&j| if top { ends[j].0[2] < p[2] } else { ends[j].0[2] > p[2] }).collect();
+        if beyond.is_empty() {
+            return role(!top).min_by(|&a, &b| dist(a).total_cmp(&dist(b)));
+        }
+        // Bottoms: the lowest top above; tops: the highest bottom below (sign flips the height order).
+        let sign = if top { -1.0 } else { 1.0 };
+        beyond.into_iter().min_by(|&a, &b| (sign * ends[a].0[2]).total_cmp(&(sign * ends[b].0[2])).then(dist(a).total_cmp(&dist(b))))
+    };
+    let mut pairs: Vec<(usize, usize)> = Vec::new();
+    for i in 0..ends.len() {
+        if let Some(j) = best(i) {
+            let pair = if ends[i].1 { (j, i) } else { (i, j) };
+            if !pairs.contains(&pair) {
+                pairs.push(pair);
+            }
+        }
+    }
+    pairs.sort_unstable();
+    pairs
+}
+
 /// Build the navigation graph of `spaces` joined at `doors` and `ends` (see the module docs).
 ///
 /// # Parameters
@@ -149,12 +199,12 @@ pub struct NavGraph {
 /// use indoorload::model::SpaceKind;
 /// use indoorload::subspace::SubspaceParams;
 /// use indoorload::model::SpaceOut;
-/// use indoorload::subspace::graph::{DoorLimits, NavDoor, navigation_graph};
+/// use indoorload::subspace::graph::{AccessLimits, NavDoor, navigation_graph};
 /// // two 4 m x 3 m rooms side by side, one door in the wall between them
 /// let room = |x0: f64| MultiPolygon(vec![polygon![(x: x0, y: 0.0), (x: x0 + 4.0, y: 0.0), (x: x0 + 4.0, y: 3.0), (x: x0, y: 3.0)]]);
 /// let spaces = [1, 2].map(|id| SpaceOut { id, kind: SpaceKind::Room, floor_z: 0.0, polygon: room(4.0 * (id - 1) as f64), node: [0.0; 2] });
 /// let door = NavDoor { id: 1, at: [4.0, 1.5, 0.0], width: Some(0.9), height: Some(2.0), spaces: [Some(1), Some(2)], normal: Some([1.0, 0.0]) };
-/// let limits = DoorLimits { min_width: 0.8, min_height: 1.9 };
+/// let limits = AccessLimits { min_width: 0.8, min_height: 1.9, max_gradient: 1.0 / 12.0 };
 /// let g = navigation_graph(&spaces, &[door], &[], [0.0; 3], limits, &SubspaceParams::default());
 /// // the door node and each room's space node, joined by one edge per room
 /// assert_eq!(g.nodes.len(), 3);
@@ -165,7 +215,7 @@ pub fn navigation_graph(
     doors: &[NavDoor],
     ends: &[NavStairEnd],
     origin: [f64; 3],
-    limits: DoorLimits,
+    limits: AccessLimits,
     p: &SubspaceParams,
 ) -> NavGraph {
     let mut nodes: Vec<NavNode> = Vec::new();
@@ -205,11 +255,11 @@ pub fn navigation_graph(
         if matches!(s.kind, SpaceKind::Stair | SpaceKind::Slope) {
             // Bottom to top along the flight (§4.4.2).
             let f = flights.get(&s.id).cloned().unwrap_or_default();
-            let wheel = s.kind == SpaceKind::Slope;
-            for (b, bat, _) in f.iter().filter(|x| !x.2) {
-                for (t, tat, _) in f.iter().filter(|x| x.2) {
-                    edge(&mut edges, *b, *t, wheel, vec![*bat, *tat]);
-                }
+            let slope = s.kind == SpaceKind::Slope;
+            let at: Vec<([f64; 3], bool)> = f.iter().map(|x| (x.1, x.2)).collect();
+            for (b, t) in flight_pairs(&at) {
+                let ((bn, bat, _), (tn, tat, _)) = (f[b], f[t]);
+                edge(&mut edges, bn, tn, slope && limits.ramp_accessible(bat, tat), vec![bat, tat]);
             }
             // Doors into a stair space join its nearest end.
             for q in &ps {
@@ -300,7 +350,7 @@ mod test {
         NavDoor { id, at, width: Some(width), height: Some(2.0), spaces, normal: Some(normal) }
     }
 
-    const LIMITS: DoorLimits = DoorLimits { min_width: 0.8, min_height: 1.9 };
+    const LIMITS: AccessLimits = AccessLimits { min_width: 0.8, min_height: 1.9, max_gradient: 1.0 / 12.0 };
 
     fn close(a: [f64; 3], b: [f64; 3], tol: f64) -> bool {
         (0..3).all(|i| (a[i] - b[i]).abs() <= tol)
@@ -409,10 +459,40 @@ mod test {
         assert_eq!(up.line[0], ends[1].at);
         assert!(close(up.line[1], [8.5, 1.5, 3.0], 0.011), "{:?}", up.line);
         assert!(up.line[1..].iter().all(|p| p[2] == 3.0));
-        // A ramp is open to wheelchairs.
-        let (spaces, ends) = two_storeys(SpaceKind::Slope);
+        // A ramp that rises 3 m over its 3.6 m run is too steep for a wheelchair (limit 1:12) ...
+        let (spaces, mut ends) = two_storeys(SpaceKind::Slope);
         let g = navigation_graph(&spaces, &[], &ends, [0.0; 3], LIMITS, &SubspaceParams::default());
-        assert!(g.edges[1].wheelchair);
+        assert!(!g.edges[1].wheelchair);
+        // ... one that rises 0.25 m over it (1:14.4) is open, and one of 0.31 m (1:11.6) is not.
+        for (rise, open) in [(0.25, true), (0.31, false)] {
+            ends[1].at[2] = rise;
+            let g = navigation_graph(&spaces, &[], &ends, [0.0; 3], LIMITS, &SubspaceParams::default());
+            assert_eq!(g.edges[1].wheelchair, open, "rise {rise}");
+        }
+    }
+
+    #[test]
+    fn a_dog_leg_stair_is_walked_flight_by_flight() {
+        // One stair space, two flights with a landing (z 1.5) between them: bottom A and top B of the first,
+        // bottom C and top D of the second; D stands over A's side, 3.1 m above it.
+        let ends = [([0.0, 0.0, 0.0], false), ([1.0, 2.0, 1.5], true), ([-1.0, 1.6, 1.6], false), ([0.0, 0.5, 3.1], true)];
+        assert_eq!(flight_pairs(&ends), [(0, 1), (2, 3)], "no edge from the first step to the last (A to D), none down (C to B)");
+        // A plain flight, and two passes whose ends did not merge: each bottom reaches its nearest lowest top.
+        assert_eq!(flight_pairs(&[([0.0; 3], false), ([3.0, 0.0, 2.0], true)]), [(0, 1)]);
+        let twice = [([0.0; 3], false), ([0.3, 0.0, 0.0], false), ([3.0, 0.0, 2.0], true)];
+        assert_eq!(flight_pairs(&twice), [(0, 2), (1, 2)]);
+        // A top with no bottom below it still joins the nearest bottom.
+        assert_eq!(flight_pairs(&[([0.0, 0.0, 1.0], false), ([3.0, 0.0, 0.5], true)]), [(0, 1)]);
+        // In the graph: the stair's edges are the two flights, ending on the landing's side.
+        let spaces = vec![space(11, SpaceKind::Stair, 0.0, rect(-2.0, -1.0, 2.0, 3.0))];
+        let nav_ends: Vec<NavStairEnd> = ends
+            .iter()
+            .enumerate()
+            .map(|(i, &(at, top))| NavStairEnd { id: i as i32 + 1, at, stair_space: 11, floor_space: None, top, approach: None })
+            .collect();
+        let g = navigation_graph(&spaces, &[], &nav_ends, [0.0; 3], LIMITS, &SubspaceParams::default());
+        let pairs: Vec<(i32, i32)> = g.edges.iter().map(|e| (e.source - STAIR_BASE, e.target - STAIR_BASE)).collect();
+        assert_eq!(pairs, [(1, 2), (3, 4)]);
     }
 
     #[test]
