@@ -32,7 +32,7 @@ fn main() -> std::process::ExitCode {
         bad |= defects > 0;
         println!("{f}: {}", d.summary());
         if defects > 0 {
-            println!("  overlapping={:?}\n  outside={:?}\n  doors_without_boundary={:?}", d.overlapping, d.outside, d.doors_without_boundary);
+            println!("  overlapping={:?}\n  outside={:?}\n  doors_without_boundary={:?}\n  collinear={:?}", d.overlapping, d.outside, d.doors_without_boundary, d.collinear);
         }
     }
     if bad { std::process::ExitCode::FAILURE } else { std::process::ExitCode::SUCCESS }

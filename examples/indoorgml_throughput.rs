@@ -59,6 +59,7 @@ fn build(rooms: i64) -> NavModel {
         height_m: 3.0,
         area_m2: len * 2.0,
         polygons: vec![rect(0.0, ROOM + WALL, len, ROOM + WALL + 2.0)],
+        transit: false,
     });
     let mut next_node = 0;
     let mut next_edge = 0;
@@ -85,6 +86,7 @@ fn build(rooms: i64) -> NavModel {
             height_m: 3.0,
             area_m2: ROOM * ROOM,
             polygons: vec![rect(x, 0.0, x + ROOM, ROOM)],
+            transit: false,
         });
         let dpos = [x0 + x + ROOM / 2.0, y0 + ROOM + WALL / 2.0, 0.0];
         m.doors.push(Door {

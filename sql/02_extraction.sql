@@ -275,6 +275,47 @@ $$;
 COMMENT ON FUNCTION indoor.build_connectivity(integer, double precision, double precision, double precision) IS
   'Rebuilds the thick-wall connectivity graph (graph = connectivity) from spaces, doors and stair ends (thesis §4.3.2). Returns the number of edges.';
 
+-- Landings and vestibules (§4.3.2; OGC 14-005r5 §7.2.3: spaces for moving
+-- between other spaces are TransitionSpaces): a room or hall is a
+-- TransitionSpace when two or more stair or slope ends lead to it and no door
+-- does (a landing between two flights), or when a stair end leads to it and
+-- its floor is at most vestibule_max_area (a stair's vestibule). Corridors,
+-- stairs and slopes are TransitionSpaces by kind; every other space is a
+-- GeneralSpace. Returns the number of landings and vestibules.
+CREATE OR REPLACE FUNCTION indoor.mark_transition_spaces(
+    ds                 integer,                      -- dataset id
+    vestibule_max_area double precision DEFAULT 10.0 -- m², larger rooms a stair leads to stay GeneralSpaces
+) RETURNS integer
+LANGUAGE plpgsql AS $$
+DECLARE
+    n_rows integer;
+BEGIN
+    -- Every space starts with the class of its kind.
+    UPDATE indoor.space s
+    SET class = CASE WHEN s.kind IN ('corridor', 'stair', 'slope') THEN 'TransitionSpace' ELSE 'GeneralSpace' END
+    WHERE s.dataset_id = ds;
+    -- Rooms and halls that a stair or slope end leads to, with their doors
+    -- counted: landings and vestibules become TransitionSpaces.
+    WITH reached AS (
+        SELECT e.floor_space AS id, count(*) AS n_ends, bool_or(f.kind = 'stair') AS by_stair
+        FROM indoor.stair_end e
+        JOIN indoor.space f ON f.dataset_id = ds AND f.id = e.stair_space
+        WHERE e.dataset_id = ds AND e.floor_space IS NOT NULL AND e.floor_space <> e.stair_space
+        GROUP BY e.floor_space
+    )
+    UPDATE indoor.space s SET class = 'TransitionSpace'
+    FROM reached r
+    WHERE s.dataset_id = ds AND s.id = r.id AND s.kind IN ('room', 'hall')
+      AND ((r.n_ends >= 2
+            AND NOT EXISTS (SELECT 1 FROM indoor.door d WHERE d.dataset_id = ds AND s.id IN (d.space_a, d.space_b)))
+           OR (r.by_stair AND s.area_m2 <= vestibule_max_area));
+    GET DIAGNOSTICS n_rows = ROW_COUNT;
+    RETURN n_rows;
+END
+$$;
+COMMENT ON FUNCTION indoor.mark_transition_spaces(integer, double precision) IS
+  'Sets space.class: TransitionSpace for corridors, stairs, slopes, landings (reached by two or more stair/slope ends and no door) and stair vestibules (reached by a stair end, at most vestibule_max_area m²), else GeneralSpace (thesis §4.3.2, OGC 14-005r5). Returns the number of landings and vestibules.';
+
 -- The connectivity graph again for a dataset named by the analyst, with the
 -- accessibility thresholds the dataset was processed with (§4.3.2, §4.3.4).
 CREATE OR REPLACE FUNCTION indoor.rebuild_connectivity(dataset text) RETURNS integer

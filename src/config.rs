@@ -186,6 +186,7 @@ impl Config {
             f("indoor.build_connectivity", "min_width", a.min_door_width, "access.min_door_width"),
             f("indoor.build_connectivity", "min_height", a.min_door_height, "access.min_door_height"),
             f("indoor.build_connectivity", "max_gradient", a.max_ramp_gradient, "access.max_ramp_gradient"),
+            f("indoor.mark_transition_spaces", "vestibule_max_area", self.spaces.vestibule_max_area, "spaces.vestibule_max_area"),
         ]
     }
 

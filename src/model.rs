@@ -81,6 +81,19 @@ pub struct Space {
     pub area_m2: f64,
     /// Floor polygon(s), exterior rings counter-clockwise, holes kept; 2D, at `floor_z`.
     pub polygons: Vec<Polygon2>,
+    /// A landing or a stair's vestibule: a room or hall whose class is
+    /// `TransitionSpace` although its kind's is not (`indoor.space.class`,
+    /// set by `indoor.mark_transition_spaces`).
+    #[serde(default)]
+    pub transit: bool,
+}
+
+impl Space {
+    /// IndoorGML navigation class (`indoor.space.class`): its kind's, or
+    /// `TransitionSpace` for a landing or vestibule.
+    pub fn class(&self) -> &'static str {
+        if self.transit { "TransitionSpace" } else { self.kind.class() }
+    }
 }
 
 /// A polygon with holes as plain coordinate rings (not closed: first != last).

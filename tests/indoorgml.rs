@@ -42,7 +42,7 @@ fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Vec<[f64; 2]> {
 
 fn space(id: i64, kind: SpaceKind, floor_z: f64, polygons: Vec<Polygon2>) -> Space {
     let area = polygons.iter().map(polygon_area).sum();
-    Space { id, kind, floor_z, height_m: 3.0, area_m2: area, polygons }
+    Space { id, kind, floor_z, height_m: 3.0, area_m2: area, polygons, transit: false }
 }
 
 fn ring_area(r: &[[f64; 2]]) -> f64 {

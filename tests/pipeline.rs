@@ -160,7 +160,8 @@ fn demo_runs_the_two_storey_building_with_the_hard_cases() {
     assert_eq!(s["wall_crossing_edges"], 0.0, "{s:?}");
     assert!(s["route_ratio_median"] < 1.2, "{s:?}");
     assert!(s["width_mae"] <= 0.05 && s["height_mae"] <= 0.05, "{s:?}");
-    // The stair is not wheelchair accessible; the ramp is.
+    // The stair is not wheelchair accessible; nor is the ramp, which rises 0.3 m over 2.2 m (13.6 %,
+    // steeper than access.max_ramp_gradient, 1:12), in either graph, until the limit is raised to 15 %.
     let flights = |kind: &str| {
         db.query(&format!(
             "SELECT e.wheelchair FROM indoor.edge e
@@ -170,9 +171,19 @@ fn demo_runs_the_two_storey_building_with_the_hard_cases() {
              WHERE e.graph = 'navigation'"
         ))
     };
+    let slope_ends = "SELECT e.wheelchair FROM indoor.edge e
+        JOIN indoor.node a ON a.dataset_id = e.dataset_id AND a.id = e.source AND a.kind = 'stair'
+        JOIN indoor.space s ON s.dataset_id = e.dataset_id AND s.id = a.space_id AND s.kind = 'slope'
+        WHERE e.graph = 'connectivity'";
     assert!(!flights("stair").is_empty() && flights("stair").iter().all(|w| w == "f"), "{:?}", flights("stair"));
-    assert!(!flights("slope").is_empty() && flights("slope").iter().all(|w| w == "t"), "{:?}", flights("slope"));
+    assert!(!flights("slope").is_empty() && flights("slope").iter().all(|w| w == "f"), "{:?}", flights("slope"));
+    assert!(!db.query(slope_ends).is_empty() && db.query(slope_ends).iter().all(|w| w == "f"), "{:?}", db.query(slope_ends));
     assert_eq!(db.scalar("SELECT count(*) > 0 FROM indoor.space WHERE kind = 'slope'"), "t");
+    let cfg = dir.join("ramp15.toml");
+    std::fs::write(&cfg, "[access]\nmax_ramp_gradient = 0.15\n").unwrap();
+    ok(&run(&db.url, &["process", "--dataset", "demo", "--from", "graph", "--config", cfg.to_str().unwrap()]));
+    assert!(flights("slope").iter().all(|w| w == "t") && flights("stair").iter().all(|w| w == "f"), "{:?}", flights("slope"));
+    assert!(db.query(slope_ends).iter().all(|w| w == "t"), "{:?}", db.query(slope_ends));
     // A plan of each storey renders.
     for storey in ["0", "1"] {
         let png = dir.join(format!("plan{storey}.png"));

@@ -67,16 +67,18 @@ pub async fn model<C: GenericClient>(c: &C, name: &str) -> Result<NavModel, DbEr
     let mut spaces = Vec::new();
     for r in c
         .query(
-            "SELECT id, kind, floor_z, coalesce(height_m, 0), coalesce(area_m2, 0), ST_AsEWKB(geom) FROM indoor.space WHERE dataset_id = $1 ORDER BY id",
+            "SELECT id, kind, floor_z, coalesce(height_m, 0), coalesce(area_m2, 0), ST_AsEWKB(geom), class FROM indoor.space WHERE dataset_id = $1 ORDER BY id",
             &[&id],
         )
         .await
         .what("reading spaces")?
     {
         let g: Option<Vec<u8>> = r.get(5);
+        let kind = SpaceKind::parse(r.get(1)).unwrap_or(SpaceKind::Room);
         spaces.push(Space {
             id: r.get::<_, i32>(0) as i64,
-            kind: SpaceKind::parse(r.get(1)).unwrap_or(SpaceKind::Room),
+            kind,
+            transit: r.get::<_, Option<&str>>(6) == Some("TransitionSpace") && kind.class() != "TransitionSpace",
             floor_z: r.get(2),
             height_m: r.get(3),
             area_m2: r.get(4),

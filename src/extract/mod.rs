@@ -10,7 +10,7 @@
 //! | `doors` | [`crate::doors`]: passages, fallback, measuring, merging | `indoor.door_candidates`, `indoor.mark_door_voxels` |
 //! | `clusters` | [`crate::walkable::clusters`] | `indoor.merge_clusters` |
 //! | `spaces` | [`crate::spaces`]: α-shapes, partition, interior points | `indoor.assign_door_spaces` |
-//! | `graph` | stair ends | `indoor.build_connectivity` |
+//! | `graph` | stair ends | `indoor.build_connectivity`, `indoor.mark_transition_spaces` |
 //! | `subspace` | [`crate::subspace`]: navigation graph | |
 
 pub mod navigation;
@@ -154,6 +154,11 @@ async fn run_stages(tx: &Transaction<'_>, input: &Input, config: &Config, from: 
             "indoor.build_connectivity",
         )?
         .get(0);
+        // Landings and vestibules become TransitionSpaces (they need the stair ends and doors).
+        what(
+            tx.query_one("SELECT indoor.mark_transition_spaces($1, $2)", &[&id, &config.spaces.vestibule_max_area]).await,
+            "indoor.mark_transition_spaces",
+        )?;
         stats.record(Stage::Graph.name(), t.elapsed().as_secs_f64(), (summary.spaces + summary.doors) as u64, n as u64);
     }
 

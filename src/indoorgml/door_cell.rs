@@ -160,6 +160,7 @@ mod test {
                 exterior: vec![[0.0, 0.0], [4.0, 0.0], [4.0, 4.0], [0.0, 4.0]],
                 holes: vec![],
             }],
+            transit: false,
         }
     }
 

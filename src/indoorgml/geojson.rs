@@ -132,7 +132,7 @@ fn features(model: &NavModel) -> Result<impl Iterator<Item = Value> + '_, GmlErr
     edges.sort_by_key(|e| e.id);
 
     let spaces = spaces.into_iter().map(|(id, geometry, s)| {
-        let p = json!({"kind": s.kind.as_str(), "class": s.kind.class(), "floor_z": s.floor_z,
+        let p = json!({"kind": s.kind.as_str(), "class": s.class(), "floor_z": s.floor_z,
                        "height_m": s.height_m, "area_m2": s.area_m2});
         feature("space", id, geometry, props(p))
     });

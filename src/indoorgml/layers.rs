@@ -352,8 +352,8 @@ mod test {
     fn dualities_prefer_kind_then_lowest_id() {
         let mut m = model();
         m.spaces = vec![
-            crate::model::Space { id: 3, kind: crate::model::SpaceKind::Corridor, floor_z: 0.0, height_m: 3.0, area_m2: 1.0, polygons: vec![] },
-            crate::model::Space { id: 4, kind: crate::model::SpaceKind::Stair, floor_z: 0.0, height_m: 3.0, area_m2: 1.0, polygons: vec![] },
+            crate::model::Space { id: 3, kind: crate::model::SpaceKind::Corridor, floor_z: 0.0, height_m: 3.0, area_m2: 1.0, polygons: vec![], transit: false },
+            crate::model::Space { id: 4, kind: crate::model::SpaceKind::Stair, floor_z: 0.0, height_m: 3.0, area_m2: 1.0, polygons: vec![], transit: false },
         ];
         m.doors = vec![crate::model::Door {
             id: 1, center: [0.0; 3], width_m: None, height_m: None, method: "above".into(),
@@ -371,7 +371,7 @@ mod test {
     #[test]
     fn navigation_links_match_doors_stairs_and_subspaces() {
         let mut m = model();
-        m.spaces = vec![crate::model::Space { id: 3, kind: crate::model::SpaceKind::Corridor, floor_z: 0.0, height_m: 3.0, area_m2: 1.0, polygons: vec![] }];
+        m.spaces = vec![crate::model::Space { id: 3, kind: crate::model::SpaceKind::Corridor, floor_z: 0.0, height_m: 3.0, area_m2: 1.0, polygons: vec![], transit: false }];
         let d = DualSpace::new(&m).unwrap();
         let to = |n: i64| d.links.iter().find(|l| l.from == (LayerKind::Navigation, n) && l.to.0 == LayerKind::Connectivity).map(|l| (l.to.1, l.topo));
         assert_eq!(to(21), Some((10, Topo::Within)));

@@ -17,8 +17,9 @@
 //!    overlaps its own, when the two
 //!    footprints overlap by more than [`PartitionParams::min_overlap_m2`]
 //!    (polygon difference, `geo`'s `BooleanOps`). The cut pieces are
-//!    snapped with [`super::solid::simplify_polygon`] so no corner is closer
-//!    than the vertex tolerance. Prisms of cells whose height ranges overlap
+//!    snapped inward with [`super::solid::simplify_polygon_inward`] (convex
+//!    corners only, so a piece never grows back into the cell that cut it)
+//!    so no corner is closer than the vertex tolerance. Prisms of cells whose height ranges overlap
 //!    then have disjoint interiors; cells on different storeys never touch.
 //! 2. **Boundaries.** Where two cells of overlapping height ranges share a
 //!    stretch of footprint boundary (edges parallel within
@@ -35,7 +36,7 @@
 use geo::{BooleanOps, Area};
 
 use super::layers::CellRef;
-use super::solid::simplify_polygon;
+use super::solid::simplify_polygon_inward;
 use crate::model::Polygon2;
 
 /// Parameters of [`partition`] and [`shared_boundaries`].
@@ -195,7 +196,8 @@ fn cut(cells: &mut [Footprint], i: usize, j: usize, params: &PartitionParams, cu
         return;
     }
     let rest = multi(&cells[i].parts).difference(&multi(&cells[j].parts));
-    cells[i].parts = rest.0.iter().filter_map(|p| simplify_polygon(&from_geo(p), params.tol)).collect();
+    // snapped inward only: the piece must not reach back into `j` (or into a cell that cut it before)
+    cells[i].parts = rest.0.iter().filter_map(|p| simplify_polygon_inward(&from_geo(p), params.tol)).collect();
     cuts.push((cells[i].cell, cells[j].cell, area));
 }
 

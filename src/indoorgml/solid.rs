@@ -170,6 +170,66 @@ pub fn simplify_polygon(p: &Polygon2, tol: f64) -> Option<Polygon2> {
     Some(Polygon2 { exterior, holes })
 }
 
+/// [`simplify_polygon`] that never grows the polygon, for the pieces of a
+/// cut that must stay out of the cell that cut them
+/// ([`super::partition::partition`]).
+///
+/// # Algorithm
+/// A corner closer than `tol` to a neighbour, or within `tol` of the line
+/// through its two neighbours, is dropped only where it is convex (a left
+/// turn: in a normalised polygon the interior lies left of every ring), so
+/// the triangle it leaves is cut off the polygon, never added to it; repeated
+/// until no such corner is left. A reflex corner within `tol` of its
+/// neighbours' line, which [`simplify_polygon`] would drop (pushing the edge
+/// up to `tol` into the neighbour), is dropped only when the sliver it adds
+/// is smaller than `tol²`; otherwise it is moved into the polygon until it
+/// lies `tol` off the line (a notch a 1 mm snap sees, never a bulge).
+///
+/// # Returns
+/// `None` when the exterior collapses; holes that collapse are dropped.
+pub fn simplify_polygon_inward(p: &Polygon2, tol: f64) -> Option<Polygon2> {
+    let ring = |ring: &[[f64; 2]]| {
+        let mut r = clean_ring(ring);
+        let mut pushes = 0;
+        while r.len() >= MIN_RING_POINTS {
+            let n = r.len();
+            let drop = (0..n).find(|&i| {
+                let (a, p, b) = (r[(i + n - 1) % n], r[i], r[(i + 1) % n]);
+                let near = dist(a, p) < tol || dist(p, b) < tol || line_distance(p, a, b) < tol;
+                near && crate::geom::orient(a, p, b) >= 0.0
+            });
+            if let Some(i) = drop {
+                r.remove(i);
+                continue;
+            }
+            // A reflex corner within tol of its neighbours' line: dropped when the sliver it adds is
+            // below tol² (the overlap the partition ignores), else pushed into the polygon to tol off
+            // the line (shrinking it), so no corner is left that a 1 mm snap would see as collinear.
+            let reflex = (0..n).find(|&i| {
+                let (a, p, b) = (r[(i + n - 1) % n], r[i], r[(i + 1) % n]);
+                dist(a, b) >= tol && line_distance(p, a, b) < tol
+            });
+            let Some(i) = reflex else { break };
+            let (a, p, b) = (r[(i + n - 1) % n], r[i], r[(i + 1) % n]);
+            if crate::geom::orient(a, p, b).abs() / 2.0 < tol * tol || pushes >= n {
+                r.remove(i);
+            } else {
+                // the unit normal of a → b to its left, the polygon's interior side
+                let l = dist(a, b);
+                let nrm = [-(b[1] - a[1]) / l, (b[0] - a[0]) / l];
+                let deepen = tol * (1.0 + 1e-6) - line_distance(p, a, b);
+                r[i] = [p[0] + nrm[0] * deepen, p[1] + nrm[1] * deepen];
+                pushes += 1;
+            }
+        }
+        r
+    };
+    let keep = |r: Vec<[f64; 2]>| (r.len() >= MIN_RING_POINTS && signed_area2(&r).abs() / 2.0 >= tol * tol).then_some(r);
+    let exterior = keep(ring(&p.exterior))?;
+    let holes = p.holes.iter().filter_map(|h| keep(ring(h))).collect();
+    Some(Polygon2 { exterior, holes })
+}
+
 fn lift(ring: &[[f64; 2]], z: f64) -> Vec<[f64; 3]> {
     ring.iter().map(|p| [p[0], p[1], z]).collect()
 }
@@ -303,5 +363,31 @@ mod test {
         }
         // (16 - 1) m² × 2.5 m, positive: faces point outward
         assert!((volume(&faces) - 37.5).abs() < 1e-9, "volume {}", volume(&faces));
+    }
+
+    #[test]
+    fn an_inward_snap_never_grows_the_polygon() {
+        use geo::{Area, BooleanOps};
+        let geo_of = |p: &Polygon2| geo::Polygon::new(p.exterior.iter().map(|q| (q[0], q[1])).collect::<Vec<_>>().into(), vec![]);
+        let line_off = |r: &[[f64; 2]]| {
+            let n = r.len();
+            (0..n).map(|i| line_distance(r[i], r[(i + n - 1) % n], r[(i + 1) % n])).fold(f64::INFINITY, f64::min)
+        };
+        // A 4 m square whose bottom edge has a reflex corner 0.5 mm into the room (left by a cut along a
+        // neighbour's slightly slanted wall), and a convex corner 0.5 mm out on its top edge.
+        let p = Polygon2 { exterior: vec![[0.0, 0.0], [2.0, 0.0005], [4.0, 0.0], [4.0, 4.0], [2.0, 4.0005], [0.0, 4.0]], holes: vec![] };
+        let tol = 0.001;
+        let full = simplify_polygon(&p, tol).unwrap();
+        let inward = simplify_polygon_inward(&p, tol).unwrap();
+        // The usual snap drops both corners: the floor edge moves 0.5 mm out, into the cell below.
+        let grown = geo_of(&full).difference(&geo_of(&p)).unsigned_area();
+        assert!(grown > 1e-4, "{grown}");
+        // The inward snap drops the convex corner, pushes the reflex one to 1 mm in, and stays inside.
+        assert_eq!(inward.exterior.len(), 5, "{:?}", inward.exterior);
+        assert!(geo_of(&inward).difference(&geo_of(&p)).unsigned_area() < 1e-12);
+        assert!(line_off(&inward.exterior) >= tol, "no corner a 1 mm snap sees as collinear: {:?}", inward.exterior);
+        // A reflex corner whose sliver is below tol² is simply dropped.
+        let q = Polygon2 { exterior: vec![[0.0, 0.0], [0.0005, 1e-7], [4.0, 0.0], [4.0, 4.0], [0.0, 4.0]], holes: vec![] };
+        assert_eq!(simplify_polygon_inward(&q, tol).unwrap().exterior.len(), 4);
     }
 }

@@ -98,7 +98,7 @@ fn with_id<'a>(id: &'a str, srs: &[(&'a str, &'a str)]) -> Vec<(&'a str, &'a str
 ///     dataset: "one room".into(),
 ///     srid: 28992,
 ///     spaces: vec![Space { id: 1, kind: SpaceKind::Room, floor_z: 0.0, height_m: 2.8, area_m2: 12.0,
-///         polygons: vec![Polygon2 { exterior: vec![[0.0, 0.0], [4.0, 0.0], [4.0, 3.0], [0.0, 3.0]], holes: vec![] }] }],
+///         polygons: vec![Polygon2 { exterior: vec![[0.0, 0.0], [4.0, 0.0], [4.0, 3.0], [0.0, 3.0]], holes: vec![] }], transit: false }],
 ///     nodes: vec![Node { id: 1, graph: GraphKind::Connectivity, kind: NodeKind::Space,
 ///         space_id: Some(1), door_id: None, pos: [2.0, 1.5, 0.0] }],
 ///     ..Default::default()
@@ -302,13 +302,19 @@ fn positive(what: &'static str, id: i64, field: &'static str, value: f64) -> Res
     if value > 0.0 { Ok(()) } else { Err(GmlError::NonPositive { what, id, field, value }) }
 }
 
-/// navi element and class / function / usage codes of a space kind.
-fn space_codes(kind: SpaceKind) -> (&'static str, [&'static str; 3]) {
-    let element = match kind.class() {
+/// navi element and class / function / usage codes of a space: by its kind,
+/// and for a landing or vestibule (a room or hall of class
+/// TransitionSpace) `landing` when no door leads to it, else `vestibule`.
+fn space_codes(s: &Space, doors: &[Door]) -> (&'static str, [&'static str; 3]) {
+    let element = match s.class() {
         "TransitionSpace" => "navi:TransitionSpace",
         _ => "navi:GeneralSpace",
     };
-    let codes = match kind {
+    let codes = match s.kind {
+        _ if s.transit => {
+            let has_door = doors.iter().any(|d| d.space_a == Some(s.id) || d.space_b == Some(s.id));
+            [if has_door { "vestibule" } else { "landing" }, "vertical transition", "passage"]
+        }
         SpaceKind::Room => ["room", "general", "unknown"],
         SpaceKind::Hall => ["hall", "general", "unknown"],
         SpaceKind::Corridor => ["corridor", "horizontal transition", "passage"],
@@ -376,7 +382,7 @@ fn plan_cells(model: &NavModel, opts: &GmlOptions) -> Result<Vec<CellPlan>, GmlE
                 parts.extend(simplify_polygon(&checked_polygon(s.id, k, p)?, tol));
             }
         }
-        let (element, codes) = space_codes(s.kind);
+        let (element, codes) = space_codes(s, &model.doors);
         // a stair or slope cell reaches down to its lowest end node (its
         // floor_z is that of the walkable voxels it was grown from, which may
         // miss the lower flight)
@@ -408,7 +414,7 @@ fn plan_cells(model: &NavModel, opts: &GmlOptions) -> Result<Vec<CellPlan>, GmlE
             description: format!(
                 "kind={} class={} floor_z={} height_m={} area_m2={}",
                 s.kind.as_str(),
-                s.kind.class(),
+                s.class(),
                 s.floor_z,
                 s.height_m,
                 s.area_m2

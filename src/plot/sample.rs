@@ -48,6 +48,7 @@ pub fn sample_scene(voxel_size: f64) -> PlotScene {
             height_m: 3.0,
             area_m2: (x1 - x0) * (y1 - y0),
             polygons: vec![Polygon2 { exterior: vec![w([x0, y0]), w([x1, y0]), w([x1, y1]), w([x0, y1])], holes: vec![] }],
+            transit: false,
         })
         .collect();
     let doors: Vec<Door> = DOORS

@@ -167,6 +167,10 @@ pub struct SpaceParams {
     /// A floor space larger than this is a hall, m² ([`classify::kind_of`];
     /// the largest room of an office floor, 80 m²).
     pub hall_min_area: f64,
+    /// A room of at most this floor area that a stair end leads to is the
+    /// stair's vestibule, an IndoorGML TransitionSpace, m²
+    /// (`indoor.mark_transition_spaces`; a stair lobby of 2.5 × 4 m).
+    pub vestibule_max_area: f64,
     /// A door counts for a space's kind when it is within this distance of
     /// the space's polygon, m ([`classify::doors_of`]; a wall's thickness
     /// plus the door voxels cut away around the opening).
@@ -216,6 +220,7 @@ impl Default for SpaceParams {
             corridor_min_elongation: 3.0,
             corridor_min_doors: 2,
             hall_min_area: 80.0,
+            vestibule_max_area: 10.0,
             door_reach: 0.6,
             door_height_tolerance: 0.6,
             ceiling_min: 1.5,
@@ -267,6 +272,7 @@ impl SpaceParams {
         check_range("spaces.corridor_min_elongation", self.corridor_min_elongation, 0.0, 1000.0)?;
         check_count("spaces.corridor_min_doors", self.corridor_min_doors, 0, 1000)?;
         check_nonneg("spaces.hall_min_area", self.hall_min_area, 1e6)?;
+        check_nonneg("spaces.vestibule_max_area", self.vestibule_max_area, 1e6)?;
         check_nonneg("spaces.door_reach", self.door_reach, 10.0)?;
         check_nonneg("spaces.door_height_tolerance", self.door_height_tolerance, 10.0)?;
         check_range("spaces.ceiling_min", self.ceiling_min, 0.0, 20.0)?;

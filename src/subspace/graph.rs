@@ -261,8 +261,8 @@ pub fn navigation_graph(
                 let ((bn, bat, _), (tn, tat, _)) = (f[b], f[t]);
                 edge(&mut edges, bn, tn, slope && limits.ramp_accessible(bat, tat), vec![bat, tat]);
             }
-            // Doors into a stair space join its nearest end.
-            for q in &ps {
+            // Doors into a stair space join its nearest end (an end is no portal to itself).
+            for q in ps.iter().filter(|q| !f.iter().any(|x| x.0 == q.node)) {
                 if let Some((n, at, _)) = f.iter().min_by(|a, b| sq_dist3d(a.1, q.at).total_cmp(&sq_dist3d(b.1, q.at))) {
                     edge(&mut edges, q.node, *n, false, vec![q.at, *at]);
                 }
@@ -483,13 +483,16 @@ mod test {
         assert_eq!(flight_pairs(&twice), [(0, 2), (1, 2)]);
         // A top with no bottom below it still joins the nearest bottom.
         assert_eq!(flight_pairs(&[([0.0, 0.0, 1.0], false), ([3.0, 0.0, 0.5], true)]), [(0, 1)]);
-        // In the graph: the stair's edges are the two flights, ending on the landing's side.
+        // In the graph: the stair's edges are the two flights, ending on the landing's side, and no other.
         let spaces = vec![space(11, SpaceKind::Stair, 0.0, rect(-2.0, -1.0, 2.0, 3.0))];
         let nav_ends: Vec<NavStairEnd> = ends
             .iter()
             .enumerate()
             .map(|(i, &(at, top))| NavStairEnd { id: i as i32 + 1, at, stair_space: 11, floor_space: None, top, approach: None })
             .collect();
+        // An end whose floor space was taken for its own stair is no portal of the stair: no self-loop.
+        let mut nav_ends = nav_ends;
+        nav_ends[0].floor_space = Some(11);
         let g = navigation_graph(&spaces, &[], &nav_ends, [0.0; 3], LIMITS, &SubspaceParams::default());
         let pairs: Vec<(i32, i32)> = g.edges.iter().map(|e| (e.source - STAIR_BASE, e.target - STAIR_BASE)).collect();
         assert_eq!(pairs, [(1, 2), (3, 4)]);
