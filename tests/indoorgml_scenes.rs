@@ -1,4 +1,5 @@
-//! Issue 14 on the built-in scenes (tiny, office, two_storey) through a real
+//! Issue 14 on the built-in scenes (tiny, office, two_storey) and simscan
+//! seed 4 (a dog-leg stairwell) through a real
 //! PostGIS: `simulate` → `ingest` (full extraction) → `export --format
 //! indoorgml`, then the document's meaning is read back (tests/gml_checks):
 //! no two cells overlap, no surface has an edge < 1 mm or collinear corners,
@@ -86,4 +87,51 @@ fn office_scene_exports_a_clean_partition_and_graph() {
 fn two_storey_scene_exports_a_clean_partition_and_graph() {
     let d = scene("two_storey");
     assert!(d.transfer_boundaries > 0, "the stairs meet their floors without doors: {}", d.summary());
+}
+
+/// Simscan seed 4 (`../shared/bench/simscan.py --scene R --seed 4`), a
+/// building the pipeline was not tuned on: two storeys joined by a dog-leg
+/// stair in a stairwell, with a landing between its flights and a vestibule
+/// at each end. The export is a clean partition (its cut pieces once grew
+/// back into the stair by 6 cm²), the landing and the vestibules are
+/// TransitionSpaces, and the stair is walked flight by flight.
+#[test]
+fn a_dog_leg_stairwell_exports_landing_and_vestibules_as_transition_spaces() {
+    let dir = temp_dir("gml_simscan4");
+    ok(&Command::new(scorer_python())
+        .arg(shared().join("bench/simscan.py"))
+        .args(["--scene", "R", "--seed", "4", "-o", dir.to_str().unwrap(), "--quiet"])
+        .output()
+        .expect("simscan.py runs"));
+    let cloud = ["cloud.las", "cloud.laz"].iter().map(|f| dir.join(f)).find(|p| p.exists()).expect("simscan wrote a cloud");
+    let db = ScratchDb::new("gml_simscan4");
+    ok(&run(&db.url, &["-q", "ingest", cloud.to_str().unwrap(), "--trajectory", dir.join("trajectory.txt").to_str().unwrap(), "--dataset", "r4"]));
+    let gml = dir.join("r4.gml");
+    ok_output(&run(&db.url, &["export", "--dataset", "r4", "--format", "indoorgml", "-o", gml.to_str().unwrap()]));
+    let v = Command::new("xmllint").args(["--nonet", "--noout", "--schema"]).arg(indoorgml_xsd()).arg(&gml).output().expect("xmllint runs");
+    assert!(v.status.success(), "{}", String::from_utf8_lossy(&v.stderr));
+    let text = std::fs::read_to_string(&gml).unwrap();
+    let d = gml_checks::check(&text);
+    println!("r4: {}", d.summary());
+    d.assert_clean();
+    // The landing (stair ends only) and the two vestibules (a stair end and a door each) are TransitionSpaces.
+    let transit = db.query(
+        "SELECT s.id || ':' || CASE WHEN EXISTS (SELECT 1 FROM indoor.door d WHERE d.dataset_id = s.dataset_id AND s.id IN (d.space_a, d.space_b))
+                                    THEN 'vestibule' ELSE 'landing' END
+         FROM indoor.space s WHERE s.kind IN ('room', 'hall') AND s.class = 'TransitionSpace' ORDER BY s.id",
+    );
+    assert_eq!(transit.iter().filter(|t| t.ends_with(":landing")).count(), 1, "{transit:?}");
+    assert_eq!(transit.iter().filter(|t| t.ends_with(":vestibule")).count(), 2, "{transit:?}");
+    assert!(text.contains(">landing</navi:class>") && text.contains(">vestibule</navi:class>"));
+    // Walked flight by flight: no navigation edge from the stair's lowest end to its highest, none that climbs
+    // more than a storey's flight (1.8 m), and no self-loop in either graph.
+    let steepest = db.scalar(
+        "SELECT max(abs(ST_Z(a.geom) - ST_Z(b.geom))) FROM indoor.edge e
+           JOIN indoor.node a ON a.dataset_id = e.dataset_id AND a.id = e.source AND a.kind = 'stair'
+           JOIN indoor.node b ON b.dataset_id = e.dataset_id AND b.id = e.target AND b.kind = 'stair'
+         WHERE e.graph = 'navigation'",
+    );
+    let rise: f64 = steepest.parse().unwrap_or_else(|_| panic!("no flight edge: {steepest}"));
+    assert!(rise > 1.0 && rise < 1.8, "largest rise of a flight edge {rise} m: a shortcut over both flights?");
+    assert_eq!(db.scalar("SELECT count(*) FROM indoor.edge WHERE source = target"), "0");
 }
