@@ -170,9 +170,9 @@ pub fn flight_pairs(ends: &[([f64; 3], bool)]) -> Vec<(usize, usize)> {
         beyond.into_iter().min_by(|&a, &b| (sign * ends[a].0[2]).total_cmp(&(sign * ends[b].0[2])).then(dist(a).total_cmp(&dist(b))))
     };
     let mut pairs: Vec<(usize, usize)> = Vec::new();
-    for i in 0..ends.len() {
+    for (i, &(_, top)) in ends.iter().enumerate() {
         if let Some(j) = best(i) {
-            let pair = if ends[i].1 { (j, i) } else { (i, j) };
+            let pair = if top { (j, i) } else { (i, j) };
             if !pairs.contains(&pair) {
                 pairs.push(pair);
             }
