@@ -1079,3 +1079,42 @@ impl<'a> Plan<'a> {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod test {
+    use super::*;
+
+    /// Every navi class / function / usage code the writer uses is defined in
+    /// its published code list (`docs/codelists/*.xml`, GML dictionaries).
+    #[test]
+    fn every_code_is_in_the_published_code_lists() {
+        let lists = [
+            (CODESPACE_CLASS, include_str!("../../docs/codelists/class.xml")),
+            (CODESPACE_FUNCTION, include_str!("../../docs/codelists/function.xml")),
+            (CODESPACE_USAGE, include_str!("../../docs/codelists/usage.xml")),
+        ];
+        let space = |kind, transit| Space { id: 1, kind, floor_z: 0.0, height_m: 3.0, area_m2: 4.0, polygons: vec![], transit };
+        let door = Door {
+            id: 1,
+            center: [0.0; 3],
+            width_m: None,
+            height_m: None,
+            method: "above".into(),
+            space_a: Some(1),
+            space_b: None,
+            normal: None,
+        };
+        let kinds = [SpaceKind::Room, SpaceKind::Hall, SpaceKind::Corridor, SpaceKind::Stair, SpaceKind::Slope];
+        let mut used: Vec<[&str; 3]> = kinds.iter().map(|&k| space_codes(&space(k, false), &[]).1).collect();
+        used.push(space_codes(&space(SpaceKind::Room, true), &[]).1);
+        used.push(space_codes(&space(SpaceKind::Room, true), std::slice::from_ref(&door)).1);
+        used.extend([DOOR_CODES, ANCHOR_CODES]);
+        assert!(used.iter().any(|c| c[0] == "landing") && used.iter().any(|c| c[0] == "vestibule"));
+        for codes in &used {
+            for (k, (space, list)) in lists.iter().enumerate() {
+                let entry = format!("<gml:identifier codeSpace=\"{space}\">{}</gml:identifier>", codes[k]);
+                assert!(list.contains(&entry), "{} is not in docs/codelists ({space})", codes[k]);
+            }
+        }
+    }
+}
