@@ -607,11 +607,11 @@ fn volume(rings: &[Vec<[f64; 3]>], o: [f64; 3]) -> f64 {
     v / 6.0
 }
 
-#[test]
-fn solids_are_closed_and_outward_with_the_model_volumes() {
-    let m = model();
-    let text = gml(&m, &GmlOptions::default());
-    let doc = roxmltree::Document::parse(&text).unwrap();
+/// Volume of every cell's solids, by cell id, and the number of solids;
+/// asserts that each shell is closed and consistently oriented (every
+/// directed edge once, with its opposite once).
+fn closed_solid_volumes(text: &str) -> (BTreeMap<String, f64>, usize) {
+    let doc = roxmltree::Document::parse(text).unwrap();
     let mut volumes: BTreeMap<String, f64> = BTreeMap::new();
     let mut solids = 0;
     for solid in doc.descendants().filter(|n| is(n, NS_GML, "Solid")) {
@@ -636,6 +636,13 @@ fn solids_are_closed_and_outward_with_the_model_volumes() {
         let cell = id.split("_G").next().unwrap().to_string();
         *volumes.entry(cell).or_default() += volume(&rings, rings[0][0]);
     }
+    (volumes, solids)
+}
+
+#[test]
+fn solids_are_closed_and_outward_with_the_model_volumes() {
+    let m = model();
+    let (volumes, solids) = closed_solid_volumes(&gml(&m, &GmlOptions::default()));
     assert_eq!(solids, 5 + 1 + 3, "one solid per space part and per door");
     let defaults = GmlOptions::default();
     for s in &m.spaces {
@@ -938,21 +945,57 @@ fn names_pos_coordinates_anchor_spaces_and_typed_accessibility_attributes() {
     assert!((g - 3.0 / 2.3).abs() < 1e-9, "{g}");
 }
 
+/// The stair of [`model`] made a ramp rising `rise` m over its 2.3 m, open
+/// to wheelchairs.
+fn ramp_model(rise: f64) -> NavModel {
+    let mut m = model();
+    m.spaces[3].kind = SpaceKind::Slope;
+    for n in m.nodes.iter_mut().filter(|n| n.id == 8 || n.id == 30) {
+        n.pos[2] = rise;
+    }
+    for e in m.edges.iter_mut().filter(|e| e.id == 8 || e.id == 30) {
+        e.wheelchair = true;
+        e.line.clear();
+    }
+    m
+}
+
+#[test]
+fn a_ramp_cell_follows_its_slope() {
+    // ends at (10.5, 5.3, 0) and (12.8, 5.3, 0.25): the floor rises 0.25 / 2.3 along x
+    let m = ramp_model(0.25);
+    let plane = |x: f64| 0.25 * (x - 10.5) / 2.3;
+    let text = gml(&m, &GmlOptions::default());
+    validate_both("ramp", &text);
+    gml_checks::check(&text).assert_clean();
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    let floor = doc.descendants().find(|n| gml_id(*n) == Some("CS_4_G_F0_R0")).expect("the ramp's floor face");
+    let corners = gml_checks::points(floor);
+    assert!(corners.len() >= 5);
+    for p in &corners {
+        assert!((p[2] - plane(p[0] - X0)).abs() < 1e-9, "floor corner {p:?} off the ramp's plane");
+    }
+    let rise = corners.iter().map(|p| p[2]).fold(f64::MIN, f64::max) - corners.iter().map(|p| p[2]).fold(f64::MAX, f64::min);
+    assert!((rise - 0.25 * 3.0 / 2.3).abs() < 1e-9, "the floor rises over the cell's 3 m: {rise}");
+    // closed, and its volume is the area times the headroom over the floor at the centroid (x = 11.5)
+    let (volumes, _) = closed_solid_volumes(&text);
+    let s = &m.spaces[3];
+    let want = s.area_m2 * (s.floor_z + s.height_m - plane(11.5));
+    assert!((volumes["CS_4"] - want).abs() < 1e-6, "ramp volume {} want {want}", volumes["CS_4"]);
+    // its boundary with the corridor (level, at x = 10) stands on the higher floor: the corridor's
+    let b = doc.descendants().find(|n| gml_id(*n).is_some_and(|i| i.starts_with("CB_S3_S4_") || i.starts_with("CB_S4_S3_"))).expect("corridor | ramp");
+    let zs: Vec<f64> = b.descendants().filter(|n| is(n, NS_GML, "LinearRing")).flat_map(|r| gml_checks::points(r)).map(|p| p[2]).collect();
+    assert!(zs.iter().cloned().fold(f64::MAX, f64::min).abs() < 1e-9, "{zs:?}");
+    // a stair stays a prism over its whole rise
+    let text = gml(&model(), &GmlOptions::default());
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    let floor = doc.descendants().find(|n| gml_id(*n) == Some("CS_4_G_F0_R0")).unwrap();
+    assert!(gml_checks::points(floor).iter().all(|p| p[2] == 0.0));
+}
+
 #[test]
 fn a_ramp_steeper_than_the_gradient_limit_is_closed_to_wheelchairs() {
-    // the stair made a ramp rising `rise` m over its 2.3 m, open to wheelchairs in the model
-    let ramp = |rise: f64| {
-        let mut m = model();
-        m.spaces[3].kind = SpaceKind::Slope;
-        for n in m.nodes.iter_mut().filter(|n| n.id == 8 || n.id == 30) {
-            n.pos[2] = rise;
-        }
-        for e in m.edges.iter_mut().filter(|e| e.id == 8 || e.id == 30) {
-            e.wheelchair = true;
-            e.line.clear();
-        }
-        m
-    };
+    let ramp = ramp_model;
     let wch_30 = |m: &NavModel, opts: &GmlOptions| gml(m, opts).contains(r#"gml:id="TR_wch_30""#);
     let opts = GmlOptions::default();
     assert!((opts.max_ramp_gradient - 1.0 / 12.0).abs() < 1e-15, "default 1:12");

@@ -17,6 +17,13 @@
 //! directions (the GML / ISO 19107 condition for a closed, consistently
 //! oriented shell). Rings are first cleaned of repeated consecutive points
 //! and re-oriented, so input orientation does not matter.
+//!
+//! A ramp's floor is not level: its cell follows the slope ([`Floor::Ramp`],
+//! issue 14). The floor is then `P` lifted onto the plane through the ramp's
+//! lowest and highest end, rising along the line between them; the ceiling
+//! stays level (the storey's). Each wall quad `a0 b0 b1 a1` still lies in the
+//! vertical plane through `a b`, so every face stays planar and the shell
+//! closed; only the floor corners move.
 
 use crate::model::Polygon2;
 
@@ -230,34 +237,96 @@ pub fn simplify_polygon_inward(p: &Polygon2, tol: f64) -> Option<Polygon2> {
     Some(Polygon2 { exterior, holes })
 }
 
-fn lift(ring: &[[f64; 2]], z: f64) -> Vec<[f64; 3]> {
-    ring.iter().map(|p| [p[0], p[1], z]).collect()
+/// The floor surface of a cell.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Floor {
+    /// Level at this height.
+    Level(f64),
+    /// A ramp: the plane through `origin` rising `rise` (m per m, as a
+    /// vector: the gradient) in the plane.
+    Ramp {
+        /// A point of the plane (the ramp's lowest end).
+        origin: [f64; 3],
+        /// ∂z/∂x, ∂z/∂y.
+        rise: [f64; 2],
+    },
 }
 
-fn lift_reversed(ring: &[[f64; 2]], z: f64) -> Vec<[f64; 3]> {
-    ring.iter().rev().map(|p| [p[0], p[1], z]).collect()
+impl Floor {
+    /// The plane through the lowest end `lo` and the highest end `hi` of a
+    /// ramp, rising along `lo → hi` and level across it; level at `lo`'s
+    /// height when the two are closer than `tol` in plan or in height.
+    pub fn ramp(lo: [f64; 3], hi: [f64; 3], tol: f64) -> Floor {
+        let (dx, dy, dz) = (hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]);
+        let run2 = dx * dx + dy * dy;
+        if run2 < tol * tol || dz.abs() < tol {
+            return Floor::Level(lo[2]);
+        }
+        Floor::Ramp { origin: lo, rise: [dz * dx / run2, dz * dy / run2] }
+    }
+
+    /// Height of the floor at `p`.
+    pub fn z_at(&self, p: [f64; 2]) -> f64 {
+        match *self {
+            Floor::Level(z) => z,
+            Floor::Ramp { origin, rise } => origin[2] + rise[0] * (p[0] - origin[0]) + rise[1] * (p[1] - origin[1]),
+        }
+    }
+
+    /// Lowest floor height over the corners of `parts` (the floor's lowest
+    /// point over them: it is planar); `None` without corners.
+    pub fn lowest(&self, parts: &[Polygon2]) -> Option<f64> {
+        let corners = parts.iter().flat_map(|p| std::iter::once(&p.exterior).chain(&p.holes)).flatten();
+        corners.map(|q| self.z_at(*q)).reduce(f64::min)
+    }
+
+    /// Highest floor height over the corners of `parts`.
+    pub fn highest(&self, parts: &[Polygon2]) -> Option<f64> {
+        let corners = parts.iter().flat_map(|p| std::iter::once(&p.exterior).chain(&p.holes)).flatten();
+        corners.map(|q| self.z_at(*q)).reduce(f64::max)
+    }
+}
+
+fn lift(ring: &[[f64; 2]], floor: Floor) -> Vec<[f64; 3]> {
+    ring.iter().map(|p| [p[0], p[1], floor.z_at(*p)]).collect()
+}
+
+fn lift_reversed(ring: &[[f64; 2]], floor: Floor) -> Vec<[f64; 3]> {
+    ring.iter().rev().map(|p| [p[0], p[1], floor.z_at(*p)]).collect()
 }
 
 /// The polygon at height `z`, facing up (a floor surface seen from above).
 pub fn up_face(p: &Polygon2, z: f64) -> Face3 {
-    Face3 { exterior: lift(&p.exterior, z), holes: p.holes.iter().map(|h| lift(h, z)).collect() }
+    floor_face(p, Floor::Level(z))
+}
+
+/// The polygon lifted onto `floor`, facing up.
+pub fn floor_face(p: &Polygon2, floor: Floor) -> Face3 {
+    Face3 { exterior: lift(&p.exterior, floor), holes: p.holes.iter().map(|h| lift(h, floor)).collect() }
 }
 
 /// The faces of the prism of `p` (normalised by [`normalise_polygon`])
 /// between `z0` and `z1 > z0`: floor, ceiling, then the walls of the
 /// exterior ring and of each hole in ring order. All face outward.
 pub fn extrude(p: &Polygon2, z0: f64, z1: f64) -> Vec<Face3> {
-    let floor = Face3 {
-        exterior: lift_reversed(&p.exterior, z0),
-        holes: p.holes.iter().map(|h| lift_reversed(h, z0)).collect(),
+    extrude_on(p, Floor::Level(z0), z1)
+}
+
+/// The faces of the solid of `p` between `floor` and the level ceiling
+/// `z1` (above every floor corner): floor, ceiling, then the walls of the
+/// exterior ring and of each hole in ring order. All face outward.
+pub fn extrude_on(p: &Polygon2, floor: Floor, z1: f64) -> Vec<Face3> {
+    let bottom = Face3 {
+        exterior: lift_reversed(&p.exterior, floor),
+        holes: p.holes.iter().map(|h| lift_reversed(h, floor)).collect(),
     };
-    let mut faces = vec![floor, up_face(p, z1)];
+    let mut faces = vec![bottom, up_face(p, z1)];
     for ring in std::iter::once(&p.exterior).chain(&p.holes) {
         let n = ring.len();
         for i in 0..n {
             let (a, b) = (ring[i], ring[(i + 1) % n]);
             faces.push(Face3 {
-                exterior: vec![[a[0], a[1], z0], [b[0], b[1], z0], [b[0], b[1], z1], [a[0], a[1], z1]],
+                exterior: vec![[a[0], a[1], floor.z_at(a)], [b[0], b[1], floor.z_at(b)], [b[0], b[1], z1], [a[0], a[1], z1]],
                 holes: Vec::new(),
             });
         }
@@ -338,14 +407,11 @@ mod test {
         assert_eq!(simplify_polygon(&p, 0.001), Some(p.clone()), "a clean polygon is unchanged");
     }
 
-    #[test]
-    fn prism_is_closed_and_outward() {
-        let p = normalise_polygon(&square_with_hole()).unwrap();
-        let faces = extrude(&p, 1.0, 3.5);
-        // floor + ceiling + 4 outer walls + 4 hole walls
-        assert_eq!(faces.len(), 10);
+    /// Every directed edge used once, with its opposite once: closed and
+    /// consistently oriented.
+    fn assert_closed(faces: &[Face3]) {
         let mut uses: HashMap<[u64; 6], i32> = HashMap::new();
-        for f in &faces {
+        for f in faces {
             for ring in std::iter::once(&f.exterior).chain(&f.holes) {
                 for i in 0..ring.len() {
                     let (a, b) = (ring[i], ring[(i + 1) % ring.len()]);
@@ -361,8 +427,48 @@ mod test {
             let rev = [k[3], k[4], k[5], k[0], k[1], k[2]];
             assert_eq!(uses.get(&rev), Some(&1), "edge without its opposite");
         }
+    }
+
+    #[test]
+    fn prism_is_closed_and_outward() {
+        let p = normalise_polygon(&square_with_hole()).unwrap();
+        let faces = extrude(&p, 1.0, 3.5);
+        // floor + ceiling + 4 outer walls + 4 hole walls
+        assert_eq!(faces.len(), 10);
+        assert_closed(&faces);
         // (16 - 1) m² × 2.5 m, positive: faces point outward
         assert!((volume(&faces) - 37.5).abs() < 1e-9, "volume {}", volume(&faces));
+    }
+
+    #[test]
+    fn a_ramp_cell_follows_its_slope_and_stays_closed_and_planar() {
+        // ends at (0.5, 2, 0) and (3.5, 2, 0.3): 10 % along x, level along y
+        let floor = Floor::ramp([0.5, 2.0, 0.0], [3.5, 2.0, 0.3], 1e-3);
+        assert!((floor.z_at([0.5, 0.0]) - 0.0).abs() < 1e-12 && (floor.z_at([3.5, 4.0]) - 0.3).abs() < 1e-12);
+        let p = normalise_polygon(&square_with_hole()).unwrap();
+        assert!((floor.lowest(&[p.clone()]).unwrap() + 0.05).abs() < 1e-12);
+        assert!((floor.highest(&[p.clone()]).unwrap() - 0.35).abs() < 1e-12);
+        let faces = extrude_on(&p, floor, 3.0);
+        assert_eq!(faces.len(), 10);
+        assert_closed(&faces);
+        // every face planar: each corner on the plane of the face's first three
+        for f in &faces {
+            let r = &f.exterior;
+            let (u, v) = ([0, 1, 2].map(|k| r[1][k] - r[0][k]), [0, 1, 2].map(|k| r[2][k] - r[0][k]));
+            let n = [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]];
+            for q in r.iter().chain(f.holes.iter().flatten()) {
+                let d: f64 = (0..3).map(|k| n[k] * (q[k] - r[0][k])).sum();
+                assert!(d.abs() < 1e-9, "corner {q:?} off its face's plane");
+            }
+        }
+        // volume = area × (ceiling - floor at the area's centroid); the hole's centroid is
+        // (1.5, 1.5), the square's (2, 2): centroid x = (16·2 - 1.5) / 15
+        let cx = (16.0 * 2.0 - 1.5) / 15.0;
+        let want = 15.0 * (3.0 - floor.z_at([cx, 0.0]));
+        assert!((volume(&faces) - want).abs() < 1e-9, "volume {} want {want}", volume(&faces));
+        // ends level with each other, or one above the other: a level floor
+        assert_eq!(Floor::ramp([0.0, 0.0, 1.0], [3.0, 0.0, 1.0], 1e-3), Floor::Level(1.0));
+        assert_eq!(Floor::ramp([0.0, 0.0, 1.0], [0.0, 0.0, 2.0], 1e-3), Floor::Level(1.0));
     }
 
     #[test]

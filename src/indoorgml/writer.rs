@@ -29,7 +29,7 @@ use super::ids;
 use super::layers::{CellRef, DualSpace, Layer, LayerKind, edge_line, transition_weight};
 use super::options::{CellGeometry, CoordEncoding, GmlOptions};
 use super::partition::{Footprint, PartitionParams, partition, shared_boundaries};
-use super::solid::{Face3, extrude, normalise_polygon, simplify_polygon, up_face};
+use super::solid::{Face3, Floor, extrude_on, floor_face, normalise_polygon, simplify_polygon};
 use super::transition_lines::{CellExtent, LineParams, LineReport, check_transitions};
 use super::xml::XmlWriter;
 use super::GmlError;
@@ -222,6 +222,9 @@ struct BoundaryPlan {
     a: CellRef,
     b: CellRef,
     line: Vec<[f64; 2]>,
+    /// Bottom of the surface at each vertex of `line`: the higher of the
+    /// two cells' floors there.
+    bottom: Vec<f64>,
     z0: f64,
     z1: f64,
     /// The dual connectivity Transition (edge id).
@@ -244,7 +247,11 @@ struct CellPlan {
     min_area: f64,
     /// Cut order of spaces (0: stairs and slopes, see [`super::partition`]).
     rank: u8,
+    /// The floor: level, or a ramp's slope.
+    floor: Floor,
+    /// Lowest point of the floor (the partition compares z ranges).
     z0: f64,
+    /// The level ceiling.
     z1: f64,
     /// `core:externalReference` attributes (name URI, value), see [`ACCESS_SCHEME`].
     attributes: Vec<(String, String)>,
@@ -397,6 +404,16 @@ fn plan_cells(model: &NavModel, opts: &GmlOptions) -> Result<Vec<CellPlan>, GmlE
         } else {
             s.floor_z
         };
+        // a ramp's cell follows its slope: its floor is the plane through its
+        // lowest and highest end, level across (if the ceiling clears it)
+        let z1 = s.floor_z + s.height_m;
+        let floor = match (s.kind, ends_span(model, s)) {
+            (SpaceKind::Slope, Some((lo, hi))) => Some(Floor::ramp(lo, hi, tol))
+                .filter(|f| f.highest(&parts).is_some_and(|h| h < z1 - tol))
+                .unwrap_or(Floor::Level(z0)),
+            _ => Floor::Level(z0),
+        };
+        let z0 = floor.lowest(&parts).unwrap_or(z0);
         let mut attributes = Vec::new();
         if let Some(g) = gradient(model, s) {
             attributes.push(("gradient".to_string(), num_text(g)));
@@ -424,8 +441,9 @@ fn plan_cells(model: &NavModel, opts: &GmlOptions) -> Result<Vec<CellPlan>, GmlE
             nominal: Vec::new(),
             min_area: 0.0,
             rank: if vertical { 0 } else { 1 },
+            floor,
             z0,
-            z1: s.floor_z + s.height_m,
+            z1,
             attributes,
         });
     }
@@ -478,6 +496,7 @@ fn plan_cells(model: &NavModel, opts: &GmlOptions) -> Result<Vec<CellPlan>, GmlE
             nominal,
             min_area: width * opts.min_door_depth_m,
             rank: 0,
+            floor: Floor::Level(d.center[2]),
             z0: d.center[2],
             z1: d.center[2] + height,
             attributes,
@@ -486,9 +505,9 @@ fn plan_cells(model: &NavModel, opts: &GmlOptions) -> Result<Vec<CellPlan>, GmlE
     Ok(cells)
 }
 
-/// Rise over run of a slope or stair from its lowest and highest nodes of
-/// the connectivity graph; `None` for other kinds or without two nodes.
-fn gradient(model: &NavModel, s: &Space) -> Option<f64> {
+/// The lowest and the highest node of a slope or stair in the connectivity
+/// graph (its ends); `None` for other kinds or without two nodes.
+fn ends_span(model: &NavModel, s: &Space) -> Option<([f64; 3], [f64; 3])> {
     if !matches!(s.kind, SpaceKind::Slope | SpaceKind::Stair) {
         return None;
     }
@@ -499,8 +518,14 @@ fn gradient(model: &NavModel, s: &Space) -> Option<f64> {
         .collect();
     let lo = nodes.iter().min_by(|a, b| a.pos[2].total_cmp(&b.pos[2]))?;
     let hi = nodes.iter().max_by(|a, b| a.pos[2].total_cmp(&b.pos[2]))?;
-    let run = (hi.pos[0] - lo.pos[0]).hypot(hi.pos[1] - lo.pos[1]);
-    (run > 0.0 && hi.id != lo.id).then(|| (hi.pos[2] - lo.pos[2]) / run)
+    (hi.id != lo.id).then_some((lo.pos, hi.pos))
+}
+
+/// Rise over run of a slope or stair between its ends ([`ends_span`]).
+fn gradient(model: &NavModel, s: &Space) -> Option<f64> {
+    let (lo, hi) = ends_span(model, s)?;
+    let run = (hi[0] - lo[0]).hypot(hi[1] - lo[1]);
+    (run > 0.0).then(|| (hi[2] - lo[2]) / run)
 }
 
 /// Wheelchair flag of the connectivity edges of `pick` nodes: true when all
@@ -618,10 +643,14 @@ fn plan_boundaries(model: &NavModel, cells: &[CellPlan], opts: &GmlOptions) -> V
             joined.entry((a.min(b), a.max(b))).or_default().push(e.id);
         }
     }
+    let floors: BTreeMap<CellRef, Floor> = cells.iter().map(|c| (c.cell, c.floor)).collect();
     let mut out: Vec<BoundaryPlan> = Vec::new();
     let mut k: BTreeMap<(CellRef, CellRef), usize> = BTreeMap::new();
     for sb in shared_boundaries(&fps, &partition_params(opts)) {
-        if solid && sb.z1 - sb.z0 < tol {
+        // the surface stands on the higher of the two floors at each vertex
+        let bottom: Vec<f64> =
+            sb.line.iter().map(|q| floors[&sb.a].z_at(*q).max(floors[&sb.b].z_at(*q))).collect();
+        if solid && sb.z1 - bottom.iter().cloned().fold(sb.z0, f64::max) < tol {
             continue;
         }
         let pair = (sb.a.min(sb.b), sb.a.max(sb.b));
@@ -636,7 +665,7 @@ fn plan_boundaries(model: &NavModel, cells: &[CellPlan], opts: &GmlOptions) -> V
         let n = k.entry(pair).or_default();
         let id = format!("CB_{}_{}_{}", boundary_tag(sb.a), boundary_tag(sb.b), n);
         *n += 1;
-        out.push(BoundaryPlan { id, kind, a: sb.a, b: sb.b, line: sb.line, z0: sb.z0, z1: sb.z1, dual: None });
+        out.push(BoundaryPlan { id, kind, a: sb.a, b: sb.b, line: sb.line, bottom, z0: sb.z0, z1: sb.z1, dual: None });
     }
     // duality: the longest boundary of each joined pair ↔ its first edge
     let length = |l: &[[f64; 2]]| l.windows(2).map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1])).sum::<f64>();
@@ -664,7 +693,7 @@ impl<'a> Plan<'a> {
         for c in &cells {
             for p in &c.parts {
                 for q in &p.exterior {
-                    bounds.add([q[0], q[1], c.z0]);
+                    bounds.add([q[0], q[1], c.floor.z_at(*q)]);
                     if solid {
                         bounds.add([q[0], q[1], c.z1]);
                     }
@@ -814,11 +843,11 @@ impl<'a> Plan<'a> {
             match self.opts.cell_geometry {
                 CellGeometry::Solid => {
                     w.start("core:Geometry3D", &[])?;
-                    self.write_parts(w, &gid, &c.parts, &COMPOSITE_SOLID, |w, id, p, srs| self.write_solid(w, id, p, c.z0, c.z1, srs))?;
+                    self.write_parts(w, &gid, &c.parts, &COMPOSITE_SOLID, |w, id, p, srs| self.write_solid(w, id, p, c.floor, c.z1, srs))?;
                 }
                 CellGeometry::Surface => {
                     w.start("core:Geometry2D", &[])?;
-                    self.write_parts(w, &gid, &c.parts, &COMPOSITE_SURFACE, |w, id, p, srs| self.write_polygon(w, id, &up_face(p, c.z0), srs))?;
+                    self.write_parts(w, &gid, &c.parts, &COMPOSITE_SURFACE, |w, id, p, srs| self.write_polygon(w, id, &floor_face(p, c.floor), srs))?;
                 }
                 CellGeometry::None => unreachable!("no parts are prepared without geometry"),
             }
@@ -852,14 +881,14 @@ impl<'a> Plan<'a> {
         w: &mut XmlWriter<W>,
         id: &str,
         p: &Polygon2,
-        z0: f64,
+        floor: Floor,
         z1: f64,
         srs: &[(&str, &str)],
     ) -> Result<(), GmlError> {
         w.start("gml:Solid", &with_id(id, srs))?;
         w.start("gml:exterior", &[])?;
         w.start("gml:Shell", &[("gml:id", &format!("{id}_SH"))])?;
-        for (f, face) in extrude(p, z0, z1).iter().enumerate() {
+        for (f, face) in extrude_on(p, floor, z1).iter().enumerate() {
             w.start("gml:surfaceMember", &[])?;
             self.write_polygon(w, &format!("{id}_F{f}"), face, &[])?;
             w.end()?;
@@ -929,10 +958,11 @@ impl<'a> Plan<'a> {
                 let quads: Vec<Face3> = b
                     .line
                     .windows(2)
-                    .map(|s| Face3 {
+                    .zip(b.bottom.windows(2))
+                    .map(|(s, z)| Face3 {
                         exterior: vec![
-                            [s[0][0], s[0][1], b.z0],
-                            [s[1][0], s[1][1], b.z0],
+                            [s[0][0], s[0][1], z[0]],
+                            [s[1][0], s[1][1], z[1]],
                             [s[1][0], s[1][1], b.z1],
                             [s[0][0], s[0][1], b.z1],
                         ],
@@ -944,7 +974,7 @@ impl<'a> Plan<'a> {
             _ => {
                 w.start("core:geometry2D", &[])?;
                 w.start("gml:LineString", &with_id(&gid, &self.srs_attrs()))?;
-                let line: Vec<[f64; 3]> = b.line.iter().map(|p| [p[0], p[1], b.z0]).collect();
+                let line: Vec<[f64; 3]> = b.line.iter().zip(&b.bottom).map(|(p, z)| [p[0], p[1], *z]).collect();
                 self.write_positions(w, &line, false)?;
                 w.end()?;
             }
