@@ -5,11 +5,28 @@
 //!
 //! `cargo run --release --example gml_check -- FILE.gml...` prints one line
 //! per file and exits 1 when any file has a defect.
+//!
+//! `gml_check --sfcgal-sql FILE.gml | psql -qAt DATABASE` checks the solids
+//! exactly in PostGIS with `postgis_sfcgal` (valid, closed shells of
+//! positive volume) and prints `solids|defects`.
 
 #[path = "../tests/gml_checks/mod.rs"]
 mod gml_checks;
 
 fn main() -> std::process::ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    if let [flag, file] = args.as_slice()
+        && flag == "--sfcgal-sql"
+    {
+        match std::fs::read_to_string(file) {
+            Ok(t) => print!("{}", gml_checks::sfcgal_sql(&t)),
+            Err(e) => {
+                eprintln!("{file}: {e}");
+                return std::process::ExitCode::FAILURE;
+            }
+        }
+        return std::process::ExitCode::SUCCESS;
+    }
     let mut bad = false;
     for f in std::env::args().skip(1) {
         let text = match std::fs::read_to_string(&f) {

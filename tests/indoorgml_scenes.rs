@@ -13,13 +13,27 @@ mod gml_checks;
 use common::*;
 use std::process::Command;
 
-fn scene(name: &str) -> gml_checks::Defects {
+fn scene(name: &str) -> (gml_checks::Defects, String) {
     scene_with(name, None)
 }
 
+/// The solids checked exactly by PostGIS SFCGAL ([`gml_checks::sfcgal_sql`]):
+/// each a valid, closed solid with a positive volume, and one per cell at
+/// least.
+fn assert_exact_solids(db: &ScratchDb, name: &str, text: &str, cells: usize) {
+    let rows = db.script(&gml_checks::sfcgal_sql(text));
+    let row = rows.last().expect("the SFCGAL check's row");
+    let (solids, defects) = row.split_once('|').unwrap();
+    let solids: usize = solids.parse().unwrap();
+    println!("{name}: SFCGAL {solids} solids");
+    assert!(solids >= cells, "{name}: {solids} solids for {cells} cells");
+    assert_eq!(defects, "", "{name}: SFCGAL defects");
+}
+
 /// `scene`, also exporting with `--gml-options FILE` when `options` is
-/// given; returns the defects and that second document.
-fn scene_with(name: &str, options: Option<&str>) -> gml_checks::Defects {
+/// given (that second document is left in `OPTIONS_DOC`); returns the
+/// defects and the document.
+fn scene_with(name: &str, options: Option<&str>) -> (gml_checks::Defects, String) {
     let db = ScratchDb::new(&format!("gml_{name}"));
     let dir = simulate_scene(name, &format!("gml_{name}"), true);
     ingest_scene(&db, &dir, name, true);
@@ -36,6 +50,7 @@ fn scene_with(name: &str, options: Option<&str>) -> gml_checks::Defects {
     let d = gml_checks::check(&text);
     println!("{name}: {}", d.summary());
     d.assert_clean();
+    assert_exact_solids(&db, name, &text, d.cells);
     assert!(d.doors > 0 && d.connection_boundaries >= d.doors, "{name}: {}", d.summary());
     // what the exporter could not repair it says, and it is none here
     assert!(summary.contains(" 0 written without geometry"), "{name}: {summary}");
@@ -55,7 +70,7 @@ fn scene_with(name: &str, options: Option<&str>) -> gml_checks::Defects {
         gml_checks::check(&text2).assert_clean();
         OPTIONS_DOC.with(|c| *c.borrow_mut() = text2);
     }
-    d
+    (d, text)
 }
 
 thread_local! {
@@ -85,8 +100,23 @@ fn office_scene_exports_a_clean_partition_and_graph() {
 
 #[test]
 fn two_storey_scene_exports_a_clean_partition_and_graph() {
-    let d = scene("two_storey");
+    let (d, text) = scene("two_storey");
     assert!(d.transfer_boundaries > 0, "the stairs meet their floors without doors: {}", d.summary());
+    // the ramp's cell follows its slope (0.3 m up onto the stage): its floor face rises
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    let ramp = doc
+        .descendants()
+        .find(|n| n.has_tag_name((gml_checks::NS_GML, "description")) && n.text().is_some_and(|t| t.starts_with("kind=slope")))
+        .and_then(|n| n.parent())
+        .expect("a slope cell");
+    let floor_z: Vec<f64> = ramp
+        .descendants()
+        .filter(|n| n.has_tag_name((gml_checks::NS_GML, "LinearRing")) && n.attribute((gml_checks::NS_GML, "id")).is_some_and(|i| i.ends_with("_F0_R0")))
+        .flat_map(gml_checks::points)
+        .map(|p| p[2])
+        .collect();
+    let rise = floor_z.iter().cloned().fold(f64::MIN, f64::max) - floor_z.iter().cloned().fold(f64::MAX, f64::min);
+    assert!(rise > 0.2 && rise < 0.5, "the ramp's floor rises {rise} m ({} corners)", floor_z.len());
 }
 
 /// Simscan seed 4 (`../shared/bench/simscan.py --scene R --seed 4`), a
@@ -114,6 +144,7 @@ fn a_dog_leg_stairwell_exports_landing_and_vestibules_as_transition_spaces() {
     let d = gml_checks::check(&text);
     println!("r4: {}", d.summary());
     d.assert_clean();
+    assert_exact_solids(&db, "r4", &text, d.cells);
     // The landing (stair ends only) and the two vestibules (a stair end and a door each) are TransitionSpaces.
     let transit = db.query(
         "SELECT s.id || ':' || CASE WHEN EXISTS (SELECT 1 FROM indoor.door d WHERE d.dataset_id = s.dataset_id AND s.id IN (d.space_a, d.space_b))

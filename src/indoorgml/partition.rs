@@ -21,6 +21,15 @@
 //!    corners only, so a piece never grows back into the cell that cut it)
 //!    so no corner is closer than the vertex tolerance. Prisms of cells whose height ranges overlap
 //!    then have disjoint interiors; cells on different storeys never touch.
+//!    A hole a cut leaves pinched against another ring of its polygon (closer
+//!    than the tolerance: the cut by a cell that touches the cell's outline
+//!    at a corner leaves a hole touching the exterior there) is repaired:
+//!    over a pinch the solid's walls would meet along one vertical edge,
+//!    which is no 2-manifold shell (ISO 19107; SFCGAL refuses it as
+//!    self-intersecting). A hole no other cell of overlapping heights
+//!    covers is filled; one that another cell stands in is opened to the
+//!    outside through a mouth twice the tolerance wide at the pinch, so the
+//!    cell only shrinks (by at most a few square millimetres).
 //! 2. **Boundaries.** Where two cells of overlapping height ranges share a
 //!    stretch of footprint boundary (edges parallel within
 //!    [`PartitionParams::max_angle_rad`], at most the vertex tolerance apart,
@@ -36,6 +45,7 @@
 use geo::{BooleanOps, Area};
 
 use super::layers::CellRef;
+use super::door_cell::point_segment_distance;
 use super::solid::simplify_polygon_inward;
 use crate::model::Polygon2;
 
@@ -183,7 +193,128 @@ pub fn partition(cells: &mut [Footprint], params: &PartitionParams) -> Vec<(Cell
             cut(cells, s, d, params, &mut cuts);
         }
     }
+    fill_pinched_holes(cells, params);
     cuts
+}
+
+/// Least distance between two closed rings (0 where they touch or cross).
+fn ring_distance(a: &[[f64; 2]], b: &[[f64; 2]]) -> f64 {
+    let to = |p: [f64; 2], r: &[[f64; 2]]| {
+        (0..r.len()).map(|k| point_segment_distance(p, r[k], r[(k + 1) % r.len()])).fold(f64::INFINITY, f64::min)
+    };
+    let ab = a.iter().map(|p| to(*p, b)).fold(f64::INFINITY, f64::min);
+    b.iter().map(|p| to(*p, a)).fold(ab, f64::min)
+}
+
+/// Is hole `h` of `p` closer than `tol` to the exterior or another hole?
+fn pinched(p: &Polygon2, h: usize, tol: f64) -> bool {
+    let others = std::iter::once(&p.exterior).chain(p.holes.iter().enumerate().filter(|(k, _)| *k != h).map(|(_, r)| r));
+    others.into_iter().any(|r| ring_distance(&p.holes[h], r) < tol)
+}
+
+/// The point of segment `a b` nearest `p`.
+fn nearest_on(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
+    let d = sub(b, a);
+    let l2 = d[0] * d[0] + d[1] * d[1];
+    let t = if l2 > 0.0 { (((p[0] - a[0]) * d[0] + (p[1] - a[1]) * d[1]) / l2).clamp(0.0, 1.0) } else { 0.0 };
+    [a[0] + t * d[0], a[1] + t * d[1]]
+}
+
+/// `ring` with the point on it nearest `p` as a corner (an existing corner
+/// within `tol`, else one inserted into its edge); the corner's index.
+fn with_corner_near(ring: &[[f64; 2]], p: [f64; 2], tol: f64) -> (Vec<[f64; 2]>, usize) {
+    let n = ring.len();
+    let d = |q: [f64; 2]| (q[0] - p[0]).hypot(q[1] - p[1]);
+    let (k, q) = (0..n)
+        .map(|k| (k, nearest_on(p, ring[k], ring[(k + 1) % n])))
+        .min_by(|a, b| d(a.1).total_cmp(&d(b.1)))
+        .expect("a ring has corners");
+    for i in [k, (k + 1) % n] {
+        if (ring[i][0] - q[0]).hypot(ring[i][1] - q[1]) < tol {
+            return (ring.to_vec(), i);
+        }
+    }
+    let mut out = ring.to_vec();
+    out.insert(k + 1, q);
+    (out, k + 1)
+}
+
+/// The point `eps` from `a` towards `b`.
+fn toward(a: [f64; 2], b: [f64; 2], eps: f64) -> [f64; 2] {
+    let l = (b[0] - a[0]).hypot(b[1] - a[1]);
+    [a[0] + eps * (b[0] - a[0]) / l, a[1] + eps * (b[1] - a[1]) / l]
+}
+
+/// `p` with hole `h`, pinched against the exterior, joined to the outside
+/// through a mouth `2 tol` wide at the pinch (step 1 of the module doc):
+/// the exterior runs up to `2 tol` before the pinch, round the hole, and on
+/// from `2 tol` after it. `None` when the pinch's edges are too short for
+/// the mouth or the result would not lie inside `p`.
+fn open_pinched_hole(p: &Polygon2, h: usize, tol: f64) -> Option<Polygon2> {
+    let eps = 2.0 * tol;
+    let hole = &p.holes[h];
+    // the closest pair of points, one a corner of the hole or of the exterior
+    let gap = |a: [f64; 2], r: &[[f64; 2]]| {
+        (0..r.len()).map(|k| nearest_on(a, r[k], r[(k + 1) % r.len()])).map(|q| ((q[0] - a[0]).hypot(q[1] - a[1]), q)).min_by(|x, y| x.0.total_cmp(&y.0))
+    };
+    let from_hole = hole.iter().filter_map(|c| gap(*c, &p.exterior).map(|(d, q)| (d, *c, q)));
+    let from_ext = p.exterior.iter().filter_map(|c| gap(*c, hole).map(|(d, q)| (d, q, *c)));
+    let (_, on_hole, on_ext) = from_hole.chain(from_ext).min_by(|x, y| x.0.total_cmp(&y.0))?;
+    let (ext, m) = with_corner_near(&p.exterior, on_ext, tol);
+    let (hol, k) = with_corner_near(hole, on_hole, tol);
+    let (ne, nh) = (ext.len(), hol.len());
+    let (q, c) = (ext[m], hol[k]);
+    let near = [ext[(m + ne - 1) % ne], ext[(m + 1) % ne], hol[(k + 1) % nh], hol[(k + nh - 1) % nh]];
+    if near.iter().zip([q, q, c, c]).any(|(a, b)| (a[0] - b[0]).hypot(a[1] - b[1]) < 2.0 * eps) {
+        return None;
+    }
+    let mut ring: Vec<[f64; 2]> = (1..ne).map(|i| ext[(m + i) % ne]).collect();
+    // ring now runs from the corner after the pinch to the one before it
+    ring.insert(0, toward(q, near[1], eps));
+    ring.push(toward(q, near[0], eps));
+    ring.push(toward(c, near[2], eps));
+    ring.extend((1..nh).map(|i| hol[(k + i) % nh]));
+    ring.push(toward(c, near[3], eps));
+    let holes = p.holes.iter().enumerate().filter(|(i, _)| *i != h).map(|(_, r)| r.clone()).collect();
+    // the mouth's corners may sit within the tolerance of a line (a sliver
+    // of a hole along the wall): snapped inward like every cut piece
+    let out = simplify_polygon_inward(&Polygon2 { exterior: ring, holes }, tol)?;
+    let (a, b) = (to_geo(&out), to_geo(p));
+    (a.difference(&b).unsigned_area() < tol * tol * 1e-3 && a.unsigned_area() > 0.0).then_some(out)
+}
+
+/// Repair every pinched hole (step 1 of the module doc): filled when no
+/// other cell of overlapping heights covers it by more than
+/// `min_overlap_m2`, else opened to the outside ([`open_pinched_hole`]);
+/// returns the holes filled, `(cell, hole area m²)`.
+fn fill_pinched_holes(cells: &mut [Footprint], params: &PartitionParams) -> Vec<(CellRef, f64)> {
+    let mut filled = Vec::new();
+    for i in 0..cells.len() {
+        for k in 0..cells[i].parts.len() {
+            let mut h = 0;
+            while h < cells[i].parts[k].holes.len() {
+                let part = &cells[i].parts[k];
+                if !pinched(part, h, params.tol) {
+                    h += 1;
+                    continue;
+                }
+                let hole = [Polygon2 { exterior: part.holes[h].iter().rev().copied().collect(), holes: vec![] }];
+                let covered = (0..cells.len()).any(|j| {
+                    j != i && heights_overlap(&cells[i], &cells[j], params.tol) && overlap_area(&hole, &cells[j].parts) > params.min_overlap_m2
+                });
+                if covered {
+                    match open_pinched_hole(part, h, params.tol) {
+                        Some(p) => cells[i].parts[k] = p,
+                        None => h += 1,
+                    }
+                    continue;
+                }
+                filled.push((cells[i].cell, to_geo(&hole[0]).unsigned_area()));
+                cells[i].parts[k].holes.remove(h);
+            }
+        }
+    }
+    filled
 }
 
 /// Cut cell `i` back by cell `j` when their prisms overlap.
@@ -466,5 +597,44 @@ mod test {
         let b = shared_boundaries(&cells, &params());
         assert_eq!(b.len(), 1);
         assert_eq!(b[0].line, vec![[4.0, 0.5], [4.0, 1.5]]);
+    }
+
+    #[test]
+    fn a_hole_pinched_against_the_exterior_is_filled_unless_a_cell_is_in_it() {
+        // a 4 m room with a crumb of a hole touching its south wall at (2, 0) (clockwise), and a
+        // column well inside
+        let crumb = vec![[2.0, 0.0], [1.98, 0.03], [2.03, 0.02]];
+        let column = vec![[1.0, 1.0], [1.0, 1.3], [1.3, 1.3], [1.3, 1.0]];
+        let room = Polygon2 { exterior: rect(0.0, 0.0, 4.0, 4.0).exterior, holes: vec![crumb.clone(), column.clone()] };
+        let mut cells = vec![cell(CellRef::Space(1), room.clone(), 3.0)];
+        fill_pinched_holes(&mut cells, &params());
+        assert_eq!(cells[0].parts[0].holes, vec![column.clone()], "the crumb is filled, the column kept");
+        // a hole 0.5 mm from the wall is pinched too
+        let near: Vec<[f64; 2]> = crumb.iter().map(|p| [p[0], p[1] + 0.0005]).collect();
+        let mut cells = vec![cell(CellRef::Space(1), Polygon2 { holes: vec![near], ..room.clone() }, 3.0)];
+        fill_pinched_holes(&mut cells, &params());
+        assert_eq!(cells[0].parts[0].holes.len(), 0);
+        // a cell standing in the hole keeps it open; one on another storey does not
+        let inside = Polygon2 { exterior: vec![[2.0, 0.0], [2.03, 0.02], [1.98, 0.03]], holes: vec![] };
+        let mut cells = vec![cell(CellRef::Space(1), room.clone(), 3.0), cell(CellRef::Space(2), inside.clone(), 3.0)];
+        fill_pinched_holes(&mut cells, &params());
+        // ... it is opened to the outside through a 2 mm mouth at the pinch: the room only shrinks
+        let p = &cells[0].parts[0];
+        assert_eq!(p.holes, vec![column.clone()]);
+        let (a, b) = (to_geo(p), to_geo(&room));
+        assert!(a.difference(&b).unsigned_area() < 1e-12);
+        let lost = b.unsigned_area() - a.unsigned_area();
+        assert!(lost > 0.0 && lost < 1e-5, "the mouth costs {lost} m²");
+        no_overlap(&cells);
+        for r in [&p.exterior] {
+            let n = r.len();
+            let short = (0..n).map(|i| (r[i][0] - r[(i + 1) % n][0]).hypot(r[i][1] - r[(i + 1) % n][1])).fold(f64::INFINITY, f64::min);
+            assert!(short >= 0.001, "an edge of {short} m");
+        }
+        let mut upper = cell(CellRef::Space(2), inside, 6.0);
+        upper.z0 = 3.0;
+        let mut cells = vec![cell(CellRef::Space(1), room, 3.0), upper];
+        fill_pinched_holes(&mut cells, &params());
+        assert_eq!(cells[0].parts[0].holes, vec![column]);
     }
 }

@@ -49,6 +49,22 @@ impl ScratchDb {
         String::from_utf8_lossy(&out.stdout).lines().map(|s| s.to_string()).collect()
     }
 
+    /// Run a script of any length (fed on standard input), return its rows.
+    pub fn script(&self, sql: &str) -> Vec<String> {
+        use std::io::Write;
+        let mut child = Command::new("psql")
+            .args([&self.url, "-qAt", "-v", "ON_ERROR_STOP=1", "-f", "-"])
+            .stdin(std::process::Stdio::piped())
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .expect("psql runs");
+        child.stdin.take().unwrap().write_all(sql.as_bytes()).unwrap();
+        let out = child.wait_with_output().unwrap();
+        assert!(out.status.success(), "psql script: {}", String::from_utf8_lossy(&out.stderr));
+        String::from_utf8_lossy(&out.stdout).lines().map(|s| s.to_string()).collect()
+    }
+
     /// One value.
     pub fn scalar(&self, sql: &str) -> String {
         self.query(sql).into_iter().next().unwrap_or_default()

@@ -300,3 +300,65 @@ pub fn check(text: &str) -> Defects {
     }
     d
 }
+
+/// Every cell solid of a document as `(cell gml:id, part, POLYHEDRALSURFACE Z
+/// WKT)`: one per `gml:Solid` (a CompositeSolid's parts apart), its faces
+/// with their holes.
+pub fn solid_wkts(doc: &roxmltree::Document) -> Vec<(String, usize, String)> {
+    let mut out = Vec::new();
+    for c in doc.descendants().filter(|n| n.is_element() && n.parent().is_some_and(|p| is(&p, NS_CORE, "cellSpaceMember"))) {
+        let id = gml_id(c).unwrap().to_string();
+        for (k, solid) in c.descendants().filter(|n| is(n, NS_GML, "Solid")).enumerate() {
+            let ring = |r: roxmltree::Node| {
+                let pts: Vec<String> = points(r).iter().map(|p| format!("{} {} {}", p[0], p[1], p[2])).collect();
+                format!("({})", pts.join(","))
+            };
+            let faces: Vec<String> = solid
+                .descendants()
+                .filter(|n| is(n, NS_GML, "Polygon"))
+                .map(|f| {
+                    let rings: Vec<String> = f.descendants().filter(|r| is(r, NS_GML, "LinearRing")).map(ring).collect();
+                    format!("({})", rings.join(","))
+                })
+                .collect();
+            out.push((id.clone(), k, format!("POLYHEDRALSURFACE Z ({})", faces.join(","))));
+        }
+    }
+    out
+}
+
+/// SQL for PostGIS with `postgis_sfcgal` that checks every solid of a
+/// document exactly (issue 14): SFCGAL, in exact arithmetic, accepts it as a
+/// valid solid (`ST_Volume` validates its shell: closed, connected, no face
+/// crossing or touching another but along shared edges), its volume is
+/// positive, and its triangulation is closed (`ST_IsClosed`; PostGIS reads
+/// only the outer rings of a polyhedral surface, so the triangles). Its one
+/// row: `solids|defects`, defects `;`-separated.
+///
+/// That no two cells share volume is checked on the footprints by
+/// [`check`] (every cell is a vertical-walled solid over its footprint, so
+/// the shared volume is at most the shared footprint times the shared
+/// height); SFCGAL 1.4's `ST_3DIntersection` of two solids that touch
+/// returns shells it then refuses as invalid, so it cannot decide it.
+pub fn sfcgal_sql(text: &str) -> String {
+    let doc = roxmltree::Document::parse(text).unwrap();
+    let rows: Vec<String> = solid_wkts(&doc).into_iter().map(|(c, k, w)| format!("('{c}', {k}, ST_MakeSolid('{w}'::geometry))")).collect();
+    format!(
+        "CREATE EXTENSION IF NOT EXISTS postgis_sfcgal CASCADE;
+CREATE TEMP TABLE cell_solid (cell text, part int, g geometry);
+INSERT INTO cell_solid VALUES {};
+-- what SFCGAL says of one solid: its defect, or NULL
+CREATE FUNCTION pg_temp.solid_defect(g geometry) RETURNS text LANGUAGE plpgsql AS $$
+BEGIN
+  IF ST_Volume(g) <= 0 THEN RETURN 'volume ' || ST_Volume(g); END IF;
+  IF NOT ST_IsClosed(ST_Tesselate(g)) THEN RETURN 'open'; END IF;
+  RETURN NULL;
+EXCEPTION WHEN OTHERS THEN
+  RETURN 'invalid: ' || split_part(SQLERRM, ' : SOLID', 1);
+END $$;
+SELECT count(*) || '|' || coalesce(string_agg(cell || '/' || part || ' ' || d, ';'), '')
+FROM (SELECT cell, part, pg_temp.solid_defect(g) AS d FROM cell_solid) s;
+",
+        rows.join(",\n")
+    )
+}
