@@ -626,11 +626,9 @@ mod test {
         let lost = b.unsigned_area() - a.unsigned_area();
         assert!(lost > 0.0 && lost < 1e-5, "the mouth costs {lost} m²");
         no_overlap(&cells);
-        for r in [&p.exterior] {
-            let n = r.len();
-            let short = (0..n).map(|i| (r[i][0] - r[(i + 1) % n][0]).hypot(r[i][1] - r[(i + 1) % n][1])).fold(f64::INFINITY, f64::min);
-            assert!(short >= 0.001, "an edge of {short} m");
-        }
+        let (r, n) = (&p.exterior, p.exterior.len());
+        let short = (0..n).map(|i| (r[i][0] - r[(i + 1) % n][0]).hypot(r[i][1] - r[(i + 1) % n][1])).fold(f64::INFINITY, f64::min);
+        assert!(short >= 0.001, "an edge of {short} m");
         let mut upper = cell(CellRef::Space(2), inside, 6.0);
         upper.z0 = 3.0;
         let mut cells = vec![cell(CellRef::Space(1), room, 3.0), upper];

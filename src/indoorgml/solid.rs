@@ -446,8 +446,8 @@ mod test {
         let floor = Floor::ramp([0.5, 2.0, 0.0], [3.5, 2.0, 0.3], 1e-3);
         assert!((floor.z_at([0.5, 0.0]) - 0.0).abs() < 1e-12 && (floor.z_at([3.5, 4.0]) - 0.3).abs() < 1e-12);
         let p = normalise_polygon(&square_with_hole()).unwrap();
-        assert!((floor.lowest(&[p.clone()]).unwrap() + 0.05).abs() < 1e-12);
-        assert!((floor.highest(&[p.clone()]).unwrap() - 0.35).abs() < 1e-12);
+        assert!((floor.lowest(std::slice::from_ref(&p)).unwrap() + 0.05).abs() < 1e-12);
+        assert!((floor.highest(std::slice::from_ref(&p)).unwrap() - 0.35).abs() < 1e-12);
         let faces = extrude_on(&p, floor, 3.0);
         assert_eq!(faces.len(), 10);
         assert_closed(&faces);
