@@ -137,7 +137,10 @@ fn a_dog_leg_stairwell_exports_landing_and_vestibules_as_transition_spaces() {
     let db = ScratchDb::new("gml_simscan4");
     ok(&run(&db.url, &["-q", "ingest", cloud.to_str().unwrap(), "--trajectory", dir.join("trajectory.txt").to_str().unwrap(), "--dataset", "r4"]));
     let gml = dir.join("r4.gml");
-    ok_output(&run(&db.url, &["export", "--dataset", "r4", "--format", "indoorgml", "-o", gml.to_str().unwrap()]));
+    let (_, log) = ok_output(&run(&db.url, &["export", "--dataset", "r4", "--format", "indoorgml", "-o", gml.to_str().unwrap()]));
+    // every Transition has its line: the stair ends' lines run onto the floors they lead to, and
+    // the corridor's axis lines through the door cells their nodes stand in (5 had none before)
+    assert!(log.contains(" 0 written without geometry"), "{log}");
     let v = Command::new("xmllint").args(["--nonet", "--noout", "--schema"]).arg(indoorgml_xsd()).arg(&gml).output().expect("xmllint runs");
     assert!(v.status.success(), "{}", String::from_utf8_lossy(&v.stderr));
     let text = std::fs::read_to_string(&gml).unwrap();

@@ -11,12 +11,14 @@
 //!    Transition is the adjacency of two distinct States).
 //! 2. The cells an edge joins are the cells of its two nodes (the door cell
 //!    of a door node, else the space cell of its space) and the spaces both
-//!    nodes open onto (a door opens onto its two spaces; any node onto its
-//!    own space and every space whose prism it stands in or within
+//!    nodes open onto (a door opens onto its two spaces, a stair end onto
+//!    the floor spaces its connectivity edges reach; any node onto its
+//!    own space and every cell whose prism it stands in or within
 //!    `max_outside` of: an edge from door to door crosses the room between
 //!    them, and a stair's end node stands on the floor it leads to), and the
-//!    spaces either node stands in or within `max_outside` of (the line
-//!    starts and ends there).
+//!    cells, spaces or doors, either node stands in or within `max_outside`
+//!    of (the line starts and ends there: a corridor's axis node may stand
+//!    in the door cell cut out of the corridor).
 //!    Where the 2D line
 //!    runs outside the union of their (partitioned) footprints for more
 //!    than `max_outside`, it is **rerouted**: the shortest path between its
@@ -35,7 +37,7 @@ use geo::{BooleanOps, Euclidean, Length};
 
 use super::layers::CellRef;
 use crate::geom::orient;
-use crate::model::{Edge, GraphKind, NavModel, Node, Polygon2};
+use crate::model::{Edge, GraphKind, NavModel, Node, NodeKind, Polygon2};
 
 /// Parameters of [`check_transitions`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -135,27 +137,61 @@ fn cell_of(n: &Node, cells: &BTreeMap<CellRef, CellExtent>) -> Option<CellRef> {
     n.door_id.and_then(|d| has(CellRef::Door(d))).or_else(|| n.space_id.and_then(|s| has(CellRef::Space(s))))
 }
 
-/// The spaces a node opens onto (see the module doc).
-fn opens_onto(n: &Node, door_spaces: &HashMap<i64, BTreeSet<i64>>, cells: &BTreeMap<CellRef, CellExtent>, near: f64) -> BTreeSet<i64> {
-    let mut out: BTreeSet<i64> = n.door_id.and_then(|d| door_spaces.get(&d).cloned()).unwrap_or_default();
-    out.extend(n.space_id);
+/// The spaces the model says a node leads to: a door's two spaces, a stair
+/// end's floor spaces (the spaces its connectivity edges reach; a
+/// navigation stair node stands where its connectivity twin does).
+#[derive(Debug, Default)]
+struct LeadsTo {
+    doors: HashMap<i64, BTreeSet<i64>>,
+    /// (stair space, position bits) → floor spaces.
+    stair_ends: HashMap<(i64, [u64; 3]), BTreeSet<i64>>,
+}
+
+impl LeadsTo {
+    fn new(model: &NavModel) -> Self {
+        let doors = model.doors.iter().map(|d| (d.id, d.space_a.into_iter().chain(d.space_b).collect())).collect();
+        let nodes: HashMap<i64, &Node> = model.nodes.iter().map(|n| (n.id, n)).collect();
+        let mut stair_ends: HashMap<(i64, [u64; 3]), BTreeSet<i64>> = HashMap::new();
+        for e in model.edges.iter().filter(|e| e.graph == GraphKind::Connectivity) {
+            let (Some(a), Some(b)) = (nodes.get(&e.source), nodes.get(&e.target)) else { continue };
+            for (end, other) in [(a, b), (b, a)] {
+                if let (NodeKind::Stair, Some(stair), Some(floor)) = (end.kind, end.space_id, other.space_id)
+                    && floor != stair
+                    && other.door_id.is_none()
+                {
+                    stair_ends.entry((stair, end.pos.map(f64::to_bits))).or_default().insert(floor);
+                }
+            }
+        }
+        LeadsTo { doors, stair_ends }
+    }
+
+    fn of(&self, n: &Node) -> BTreeSet<i64> {
+        let door = n.door_id.and_then(|d| self.doors.get(&d));
+        let stair = match (n.kind, n.space_id) {
+            (NodeKind::Stair, Some(s)) => self.stair_ends.get(&(s, n.pos.map(f64::to_bits))),
+            _ => None,
+        };
+        door.into_iter().chain(stair).flatten().copied().collect()
+    }
+}
+
+/// The cells a node opens onto (see the module doc).
+fn opens_onto(n: &Node, leads: &LeadsTo, cells: &BTreeMap<CellRef, CellExtent>, near: f64) -> BTreeSet<CellRef> {
+    let mut out: BTreeSet<CellRef> = leads.of(n).into_iter().map(CellRef::Space).collect();
+    out.extend(n.space_id.map(CellRef::Space));
     out.extend(stands_in(n, cells, near));
     out
 }
 
-/// The spaces whose prism a node stands in or within `near` of.
-fn stands_in(n: &Node, cells: &BTreeMap<CellRef, CellExtent>, near: f64) -> BTreeSet<i64> {
-    let mut out = BTreeSet::new();
-    for (c, e) in cells {
-        if let CellRef::Space(id) = c
-            && n.pos[2] >= e.z0 - near
-            && n.pos[2] <= e.z1
-            && footprint_distance(&e.parts, [n.pos[0], n.pos[1]]) <= near
-        {
-            out.insert(*id);
-        }
-    }
-    out
+/// The cells (spaces and doors) whose prism a node stands in or within
+/// `near` of.
+fn stands_in(n: &Node, cells: &BTreeMap<CellRef, CellExtent>, near: f64) -> BTreeSet<CellRef> {
+    cells
+        .iter()
+        .filter(|(_, e)| n.pos[2] >= e.z0 - near && n.pos[2] <= e.z1 && footprint_distance(&e.parts, [n.pos[0], n.pos[1]]) <= near)
+        .map(|(c, _)| *c)
+        .collect()
 }
 
 /// Length (m) of the 2D line outside `region`.
@@ -170,8 +206,7 @@ fn outside_length(region: &geo::MultiPolygon<f64>, line: &[[f64; 3]]) -> f64 {
 /// (no geometry exported) makes its edges unchecked.
 pub fn check_transitions(model: &NavModel, cells: &BTreeMap<CellRef, CellExtent>, p: &LineParams) -> CheckedEdges {
     let nodes: HashMap<i64, &Node> = model.nodes.iter().map(|n| (n.id, n)).collect();
-    let door_spaces: HashMap<i64, BTreeSet<i64>> =
-        model.doors.iter().map(|d| (d.id, d.space_a.into_iter().chain(d.space_b).collect())).collect();
+    let leads = LeadsTo::new(model);
     let mut out = CheckedEdges::default();
     let mut regions: HashMap<BTreeSet<CellRef>, geo::MultiPolygon<f64>> = HashMap::new();
     for e in &model.edges {
@@ -195,10 +230,10 @@ pub fn check_transitions(model: &NavModel, cells: &BTreeMap<CellRef, CellExtent>
             continue;
         };
         let mut key: BTreeSet<CellRef> = [cs, ct].into_iter().collect();
-        let (adj_s, adj_t) = (opens_onto(s, &door_spaces, cells, p.max_outside), opens_onto(t, &door_spaces, cells, p.max_outside));
+        let (adj_s, adj_t) = (opens_onto(s, &leads, cells, p.max_outside), opens_onto(t, &leads, cells, p.max_outside));
         let (near_s, near_t) = (stands_in(s, cells, p.max_outside), stands_in(t, cells, p.max_outside));
         let common = adj_s.intersection(&adj_t).copied();
-        key.extend(common.chain(near_s).chain(near_t).map(CellRef::Space).filter(|c| cells.get(c).is_some_and(|e| !e.parts.is_empty())));
+        key.extend(common.chain(near_s).chain(near_t).filter(|c| cells.get(c).is_some_and(|e| !e.parts.is_empty())));
         let region = regions.entry(key.clone()).or_insert_with(|| {
             let mut parts = key.iter().flat_map(|c| cells[c].parts.iter().map(to_geo));
             let first = geo::MultiPolygon(parts.next().into_iter().collect());
@@ -416,8 +451,45 @@ mod test {
         assert!(r.edges[0].line.iter().any(|p| (p[0] - 2.0).abs() < 1e-6 && (p[1] - 2.0).abs() < 1e-6), "{:?}", r.edges[0].line);
         // a node standing within max_outside of a room opens onto it
         let n = node(3, Some(9), None, [4.05, 1.8, 0.0]);
-        assert!(opens_onto(&n, &HashMap::new(), &c, 0.07).contains(&1));
-        assert!(!opens_onto(&n, &HashMap::new(), &c, 0.01).contains(&1));
+        assert!(opens_onto(&n, &LeadsTo::default(), &c, 0.07).contains(&CellRef::Space(1)));
+        assert!(!opens_onto(&n, &LeadsTo::default(), &c, 0.01).contains(&CellRef::Space(1)));
+    }
+
+    #[test]
+    fn a_line_may_run_in_the_door_cell_its_node_stands_in_and_onto_a_stair_ends_floor() {
+        // room 1's axis node at (3.9, 1) stands in door 5's cell, cut out of the room at x = 3.8
+        let mut c = cells();
+        c.get_mut(&CellRef::Space(1)).unwrap().parts[0].exterior[1] = [3.8, 0.0];
+        c.get_mut(&CellRef::Space(1)).unwrap().parts[0].exterior[2] = [3.8, 2.0];
+        c.insert(CellRef::Door(5), CellExtent { parts: vec![rect(3.8, 0.5, 4.3, 1.5)], z0: 0.0, z1: 2.0 });
+        let m = NavModel {
+            nodes: vec![node(1, Some(1), None, [3.9, 1.0, 0.0]), node(2, Some(1), None, [1.0, 1.0, 0.0])],
+            edges: vec![edge(1, 1, 2)],
+            ..Default::default()
+        };
+        let r = check_transitions(&m, &c, &params());
+        assert!(r.report.rerouted.is_empty() && r.report.unrepaired.is_empty(), "{:?}", r.report);
+        assert_eq!(r.edges[0].line.len(), 2, "kept straight");
+        // a stair 3 (x 10..12, y 2..4) above room 2, whose end (11, 2.2), 0.2 m from the room,
+        // leads to room 2 in the connectivity graph; door 5 in room 2's east wall: the navigation
+        // edge from the door to that end runs through room 2
+        c.insert(CellRef::Space(3), CellExtent { parts: vec![rect(10.0, 2.0, 12.0, 4.0)], z0: 0.0, z1: 3.0 });
+        c.insert(CellRef::Door(5), CellExtent { parts: vec![rect(12.0, 0.5, 12.3, 1.5)], z0: 0.0, z1: 2.0 });
+        let door = crate::model::Door { id: 5, center: [12.15, 1.0, 0.0], width_m: None, height_m: None, method: "above".into(), space_a: Some(2), space_b: None, normal: None };
+        let stair = |id, graph| Node { id, graph, kind: NodeKind::Stair, space_id: Some(3), door_id: None, pos: [11.0, 2.2, 0.0] };
+        let space2 = Node { id: 20, graph: GraphKind::Connectivity, kind: NodeKind::Space, space_id: Some(2), door_id: None, pos: [11.0, 1.0, 0.0] };
+        let m = NavModel {
+            nodes: vec![stair(10, GraphKind::Connectivity), space2, stair(11, GraphKind::Navigation), node(12, None, Some(5), [12.15, 1.0, 0.0])],
+            edges: vec![Edge { graph: GraphKind::Connectivity, ..edge(1, 10, 20) }, edge(2, 12, 11)],
+            doors: vec![door],
+            ..Default::default()
+        };
+        let r = check_transitions(&m, &c, &params());
+        assert!(r.report.unrepaired.is_empty() && r.report.rerouted.is_empty(), "{:?}", r.report);
+        // without the connectivity edge the end leads only to its stair: no path inside the door
+        // and the stair
+        let m = NavModel { edges: vec![edge(2, 12, 11)], ..m };
+        assert_eq!(check_transitions(&m, &c, &params()).report.unrepaired.len(), 1);
     }
 
     #[test]

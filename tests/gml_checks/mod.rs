@@ -236,15 +236,15 @@ pub fn check(text: &str) -> Defects {
     let state_cell = |s: &str| -> Option<String> {
         desc_field(s, "door_id=").map(|d| format!("CD_{d}")).or_else(|| desc_field(s, "space_id=").map(|s| format!("CS_{s}")))
     };
-    // ... and every space whose prism it stands in or within MAX_OUTSIDE_M of
+    // ... and every cell whose prism it stands in or within MAX_OUTSIDE_M of
     // (the line may also run in those: it starts or ends there)
+    let pos_text = |s: &str| ids.get(s).and_then(|st| st.descendants().find(|x| is(x, NS_GML, "pos"))).and_then(|p| p.text()).map(str::to_string);
     let stands_in = |s: &str| -> std::collections::BTreeSet<String> {
         let mut out = std::collections::BTreeSet::new();
-        let pos = ids.get(s).and_then(|st| st.descendants().find(|x| is(x, NS_GML, "pos"))).map(|p| numbers(p.text().unwrap_or("")));
-        if let Some(p) = pos {
+        if let Some(p) = pos_text(s).map(|t| numbers(&t)) {
             let q = geo::Point::new(p[0], p[1]);
             for (id, (mp, z0, z1)) in &fp {
-                if id.starts_with("CS_") && p[2] >= z0 - MAX_OUTSIDE_M && p[2] <= *z1 {
+                if p[2] >= z0 - MAX_OUTSIDE_M && p[2] <= *z1 {
                     use geo::{Contains, Distance};
                     if mp.contains(&q) || Euclidean.distance(mp, &q) <= MAX_OUTSIDE_M {
                         out.insert(id.clone());
@@ -254,11 +254,28 @@ pub fn check(text: &str) -> Defects {
         }
         out
     };
+    // a stair end leads to the floor spaces its connectivity State's
+    // Transitions reach (a navigation stair State stands where that one does)
+    let mut stair_floors: HashMap<(String, String), std::collections::BTreeSet<String>> = HashMap::new();
+    for t in doc.descendants().filter(|n| is(n, NS_CORE, "Transition") && gml_id(*n).is_some_and(|i| i.starts_with("TR_con_"))) {
+        let ends: Vec<&str> = t.children().filter(|x| is(x, NS_CORE, "connects")).map(href).collect();
+        for (a, b) in [(ends[0], ends[1]), (ends[1], ends[0])] {
+            let (Some(stair), Some(floor)) = (desc_field(a, "space_id="), desc_field(b, "space_id=")) else { continue };
+            if desc_field(a, "kind=").as_deref() == Some("stair") && desc_field(b, "kind=").as_deref() == Some("space") && stair != floor {
+                stair_floors.entry((stair, pos_text(a).unwrap_or_default())).or_default().insert(format!("CS_{floor}"));
+            }
+        }
+    }
     let opens_onto = |s: &str| -> std::collections::BTreeSet<String> {
         let mut out: std::collections::BTreeSet<String> = match desc_field(s, "door_id=") {
             Some(d) => ["space_a=", "space_b="].iter().filter_map(|k| desc_field(&format!("CD_{d}"), k)).map(|x| format!("CS_{x}")).collect(),
             None => desc_field(s, "space_id=").map(|x| format!("CS_{x}")).into_iter().collect(),
         };
+        if desc_field(s, "kind=").as_deref() == Some("stair")
+            && let Some(floors) = desc_field(s, "space_id=").and_then(|sp| stair_floors.get(&(sp, pos_text(s).unwrap_or_default())))
+        {
+            out.extend(floors.iter().cloned());
+        }
         out.extend(stands_in(s));
         out
     };
