@@ -57,8 +57,11 @@ pub fn partition(table: &str, id: i32) -> String {
 }
 
 /// Index statements of one partition (they mirror the parents' indexes in
-/// sql/01_schema.sql, so ATTACH reuses them).
-fn index_sql(table: &str, id: i32) -> Vec<String> {
+/// sql/01_schema.sql, so ATTACH reuses them), in two steps: the builds
+/// (`CREATE INDEX` takes SHARE, so two builds on one table may run at once
+/// on two connections), then the constraints over them (brief: the key
+/// takes its index, the CHECK is one scan).
+fn index_sql(table: &str, id: i32) -> (Vec<String>, Vec<String>) {
     let p = partition(table, id);
     let (key, geom_method) = match table {
         // pgpointcloud-PostGIS envelope index (migrations/V10__point_patches.sql).
@@ -68,15 +71,20 @@ fn index_sql(table: &str, id: i32) -> Vec<String> {
         "mat_point" => ("dataset_id, id", "brin"),
         _ => unreachable!("{table} is not partitioned"),
     };
-    vec![
-        format!("ALTER TABLE {p} ADD PRIMARY KEY ({key})"),
+    let pkey = format!("{table}_p{id}_pkey");
+    let builds = vec![
+        format!("CREATE UNIQUE INDEX {pkey} ON {p} ({key})"),
         if geom_method == "gist-envelope" {
             format!("CREATE INDEX ON {p} USING gist (PC_EnvelopeGeometry(pa))")
         } else {
             format!("CREATE INDEX ON {p} USING {geom_method} (geom)")
         },
+    ];
+    let constraints = vec![
+        format!("ALTER TABLE {p} ADD CONSTRAINT {pkey} PRIMARY KEY USING INDEX {pkey}"),
         format!("ALTER TABLE {p} ADD CONSTRAINT {table}_p{id}_ds CHECK (dataset_id = {id})"),
-    ]
+    ];
+    (builds, constraints)
 }
 
 /// What a new dataset starts with.
@@ -149,11 +157,41 @@ pub async fn create_partitions<C: GenericClient>(client: &C, id: i32, tables: &[
 /// Keys, geometry indexes and the partition CHECK for `tables` of dataset `id`.
 pub async fn index_partitions<C: GenericClient>(client: &C, id: i32, tables: &[&str]) -> Result<(), DbError> {
     for t in tables {
-        for s in index_sql(t, id) {
-            client.batch_execute(&s).await.what(&format!("indexing {}", partition(t, id)))?;
+        let (builds, constraints) = index_sql(t, id);
+        for sql in builds.iter().chain(&constraints) {
+            client.batch_execute(sql).await.what(&format!("indexing {}", partition(t, id)))?;
         }
     }
     Ok(())
+}
+
+/// [`index_partitions`] with the index builds shared out over `clients`
+/// (each takes the next statement, in the order of `tables`: list the
+/// biggest table first), then each table's constraints on the first.
+pub async fn index_partitions_on(clients: &[&Client], id: i32, tables: &[&str]) -> Result<(), DbError> {
+    let mut builds = std::collections::VecDeque::new();
+    let mut constraints = Vec::new();
+    for t in tables {
+        let (b, c) = index_sql(t, id);
+        builds.extend(b.into_iter().map(|s| (s, *t)));
+        constraints.extend(c.into_iter().map(|s| (s, *t)));
+    }
+    let queue = std::sync::Mutex::new(builds);
+    futures_util::future::try_join_all(clients.iter().map(|c| run_queue(c, id, &queue))).await?;
+    for (sql, t) in constraints {
+        clients[0].batch_execute(&sql).await.what(&format!("indexing {}", partition(t, id)))?;
+    }
+    Ok(())
+}
+
+/// Run statements from `queue` on `client` until it is empty.
+async fn run_queue(client: &Client, id: i32, queue: &std::sync::Mutex<std::collections::VecDeque<(String, &str)>>) -> Result<(), DbError> {
+    loop {
+        let Some((sql, t)) = queue.lock().expect("index queue").pop_front() else {
+            return Ok(());
+        };
+        client.batch_execute(&sql).await.what(&format!("indexing {}", partition(t, id)))?;
+    }
 }
 
 /// Attach standalone partitions of `id`.

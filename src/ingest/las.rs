@@ -193,7 +193,7 @@ impl Seek for PatchedFile {
     }
 }
 
-fn panic_message(p: Box<dyn std::any::Any + Send>) -> String {
+pub(crate) fn panic_message(p: Box<dyn std::any::Any + Send>) -> String {
     if let Some(s) = p.downcast_ref::<&str>() {
         format!("decoder panicked: {s}")
     } else if let Some(s) = p.downcast_ref::<String>() {

@@ -18,6 +18,7 @@ pub mod trajectory;
 
 use bytes::Bytes;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 use std::time::Instant;
 use tokio::sync::mpsc;
 use tokio_postgres::Client;
@@ -42,6 +43,8 @@ const INDEX_SESSION: &str = "SET maintenance_work_mem = '256MB'";
 
 /// Points per batch read from the file.
 const BATCH_POINTS: u64 = 1 << 18;
+/// Batches read ahead of the voxel thread.
+const BATCHES_QUEUED: usize = 1;
 /// Encoded COPY chunks that may wait per connection.
 const CHUNKS_IN_FLIGHT: usize = 4;
 
@@ -234,8 +237,50 @@ struct StreamResult {
     time_range: Option<(f64, f64)>,
 }
 
-/// Read, voxelise and group into patches on the calling (blocking) thread;
-/// COPY chunks (whole rows) go to `txs` in turn.
+/// What the voxel thread of [`stream_points`] accumulates.
+struct VoxelSide {
+    voxels: VoxelAccumulator,
+    thin: Option<CentroidAccumulator>,
+    time_range: Option<(f64, f64)>,
+}
+
+/// Voxelise (and thin) the batches that arrive on `rx`, handing each back on
+/// `back` for reuse; runs beside the patch encoding.
+fn voxelise_batches(
+    grid: Grid,
+    thin_to: Option<f64>,
+    ignore_time: bool,
+    rx: std::sync::mpsc::Receiver<Arc<Batch>>,
+    back: std::sync::mpsc::Sender<Arc<Batch>>,
+) -> VoxelSide {
+    let mut vox = VoxelAccumulator::new(grid);
+    let mut thin = thin_to.map(|s| CentroidAccumulator::new(Grid::new(grid.origin, s)));
+    let mut tmin = f64::INFINITY;
+    let mut tmax = f64::NEG_INFINITY;
+    for batch in rx {
+        let times = batch.gps_time.as_deref();
+        for i in 0..batch.len() {
+            let p = [batch.x[i], batch.y[i], batch.z[i]];
+            let t = times.map_or(f64::NAN, |t| t[i]);
+            if t.is_finite() {
+                tmin = tmin.min(t);
+                tmax = tmax.max(t);
+            }
+            // --ignore-time: the voxels get no times, so no time filter (dynamic objects, seen from below) can use them.
+            vox.add(p, if ignore_time { f64::NAN } else { t });
+            if let Some(th) = thin.as_mut() {
+                th.add(p);
+            }
+        }
+        // The reader may be gone (an error): then the batch is just dropped.
+        let _ = back.send(batch);
+    }
+    VoxelSide { voxels: vox, thin, time_range: (tmin <= tmax).then_some((tmin, tmax)) }
+}
+
+/// Read and group into patches on the calling (blocking) thread, voxelise on
+/// a second thread ([`voxelise_batches`]) that gets every batch too; COPY
+/// chunks (whole rows) go to `txs` in turn.
 fn stream_points(
     path: PathBuf,
     grid: Grid,
@@ -248,53 +293,65 @@ fn stream_points(
     let mut reader = CloudReader::open(&path)?;
     let n_total = reader.info().n_points;
     let mut progress = Progress::new("read", Some(n_total), "points");
-    let mut vox = VoxelAccumulator::new(grid);
-    let mut thin = thin_to.map(|s| CentroidAccumulator::new(Grid::new(grid.origin, s)));
-    let mut batch = Batch::default();
-    let mut tmin = f64::INFINITY;
-    let mut tmax = f64::NEG_INFINITY;
-    let mut n = 0u64;
-    let mut turn = 0usize;
-    let send = |tx: &mpsc::Sender<Bytes>, b: Bytes| tx.blocking_send(b).map_err(|_| IngestError::Interrupted);
-    while reader.next_batch(BATCH_POINTS, &mut batch)? {
-        if crate::interrupt::cancelled() {
-            return Err(IngestError::Interrupted);
-        }
-        let times = batch.gps_time.as_deref();
-        for i in 0..batch.len() {
-            let p = [batch.x[i], batch.y[i], batch.z[i]];
-            let p = transform.as_ref().map_or(p, |g| g.apply(p));
-            let t = times.map_or(f64::NAN, |t| t[i]);
-            if t.is_finite() {
-                tmin = tmin.min(t);
-                tmax = tmax.max(t);
+    let (to_voxels, from_reader) = std::sync::mpsc::sync_channel::<Arc<Batch>>(BATCHES_QUEUED);
+    let (give_back, returned) = std::sync::mpsc::channel::<Arc<Batch>>();
+    std::thread::scope(|scope| {
+        let side = scope.spawn(move || voxelise_batches(grid, thin_to, ignore_time, from_reader, give_back));
+        let mut n = 0u64;
+        let mut turn = 0usize;
+        let send = |tx: &mpsc::Sender<Bytes>, b: Bytes| tx.blocking_send(b).map_err(|_| IngestError::Interrupted);
+        let read = (|| {
+            loop {
+                if crate::interrupt::cancelled() {
+                    return Err(IngestError::Interrupted);
+                }
+                // A batch the voxel thread is done with, else a new one.
+                let mut batch = returned.try_iter().find_map(|b| Arc::try_unwrap(b).ok()).unwrap_or_default();
+                if !reader.next_batch(BATCH_POINTS, &mut batch)? {
+                    return Ok(());
+                }
+                if let Some(g) = transform.as_ref() {
+                    for i in 0..batch.len() {
+                        [batch.x[i], batch.y[i], batch.z[i]] = g.apply([batch.x[i], batch.y[i], batch.z[i]]);
+                    }
+                }
+                let batch = Arc::new(batch);
+                to_voxels.send(Arc::clone(&batch)).map_err(|_| IngestError::Interrupted)?;
+                let times = batch.gps_time.as_deref();
+                for i in 0..batch.len() {
+                    let t = times.map_or(f64::NAN, |t| t[i]);
+                    // Hand over ~1 MiB of whole rows at a time, to each connection in turn.
+                    if let Some(chunk) = patches.add([batch.x[i], batch.y[i], batch.z[i]], t, batch.intensity[i], batch.classification[i]) {
+                        send(&txs[turn], chunk)?;
+                        turn = (turn + 1) % txs.len();
+                    }
+                }
+                n += batch.len() as u64;
+                progress.inc(batch.len() as u64);
             }
-            // --ignore-time: the voxels get no times, so no time filter (dynamic objects, seen from below) can use them.
-            vox.add(p, if ignore_time { f64::NAN } else { t });
-            if let Some(th) = thin.as_mut() {
-                th.add(p);
-            }
-            // Hand over ~1 MiB of whole rows at a time, to each connection in turn.
-            if let Some(chunk) = patches.add(p, t, batch.intensity[i], batch.classification[i]) {
-                send(&txs[turn], chunk)?;
-                turn = (turn + 1) % txs.len();
-            }
-        }
-        n += batch.len() as u64;
-        progress.inc(batch.len() as u64);
-    }
-    let last = patches.finish();
-    if !last.is_empty() {
-        send(&txs[turn], last)?;
-    }
-    progress.finish();
-    Ok(StreamResult {
-        voxels: vox,
-        thin,
-        n_points: n,
-        n_patches: patches.patches(),
-        patch_bytes: patches.wkb_bytes(),
-        time_range: (tmin <= tmax).then_some((tmin, tmax)),
+        })();
+        drop(to_voxels);
+        let side = side.join().map_err(|p| IngestError::Las(LasError::Decode {
+            path: path.clone(),
+            first: 0,
+            last: 0,
+            message: format!("voxel thread failed: {}", las::panic_message(p)),
+        }))?;
+        read?;
+        patches.finish(|chunk| {
+            send(&txs[turn], chunk)?;
+            turn = (turn + 1) % txs.len();
+            Ok::<(), IngestError>(())
+        })?;
+        progress.finish();
+        Ok(StreamResult {
+            voxels: side.voxels,
+            thin: side.thin,
+            n_points: n,
+            n_patches: patches.patches(),
+            patch_bytes: patches.wkb_bytes(),
+            time_range: side.time_range,
+        })
     })
 }
 
@@ -575,8 +632,8 @@ async fn load_into(
         streamed.patch_bytes as f64 / n_points.max(1) as f64
     );
 
-    // Three connections at once: the points' indexes, the voxels (COPY then
-    // indexes), the trajectory (COPY then indexes).
+    // Three connections at once: the voxels' COPY in two halves, the
+    // trajectory's beside them; then every index build, shared out.
     let t1 = Instant::now();
     let voxels = streamed.voxels.finish(req.config.voxel.min_points);
     let tvox = voxelise_trajectory(&grid, &traj);
@@ -584,21 +641,17 @@ async fn load_into(
     for c in [a, b, client] {
         c.batch_execute(INDEX_SESSION).await.what("index settings")?;
     }
+    let (first, second) = voxels.split_at(voxels.len() / 2);
     let (r1, r2, r3) = tokio::join!(
-        dataset::index_partitions(a, id, &["point_patch"]),
-        async {
-            copy_voxels(b, id, srid, &grid, &voxels).await.what("COPY into indoor.voxel")?;
-            let copied = t1.elapsed().as_secs_f64();
-            dataset::index_partitions(b, id, &["voxel"]).await.map(|_| copied)
-        },
-        async {
-            copy_trajectory(client, id, srid, &traj, &tvox, &grid).await.what("COPY into indoor.trajectory")?;
-            dataset::index_partitions(client, id, &["trajectory", "trajectory_voxel"]).await
-        }
+        copy_voxels(a, id, srid, &grid, first),
+        copy_voxels(b, id, srid, &grid, second),
+        copy_trajectory(client, id, srid, &traj, &tvox, &grid)
     );
-    r1?;
-    let voxel_copy_s = r2?;
-    r3?;
+    r1.what("COPY into indoor.voxel")?;
+    r2.what("COPY into indoor.voxel")?;
+    r3.what("COPY into indoor.trajectory")?;
+    let voxel_copy_s = t1.elapsed().as_secs_f64();
+    dataset::index_partitions_on(&[a, b, client], id, &["voxel", "point_patch", "trajectory_voxel", "trajectory"]).await?;
     for c in [a, b, client] {
         c.batch_execute("RESET maintenance_work_mem").await.what("index settings")?;
     }

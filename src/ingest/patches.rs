@@ -159,18 +159,26 @@ impl PatchWriter {
         self.wkb_bytes += self.wkb.len() as u64;
     }
 
-    /// Write what is still open; the last rows.
-    pub fn finish(&mut self) -> Bytes {
+    /// Write what is still open, handing the rows to `emit` in chunks of
+    /// about 1 MiB as they are encoded (the open blocks can hold most of a
+    /// cloud: one chunk would leave a single connection to parse them all).
+    pub fn finish<E>(&mut self, mut emit: impl FnMut(Bytes) -> Result<(), E>) -> Result<(), E> {
         let c = std::mem::take(&mut self.slice);
         self.write(&c);
         let mut keys: Vec<_> = self.blocks.keys().copied().collect();
         keys.sort_unstable();
         for k in keys {
             let c = self.blocks.remove(&k).expect("present");
+            self.buffered -= c.len();
             self.write(&c);
+            if self.out.len() >= CHUNK {
+                emit(self.out.split().freeze())?;
+            }
         }
-        self.buffered = 0;
-        self.out.split().freeze()
+        if !self.out.is_empty() {
+            emit(self.out.split().freeze())?;
+        }
+        Ok(())
     }
 
     /// Patches written so far.
@@ -220,7 +228,11 @@ mod test {
                 out.extend_from_slice(&b);
             }
         }
-        out.extend_from_slice(&w.finish());
+        w.finish(|b| {
+            out.extend_from_slice(&b);
+            Ok::<_, ()>(())
+        })
+        .unwrap();
         assert_eq!(w.patches() as usize, rows(&out).len());
         (rows(&out), pts)
     }
@@ -262,5 +274,29 @@ mod test {
         }
         assert!(seen.iter().all(|&s| s));
         assert_eq!(next, 1000);
+    }
+
+    #[test]
+    fn the_open_blocks_leave_in_chunks_of_about_a_mebibyte() {
+        let f = PatchFormat { scale: [0.001; 3], offset: [0.0; 3] };
+        let params = PointParams { layout: PatchLayout::Block, block: 1.0, max_points: 2000 };
+        let mut w = PatchWriter::new(f, 9, 4, params, [0.0; 3]);
+        // 300,000 points in 400 cubes, none full: everything waits for `finish`.
+        for i in 0..300_000u32 {
+            let p = [(i % 20) as f64 + 0.5, ((i / 20) % 20) as f64 + 0.5, (i % 997) as f64 * 1e-3];
+            assert!(w.add(p, f64::from(i), 1, 2).is_none());
+        }
+        let mut chunks = Vec::new();
+        w.finish(|b| {
+            chunks.push(b);
+            Ok::<_, ()>(())
+        })
+        .unwrap();
+        assert!(chunks.len() >= 3, "{} chunks", chunks.len());
+        let longest_row = chunks.iter().flat_map(|c| c.split(|&b| b == b'\n')).map(<[u8]>::len).max().unwrap();
+        assert!(chunks.iter().all(|c| c.len() <= CHUNK + longest_row + 1 && c.ends_with(b"\n")));
+        let all: Vec<u8> = chunks.concat();
+        assert_eq!(rows(&all).iter().map(|r| r.2).sum::<usize>(), 300_000);
+        assert_eq!(w.buffered, 0);
     }
 }
