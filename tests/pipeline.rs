@@ -30,6 +30,17 @@ fn tiny_scene_end_to_end() {
     // Wall sheets exist; walkable voxels carry a surface and most a space.
     assert!(db.scalar("SELECT count(*) FROM indoor.wall_voxel").parse::<i64>().unwrap() > 50);
     assert_eq!(db.scalar("SELECT count(*) FROM indoor.voxel WHERE walkable AND surface IS NULL"), "0");
+    // The voxels' spatial index holds the walkable voxels (V14): a search by
+    // place over them goes through it and answers as a scan does.
+    let defs = db.query("SELECT indexdef FROM pg_indexes WHERE schemaname = 'indoor' AND tablename ~ '^voxel_p[0-9]+$' ORDER BY 1");
+    assert_eq!(defs.len(), 2, "{defs:?}");
+    assert!(defs.iter().any(|d| d.contains("USING gist (geom) WHERE walkable")), "{defs:?}");
+    let near = "SELECT count(*) FROM indoor.voxel v WHERE v.walkable AND ST_DWithin(v.geom, (SELECT geom FROM indoor.trajectory ORDER BY seq LIMIT 1), 1.5)";
+    let plan = db.query(&format!("SET enable_seqscan = off; EXPLAIN {near}")).join("\n");
+    assert!(plan.contains("voxel_p") && plan.contains("geom_idx"), "{plan}");
+    let by_index = db.scalar(near);
+    assert!(by_index.parse::<i64>().unwrap() > 10, "{by_index}");
+    assert_eq!(db.query(&format!("SET enable_indexscan = off; SET enable_bitmapscan = off; {near}")).last().unwrap(), &by_index);
     // Each door joins two different spaces; each door node has an edge to both.
     assert_eq!(db.scalar("SELECT count(*) FROM indoor.door WHERE space_a IS NULL OR space_b IS NULL OR space_a = space_b"), "0");
     assert_eq!(

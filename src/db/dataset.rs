@@ -76,6 +76,9 @@ fn index_sql(table: &str, id: i32) -> (Vec<String>, Vec<String>) {
         format!("CREATE UNIQUE INDEX {pkey} ON {p} ({key})"),
         if geom_method == "gist-envelope" {
             format!("CREATE INDEX ON {p} USING gist (PC_EnvelopeGeometry(pa))")
+        } else if table == "voxel" {
+            // Walkable voxels only (migrations/V14__voxel_walkable_index.sql).
+            format!("CREATE INDEX ON {p} USING gist (geom) WHERE walkable")
         } else {
             format!("CREATE INDEX ON {p} USING {geom_method} (geom)")
         },

@@ -160,15 +160,15 @@ pub async fn write_stair_ends(tx: &Transaction<'_>, input: &ExtractionInput, end
     tx.execute(
             "INSERT INTO indoor.stair_end (dataset_id, id, stair_space, floor_space, \"end\", geom, approach)
              SELECT $1, p.id,
-               (SELECT v.space_id FROM indoor.voxel v WHERE v.dataset_id = $1 AND v.space_id IS NOT NULL AND v.surface = p.surface
+               (SELECT v.space_id FROM indoor.voxel v WHERE v.dataset_id = $1 AND v.walkable AND v.space_id IS NOT NULL AND v.surface = p.surface
                   AND ST_DWithin(v.geom, p.geom, 1.5) ORDER BY ST_3DDistance(v.geom, p.geom) LIMIT 1),
-               (SELECT v.space_id FROM indoor.voxel v WHERE v.dataset_id = $1 AND v.space_id IS NOT NULL AND v.surface = 'floor'
+               (SELECT v.space_id FROM indoor.voxel v WHERE v.dataset_id = $1 AND v.walkable AND v.space_id IS NOT NULL AND v.surface = 'floor'
                   AND ST_DWithin(v.geom, p.geom, 1.5) AND abs(ST_Z(v.geom) - ST_Z(p.geom)) < 0.3
                   AND NOT EXISTS (SELECT 1 FROM indoor.space s WHERE s.dataset_id = $1 AND s.id = v.space_id AND s.kind IN ('stair', 'slope'))
                   ORDER BY ST_3DDistance(v.geom, p.geom) LIMIT 1),
                p.\"end\", p.geom, p.approach
              FROM _il_stair_end p
-             WHERE EXISTS (SELECT 1 FROM indoor.voxel v WHERE v.dataset_id = $1 AND v.space_id IS NOT NULL AND v.surface = p.surface AND ST_DWithin(v.geom, p.geom, 1.5))
+             WHERE EXISTS (SELECT 1 FROM indoor.voxel v WHERE v.dataset_id = $1 AND v.walkable AND v.space_id IS NOT NULL AND v.surface = p.surface AND ST_DWithin(v.geom, p.geom, 1.5))
              ORDER BY p.id",
             &[&input.id],
         )

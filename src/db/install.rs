@@ -193,6 +193,7 @@ mod test {
             (m!("V10__point_patches.sql"), "a03e118a8f0783d9"),
             (m!("V12__storeys.sql"), "c48273ff6e880c75"),
             (m!("V13__qgis_projects.sql"), "3c550930b813f946"),
+            (m!("V14__voxel_walkable_index.sql"), "6145d5fdc2c6bfc3"),
         ];
         for ((file, text), hash) in frozen {
             assert_eq!(fingerprint(text), hash, "migrations/{file} changed after its release: revert it and write a new migration");
