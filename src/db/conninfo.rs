@@ -534,8 +534,23 @@ impl ConnInfo {
         cfg
     }
 
-    /// The TLS connector for this `sslmode`.
+    /// The TLS connector for this `sslmode`, built once per process for each
+    /// (`sslmode`, `sslrootcert`): OpenSSL reads the system's certificate
+    /// store for every new context, ~60 ms, and a load opens four connections.
     pub fn tls(&self) -> Result<postgres_native_tls::MakeTlsConnector, ConnError> {
+        type Cache = std::sync::Mutex<Vec<((SslMode, Option<String>), postgres_native_tls::MakeTlsConnector)>>;
+        static CACHE: std::sync::OnceLock<Cache> = std::sync::OnceLock::new();
+        let key = (self.effective_sslmode(), self.sslrootcert.clone());
+        let cache = CACHE.get_or_init(Default::default);
+        if let Some((_, c)) = cache.lock().expect("tls cache").iter().find(|(k, _)| *k == key) {
+            return Ok(c.clone());
+        }
+        let c = self.build_tls()?;
+        cache.lock().expect("tls cache").push((key, c.clone()));
+        Ok(c)
+    }
+
+    fn build_tls(&self) -> Result<postgres_native_tls::MakeTlsConnector, ConnError> {
         let mode = self.effective_sslmode();
         let mut b = native_tls::TlsConnector::builder();
         match mode {
