@@ -2,13 +2,16 @@
 //! on the way (thesis §2.2.1), invisible until complete (see [`crate::db::dataset`]).
 //!
 //! # Data flow
-//! A blocking worker thread reads the cloud in batches, voxelises each point,
-//! and groups the points into pgpointcloud patches ([`patches`]: one 1 m
-//! cube, up to 2000 points, each patch's WKB written by [`crate::db::pcpatch`]);
-//! the encoded COPY chunks (whole rows of `indoor.point_patch`) go to two
-//! database connections in turn. Memory: the batch buffers, the open patches,
-//! a few 1 MiB chunks in flight, and the voxel map (independent of the
-//! number of points).
+//! A blocking worker thread reads the cloud in batches and groups the points
+//! into pgpointcloud patches ([`patches`]: one 1 m cube, up to 2000 points,
+//! each patch's WKB written by [`crate::db::pcpatch`]); a second thread gets
+//! every batch too and voxelises it (the voxel map's random access was most
+//! of one core). The encoded COPY chunks (whole rows of `indoor.point_patch`)
+//! go to two database connections in turn. After the last point the voxels
+//! go in two halves over those two connections, the trajectory over a third,
+//! and the index builds are shared out over all three. Memory: up to three
+//! batch buffers, the open patches, a few 1 MiB chunks in flight, and the
+//! voxel map (independent of the number of points).
 
 pub mod georef;
 pub mod las;
