@@ -179,3 +179,43 @@ fn process_and_drop_at_the_same_time_never_deadlock() {
     assert_eq!(db.scalar("SELECT count(*) FROM indoor.dataset WHERE status = 'loading' OR name IS NULL"), "0");
     assert_eq!(db.scalar("SELECT string_agg(name, ',') FROM indoor.dataset"), "b");
 }
+
+/// A failing index build (duplicate keys in a partition) stops the shared
+/// index builds: the error names the partition, the statements still queued
+/// are not run, and no build is still active on any connection when the
+/// call returns (so the abort's `DROP TABLE` does not wait for one).
+#[test]
+fn a_failing_index_build_stops_the_others_before_the_error_returns() {
+    let db = ScratchDb::new("idxfail");
+    let rt = tokio::runtime::Builder::new_current_thread().enable_all().build().unwrap();
+    let id = 77;
+    rt.block_on(async {
+        let mut a = indoorload::db::connect(&db.url).await.unwrap();
+        indoorload::db::migrate(&mut a).await.unwrap();
+        let b = indoorload::db::connect(&db.url).await.unwrap();
+        indoorload::db::dataset::create_partitions(&a, id, &["voxel", "trajectory"]).await.unwrap();
+        // Every key twice: the unique build fails after its sort, while the
+        // walkable GiST over the same rows (slower) is still building on `b`.
+        a.batch_execute(&format!(
+            "INSERT INTO indoor.voxel_p{id} (dataset_id, i, j, k, n_points, geom, walkable)
+             SELECT {id}, g % 150000, g / 150000, 0, 1, ST_MakePoint(g % 150000, g / 150000, 0), true FROM generate_series(0, 299999) g;
+             INSERT INTO indoor.voxel_p{id} SELECT * FROM indoor.voxel_p{id}"
+        ))
+        .await
+        .unwrap();
+        let e = indoorload::db::dataset::index_partitions(&[&a, &b], id, &["voxel", "trajectory"]).await.unwrap_err();
+        assert!(e.to_string().contains(&format!("voxel_p{id}")), "the error names the partition: {e}");
+        let active: i64 = a
+            .query_one("SELECT count(*) FROM pg_stat_activity WHERE datname = current_database() AND state = 'active' AND query ILIKE 'CREATE%INDEX%'", &[])
+            .await
+            .unwrap()
+            .get(0);
+        assert_eq!(active, 0, "no index build is still running when the error returns");
+        let traj: i64 = a
+            .query_one(&format!("SELECT count(*) FROM pg_indexes WHERE schemaname = 'indoor' AND tablename = 'trajectory_p{id}'"), &[])
+            .await
+            .unwrap()
+            .get(0);
+        assert_eq!(traj, 0, "the builds queued after the failure did not run");
+    });
+}

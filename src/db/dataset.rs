@@ -157,21 +157,13 @@ pub async fn create_partitions<C: GenericClient>(client: &C, id: i32, tables: &[
     Ok(())
 }
 
-/// Keys, geometry indexes and the partition CHECK for `tables` of dataset `id`.
-pub async fn index_partitions<C: GenericClient>(client: &C, id: i32, tables: &[&str]) -> Result<(), DbError> {
-    for t in tables {
-        let (builds, constraints) = index_sql(t, id);
-        for sql in builds.iter().chain(&constraints) {
-            client.batch_execute(sql).await.what(&format!("indexing {}", partition(t, id)))?;
-        }
-    }
-    Ok(())
-}
-
-/// [`index_partitions`] with the index builds shared out over `clients`
-/// (each takes the next statement, in the order of `tables`: list the
-/// biggest table first), then each table's constraints on the first.
-pub async fn index_partitions_on(clients: &[&Client], id: i32, tables: &[&str]) -> Result<(), DbError> {
+/// Keys, geometry indexes and the partition CHECK for `tables` of dataset
+/// `id`: the index builds shared out over `clients` (each takes the next
+/// statement, in the order of `tables`: list the biggest table first), then
+/// each table's constraints on the first. When a build fails, the others stop
+/// after their current statement and the first error is returned once every
+/// connection is idle (so an abort's `DROP TABLE` does not wait on a build).
+pub async fn index_partitions(clients: &[&Client], id: i32, tables: &[&str]) -> Result<(), DbError> {
     let mut builds = std::collections::VecDeque::new();
     let mut constraints = Vec::new();
     for t in tables {
@@ -180,20 +172,25 @@ pub async fn index_partitions_on(clients: &[&Client], id: i32, tables: &[&str]) 
         constraints.extend(c.into_iter().map(|s| (s, *t)));
     }
     let queue = std::sync::Mutex::new(builds);
-    futures_util::future::try_join_all(clients.iter().map(|c| run_queue(c, id, &queue))).await?;
+    let done = futures_util::future::join_all(clients.iter().map(|c| run_queue(c, id, &queue))).await;
+    done.into_iter().collect::<Result<Vec<()>, _>>()?;
     for (sql, t) in constraints {
         clients[0].batch_execute(&sql).await.what(&format!("indexing {}", partition(t, id)))?;
     }
     Ok(())
 }
 
-/// Run statements from `queue` on `client` until it is empty.
+/// Run statements from `queue` on `client` until it is empty; on an error,
+/// empty it so that the other connections stop too.
 async fn run_queue(client: &Client, id: i32, queue: &std::sync::Mutex<std::collections::VecDeque<(String, &str)>>) -> Result<(), DbError> {
     loop {
         let Some((sql, t)) = queue.lock().expect("index queue").pop_front() else {
             return Ok(());
         };
-        client.batch_execute(&sql).await.what(&format!("indexing {}", partition(t, id)))?;
+        if let Err(e) = client.batch_execute(&sql).await {
+            queue.lock().expect("index queue").clear();
+            return Err(e).what(&format!("indexing {}", partition(t, id)));
+        }
     }
 }
 
@@ -313,7 +310,7 @@ pub async fn unlock_dataset(client: &Client, id: i32) {
 /// derived partitions (empty, indexed, attached), in one brief transaction.
 pub async fn attach_new(client: &mut Client, id: i32, raw: &[&str]) -> Result<(), DbError> {
     create_partitions(&*client, id, DERIVED_PARTITIONED).await?;
-    index_partitions(&*client, id, DERIVED_PARTITIONED).await?;
+    index_partitions(&[&*client], id, DERIVED_PARTITIONED).await?;
     let tables: Vec<&str> = raw.iter().chain(DERIVED_PARTITIONED).copied().collect();
     brief!(client, "attaching the new partitions", |tx| attach_partitions(&tx, id, &tables).await?)
 }
@@ -340,7 +337,7 @@ pub async fn ensure_derived(client: &mut Client, id: i32) -> Result<(), DbError>
         return Ok(());
     }
     create_partitions(&*client, id, &missing).await?;
-    index_partitions(&*client, id, &missing).await?;
+    index_partitions(&[&*client], id, &missing).await?;
     brief!(client, "attaching derived partitions", |tx| attach_partitions(&tx, id, &missing).await?)
 }
 

@@ -301,8 +301,13 @@ fn stream_points(
     std::thread::scope(|scope| {
         let side = scope.spawn(move || voxelise_batches(grid, thin_to, ignore_time, from_reader, give_back));
         let mut n = 0u64;
+        // COPY chunks go to each connection in turn.
         let mut turn = 0usize;
-        let send = |tx: &mpsc::Sender<Bytes>, b: Bytes| tx.blocking_send(b).map_err(|_| IngestError::Interrupted);
+        let mut send_next = |chunk: Bytes| {
+            txs[turn].blocking_send(chunk).map_err(|_| IngestError::Interrupted)?;
+            turn = (turn + 1) % txs.len();
+            Ok::<(), IngestError>(())
+        };
         let read = (|| {
             loop {
                 if crate::interrupt::cancelled() {
@@ -323,10 +328,9 @@ fn stream_points(
                 let times = batch.gps_time.as_deref();
                 for i in 0..batch.len() {
                     let t = times.map_or(f64::NAN, |t| t[i]);
-                    // Hand over ~1 MiB of whole rows at a time, to each connection in turn.
+                    // Hand over ~1 MiB of whole rows at a time.
                     if let Some(chunk) = patches.add([batch.x[i], batch.y[i], batch.z[i]], t, batch.intensity[i], batch.classification[i]) {
-                        send(&txs[turn], chunk)?;
-                        turn = (turn + 1) % txs.len();
+                        send_next(chunk)?;
                     }
                 }
                 n += batch.len() as u64;
@@ -341,11 +345,7 @@ fn stream_points(
             message: format!("voxel thread failed: {}", las::panic_message(p)),
         }))?;
         read?;
-        patches.finish(|chunk| {
-            send(&txs[turn], chunk)?;
-            turn = (turn + 1) % txs.len();
-            Ok::<(), IngestError>(())
-        })?;
+        patches.finish(&mut send_next)?;
         progress.finish();
         Ok(StreamResult {
             voxels: side.voxels,
@@ -654,7 +654,7 @@ async fn load_into(
     r2.what("COPY into indoor.voxel")?;
     r3.what("COPY into indoor.trajectory")?;
     let voxel_copy_s = t1.elapsed().as_secs_f64();
-    dataset::index_partitions_on(&[a, b, client], id, &["voxel", "point_patch", "trajectory_voxel", "trajectory"]).await?;
+    dataset::index_partitions(&[a, b, client], id, &["voxel", "point_patch", "trajectory_voxel", "trajectory"]).await?;
     for c in [a, b, client] {
         c.batch_execute("RESET maintenance_work_mem").await.what("index settings")?;
     }
