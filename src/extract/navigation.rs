@@ -10,7 +10,7 @@ use super::{ExtractError, Input};
 use crate::config::Config;
 use crate::db::{extraction, read};
 use crate::model::SpaceOut;
-use crate::subspace::graph::{AccessLimits, navigation_graph};
+use crate::subspace::graph::{AccessLimits, DoorFrame, navigation_graph};
 
 /// Build and write the navigation graph; returns (nodes, edges).
 pub async fn build_navigation(tx: &Transaction<'_>, input: &Input, config: &Config, spaces: &[SpaceOut]) -> Result<(usize, usize), ExtractError> {
@@ -21,7 +21,9 @@ pub async fn build_navigation(tx: &Transaction<'_>, input: &Input, config: &Conf
         min_height: config.access.min_door_height,
         max_gradient: config.access.max_ramp_gradient,
     };
-    let g = navigation_graph(spaces, &doors, &ends, input.grid.origin, limits, &config.subspace);
+    // The frames indoor.mark_door_voxels marked (src/extract/mod.rs).
+    let frame = DoorFrame { depth: config.doors.frame_depth, margin: config.doors.frame_margin };
+    let g = navigation_graph(spaces, &doors, &ends, input.grid.origin, limits, frame, &config.subspace);
     extraction::write_navigation(tx, input, &g).await?;
     Ok((g.nodes.len(), g.edges.len()))
 }

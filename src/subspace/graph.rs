@@ -22,7 +22,9 @@
 //!    gradient limit only; a door into it joins its nearest end.
 //! 3. Any other space: its portals' anchors ([`anchor`]) start its
 //!    subspace graph, computed relative to `origin` (so the triangulation
-//!    stays precise); its shortcuts are added; a door's or stair end's node
+//!    stays precise), with every line of sight tested against the polygon
+//!    plus the space's half of each door frame ([`DoorFrame`]: free floor
+//!    kept out of the cells); its shortcuts are added; a door's or stair end's node
 //!    is the portal's own node, the others are new. Each edge's line starts
 //!    (ends) at the portal's own position where the graph starts at an
 //!    anchor, at the height of its end nodes; an edge is open to wheelchairs
@@ -30,8 +32,10 @@
 
 use std::collections::HashMap;
 
-use super::portal::{Portal, Toward, anchor};
-use super::{SubNodeKind, SubspaceParams, navigate_space, shortcuts};
+use geo::BooleanOps;
+
+use super::portal::{Portal, Toward, anchor, frame_half};
+use super::{SubNodeKind, SubspaceParams, navigate_space_in, shortcuts};
 use crate::geom::sq_dist3d;
 use crate::model::{NodeKind, SpaceKind};
 use crate::model::SpaceOut;
@@ -44,6 +48,18 @@ pub const STAIR_BASE: i32 = 1_200_000;
 pub const SUB_BASE: i32 = 1_400_000;
 /// First edge id.
 pub const EDGE_BASE: i32 = 1_000_000;
+
+/// The door frames the door-voxel marking keeps out of the cells
+/// (`indoor.mark_door_voxels`): free floor `depth` metres on each side of
+/// the door line, `margin` metres beyond each jamb (`doors.frame_depth`,
+/// `doors.frame_margin`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DoorFrame {
+    /// m on each side of the door line.
+    pub depth: f64,
+    /// m beyond each end of the opening.
+    pub margin: f64,
+}
 
 /// A door (`indoor.door`).
 #[derive(Debug, Clone)]
@@ -199,13 +215,14 @@ pub fn flight_pairs(ends: &[([f64; 3], bool)]) -> Vec<(usize, usize)> {
 /// use indoorload::model::SpaceKind;
 /// use indoorload::subspace::SubspaceParams;
 /// use indoorload::model::SpaceOut;
-/// use indoorload::subspace::graph::{AccessLimits, NavDoor, navigation_graph};
+/// use indoorload::subspace::graph::{AccessLimits, DoorFrame, NavDoor, navigation_graph};
 /// // two 4 m x 3 m rooms side by side, one door in the wall between them
 /// let room = |x0: f64| MultiPolygon(vec![polygon![(x: x0, y: 0.0), (x: x0 + 4.0, y: 0.0), (x: x0 + 4.0, y: 3.0), (x: x0, y: 3.0)]]);
 /// let spaces = [1, 2].map(|id| SpaceOut { id, kind: SpaceKind::Room, floor_z: 0.0, polygon: room(4.0 * (id - 1) as f64), node: [0.0; 2] });
 /// let door = NavDoor { id: 1, at: [4.0, 1.5, 0.0], width: Some(0.9), height: Some(2.0), spaces: [Some(1), Some(2)], normal: Some([1.0, 0.0]) };
 /// let limits = AccessLimits { min_width: 0.8, min_height: 1.9, max_gradient: 1.0 / 12.0 };
-/// let g = navigation_graph(&spaces, &[door], &[], [0.0; 3], limits, &SubspaceParams::default());
+/// let frame = DoorFrame { depth: 0.25, margin: 0.15 };
+/// let g = navigation_graph(&spaces, &[door], &[], [0.0; 3], limits, frame, &SubspaceParams::default());
 /// // the door node and each room's space node, joined by one edge per room
 /// assert_eq!(g.nodes.len(), 3);
 /// assert_eq!(g.edges.len(), 2);
@@ -216,6 +233,7 @@ pub fn navigation_graph(
     ends: &[NavStairEnd],
     origin: [f64; 3],
     limits: AccessLimits,
+    frame: DoorFrame,
     p: &SubspaceParams,
 ) -> NavGraph {
     let mut nodes: Vec<NavNode> = Vec::new();
@@ -234,7 +252,8 @@ pub fn navigation_graph(
         let toward = d.normal.map_or(Toward::Unknown, Toward::Normal);
         let accessible = limits.accessible(d);
         for s in d.spaces.into_iter().flatten() {
-            portals.entry(s).or_default().push(Portal { node, at: d.at, toward, accessible });
+            let frame = d.width.map(|w| [w / 2.0 + frame.margin, frame.depth]);
+            portals.entry(s).or_default().push(Portal { node, at: d.at, toward, accessible, frame });
         }
     }
     // Stair ends: a portal of the floor space they lead to, and an end of their flight.
@@ -244,7 +263,7 @@ pub fn navigation_graph(
         nodes.push(NavNode { id: node, kind: NodeKind::Stair, space: Some(e.stair_space), door: None, at: e.at });
         let toward = e.approach.map_or(Toward::Unknown, Toward::Point);
         if let Some(f) = e.floor_space {
-            portals.entry(f).or_default().push(Portal { node, at: e.at, toward, accessible: true });
+            portals.entry(f).or_default().push(Portal { node, at: e.at, toward, accessible: true, frame: None });
         }
         flights.entry(e.stair_space).or_default().push((node, e.at, e.top));
     }
@@ -273,11 +292,13 @@ pub fn navigation_graph(
         let o = origin;
         let anchors: Vec<[f64; 3]> = ps.iter().map(|q| anchor(q, &s.polygon, p.door_approach)).collect();
         let local: Vec<(i64, [f64; 2])> = anchors.iter().enumerate().map(|(n, a)| (n as i64, [a[0] - o[0], a[1] - o[1]])).collect();
-        let poly = {
+        let sight = sight_area(&s.polygon, &ps, &anchors);
+        let (poly, sight_local) = {
             use geo::MapCoords;
-            s.polygon.map_coords(|c| geo::Coord { x: c.x - o[0], y: c.y - o[1] })
+            let local = |m: &geo::MultiPolygon<f64>| m.map_coords(|c| geo::Coord { x: c.x - o[0], y: c.y - o[1] });
+            (local(&s.polygon), local(&sight))
         };
-        let mut g = navigate_space(&poly, &local, p);
+        let mut g = navigate_space_in(&poly, &sight_local, &local, p);
         for n in &mut g.nodes {
             n.pos = [n.pos[0] + o[0], n.pos[1] + o[1]];
         }
@@ -286,7 +307,7 @@ pub fn navigation_graph(
                 *q = [q[0] + o[0], q[1] + o[1]];
             }
         }
-        let extra = shortcuts(&g, &s.polygon, p);
+        let extra = shortcuts(&g, &sight, p);
         g.edges.extend(extra);
         let mut ids = Vec::with_capacity(g.nodes.len());
         // The portal's own position where its graph starts at an approach point.
@@ -333,6 +354,20 @@ pub fn navigation_graph(
     NavGraph { nodes, edges }
 }
 
+/// Where a straight walk inside a space may go: its polygon plus, for each
+/// door, the half of the door's frame on the space's side (free floor that
+/// the door-voxel marking keeps out of both cells, leaving a bay in the
+/// polygon at every door: without it a line of sight from a door, or along a
+/// wall past one, is cut by the bay's corner wherever the frame is a little
+/// rotated or deeper than the door's anchor).
+fn sight_area(polygon: &geo::MultiPolygon<f64>, portals: &[Portal], anchors: &[[f64; 3]]) -> geo::MultiPolygon<f64> {
+    let frames: Vec<geo::Polygon<f64>> = portals.iter().zip(anchors).filter_map(|(q, a)| frame_half(q, *a)).collect();
+    if frames.is_empty() {
+        return polygon.clone();
+    }
+    polygon.union(&geo::MultiPolygon(frames))
+}
+
 #[cfg(test)]
 mod test {
     use super::*;
@@ -351,6 +386,55 @@ mod test {
     }
 
     const LIMITS: AccessLimits = AccessLimits { min_width: 0.8, min_height: 1.9, max_gradient: 1.0 / 12.0 };
+    /// The frames of crate::doors::DoorParams::default().
+    const FRAME: DoorFrame = DoorFrame { depth: 0.25, margin: 0.15 };
+
+    #[test]
+    fn the_test_frames_are_the_door_stage_defaults() {
+        let d = crate::doors::DoorParams::default();
+        assert_eq!(FRAME, DoorFrame { depth: d.frame_depth, margin: d.frame_margin });
+    }
+
+    /// A 10 m × 4 m hall with two doors in its lower wall (y = 0): door 1 at
+    /// x = 2 with its normal turned 9° (as a leaf open at an angle turns it),
+    /// door 2 at x = 7. The hall's polygon has a bay where each frame was
+    /// kept out of it.
+    fn hall_with_door_bays() -> (Vec<SpaceOut>, Vec<NavDoor>) {
+        let t = 9f64.to_radians();
+        let doors = vec![
+            door(1, [2.0, -0.05, 0.0], 0.9, [Some(1), None], [-t.sin(), t.cos()]),
+            door(2, [7.0, -0.05, 0.0], 0.9, [Some(1), None], [0.0, 1.0]),
+        ];
+        let mut hall = rect(0.0, 0.0, 10.0, 4.0);
+        for d in &doors {
+            let p = Portal { node: 0, at: d.at, toward: Toward::Normal(d.normal.unwrap()), accessible: true, frame: Some([0.6, FRAME.depth]) };
+            let into = [d.at[0] + d.normal.unwrap()[0], d.at[1] + d.normal.unwrap()[1], 0.0];
+            hall = hall.difference(&MultiPolygon(vec![frame_half(&p, into).unwrap()]));
+        }
+        (vec![space(1, SpaceKind::Corridor, 0.0, hall)], doors)
+    }
+
+    fn door_to_door(g: &NavGraph) -> Vec<&NavEdge> {
+        g.edges.iter().filter(|e| [e.source, e.target] == [DOOR_BASE + 1, DOOR_BASE + 2] || [e.source, e.target] == [DOOR_BASE + 2, DOOR_BASE + 1]).collect()
+    }
+
+    #[test]
+    fn doors_see_each_other_across_their_own_frames() {
+        let (spaces, doors) = hall_with_door_bays();
+        let g = navigation_graph(&spaces, &doors, &[], [0.0; 3], LIMITS, FRAME, &SubspaceParams::default());
+        let d2d = door_to_door(&g);
+        assert_eq!(d2d.len(), 1, "{:?}", g.edges);
+        // Door, its anchor 0.3 m in, straight to the other anchor, the other door.
+        let len: f64 = d2d[0].line.windows(2).map(|w| crate::geom::dist2d([w[0][0], w[0][1]], [w[1][0], w[1][1]])).sum();
+        assert!((len - (0.3 + 5.05 + 0.3)).abs() < 0.05, "{len} {:?}", d2d[0].line);
+        // Without the frames the turned door's bay cuts that line of sight.
+        let no_frames = DoorFrame { depth: 0.0, margin: 0.0 };
+        let unmeasured: Vec<NavDoor> = doors.iter().map(|d| NavDoor { width: None, ..d.clone() }).collect();
+        for (ds, f) in [(&doors, no_frames), (&unmeasured, FRAME)] {
+            let g = navigation_graph(&spaces, ds, &[], [0.0; 3], LIMITS, f, &SubspaceParams::default());
+            assert!(door_to_door(&g).is_empty(), "{:?}", g.edges);
+        }
+    }
 
     fn close(a: [f64; 3], b: [f64; 3], tol: f64) -> bool {
         (0..3).all(|i| (a[i] - b[i]).abs() <= tol)
@@ -373,7 +457,7 @@ mod test {
         };
         let spaces: Vec<SpaceOut> = spaces.iter().map(shift).collect();
         let doors: Vec<NavDoor> = doors.into_iter().map(|d| NavDoor { at: [d.at[0] + o[0], d.at[1] + o[1], 0.0], ..d }).collect();
-        let g = navigation_graph(&spaces, &doors, &[], o, LIMITS, &SubspaceParams::default());
+        let g = navigation_graph(&spaces, &doors, &[], o, LIMITS, FRAME, &SubspaceParams::default());
         // The door node (its id after the door's), then one space node per room (one door each).
         let ids: Vec<(i32, NodeKind, Option<i32>, Option<i32>)> = g.nodes.iter().map(|n| (n.id, n.kind, n.space, n.door)).collect();
         assert_eq!(
@@ -399,12 +483,12 @@ mod test {
     #[test]
     fn a_narrow_door_closes_its_edges_to_wheelchairs() {
         let (spaces, doors) = two_rooms(0.7);
-        let g = navigation_graph(&spaces, &doors, &[], [0.0; 3], LIMITS, &SubspaceParams::default());
+        let g = navigation_graph(&spaces, &doors, &[], [0.0; 3], LIMITS, FRAME, &SubspaceParams::default());
         assert_eq!(g.edges.len(), 2);
         assert!(g.edges.iter().all(|e| !e.wheelchair));
         // Unmeasured width and height: open.
         let doors = vec![NavDoor { width: None, height: None, ..doors[0].clone() }];
-        let g = navigation_graph(&spaces, &doors, &[], [0.0; 3], LIMITS, &SubspaceParams::default());
+        let g = navigation_graph(&spaces, &doors, &[], [0.0; 3], LIMITS, FRAME, &SubspaceParams::default());
         assert!(g.edges.iter().all(|e| e.wheelchair));
     }
 
@@ -412,7 +496,7 @@ mod test {
     fn a_door_without_spaces_is_a_lone_node() {
         let (spaces, _) = two_rooms(0.9);
         let doors = [door(3, [20.0, 0.0, 0.0], 0.9, [None, None], [1.0, 0.0])];
-        let g = navigation_graph(&spaces, &doors, &[], [0.0; 3], LIMITS, &SubspaceParams::default());
+        let g = navigation_graph(&spaces, &doors, &[], [0.0; 3], LIMITS, FRAME, &SubspaceParams::default());
         assert_eq!(g.nodes[0].id, 1_000_003);
         // The rooms have no portal: each is one space node, no edge.
         assert_eq!(g.nodes.len(), 3);
@@ -436,7 +520,7 @@ mod test {
     #[test]
     fn a_flight_is_one_edge_from_bottom_to_top() {
         let (spaces, ends) = two_storeys(SpaceKind::Stair);
-        let g = navigation_graph(&spaces, &[], &ends, [0.0; 3], LIMITS, &SubspaceParams::default());
+        let g = navigation_graph(&spaces, &[], &ends, [0.0; 3], LIMITS, FRAME, &SubspaceParams::default());
         let ids: Vec<(i32, NodeKind, Option<i32>)> = g.nodes.iter().map(|n| (n.id, n.kind, n.space)).collect();
         assert_eq!(
             ids,
@@ -461,12 +545,12 @@ mod test {
         assert!(up.line[1..].iter().all(|p| p[2] == 3.0));
         // A ramp that rises 3 m over its 3.6 m run is too steep for a wheelchair (limit 1:12) ...
         let (spaces, mut ends) = two_storeys(SpaceKind::Slope);
-        let g = navigation_graph(&spaces, &[], &ends, [0.0; 3], LIMITS, &SubspaceParams::default());
+        let g = navigation_graph(&spaces, &[], &ends, [0.0; 3], LIMITS, FRAME, &SubspaceParams::default());
         assert!(!g.edges[1].wheelchair);
         // ... one that rises 0.25 m over it (1:14.4) is open, and one of 0.31 m (1:11.6) is not.
         for (rise, open) in [(0.25, true), (0.31, false)] {
             ends[1].at[2] = rise;
-            let g = navigation_graph(&spaces, &[], &ends, [0.0; 3], LIMITS, &SubspaceParams::default());
+            let g = navigation_graph(&spaces, &[], &ends, [0.0; 3], LIMITS, FRAME, &SubspaceParams::default());
             assert_eq!(g.edges[1].wheelchair, open, "rise {rise}");
         }
     }
@@ -493,7 +577,7 @@ mod test {
         // An end whose floor space was taken for its own stair is no portal of the stair: no self-loop.
         let mut nav_ends = nav_ends;
         nav_ends[0].floor_space = Some(11);
-        let g = navigation_graph(&spaces, &[], &nav_ends, [0.0; 3], LIMITS, &SubspaceParams::default());
+        let g = navigation_graph(&spaces, &[], &nav_ends, [0.0; 3], LIMITS, FRAME, &SubspaceParams::default());
         let pairs: Vec<(i32, i32)> = g.edges.iter().map(|e| (e.source - STAIR_BASE, e.target - STAIR_BASE)).collect();
         assert_eq!(pairs, [(1, 2), (3, 4)]);
     }
@@ -503,7 +587,7 @@ mod test {
         let (spaces, ends) = two_storeys(SpaceKind::Stair);
         // A door from the upper room straight into the flight, near its top.
         let doors = [door(4, [8.0, 2.5, 3.0], 0.9, [Some(11), Some(12)], [1.0, 0.0])];
-        let g = navigation_graph(&spaces, &doors, &ends, [0.0; 3], LIMITS, &SubspaceParams::default());
+        let g = navigation_graph(&spaces, &doors, &ends, [0.0; 3], LIMITS, FRAME, &SubspaceParams::default());
         // The flight (second space) makes its bottom-to-top edge, then the door's straight join to the top end,
         // closed to wheelchairs (a stair); the upper room's graph joins the door and the top end again, through the room.
         let join = NavEdge { id: 1_000_002, source: 1_000_004, target: 1_200_002, wheelchair: false, line: vec![doors[0].at, ends[1].at] };

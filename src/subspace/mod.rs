@@ -33,7 +33,7 @@ pub mod portal;
 pub mod shortcuts;
 
 pub use medial::{MedialAxis, medial_axis};
-pub use navigate::navigate_space;
+pub use navigate::{navigate_space, navigate_space_in};
 pub use shortcuts::shortcuts;
 
 /// Parameters of subspacing (thesis §4.4, §6.3.4, §7.4).

@@ -31,7 +31,8 @@
 //! point lies outside it or on its boundary (so the line is inside). Axis lines
 //! are simplified (Douglas-Peucker, `line_simplify`) only where the simplified
 //! line stays inside. Every edge line is checked with geo's `Contains`; an
-//! edge that would leave the polygon is not emitted.
+//! edge that would leave the polygon (with [`navigate_space_in`]: the sight
+//! area) is not emitted.
 
 use std::collections::{BinaryHeap, HashMap};
 
@@ -52,6 +53,15 @@ use crate::spaces::pole::{pole, segment_dist2};
 /// Nodes (doors first, in input order) and edges with their lines, in world
 /// coordinates. An empty polygon gives the door nodes and no edges.
 pub fn navigate_space(polygon: &MultiPolygon<f64>, doors: &[(i64, [f64; 2])], params: &SubspaceParams) -> SubspaceGraph {
+    navigate_space_in(polygon, polygon, doors, params)
+}
+
+/// [`navigate_space`] with every line of sight (door to axis, door to door,
+/// straightened and simplified lines) tested against `sight` instead of the
+/// polygon: the polygon plus free floor that is kept out of the cell, such as
+/// the frames of its own doors ([`super::graph`]). The medial axis and the
+/// pole are still the polygon's.
+pub fn navigate_space_in(polygon: &MultiPolygon<f64>, sight: &MultiPolygon<f64>, doors: &[(i64, [f64; 2])], params: &SubspaceParams) -> SubspaceGraph {
     let Some(o) = origin(polygon) else {
         return SubspaceGraph {
             nodes: doors.iter().map(|&(id, p)| SubNode { pos: p, kind: SubNodeKind::Door(id) }).collect(),
@@ -59,20 +69,21 @@ pub fn navigate_space(polygon: &MultiPolygon<f64>, doors: &[(i64, [f64; 2])], pa
         };
     };
     let poly = polygon.translate(-o[0], -o[1]).orient(Direction::Default);
+    let sight = sight.translate(-o[0], -o[1]).orient(Direction::Default);
     let local_doors: Vec<(i64, [f64; 2])> =
-        doors.iter().map(|&(id, p)| (id, snap_inside(&poly, [p[0] - o[0], p[1] - o[1]]))).collect();
+        doors.iter().map(|&(id, p)| (id, snap_inside(&sight, [p[0] - o[0], p[1] - o[1]]))).collect();
     let axis = medial_axis_local(&poly, params.densify_step, params.prune_length);
     let mut g = if local_doors.len() <= 1 {
-        single_node(&poly, &local_doors, &axis)
+        single_node(&poly, &sight, &local_doors, &axis)
     } else {
-        subspaced(&poly, &local_doors, axis, params)
+        subspaced(&sight, &local_doors, axis, params)
     };
     if params.door_to_door {
         let n = local_doors.len();
         for i in 0..n {
             for j in i + 1..n {
                 let line = vec![local_doors[i].1, local_doors[j].1];
-                if dist(line[0], line[1]) > 1e-9 && inside(&poly, &line) {
+                if dist(line[0], line[1]) > 1e-9 && inside(&sight, &line) {
                     g.edges.push(SubEdge { a: i, b: j, line });
                 }
             }
@@ -82,12 +93,12 @@ pub fn navigate_space(polygon: &MultiPolygon<f64>, doors: &[(i64, [f64; 2])], pa
         if e.line.len() > 2 && params.line_simplify > 0.0 {
             let ls = to_ls(&e.line);
             let s: Vec<[f64; 2]> = ls.simplify(params.line_simplify).0.iter().map(|c| [c.x, c.y]).collect();
-            if inside(&poly, &s) {
+            if inside(&sight, &s) {
                 e.line = s;
             }
         }
     }
-    g.edges.retain(|e| e.line.len() >= 2 && inside(&poly, &e.line));
+    g.edges.retain(|e| e.line.len() >= 2 && inside(&sight, &e.line));
     for n in &mut g.nodes {
         n.pos = [n.pos[0] + o[0], n.pos[1] + o[1]];
     }
@@ -100,7 +111,8 @@ pub fn navigate_space(polygon: &MultiPolygon<f64>, doors: &[(i64, [f64; 2])], pa
 }
 
 /// One space node at the pole, joined to each door.
-fn single_node(poly: &MultiPolygon<f64>, doors: &[(i64, [f64; 2])], axis: &MedialAxis) -> SubspaceGraph {
+/// Lines of sight are tested against `sight`.
+fn single_node(poly: &MultiPolygon<f64>, sight: &MultiPolygon<f64>, doors: &[(i64, [f64; 2])], axis: &MedialAxis) -> SubspaceGraph {
     let mut nodes: Vec<SubNode> = doors.iter().map(|&(id, p)| SubNode { pos: p, kind: SubNodeKind::Door(id) }).collect();
     let Some(pl) = pole(poly, 0.01) else { return SubspaceGraph { nodes, edges: vec![] } };
     nodes.push(SubNode { pos: pl.point, kind: SubNodeKind::Space });
@@ -108,9 +120,9 @@ fn single_node(poly: &MultiPolygon<f64>, doors: &[(i64, [f64; 2])], axis: &Media
     let mut edges = Vec::new();
     for (i, &(_, d)) in doors.iter().enumerate() {
         let straight = vec![d, pl.point];
-        if inside(poly, &straight) {
+        if inside(sight, &straight) {
             edges.push(SubEdge { a: i, b: s, line: straight });
-        } else if let Some(line) = along_axis(poly, axis, d, pl.point) {
+        } else if let Some(line) = along_axis(sight, axis, d, pl.point) {
             edges.push(SubEdge { a: i, b: s, line });
         }
     }
@@ -130,7 +142,7 @@ fn along_axis(poly: &MultiPolygon<f64>, axis: &MedialAxis, from: [f64; 2], to: [
     Some(line)
 }
 
-/// The multi-door case.
+/// The multi-door case (`poly`: the polygon lines of sight are tested against).
 fn subspaced(poly: &MultiPolygon<f64>, doors: &[(i64, [f64; 2])], axis: MedialAxis, params: &SubspaceParams) -> SubspaceGraph {
     let mut nodes: Vec<SubNode> = doors.iter().map(|&(id, p)| SubNode { pos: p, kind: SubNodeKind::Door(id) }).collect();
     let mut edges: Vec<SubEdge> = Vec::new();

@@ -15,6 +15,10 @@ pub struct Portal {
     pub toward: Toward,
     /// Open to wheelchairs.
     pub accessible: bool,
+    /// A door's frame, `[half length along the wall, depth on each side]`,
+    /// m: the floor there is free but kept out of the cells
+    /// (`indoor.mark_door_voxels`); none for a stair end or an unmeasured door.
+    pub frame: Option<[f64; 2]>,
 }
 
 /// Which way a portal leads into a space.
@@ -38,7 +42,7 @@ pub enum Toward {
 /// use geo::{MultiPolygon, polygon};
 /// use indoorload::subspace::portal::{Portal, Toward, anchor};
 /// let room = MultiPolygon(vec![polygon![(x: 0.0, y: 0.0), (x: 4.0, y: 0.0), (x: 4.0, y: 3.0), (x: 0.0, y: 3.0)]]);
-/// let door = Portal { node: 1, at: [4.0, 1.5, 0.0], toward: Toward::Normal([1.0, 0.0]), accessible: true };
+/// let door = Portal { node: 1, at: [4.0, 1.5, 0.0], toward: Toward::Normal([1.0, 0.0]), accessible: true, frame: None };
 /// assert_eq!(anchor(&door, &room, 0.3), [3.7, 1.5, 0.0]);
 /// ```
 pub fn anchor(p: &Portal, poly: &MultiPolygon<f64>, door_approach: f64) -> [f64; 3] {
@@ -54,6 +58,32 @@ pub fn anchor(p: &Portal, poly: &MultiPolygon<f64>, door_approach: f64) -> [f64;
     }
 }
 
+/// The half of a door's frame on the side of `anchor` (where its graph in
+/// this space starts): the rectangle from the door line `depth` metres
+/// towards the anchor, `half length` either way along the wall. None for a
+/// portal without frame or normal, or an anchor on the door line.
+///
+/// # Examples
+/// ```
+/// use indoorload::subspace::portal::{Portal, Toward, frame_half};
+/// let door = Portal { node: 1, at: [4.0, 1.5, 0.0], toward: Toward::Normal([1.0, 0.0]), accessible: true, frame: Some([0.6, 0.25]) };
+/// let f = frame_half(&door, [3.7, 1.5, 0.0]).unwrap();
+/// assert!((geo::Area::unsigned_area(&f) - 1.2 * 0.25).abs() < 1e-12);
+/// assert!(geo::Contains::contains(&f, &geo::Point::new(3.9, 2.0)));
+/// ```
+pub fn frame_half(p: &Portal, anchor: [f64; 3]) -> Option<geo::Polygon<f64>> {
+    let (Toward::Normal(n), Some([half, depth])) = (p.toward, p.frame) else { return None };
+    let side = (anchor[0] - p.at[0]) * n[0] + (anchor[1] - p.at[1]) * n[1];
+    if side.abs() < 1e-9 {
+        return None;
+    }
+    let (nx, ny) = (side.signum() * n[0] * depth, side.signum() * n[1] * depth);
+    let (tx, ty) = (-n[1] * half, n[0] * half);
+    let [x, y] = [p.at[0], p.at[1]];
+    let ring = vec![(x - tx, y - ty), (x + tx, y + ty), (x + tx + nx, y + ty + ny), (x - tx + nx, y - ty + ny), (x - tx, y - ty)];
+    Some(geo::Polygon::new(geo::LineString::from(ring), vec![]))
+}
+
 #[cfg(test)]
 mod test {
     use super::*;
@@ -64,7 +94,7 @@ mod test {
     }
 
     fn portal(at: [f64; 3], toward: Toward) -> Portal {
-        Portal { node: 7, at, toward, accessible: true }
+        Portal { node: 7, at, toward, accessible: true, frame: None }
     }
 
     #[test]
