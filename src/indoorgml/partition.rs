@@ -193,7 +193,9 @@ pub fn partition(cells: &mut [Footprint], params: &PartitionParams) -> Vec<(Cell
             cut(cells, s, d, params, &mut cuts);
         }
     }
-    fill_pinched_holes(cells, params);
+    for (cell, area) in fill_pinched_holes(cells, params) {
+        tracing::debug!("filled a pinched hole of {area:.6} m² in {cell:?}");
+    }
     cuts
 }
 
@@ -607,8 +609,12 @@ mod test {
         let column = vec![[1.0, 1.0], [1.0, 1.3], [1.3, 1.3], [1.3, 1.0]];
         let room = Polygon2 { exterior: rect(0.0, 0.0, 4.0, 4.0).exterior, holes: vec![crumb.clone(), column.clone()] };
         let mut cells = vec![cell(CellRef::Space(1), room.clone(), 3.0)];
-        fill_pinched_holes(&mut cells, &params());
+        let filled = fill_pinched_holes(&mut cells, &params());
         assert_eq!(cells[0].parts[0].holes, vec![column.clone()], "the crumb is filled, the column kept");
+        assert_eq!(filled.len(), 1, "{filled:?}");
+        assert_eq!(filled[0].0, CellRef::Space(1));
+        let crumb_area = to_geo(&Polygon2 { exterior: crumb.clone(), holes: vec![] }).unsigned_area();
+        assert!((filled[0].1 - crumb_area).abs() < 1e-12, "{filled:?} vs {crumb_area}");
         // a hole 0.5 mm from the wall is pinched too
         let near: Vec<[f64; 2]> = crumb.iter().map(|p| [p[0], p[1] + 0.0005]).collect();
         let mut cells = vec![cell(CellRef::Space(1), Polygon2 { holes: vec![near], ..room.clone() }, 3.0)];
@@ -617,7 +623,7 @@ mod test {
         // a cell standing in the hole keeps it open; one on another storey does not
         let inside = Polygon2 { exterior: vec![[2.0, 0.0], [2.03, 0.02], [1.98, 0.03]], holes: vec![] };
         let mut cells = vec![cell(CellRef::Space(1), room.clone(), 3.0), cell(CellRef::Space(2), inside.clone(), 3.0)];
-        fill_pinched_holes(&mut cells, &params());
+        assert!(fill_pinched_holes(&mut cells, &params()).is_empty(), "opened, not filled");
         // ... it is opened to the outside through a 2 mm mouth at the pinch: the room only shrinks
         let p = &cells[0].parts[0];
         assert_eq!(p.holes, vec![column.clone()]);

@@ -276,14 +276,17 @@ impl Floor {
     /// Lowest floor height over the corners of `parts` (the floor's lowest
     /// point over them: it is planar); `None` without corners.
     pub fn lowest(&self, parts: &[Polygon2]) -> Option<f64> {
-        let corners = parts.iter().flat_map(|p| std::iter::once(&p.exterior).chain(&p.holes)).flatten();
-        corners.map(|q| self.z_at(*q)).reduce(f64::min)
+        self.corner_heights(parts).reduce(f64::min)
     }
 
     /// Highest floor height over the corners of `parts`.
     pub fn highest(&self, parts: &[Polygon2]) -> Option<f64> {
-        let corners = parts.iter().flat_map(|p| std::iter::once(&p.exterior).chain(&p.holes)).flatten();
-        corners.map(|q| self.z_at(*q)).reduce(f64::max)
+        self.corner_heights(parts).reduce(f64::max)
+    }
+
+    /// Floor height at every corner (exteriors and holes) of `parts`.
+    fn corner_heights<'a>(&'a self, parts: &'a [Polygon2]) -> impl Iterator<Item = f64> + 'a {
+        parts.iter().flat_map(|p| std::iter::once(&p.exterior).chain(&p.holes)).flatten().map(|q| self.z_at(*q))
     }
 }
 
