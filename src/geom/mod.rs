@@ -54,15 +54,21 @@ pub fn orient(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
     (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
 }
 
+/// The point of the segment `a b` nearest `p` (`a` when the segment has no
+/// length).
+#[inline]
+pub fn nearest_on_segment(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
+    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+    let l2 = dx * dx + dy * dy;
+    let t = if l2 > 0.0 { (((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / l2).clamp(0.0, 1.0) } else { 0.0 };
+    [a[0] + t * dx, a[1] + t * dy]
+}
+
 /// Squared distance from `p` to the segment `a b` (to `a` when the segment
 /// has no length).
 #[inline]
 pub fn sq_dist_point_segment(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
-    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-    let l2 = dx * dx + dy * dy;
-    let t = if l2 > 0.0 { (((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / l2).clamp(0.0, 1.0) } else { 0.0 };
-    let (qx, qy) = (a[0] + t * dx, a[1] + t * dy);
-    (p[0] - qx).powi(2) + (p[1] - qy).powi(2)
+    sq_dist2d(p, nearest_on_segment(p, a, b))
 }
 
 /// Median of `v` (reordered): the element at index `len / 2` of the sorted

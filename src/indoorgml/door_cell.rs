@@ -55,11 +55,7 @@ fn unit(v: [f64; 2]) -> Option<[f64; 2]> {
 
 /// Euclidean distance from `p` to the segment `a b`.
 pub fn point_segment_distance(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
-    let ab = [b[0] - a[0], b[1] - a[1]];
-    let ap = [p[0] - a[0], p[1] - a[1]];
-    let len2 = ab[0] * ab[0] + ab[1] * ab[1];
-    let t = if len2 > 0.0 { ((ap[0] * ab[0] + ap[1] * ab[1]) / len2).clamp(0.0, 1.0) } else { 0.0 };
-    (ap[0] - t * ab[0]).hypot(ap[1] - t * ab[1])
+    crate::geom::sq_dist_point_segment(p, a, b).sqrt()
 }
 
 /// Distance along the unit vector `dir` from `c` to where the ray first

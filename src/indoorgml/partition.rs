@@ -46,6 +46,7 @@ use geo::{BooleanOps, Area};
 
 use super::layers::CellRef;
 use super::door_cell::point_segment_distance;
+use crate::geom::nearest_on_segment;
 use super::solid::simplify_polygon_inward;
 use crate::model::Polygon2;
 
@@ -214,21 +215,13 @@ fn pinched(p: &Polygon2, h: usize, tol: f64) -> bool {
     others.into_iter().any(|r| ring_distance(&p.holes[h], r) < tol)
 }
 
-/// The point of segment `a b` nearest `p`.
-fn nearest_on(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
-    let d = sub(b, a);
-    let l2 = d[0] * d[0] + d[1] * d[1];
-    let t = if l2 > 0.0 { (((p[0] - a[0]) * d[0] + (p[1] - a[1]) * d[1]) / l2).clamp(0.0, 1.0) } else { 0.0 };
-    [a[0] + t * d[0], a[1] + t * d[1]]
-}
-
 /// `ring` with the point on it nearest `p` as a corner (an existing corner
 /// within `tol`, else one inserted into its edge); the corner's index.
 fn with_corner_near(ring: &[[f64; 2]], p: [f64; 2], tol: f64) -> (Vec<[f64; 2]>, usize) {
     let n = ring.len();
     let d = |q: [f64; 2]| (q[0] - p[0]).hypot(q[1] - p[1]);
     let (k, q) = (0..n)
-        .map(|k| (k, nearest_on(p, ring[k], ring[(k + 1) % n])))
+        .map(|k| (k, nearest_on_segment(p, ring[k], ring[(k + 1) % n])))
         .min_by(|a, b| d(a.1).total_cmp(&d(b.1)))
         .expect("a ring has corners");
     for i in [k, (k + 1) % n] {
@@ -257,7 +250,7 @@ fn open_pinched_hole(p: &Polygon2, h: usize, tol: f64) -> Option<Polygon2> {
     let hole = &p.holes[h];
     // the closest pair of points, one a corner of the hole or of the exterior
     let gap = |a: [f64; 2], r: &[[f64; 2]]| {
-        (0..r.len()).map(|k| nearest_on(a, r[k], r[(k + 1) % r.len()])).map(|q| ((q[0] - a[0]).hypot(q[1] - a[1]), q)).min_by(|x, y| x.0.total_cmp(&y.0))
+        (0..r.len()).map(|k| nearest_on_segment(a, r[k], r[(k + 1) % r.len()])).map(|q| ((q[0] - a[0]).hypot(q[1] - a[1]), q)).min_by(|x, y| x.0.total_cmp(&y.0))
     };
     let from_hole = hole.iter().filter_map(|c| gap(*c, &p.exterior).map(|(d, q)| (d, *c, q)));
     let from_ext = p.exterior.iter().filter_map(|c| gap(*c, hole).map(|(d, q)| (d, q, *c)));
