@@ -10,6 +10,12 @@
 //! cargo run --release --example ingest_bench -- [POINTS]        # default 5000000
 //! cargo run --release --example ingest_bench -- --scan PPS      # two_storey at PPS points/s, end to end + scorer
 //! ```
+//! The default run also loads a hand-held scan of about POINTS points in
+//! scanner order (rows `walk-las`, `walk-laz`: the built-in `two_storey`
+//! walk simulated into `target/bench/walk_POINTS_EXT`, needs
+//! `target/release/indoorload`), next to the synthetic cloud (random order,
+//! about 4.4 points a voxel: the voxel table's worst case).
+//!
 //! `--scan` simulates `two_storey` at PPS points per second (300000: ~100 M
 //! points) into `target/bench/scan_PPS`, runs `target/release/indoorload
 //! ingest` on it with the full extraction, and prints wall time, peak RSS
@@ -223,7 +229,7 @@ fn main() {
     std::fs::create_dir_all(&dir).unwrap();
     println!("ingest benchmark, {n} points, {} cores", std::thread::available_parallelism().map(|v| v.get()).unwrap_or(1));
     println!(
-        "{:<5} {:<11} {:>12} {:>9} {:>12} {:>11} {:>10} {:>8} {:>12}",
+        "{:<8} {:<11} {:>12} {:>9} {:>12} {:>11} {:>10} {:>8} {:>12}",
         "file", "phase", "points", "seconds", "points/s", "peak MiB", "voxels", "B/point", "patches/box"
     );
     for ext in ["las", "laz"] {
@@ -234,16 +240,44 @@ fn main() {
             eprintln!("generated {} in {:.1} s", f.display(), t.elapsed().as_secs_f64());
         }
         for ph in ["read", "voxelise", "patches", "ingest", "ingest-time"] {
-            let out = std::process::Command::new(&args[0]).args(["--phase", ph, f.to_str().unwrap()]).output().unwrap();
-            let text = String::from_utf8_lossy(&out.stdout);
-            let Some(line) = text.lines().find(|l| l.starts_with("RESULT")) else {
-                eprintln!("{ph} failed: {}", String::from_utf8_lossy(&out.stderr));
-                continue;
-            };
-            let v: Vec<&str> = line.split_whitespace().collect();
-            let (pts, secs, rss, vox): (f64, f64, f64, &str) = (v[2].parse().unwrap(), v[3].parse().unwrap(), v[4].parse().unwrap(), v[5]);
-            let (bpp, q) = (v[6], v[7]);
-            println!("{ext:<5} {ph:<11} {pts:>12} {secs:>9.2} {:>12.0} {:>11.1} {vox:>10} {bpp:>8} {q:>12}", pts / secs, rss / 1048576.0);
+            row(&args[0], ext, ph, &f);
         }
     }
+    // The same load on a hand-held scan of about n points in scanner order:
+    // the built-in two_storey walk simulated at the rate that gives n points.
+    let pps = (n as f64 / WALK_SECONDS).round() as u64;
+    for ext in ["las", "laz"] {
+        let d = dir.join(format!("walk_{n}_{ext}"));
+        let f = d.join(format!("cloud.{ext}"));
+        if !f.exists() {
+            let t = Instant::now();
+            let bin = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target/release/indoorload");
+            let st = std::process::Command::new(bin)
+                .args(["-q", "simulate", "two_storey", "-o", d.to_str().unwrap(), "--points-per-second", &pps.to_string(), "--format", ext])
+                .status()
+                .unwrap();
+            assert!(st.success(), "simulate failed (build the binary first: cargo build --release)");
+            eprintln!("simulated {} in {:.1} s", f.display(), t.elapsed().as_secs_f64());
+        }
+        for ph in ["read", "voxelise", "ingest"] {
+            row(&args[0], &format!("walk-{ext}"), ph, &f);
+        }
+    }
+}
+
+/// How long the built-in two_storey walk lasts, s (13,969 poses at 100 Hz).
+const WALK_SECONDS: f64 = 139.69;
+
+/// Run phase `ph` on `file` in a child process (`exe --phase`) and print its row.
+fn row(exe: &str, label: &str, ph: &str, file: &Path) {
+    let out = std::process::Command::new(exe).args(["--phase", ph, file.to_str().unwrap()]).output().unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    let Some(line) = text.lines().find(|l| l.starts_with("RESULT")) else {
+        eprintln!("{ph} failed: {}", String::from_utf8_lossy(&out.stderr));
+        return;
+    };
+    let v: Vec<&str> = line.split_whitespace().collect();
+    let (pts, secs, rss, vox): (f64, f64, f64, &str) = (v[2].parse().unwrap(), v[3].parse().unwrap(), v[4].parse().unwrap(), v[5]);
+    let (bpp, q) = (v[6], v[7]);
+    println!("{label:<8} {ph:<11} {pts:>12} {secs:>9.2} {:>12.0} {:>11.1} {vox:>10} {bpp:>8} {q:>12}", pts / secs, rss / 1048576.0);
 }
