@@ -359,13 +359,18 @@ pub fn navigation_graph(
 /// the door-voxel marking keeps out of both cells, leaving a bay in the
 /// polygon at every door: without it a line of sight from a door, or along a
 /// wall past one, is cut by the bay's corner wherever the frame is a little
-/// rotated or deeper than the door's anchor).
+/// rotated or deeper than the door's anchor). The frames are clipped to the
+/// polygon's convex hull: the bay lies inside it, the wall beside the
+/// opening (which the frame's margin reaches into, and a perpendicular wall
+/// next to a door in a corner) outside.
 fn sight_area(polygon: &geo::MultiPolygon<f64>, portals: &[Portal], anchors: &[[f64; 3]]) -> geo::MultiPolygon<f64> {
+    use geo::ConvexHull;
     let frames: Vec<geo::Polygon<f64>> = portals.iter().zip(anchors).filter_map(|(q, a)| frame_half(q, *a)).collect();
     if frames.is_empty() {
         return polygon.clone();
     }
-    polygon.union(&geo::MultiPolygon(frames))
+    let hull = geo::MultiPolygon(vec![polygon.convex_hull()]);
+    polygon.union(&geo::MultiPolygon(frames).intersection(&hull))
 }
 
 #[cfg(test)]
@@ -412,6 +417,32 @@ mod test {
             hall = hall.difference(&MultiPolygon(vec![frame_half(&p, into).unwrap()]));
         }
         (vec![space(1, SpaceKind::Corridor, 0.0, hall)], doors)
+    }
+
+    #[test]
+    fn the_sight_area_fills_the_bays_but_stays_inside_the_rooms_hull() {
+        use geo::{Area, BooleanOps, Contains, ConvexHull};
+        let (spaces, doors) = hall_with_door_bays();
+        // A third door 0.5 m from the hall's left wall: its frame's margin reaches 0.1 m past it.
+        let corner = door(3, [0.5, -0.05, 0.0], 0.9, [Some(1), None], [0.0, 1.0]);
+        let portals: Vec<Portal> = doors.iter().chain([&corner]).map(|d| Portal {
+            node: 0,
+            at: d.at,
+            toward: Toward::Normal(d.normal.unwrap()),
+            accessible: true,
+            frame: Some([0.6, FRAME.depth]),
+        }).collect();
+        let hall = &spaces[0].polygon;
+        let anchors: Vec<[f64; 3]> = portals.iter().map(|q| anchor(q, hall, 0.3)).collect();
+        let sight = sight_area(hall, &portals, &anchors);
+        let hull = geo::MultiPolygon(vec![hall.convex_hull()]);
+        assert!(sight.difference(&hull).unsigned_area() < 1e-9, "nothing outside the hall's hull");
+        assert!(sight.unsigned_area() > hall.unsigned_area() + 0.2, "the bays are filled");
+        for d in &doors {
+            let n = d.normal.unwrap();
+            let in_bay = geo::Point::new(d.at[0] + 0.15 * n[0], d.at[1] + 0.15 * n[1]);
+            assert!(!hall.contains(&in_bay) && sight.contains(&in_bay), "{:?}", d.at);
+        }
     }
 
     fn door_to_door(g: &NavGraph) -> Vec<&NavEdge> {
