@@ -61,6 +61,14 @@ pub struct DoorFrame {
     pub margin: f64,
 }
 
+impl DoorFrame {
+    /// Door `d`'s frame as [`Portal::frame`] holds it (none when its width
+    /// was not measured).
+    pub fn of(&self, d: &NavDoor) -> Option<[f64; 2]> {
+        d.width.map(|w| [w / 2.0 + self.margin, self.depth])
+    }
+}
+
 /// A door (`indoor.door`).
 #[derive(Debug, Clone)]
 pub struct NavDoor {
@@ -252,8 +260,7 @@ pub fn navigation_graph(
         let toward = d.normal.map_or(Toward::Unknown, Toward::Normal);
         let accessible = limits.accessible(d);
         for s in d.spaces.into_iter().flatten() {
-            let frame = d.width.map(|w| [w / 2.0 + frame.margin, frame.depth]);
-            portals.entry(s).or_default().push(Portal { node, at: d.at, toward, accessible, frame });
+            portals.entry(s).or_default().push(Portal { node, at: d.at, toward, accessible, frame: frame.of(d) });
         }
     }
     // Stair ends: a portal of the floor space they lead to, and an end of their flight.
@@ -412,7 +419,7 @@ mod test {
         ];
         let mut hall = rect(0.0, 0.0, 10.0, 4.0);
         for d in &doors {
-            let p = Portal { node: 0, at: d.at, toward: Toward::Normal(d.normal.unwrap()), accessible: true, frame: Some([0.6, FRAME.depth]) };
+            let p = Portal { node: 0, at: d.at, toward: Toward::Normal(d.normal.unwrap()), accessible: true, frame: FRAME.of(d) };
             let into = [d.at[0] + d.normal.unwrap()[0], d.at[1] + d.normal.unwrap()[1], 0.0];
             hall = hall.difference(&MultiPolygon(vec![frame_half(&p, into).unwrap()]));
         }
@@ -430,7 +437,7 @@ mod test {
             at: d.at,
             toward: Toward::Normal(d.normal.unwrap()),
             accessible: true,
-            frame: Some([0.6, FRAME.depth]),
+            frame: FRAME.of(d),
         }).collect();
         let hall = &spaces[0].polygon;
         let anchors: Vec<[f64; 3]> = portals.iter().map(|q| anchor(q, hall, 0.3)).collect();
