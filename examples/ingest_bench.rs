@@ -172,17 +172,11 @@ fn phase(which: &str, file: &Path) {
 /// `--scan PPS`: two_storey at PPS points/s, end to end, then the scorer.
 fn scan(pps: u64) {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    let bin = root.join("target/release/indoorload");
+    let bin = binary();
     let dir = root.join(format!("target/bench/scan_{pps}"));
     let url = url();
     if !dir.join("truth.json").exists() {
-        let t = Instant::now();
-        let st = std::process::Command::new(&bin)
-            .args(["-q", "simulate", "two_storey", "-o", dir.to_str().unwrap(), "--points-per-second", &pps.to_string()])
-            .status()
-            .unwrap();
-        assert!(st.success(), "simulate failed");
-        eprintln!("simulated {} in {:.1} s", dir.display(), t.elapsed().as_secs_f64());
+        simulate_walk(&dir, pps, "laz");
     }
     let name = format!("scan_{pps}");
     let t = Instant::now();
@@ -250,19 +244,28 @@ fn main() {
         let d = dir.join(format!("walk_{n}_{ext}"));
         let f = d.join(format!("cloud.{ext}"));
         if !f.exists() {
-            let t = Instant::now();
-            let bin = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target/release/indoorload");
-            let st = std::process::Command::new(bin)
-                .args(["-q", "simulate", "two_storey", "-o", d.to_str().unwrap(), "--points-per-second", &pps.to_string(), "--format", ext])
-                .status()
-                .unwrap();
-            assert!(st.success(), "simulate failed (build the binary first: cargo build --release)");
-            eprintln!("simulated {} in {:.1} s", f.display(), t.elapsed().as_secs_f64());
+            simulate_walk(&d, pps, ext);
         }
         for ph in ["read", "voxelise", "ingest"] {
             row(&args[0], &format!("walk-{ext}"), ph, &f);
         }
     }
+}
+
+/// The release binary the scan rows run (`cargo build --release`).
+fn binary() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target/release/indoorload")
+}
+
+/// The built-in two_storey walk at `pps` points/s into `dir`, as `format` (las, laz).
+fn simulate_walk(dir: &Path, pps: u64, format: &str) {
+    let t = Instant::now();
+    let st = std::process::Command::new(binary())
+        .args(["-q", "simulate", "two_storey", "-o", dir.to_str().unwrap(), "--points-per-second", &pps.to_string(), "--format", format])
+        .status()
+        .unwrap();
+    assert!(st.success(), "simulate failed (build the binary first: cargo build --release)");
+    eprintln!("simulated {} in {:.1} s", dir.display(), t.elapsed().as_secs_f64());
 }
 
 /// How long the built-in two_storey walk lasts, s (13,969 poses at 100 Hz).
