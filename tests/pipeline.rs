@@ -190,6 +190,14 @@ fn demo_runs_the_two_storey_building_with_the_hard_cases() {
     assert!(!flights("slope").is_empty() && flights("slope").iter().all(|w| w == "f"), "{:?}", flights("slope"));
     assert!(!db.query(slope_ends).is_empty() && db.query(slope_ends).iter().all(|w| w == "f"), "{:?}", db.query(slope_ends));
     assert_eq!(db.scalar("SELECT count(*) > 0 FROM indoor.space WHERE kind = 'slope'"), "t");
+    // The slope space is the ramp (1 m x 2.2 m, its level foot and head excluded), not the level
+    // floor of g3 beside it (walkable::ramps; before, the slope took 5.3 m² and the strip between
+    // the ramp and g3's east wall).
+    let slope_area: f64 = db.scalar("SELECT sum(area_m2) FROM indoor.space WHERE kind = 'slope'").parse().unwrap();
+    assert!((1.0..3.0).contains(&slope_area), "slope space of {slope_area} m²");
+    let beside_ramp = "SELECT string_agg(kind, ',') FROM indoor.space
+        WHERE floor_z < 1 AND ST_Contains(geom, ST_SetSRID(ST_MakePoint(85013.45, 446003.3), ST_SRID(geom)))";
+    assert_eq!(db.scalar(beside_ramp), "room");
     let cfg = dir.join("ramp15.toml");
     std::fs::write(&cfg, "[access]\nmax_ramp_gradient = 0.15\n").unwrap();
     ok(&run(&db.url, &["process", "--dataset", "demo", "--from", "graph", "--config", cfg.to_str().unwrap()]));

@@ -14,6 +14,8 @@
 //!    the surface of the seed it was reached from. A top voxel is an occupied
 //!    voxel with `clearance` metres free above it, so walls, furniture sides
 //!    and risers stop the growth while floors under tables still count.
+//!    A voxel reached from a slope seed stays slope only on the walked
+//!    incline ([`ramps`]); off it the growth goes on as floor.
 //! 4. [`clusters`]: connected parts of the walkable floor with door voxels
 //!    as barriers and one surface each; parts smaller than
 //!    `min_cluster_area` join the neighbour they share most boundary with.
@@ -34,6 +36,7 @@ use crate::voxel::VoxelStat;
 
 pub mod leaks;
 pub mod lintels;
+pub mod ramps;
 pub mod stair_ends;
 
 pub use stair_ends::{StairEnd, stair_ends};
@@ -107,6 +110,11 @@ pub struct WalkableParams {
     /// Horizontal walk over which the angle is measured, m.
     /// Default 0.8 (about three treads).
     pub angle_window: f64,
+    /// How far a voxel grown from a slope seed may lie off the walked
+    /// incline and still be the ramp, m beyond half a voxel ([`ramps`]).
+    /// Default 0.035 (half a 7 cm voxel: the top voxel of a surface that
+    /// lies on a voxel boundary, and the floor's 1–2 cm of noise).
+    pub ramp_tolerance: f64,
     /// Shortest stretch of stair or slope kept, m of walk (shorter ones are noise).
     /// Default 0.6 (set by hand).
     pub min_run: f64,
@@ -188,6 +196,7 @@ impl Default for WalkableParams {
             stair_angle_deg: 18.0,
             slope_angle_deg: 2.5,
             angle_window: 0.8,
+            ramp_tolerance: 0.035,
             min_run: 0.6,
             stair_end_merge: 1.0,
             stair_approach: 0.5,
@@ -226,6 +235,7 @@ impl WalkableParams {
         check_range("walkable.slope_angle_deg", self.slope_angle_deg, 0.0, 45.0)?;
         check_range("walkable.stair_angle_deg", self.stair_angle_deg, self.slope_angle_deg, 60.0)?;
         check_range("walkable.angle_window", self.angle_window, 0.05, 10.0)?;
+        check_nonneg("walkable.ramp_tolerance", self.ramp_tolerance, 1.0)?;
         check_range("walkable.min_run", self.min_run, 0.0, 100.0)?;
         check_nonneg("walkable.stair_end_merge", self.stair_end_merge, 10.0)?;
         check_nonneg("walkable.stair_approach", self.stair_approach, 10.0)?;
@@ -436,7 +446,8 @@ fn neighbours(connectivity: u8) -> &'static [(i32, i32)] {
 }
 
 /// Grow the walkable floor from the seeds (breadth first, so each voxel
-/// takes the surface of its nearest seed). In each neighbouring column the
+/// takes the surface of its nearest seed, except that a slope's surface
+/// stays on the walked incline: [`ramps`]). In each neighbouring column the
 /// top voxel nearest in height within `max_step` is the next step.
 pub fn grow(grid: &Grid, occ: &Occupancy, seeds: &[(VoxelKey, Surface)], p: &WalkableParams) -> Walkable {
     let step = ((p.max_step / grid.size).round() as i32).max(1);
@@ -444,6 +455,7 @@ pub fn grow(grid: &Grid, occ: &Occupancy, seeds: &[(VoxelKey, Surface)], p: &Wal
         Surface::Floor => (p.floor_band / grid.size).floor() as i32,
         _ => (p.max_rise / grid.size).floor() as i32,
     };
+    let ramps = ramps::walked_ramps(grid, seeds);
     let mut out: Walkable = HashMap::new();
     // The height of the seed each voxel grew from.
     let mut origin: HashMap<VoxelKey, i32> = HashMap::new();
@@ -465,6 +477,8 @@ pub fn grow(grid: &Grid, occ: &Occupancy, seeds: &[(VoxelKey, Surface)], p: &Wal
                 .find(|&n| occ.is_top(n) && (n.2 - o).abs() <= band(s));
             if let Some(n) = next {
                 if let std::collections::hash_map::Entry::Vacant(e) = out.entry(n) {
+                    // Off the walked incline a slope's growth goes on as level floor.
+                    let (s, o) = if s == Surface::Slope && !ramps::on_a_ramp(&ramps, grid, n, p) { (Surface::Floor, n.2) } else { (s, o) };
                     e.insert(s);
                     origin.insert(n, o);
                     queue.push_back(n);
