@@ -46,7 +46,7 @@ use geo::{BooleanOps, Area};
 
 use super::layers::CellRef;
 use super::door_cell::point_segment_distance;
-use crate::geom::nearest_on_segment;
+use crate::geom::{dist2d, nearest_on_segment};
 use super::solid::simplify_polygon_inward;
 use crate::model::Polygon2;
 
@@ -219,13 +219,12 @@ fn pinched(p: &Polygon2, h: usize, tol: f64) -> bool {
 /// within `tol`, else one inserted into its edge); the corner's index.
 fn with_corner_near(ring: &[[f64; 2]], p: [f64; 2], tol: f64) -> (Vec<[f64; 2]>, usize) {
     let n = ring.len();
-    let d = |q: [f64; 2]| (q[0] - p[0]).hypot(q[1] - p[1]);
     let (k, q) = (0..n)
         .map(|k| (k, nearest_on_segment(p, ring[k], ring[(k + 1) % n])))
-        .min_by(|a, b| d(a.1).total_cmp(&d(b.1)))
+        .min_by(|a, b| dist2d(a.1, p).total_cmp(&dist2d(b.1, p)))
         .expect("a ring has corners");
     for i in [k, (k + 1) % n] {
-        if (ring[i][0] - q[0]).hypot(ring[i][1] - q[1]) < tol {
+        if dist2d(ring[i], q) < tol {
             return (ring.to_vec(), i);
         }
     }
@@ -236,7 +235,7 @@ fn with_corner_near(ring: &[[f64; 2]], p: [f64; 2], tol: f64) -> (Vec<[f64; 2]>,
 
 /// The point `eps` from `a` towards `b`.
 fn toward(a: [f64; 2], b: [f64; 2], eps: f64) -> [f64; 2] {
-    let l = (b[0] - a[0]).hypot(b[1] - a[1]);
+    let l = dist2d(a, b);
     [a[0] + eps * (b[0] - a[0]) / l, a[1] + eps * (b[1] - a[1]) / l]
 }
 
@@ -250,7 +249,7 @@ fn open_pinched_hole(p: &Polygon2, h: usize, tol: f64) -> Option<Polygon2> {
     let hole = &p.holes[h];
     // the closest pair of points, one a corner of the hole or of the exterior
     let gap = |a: [f64; 2], r: &[[f64; 2]]| {
-        (0..r.len()).map(|k| nearest_on_segment(a, r[k], r[(k + 1) % r.len()])).map(|q| ((q[0] - a[0]).hypot(q[1] - a[1]), q)).min_by(|x, y| x.0.total_cmp(&y.0))
+        (0..r.len()).map(|k| nearest_on_segment(a, r[k], r[(k + 1) % r.len()])).map(|q| (dist2d(q, a), q)).min_by(|x, y| x.0.total_cmp(&y.0))
     };
     let from_hole = hole.iter().filter_map(|c| gap(*c, &p.exterior).map(|(d, q)| (d, *c, q)));
     let from_ext = p.exterior.iter().filter_map(|c| gap(*c, hole).map(|(d, q)| (d, q, *c)));
@@ -260,7 +259,7 @@ fn open_pinched_hole(p: &Polygon2, h: usize, tol: f64) -> Option<Polygon2> {
     let (ne, nh) = (ext.len(), hol.len());
     let (q, c) = (ext[m], hol[k]);
     let near = [ext[(m + ne - 1) % ne], ext[(m + 1) % ne], hol[(k + 1) % nh], hol[(k + nh - 1) % nh]];
-    if near.iter().zip([q, q, c, c]).any(|(a, b)| (a[0] - b[0]).hypot(a[1] - b[1]) < 2.0 * eps) {
+    if near.iter().zip([q, q, c, c]).any(|(a, b)| dist2d(*a, b) < 2.0 * eps) {
         return None;
     }
     let mut ring: Vec<[f64; 2]> = (1..ne).map(|i| ext[(m + i) % ne]).collect();
