@@ -29,7 +29,7 @@
 //!    slope's foot and lost).
 
 use super::{Surface, WalkableParams};
-use crate::geom::{hdist, sq_dist2d};
+use crate::geom::{dist2d, hdist, sq_dist_point_segment};
 use crate::grid::{Grid, VoxelKey};
 
 /// One walked line up or down a ramp, with its fitted incline.
@@ -76,16 +76,12 @@ impl RampLine {
         let last = self.points.len() - 2;
         for (i, w) in self.points.windows(2).enumerate() {
             let (a, b) = ([w[0][0], w[0][1]], [w[1][0], w[1][1]]);
-            let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-            let l2 = dx * dx + dy * dy;
-            let raw = if l2 > 0.0 { ((q[0] - a[0]) * dx + (q[1] - a[1]) * dy) / l2 } else { 0.0 };
-            // Only the end segments extend past their ends.
-            let lo = if i == 0 { f64::NEG_INFINITY } else { 0.0 };
-            let hi = if i == last { f64::INFINITY } else { 1.0 };
-            let t = raw.clamp(0.0, 1.0);
-            let d = sq_dist2d(q, [a[0] + t * dx, a[1] + t * dy]);
+            let d = sq_dist_point_segment(q, a, b);
             if d < best.0 {
-                best = (d, self.s[i] + raw.clamp(lo, hi) * l2.sqrt());
+                // Only the end segments extend past their ends.
+                let lo = if i == 0 { f64::NEG_INFINITY } else { 0.0 };
+                let hi = if i == last { f64::INFINITY } else { dist2d(a, b) };
+                best = (d, self.s[i] + along(q, a, b).clamp(lo, hi));
             }
         }
         best.1
@@ -107,6 +103,13 @@ impl RampLine {
             && !near(self.height_at(0.0))
             && !near(self.height_at(self.length()))
     }
+}
+
+/// Signed distance of `q`'s projection from `a` along the segment `a b`,
+/// not clamped to the segment (0 when it has no length).
+fn along(q: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
+    let l = dist2d(a, b);
+    if l > 0.0 { ((q[0] - a[0]) * (b[0] - a[0]) + (q[1] - a[1]) * (b[1] - a[1])) / l } else { 0.0 }
 }
 
 /// Least-squares line `y = a + b x`; `None` when every `x` is the same.
