@@ -13,6 +13,28 @@
 -- functions and views only: src/db/install.rs installs it again whenever its
 -- text changes; tables change only through a new migration (migrations/README.md).
 
+-- The centre of voxel (i, j, k) on a grid of origin (ox, oy, oz) and voxel
+-- size s (§2.2.1), as the loader computes it (src/grid.rs, Grid::center).
+CREATE OR REPLACE FUNCTION indoor.grid_center(
+    ox double precision, oy double precision, oz double precision, s double precision, srid integer,
+    i integer, j integer, k integer
+) RETURNS geometry
+LANGUAGE sql IMMUTABLE PARALLEL SAFE AS $$
+    SELECT ST_SetSRID(ST_MakePoint(ox + (i::float8 + 0.5) * s, oy + (j::float8 + 0.5) * s, oz + (k::float8 + 0.5) * s), srid)
+$$;
+COMMENT ON FUNCTION indoor.grid_center(double precision, double precision, double precision, double precision, integer, integer, integer, integer) IS
+  'Centre (PointZ, srid) of voxel (i, j, k) on the grid of origin (ox, oy, oz) and voxel size s.';
+
+-- The centre of voxel (i, j, k) of dataset ds, for any voxel: indoor.voxel
+-- stores it (geom) on walkable voxels only (V15).
+--   SELECT v.*, indoor.voxel_center(v.dataset_id, v.i, v.j, v.k) FROM indoor.voxel v WHERE v.dataset_id = 1;
+CREATE OR REPLACE FUNCTION indoor.voxel_center(ds integer, i integer, j integer, k integer) RETURNS geometry
+LANGUAGE sql STABLE PARALLEL SAFE AS $$
+    SELECT indoor.grid_center(d.origin_x, d.origin_y, d.origin_z, d.voxel_size, d.srid, i, j, k) FROM indoor.dataset d WHERE d.id = ds
+$$;
+COMMENT ON FUNCTION indoor.voxel_center(integer, integer, integer, integer) IS
+  'Centre (PointZ, dataset SRID) of voxel (i, j, k) of dataset ds; indoor.voxel.geom holds it for walkable voxels only.';
+
 -- Door candidates, both variants of §4.2.2, as one set of trajectory voxels.
 --   'above':  a wall-sheet voxel lies above the trajectory voxel (±1 voxel in
 --             i and j, between above_min and above_max metres higher): the
@@ -93,23 +115,34 @@ DECLARE
 BEGIN
     -- Clear earlier marks of this dataset.
     UPDATE indoor.voxel SET in_door = false WHERE dataset_id = ds AND in_door;
-    -- Mark the voxels whose centre lies in a door frame.
-    WITH frame AS (
-        SELECT d.id,
-               ST_SetSRID(ST_Buffer(
-                 ST_MakeLine(
-                   ST_MakePoint(ST_X(d.geom) - d.normal_y * (d.width_m / 2 + margin), ST_Y(d.geom) + d.normal_x * (d.width_m / 2 + margin)),
-                   ST_MakePoint(ST_X(d.geom) + d.normal_y * (d.width_m / 2 + margin), ST_Y(d.geom) - d.normal_x * (d.width_m / 2 + margin))),
-                 depth, 'endcap=flat'), ST_SRID(d.geom)) AS area,
-               ST_Z(d.geom) AS z
-        FROM indoor.door d
-        WHERE d.dataset_id = ds AND d.width_m IS NOT NULL AND d.normal_x IS NOT NULL
+    -- Mark the voxels whose centre lies in a door frame. Centres follow from
+    -- the keys (indoor.grid_center; a load stores no centres, V15), and each
+    -- frame's box in keys lets the primary key find its few voxels.
+    WITH g AS (
+        SELECT origin_x AS ox, origin_y AS oy, origin_z AS oz, voxel_size AS s, srid FROM indoor.dataset WHERE id = ds
+    ),
+    frame AS (
+        SELECT f.area, f.z,
+               floor((ST_XMin(f.area) - g.ox) / g.s)::integer AS i0, floor((ST_XMax(f.area) - g.ox) / g.s)::integer AS i1,
+               floor((ST_YMin(f.area) - g.oy) / g.s)::integer AS j0, floor((ST_YMax(f.area) - g.oy) / g.s)::integer AS j1,
+               floor((f.z - 0.3 - g.oz) / g.s)::integer AS k0, floor((f.z + 0.3 - g.oz) / g.s)::integer AS k1
+        FROM g, (
+            SELECT ST_SetSRID(ST_Buffer(
+                     ST_MakeLine(
+                       ST_MakePoint(ST_X(d.geom) - d.normal_y * (d.width_m / 2 + margin), ST_Y(d.geom) + d.normal_x * (d.width_m / 2 + margin)),
+                       ST_MakePoint(ST_X(d.geom) + d.normal_y * (d.width_m / 2 + margin), ST_Y(d.geom) - d.normal_x * (d.width_m / 2 + margin))),
+                     depth, 'endcap=flat'), ST_SRID(d.geom)) AS area,
+                   ST_Z(d.geom) AS z
+            FROM indoor.door d
+            WHERE d.dataset_id = ds AND d.width_m IS NOT NULL AND d.normal_x IS NOT NULL
+        ) f
     )
     UPDATE indoor.voxel v SET in_door = true
-    FROM frame f
+    FROM frame f, g
     WHERE v.dataset_id = ds
-      AND ST_Z(v.geom) BETWEEN f.z - 0.3 AND f.z + 0.3
-      AND ST_Intersects(v.geom, f.area);
+      AND v.i BETWEEN f.i0 AND f.i1 AND v.j BETWEEN f.j0 AND f.j1 AND v.k BETWEEN f.k0 AND f.k1
+      AND ST_Z(indoor.grid_center(g.ox, g.oy, g.oz, g.s, g.srid, v.i, v.j, v.k)) BETWEEN f.z - 0.3 AND f.z + 0.3
+      AND ST_Intersects(indoor.grid_center(g.ox, g.oy, g.oz, g.s, g.srid, v.i, v.j, v.k), f.area);
     GET DIAGNOSTICS n_rows = ROW_COUNT;
     RETURN n_rows;
 END

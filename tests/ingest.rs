@@ -38,12 +38,21 @@ fn ingest_keeps_full_precision_and_fills_every_raw_table() {
     assert_eq!(db.scalar("SELECT count(*) FROM indoor.trajectory"), "101");
     // Every point lies in a voxel that is kept (all voxels here hold >= 2 points) and the counts add up.
     assert_eq!(db.scalar("SELECT sum(n_points) FROM indoor.voxel"), n.to_string());
-    // Voxel centres sit inside their voxel on the dataset grid.
+    // Voxel centres (indoor.voxel_center) sit inside their voxel on the dataset grid, and every
+    // point's voxel is there; a load stores no centres (V15: walkable voxels get theirs later).
     let bad = db.scalar(
-        "SELECT count(*) FROM indoor.voxel v JOIN indoor.dataset d ON d.id = v.dataset_id
-         WHERE floor((ST_X(v.geom) - d.origin_x) / d.voxel_size) <> v.i OR floor((ST_Z(v.geom) - d.origin_z) / d.voxel_size) <> v.k",
+        "SELECT count(*) FROM indoor.voxel v JOIN indoor.dataset d ON d.id = v.dataset_id, indoor.voxel_center(v.dataset_id, v.i, v.j, v.k) c
+         WHERE floor((ST_X(c) - d.origin_x) / d.voxel_size) <> v.i OR floor((ST_Y(c) - d.origin_y) / d.voxel_size) <> v.j
+            OR floor((ST_Z(c) - d.origin_z) / d.voxel_size) <> v.k OR ST_SRID(c) <> 28992",
     );
     assert_eq!(bad, "0");
+    let outside = db.scalar(
+        "SELECT count(*) FROM indoor.point p JOIN indoor.dataset d ON d.id = p.dataset_id
+         WHERE NOT EXISTS (SELECT 1 FROM indoor.voxel v WHERE v.dataset_id = p.dataset_id
+             AND (v.i, v.j, v.k) = (floor((ST_X(p.geom) - d.origin_x) / d.voxel_size)::int, floor((ST_Y(p.geom) - d.origin_y) / d.voxel_size)::int, floor((ST_Z(p.geom) - d.origin_z) / d.voxel_size)::int))",
+    );
+    assert_eq!(outside, "0");
+    assert_eq!(db.scalar("SELECT count(*) FROM indoor.voxel WHERE geom IS NOT NULL"), "0");
     // The trajectory voxels form a path at 1.3 m: one layer, ~ 3 m / 7 cm long.
     let tv: i64 = db.scalar("SELECT count(*) FROM indoor.trajectory_voxel").parse().unwrap();
     assert!((40..=50).contains(&tv), "{tv}");

@@ -30,6 +30,16 @@ fn tiny_scene_end_to_end() {
     // Wall sheets exist; walkable voxels carry a surface and most a space.
     assert!(db.scalar("SELECT count(*) FROM indoor.wall_voxel").parse::<i64>().unwrap() > 50);
     assert_eq!(db.scalar("SELECT count(*) FROM indoor.voxel WHERE walkable AND surface IS NULL"), "0");
+    // Walkable voxels, and only they, store their centre (V15), the grid's.
+    assert_eq!(
+        db.scalar(
+            "SELECT count(*) FROM indoor.voxel v
+             WHERE (v.geom IS NOT NULL) <> v.walkable OR (v.walkable AND v.geom::text <> indoor.voxel_center(v.dataset_id, v.i, v.j, v.k)::text)"
+        ),
+        "0"
+    );
+    // Door frames were marked on the floor (indoor.mark_door_voxels works from the keys).
+    assert!(db.scalar("SELECT count(*) FROM indoor.voxel WHERE in_door").parse::<i64>().unwrap() > 5);
     // The voxels' spatial index holds the walkable voxels (V14): a search by
     // place over them goes through it and answers as a scan does.
     let defs = db.query("SELECT indexdef FROM pg_indexes WHERE schemaname = 'indoor' AND tablename ~ '^voxel_p[0-9]+$' ORDER BY 1");

@@ -49,7 +49,7 @@ pub async fn clear_derived(tx: &Transaction<'_>, id: i32, from: Stage) -> Result
         tx.execute(&format!("DELETE FROM indoor.{t} WHERE dataset_id = $1"), &[&id]).await.what(&format!("clearing {t}"))?;
     }
     tx.execute(
-            "UPDATE indoor.voxel SET walkable = false, surface = NULL, in_door = false, cluster_id = NULL, space_id = NULL, dynamic = false
+            "UPDATE indoor.voxel SET walkable = false, surface = NULL, in_door = false, cluster_id = NULL, space_id = NULL, dynamic = false, geom = NULL
              WHERE dataset_id = $1 AND (walkable OR in_door OR dynamic OR cluster_id IS NOT NULL OR space_id IS NOT NULL)",
             &[&id],
         )
@@ -115,10 +115,12 @@ pub async fn write_walkable(
         w.maybe_flush().await.what("COPY walkable")?;
     }
     w.finish().await.what("COPY walkable")?;
-    // Walkable voxels: surface and cluster (§2.2.2, §4.3.1); dynamic voxels (§5.2.1).
+    // Walkable voxels: surface, cluster and centre (§2.2.2, §4.3.1; the centre is
+    // stored for walkable voxels only, V15); dynamic voxels (§5.2.1).
     tx.execute(
-            "UPDATE indoor.voxel v SET walkable = w.surface IS NOT NULL, surface = w.surface, cluster_id = w.cluster_id, dynamic = w.dynamic
-             FROM _il_walk w WHERE v.dataset_id = $1 AND (v.i, v.j, v.k) = (w.i, w.j, w.k)",
+            "UPDATE indoor.voxel v SET walkable = w.surface IS NOT NULL, surface = w.surface, cluster_id = w.cluster_id, dynamic = w.dynamic,
+                    geom = CASE WHEN w.surface IS NOT NULL THEN indoor.grid_center(d.origin_x, d.origin_y, d.origin_z, d.voxel_size, d.srid, v.i, v.j, v.k) END
+             FROM _il_walk w, indoor.dataset d WHERE d.id = $1 AND v.dataset_id = $1 AND (v.i, v.j, v.k) = (w.i, w.j, w.k)",
             &[&id],
         )
         .await.what("marking walkable voxels")?;

@@ -389,11 +389,14 @@ async fn copy_trajectory(c: &Client, id: i32, srid: i32, samples: &[Sample], tvo
     Ok(())
 }
 
-async fn copy_voxels(c: &Client, id: i32, srid: i32, grid: &Grid, voxels: &[(VoxelKey, VoxelStat)]) -> Result<(), tokio_postgres::Error> {
-    let cols = ["dataset_id", "i", "j", "k", "n_points", "t_first", "t_last", "geom"];
+/// The occupied voxels: keys, counts and time range. Their centres follow
+/// from the keys (`indoor.voxel_center`); the walkable stage stores them on
+/// the walkable voxels (migration V15).
+async fn copy_voxels(c: &Client, id: i32, voxels: &[(VoxelKey, VoxelStat)]) -> Result<(), tokio_postgres::Error> {
+    let cols = ["dataset_id", "i", "j", "k", "n_points", "t_first", "t_last"];
     let mut w = CopyWriter::start(c, &dataset::partition("voxel", id), &cols).await?;
     for (k, s) in voxels {
-        w.row(8);
+        w.row(7);
         w.i32(id);
         w.i32(k.0);
         w.i32(k.1);
@@ -401,7 +404,6 @@ async fn copy_voxels(c: &Client, id: i32, srid: i32, grid: &Grid, voxels: &[(Vox
         w.i32(s.n_points as i32);
         w.opt_f64(s.t_first.is_finite().then_some(s.t_first));
         w.opt_f64(s.t_last.is_finite().then_some(s.t_last));
-        w.point_z(srid, grid.center(*k));
         w.maybe_flush().await?;
     }
     w.finish().await?;
@@ -646,8 +648,8 @@ async fn load_into(
     }
     let (first, second) = voxels.split_at(voxels.len() / 2);
     let (r1, r2, r3) = tokio::join!(
-        copy_voxels(a, id, srid, &grid, first),
-        copy_voxels(b, id, srid, &grid, second),
+        copy_voxels(a, id, first),
+        copy_voxels(b, id, second),
         copy_trajectory(client, id, srid, &traj, &tvox, &grid)
     );
     r1.what("COPY into indoor.voxel")?;
