@@ -594,36 +594,99 @@ fn widths_within(sub: &[Sample], widths: &[Option<f64>], i: usize, step: isize, 
     }
 }
 
-/// Wall direction (unit, along the wall) through `at` from wall-sheet voxels within `r`: principal axis in xy.
-fn wall_direction(grid: &Grid, wall: &HashSet<VoxelKey>, at: [f64; 2], z: f64, r: f64) -> Option<([f64; 2], [f64; 2])> {
+/// Wall direction (unit, along the wall) through `at` from the wall-sheet
+/// voxels within `r` (xy), and a point on it, for a wall across the walk
+/// `dir`. An open door leaf, a partition meeting the wall or a reveal also
+/// has sheet voxels near a door: a principal axis of them all turned a
+/// door's normal by 6–13° beside a leaf open at 45° (`two_storey`'s g2). So
+/// the wall is the line best supported by the sheet ([`best_sheet_line`]);
+/// when that line runs along the walk (a leaf swung open, a wall meeting
+/// this one, or a corridor's side wall), the best line of the sheet voxels
+/// off it, if that one is across the walk (a corridor's other side wall is
+/// not, so a corridor still has no wall across it). The line is refitted
+/// as the principal axis of its own voxels.
+fn wall_direction(grid: &Grid, wall: &HashSet<VoxelKey>, at: [f64; 2], z: f64, r: f64, dir: [f64; 2]) -> Option<([f64; 2], [f64; 2])> {
     let c = grid.key([at[0], at[1], z]);
     let n = grid.voxels(r);
-    let mut pts = Vec::new();
+    // Sheet columns within r: xy centre and how many sheet voxels they hold.
+    let mut cols: Vec<([f64; 2], f64)> = Vec::new();
     for di in -n..=n {
         for dj in -n..=n {
-            for dk in -5..=grid.voxels(2.0) {
-                if wall.contains(&(c.0 + di, c.1 + dj, c.2 + dk)) {
-                    let w = grid.center((c.0 + di, c.1 + dj, c.2 + dk));
-                    if hdist(w, [at[0], at[1], 0.0]) <= r {
-                        pts.push([w[0], w[1]]);
-                    }
+            let count = (-5..=grid.voxels(2.0)).filter(|dk| wall.contains(&(c.0 + di, c.1 + dj, c.2 + dk))).count();
+            let w = grid.center((c.0 + di, c.1 + dj, c.2));
+            if count > 0 && hdist(w, [at[0], at[1], 0.0]) <= r {
+                cols.push(([w[0], w[1]], count as f64));
+            }
+        }
+    }
+    let band = grid.size / 2.0 + 1e-9;
+    let is_across = |u: [f64; 2]| (u[0] * dir[0] + u[1] * dir[1]).abs() < std::f64::consts::FRAC_1_SQRT_2;
+    let first = best_sheet_line(&cols, at, band)?;
+    let line = if is_across(first.0) {
+        first
+    } else {
+        // Off the first line: outside a strip two voxels wide (a sheet two voxels thick).
+        let rest: Vec<([f64; 2], f64)> = cols.iter().copied().filter(|q| (offset(first.0, at, q.0) - first.1).abs() > 2.0 * band).collect();
+        best_sheet_line(&rest, at, band).filter(|l| is_across(l.0)).unwrap_or(first)
+    };
+    let inliers: Vec<([f64; 2], f64)> = cols.iter().copied().filter(|q| (offset(line.0, at, q.0) - line.1).abs() <= band).collect();
+    Some(principal_axis(&inliers))
+}
+
+/// Signed distance of `p` from the line through `at` along `u` (unit).
+fn offset(u: [f64; 2], at: [f64; 2], p: [f64; 2]) -> f64 {
+    (p[0] - at[0]) * u[1] - (p[1] - at[1]) * u[0]
+}
+
+/// The line through the sheet columns `cols` (xy, voxel count) holding the
+/// most sheet voxels within `band` of it: over directions `u` at every whole
+/// degree, the strip `2 band` wide with the most voxels whose columns span
+/// at least `4 band` (two voxels) along it. Its direction and its offset
+/// from `at` ([`offset`]); `None` below 6 voxels.
+fn best_sheet_line(cols: &[([f64; 2], f64)], at: [f64; 2], band: f64) -> Option<([f64; 2], f64)> {
+    let mut best: Option<(f64, [f64; 2], f64)> = None;
+    for deg in 0..180 {
+        let t = (deg as f64).to_radians();
+        let u = [t.cos(), t.sin()];
+        // (offset across, position along, voxels) of each column, by offset.
+        let mut off: Vec<(f64, f64, f64)> =
+            cols.iter().map(|q| (offset(u, at, q.0), (q.0[0] - at[0]) * u[0] + (q.0[1] - at[1]) * u[1], q.1)).collect();
+        off.sort_by(|a, b| a.0.total_cmp(&b.0));
+        // Sliding window of width 2·band over the sorted offsets; a line, not
+        // a blob: its columns span at least two voxels along it.
+        let (mut lo, mut sum) = (0, 0.0);
+        for hi in 0..off.len() {
+            sum += off[hi].2;
+            while off[hi].0 - off[lo].0 > 2.0 * band {
+                sum -= off[lo].2;
+                lo += 1;
+            }
+            if best.is_none_or(|b| sum > b.0) {
+                let along = off[lo..=hi].iter().map(|o| o.1);
+                let span = along.clone().fold(f64::NEG_INFINITY, f64::max) - along.fold(f64::INFINITY, f64::min);
+                if span >= 2.0 * band * 2.0 - 1e-9 {
+                    best = Some((sum, u, (off[lo].0 + off[hi].0) / 2.0));
                 }
             }
         }
     }
-    if pts.len() < 6 {
-        return None;
-    }
-    let m = pts.iter().fold([0.0, 0.0], |a, p| [a[0] + p[0], a[1] + p[1]]).map(|v| v / pts.len() as f64);
+    best.filter(|b| b.0 >= 6.0).map(|b| (b.1, b.2))
+}
+
+/// Weighted principal axis in xy (unit) and the weighted mean of `pts`
+/// (point, weight; total weight > 0).
+fn principal_axis(pts: &[([f64; 2], f64)]) -> ([f64; 2], [f64; 2]) {
+    let w: f64 = pts.iter().map(|p| p.1).sum();
+    let m = pts.iter().fold([0.0, 0.0], |a, (p, k)| [a[0] + k * p[0], a[1] + k * p[1]]).map(|v| v / w);
     let (mut sxx, mut sxy, mut syy) = (0.0, 0.0, 0.0);
-    for p in &pts {
+    for (p, k) in pts {
         let (dx, dy) = (p[0] - m[0], p[1] - m[1]);
-        sxx += dx * dx;
-        sxy += dx * dy;
-        syy += dy * dy;
+        sxx += k * dx * dx;
+        sxy += k * dx * dy;
+        syy += k * dy * dy;
     }
     let theta = 0.5 * (2.0 * sxy).atan2(sxx - syy);
-    Some(([theta.cos(), theta.sin()], m))
+    ([theta.cos(), theta.sin()], m)
 }
 
 /// Measure a passage (step 4). `None` when the opening is not door-sized.
@@ -633,7 +696,7 @@ pub fn measure(grid: &Grid, occ: &Occupancy, wall: &HashSet<VoxelKey>, c: &Cross
     let floor_z = grid.center((0, 0, fk))[2];
     // The wall line: from the wall sheet when it is there and crosses the walk, else across the walk.
     let across_walk = [-c.dir[1], c.dir[0]];
-    let (u, origin) = match wall_direction(grid, wall, c.at, c.scanner_z, 1.0) {
+    let (u, origin) = match wall_direction(grid, wall, c.at, c.scanner_z, 1.0, c.dir) {
         Some((u, m)) if (u[0] * c.dir[0] + u[1] * c.dir[1]).abs() < 0.7 => {
             // Where the walk meets that line.
             let n = [-u[1], u[0]];
@@ -1006,6 +1069,70 @@ mod test {
 
     fn walk() -> Vec<Sample> {
         (0..400).map(|i| Sample { t: i as f64 * 0.01, p: [0.2 + i as f64 * 0.009, 2.95, 1.35] }).collect()
+    }
+
+    #[test]
+    fn the_wall_line_beside_an_open_leaf_is_the_wall_not_their_mean() {
+        // A wall sheet along y = 0 with a 0.9 m opening at x = 0, and the door
+        // leaf's sheet: 0.9 m from the hinge at x = 0.45, open at 70° into
+        // y > 0 (as two_storey's g2 seen from both sides). Walk along +y.
+        let g = Grid::new([-5.0, -5.0, 0.0], 0.07);
+        let mut wall = HashSet::new();
+        let z0 = 1.3;
+        let mut sheet = |x: f64, y: f64| {
+            let k = g.key([x, y, z0]);
+            for dk in -5..=20 {
+                wall.insert((k.0, k.1, k.2 + dk));
+            }
+        };
+        let mut x: f64 = -1.0;
+        while x <= 1.0 {
+            if x.abs() > 0.45 {
+                sheet(x, 0.0);
+            }
+            x += 0.035;
+        }
+        let (c, sn) = (70f64.to_radians().cos(), 70f64.to_radians().sin());
+        let mut t: f64 = 0.0;
+        while t <= 0.9 {
+            sheet(0.45 - t * c, t * sn);
+            t += 0.035;
+        }
+        let (u, m) = wall_direction(&g, &wall, [0.0, 0.05], z0, 1.0, [0.0, 1.0]).unwrap();
+        let turn = u[1].atan2(u[0]).to_degrees().rem_euclid(180.0);
+        let turn = turn.min(180.0 - turn);
+        assert!(turn < 1.0, "wall direction turned {turn:.1}° ({u:?})");
+        assert!((m[1] - g.center(g.key([0.0, 0.0, z0]))[1]).abs() < 0.04, "{m:?}");
+        // All the sheet voxels' principal axis (the method before) is turned by the leaf.
+        let all: Vec<([f64; 2], f64)> = wall.iter().filter(|k| k.2 == g.key([0.0, 0.0, z0]).2).map(|k| {
+            let w = g.center(*k);
+            ([w[0], w[1]], 1.0)
+        }).collect();
+        let (v, _) = principal_axis(&all);
+        let old = v[1].atan2(v[0]).to_degrees().rem_euclid(180.0);
+        assert!(old.min(180.0 - old) > 3.0, "the leaf should turn the mean axis: {old:.1}°");
+
+        // The wall's sheet on one side only and thin, the leaf's stronger: the
+        // leaf (along the walk) is passed over for the wall across it.
+        let mut wall = HashSet::new();
+        let mut put = |x: f64, y: f64, dks: std::ops::RangeInclusive<i32>| {
+            let k = g.key([x, y, z0]);
+            for dk in dks {
+                wall.insert((k.0, k.1, k.2 + dk));
+            }
+        };
+        let mut x: f64 = 0.5;
+        while x <= 1.0 {
+            put(x, 0.0, 0..=3);
+            x += 0.035;
+        }
+        let mut t: f64 = 0.0;
+        while t <= 0.9 {
+            put(0.45 - t * c, t * sn, -5..=20);
+            t += 0.035;
+        }
+        let (u, _) = wall_direction(&g, &wall, [0.0, 0.05], z0, 1.0, [0.0, 1.0]).unwrap();
+        assert!(u[0].abs() > 0.999, "the wall, not the leaf: {u:?}");
     }
 
     #[test]
