@@ -8,8 +8,8 @@
 -- stair ends' spaces, the walkable_voxels layer and its GiST index, V14)
 -- reads walkable voxels only. So a load now leaves `geom` NULL, the
 -- walkable stage sets it on the voxels it marks walkable, and a reset of
--- the extraction clears it again. Datasets loaded before V15 keep their
--- centres on every voxel until they are re-processed.
+-- the extraction clears it again. Datasets loaded before V15 keep the
+-- centres of their other voxels (nothing here rewrites their rows).
 
 ALTER TABLE indoor.voxel ALTER COLUMN geom DROP NOT NULL;
 COMMENT ON COLUMN indoor.voxel.geom IS
