@@ -30,7 +30,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::params::{ParamError, check_range};
 use crate::grid::{Grid, VoxelKey};
-use crate::geom::hdist;
+use crate::geom::{hdist, principal_axis};
 use crate::model::Sample;
 use crate::walkable::{Occupancy, top_in_column};
 
@@ -671,22 +671,6 @@ fn best_sheet_line(cols: &[([f64; 2], f64)], at: [f64; 2], band: f64) -> Option<
         }
     }
     best.filter(|b| b.0 >= 6.0).map(|b| (b.1, b.2))
-}
-
-/// Weighted principal axis in xy (unit) and the weighted mean of `pts`
-/// (point, weight; total weight > 0).
-fn principal_axis(pts: &[([f64; 2], f64)]) -> ([f64; 2], [f64; 2]) {
-    let w: f64 = pts.iter().map(|p| p.1).sum();
-    let m = pts.iter().fold([0.0, 0.0], |a, (p, k)| [a[0] + k * p[0], a[1] + k * p[1]]).map(|v| v / w);
-    let (mut sxx, mut sxy, mut syy) = (0.0, 0.0, 0.0);
-    for (p, k) in pts {
-        let (dx, dy) = (p[0] - m[0], p[1] - m[1]);
-        sxx += k * dx * dx;
-        sxy += k * dx * dy;
-        syy += k * dy * dy;
-    }
-    let theta = 0.5 * (2.0 * sxy).atan2(sxx - syy);
-    ([theta.cos(), theta.sin()], m)
 }
 
 /// Measure a passage (step 4). `None` when the opening is not door-sized.

@@ -71,6 +71,22 @@ pub fn sq_dist_point_segment(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
     sq_dist2d(p, nearest_on_segment(p, a, b))
 }
 
+/// Weighted principal axis in xy (unit) and the weighted mean of `pts`
+/// (point, weight; total weight > 0).
+pub fn principal_axis(pts: &[([f64; 2], f64)]) -> ([f64; 2], [f64; 2]) {
+    let w: f64 = pts.iter().map(|p| p.1).sum();
+    let m = pts.iter().fold([0.0, 0.0], |a, (p, k)| [a[0] + k * p[0], a[1] + k * p[1]]).map(|v| v / w);
+    let (mut sxx, mut sxy, mut syy) = (0.0, 0.0, 0.0);
+    for (p, k) in pts {
+        let (dx, dy) = (p[0] - m[0], p[1] - m[1]);
+        sxx += k * dx * dx;
+        sxy += k * dx * dy;
+        syy += k * dy * dy;
+    }
+    let theta = 0.5 * (2.0 * sxy).atan2(sxx - syy);
+    ([theta.cos(), theta.sin()], m)
+}
+
 /// Median of `v` (reordered): the element at index `len / 2` of the sorted
 /// slice (the upper middle for an even length); `None` for an empty slice.
 pub fn median(v: &mut [f64]) -> Option<f64> {

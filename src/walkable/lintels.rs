@@ -38,6 +38,7 @@
 
 use std::collections::{HashMap, HashSet, VecDeque};
 
+use crate::geom::principal_axis;
 use crate::grid::{Grid, VoxelKey};
 use crate::model::Sample;
 
@@ -135,17 +136,8 @@ fn heads(voxels: &[VoxelKey]) -> Vec<Vec<VoxelKey>> {
 
 /// Long and short extent (m) of a group of columns along its principal axes (one voxel added to each).
 fn extents(grid: &Grid, group: &[VoxelKey]) -> (f64, f64) {
-    let n = group.len() as f64;
-    let (mx, my) = group.iter().fold((0.0, 0.0), |(x, y), v| (x + v.0 as f64 / n, y + v.1 as f64 / n));
-    let (mut sxx, mut sxy, mut syy) = (0.0, 0.0, 0.0);
-    for v in group {
-        let (dx, dy) = (v.0 as f64 - mx, v.1 as f64 - my);
-        sxx += dx * dx;
-        sxy += dx * dy;
-        syy += dy * dy;
-    }
-    let angle = 0.5 * (2.0 * sxy).atan2(sxx - syy);
-    let (c, s) = (angle.cos(), angle.sin());
+    let cols: Vec<([f64; 2], f64)> = group.iter().map(|v| ([v.0 as f64, v.1 as f64], 1.0)).collect();
+    let ([c, s], _) = principal_axis(&cols);
     let span = |f: &dyn Fn(f64, f64) -> f64| {
         let (lo, hi) = group.iter().map(|v| f(v.0 as f64, v.1 as f64)).fold((f64::MAX, f64::MIN), |(a, b), x| (a.min(x), b.max(x)));
         (hi - lo + 1.0) * grid.size
