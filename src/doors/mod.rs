@@ -30,6 +30,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::params::{ParamError, check_range};
 use crate::grid::{Grid, VoxelKey};
+pub use crate::geom::PointIndex;
 use crate::geom::{hdist, principal_axis};
 use crate::model::Sample;
 use crate::walkable::{Occupancy, top_in_column};
@@ -842,37 +843,6 @@ fn ceiling_beside(grid: &Grid, occ: &Occupancy, centre: [f64; 2], normal: [f64; 
     match (side(1.0), side(-1.0)) {
         (Some(a), Some(b)) => Some(a.min(b)),
         (a, b) => a.or(b),
-    }
-}
-
-/// Points indexed by 2D cell, for measuring openings on the points (finer
-/// than the voxels).
-#[derive(Debug, Clone, Default)]
-pub struct PointIndex {
-    cell: f64,
-    map: HashMap<(i64, i64), Vec<[f64; 3]>>,
-}
-
-impl PointIndex {
-    /// Index `points` (any frame; queries use the same frame).
-    pub fn new(points: &[[f64; 3]], cell: f64) -> Self {
-        let mut map: HashMap<(i64, i64), Vec<[f64; 3]>> = HashMap::new();
-        for p in points {
-            map.entry(((p[0] / cell).floor() as i64, (p[1] / cell).floor() as i64)).or_default().push(*p);
-        }
-        Self { cell, map }
-    }
-
-    /// Points within the xy box centred at `c` with half sizes `r`.
-    fn around(&self, c: [f64; 2], r: f64) -> impl Iterator<Item = &[f64; 3]> {
-        let (i0, i1) = (((c[0] - r) / self.cell).floor() as i64, ((c[0] + r) / self.cell).floor() as i64);
-        let (j0, j1) = (((c[1] - r) / self.cell).floor() as i64, ((c[1] + r) / self.cell).floor() as i64);
-        (i0..=i1).flat_map(move |i| (j0..=j1).filter_map(move |j| self.map.get(&(i, j)))).flatten()
-    }
-
-    /// Is the index empty?
-    pub fn is_empty(&self) -> bool {
-        self.map.is_empty()
     }
 }
 

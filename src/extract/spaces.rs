@@ -16,7 +16,12 @@ use crate::db::read;
 use crate::grid::VoxelKey;
 use crate::model::SpaceKind;
 use crate::geom::median;
-use crate::spaces::{alpha, classify, footprint, partition, pole};
+use crate::geom::PointIndex;
+use crate::spaces::{alpha, classify, faces, footprint, partition, pole};
+
+/// Cell of the point index the wall faces are measured on, m (a few
+/// thinned points a cell: an edge's box query touches few empty cells).
+const FACE_INDEX_CELL: f64 = 0.25;
 
 /// One merged cluster's voxels.
 #[derive(Debug, Default, Clone)]
@@ -69,6 +74,9 @@ pub async fn build_spaces(
         .map(|&cid| footprint::SpaceCells { id: cid as i64, cells: clusters[&cid].cells.clone(), keep: is_vertical(&clusters[&cid]) })
         .collect();
     let filled = footprint::fill_footprints(occupied, &cells, barriers, walls, &config.spaces.fill_rule(grid.size));
+    // The thinned points (local frame), on whose wall faces the outlines end.
+    let points = PointIndex::new(&input.thinned, FACE_INDEX_CELL);
+    let face_rule = config.spaces.face_rule(input.thin_cell);
     for cid in ids {
         let c = &clusters[&cid];
         let centre = |i: i32, j: i32, k: i32| {
@@ -88,6 +96,13 @@ pub async fn build_spaces(
         };
         let mut zs: Vec<f64> = c.cells.iter().map(|k| grid.center(*k)[2]).collect();
         let Some(floor_z) = median(&mut zs) else { continue };
+        // Floors and rooms end on their walls' faces; stairs and ramps keep their voxels.
+        let shape = if is_vertical(c) {
+            shape
+        } else {
+            let floor_local = floor_z - grid.origin[2];
+            alpha::AlphaShape { polygon: faces::to_faces(&shape.polygon, &points, floor_local, &face_rule), ..shape }
+        };
         let height = classify::clear_height(&all_voxels, &c.cells, grid.size, &config.spaces);
         let kind = classify::surface_kind(c.stair, c.slope, c.cells.len()).unwrap_or_else(|| {
             let n_doors = classify::doors_of(&shape.polygon, floor_z - grid.origin[2], &doors_local, &config.spaces);

@@ -1,6 +1,6 @@
 //! Small geometry and numeric helpers shared by the stages: distances,
-//! medians, the point-in-ring test, a union–find and a SplitMix64 random
-//! source. Pure functions on plain arrays; no stage-specific meaning.
+//! medians, the point-in-ring test, a 2D point index, a union–find and a
+//! SplitMix64 random source. Pure functions on plain arrays; no stage-specific meaning.
 //!
 //! # Examples
 //! ```
@@ -11,9 +11,11 @@
 //! assert!(point_in_ring([0.5, 0.5], &[[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]));
 //! ```
 
+mod point_index;
 mod rng;
 mod union_find;
 
+pub use point_index::PointIndex;
 pub use rng::{SplitMix64, mix};
 pub use union_find::UnionFind;
 

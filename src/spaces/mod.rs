@@ -6,6 +6,7 @@
 //! | file | algorithm | thesis |
 //! |---|---|---|
 //! | [`alpha`] | α-shape of a space's floor voxel centres, automatic α, Douglas-Peucker, half-voxel offset | §2.3, §4.3.3, §5.2.5 |
+//! | [`faces`] | each edge along a wall moved onto the wall's face seen in the points | beyond §4.3.3, §7.4 |
 //! | [`pole`](mod@pole) | pole of inaccessibility: the space node (never the centroid) | §4.3.2, Figure 4.13 |
 //! | [`partition`](mod@partition) | adjacent spaces made non-overlapping and meeting at their doors | §4.3.3, §7.4 |
 //!
@@ -33,6 +34,7 @@ use crate::params::{ParamError, check_count, check_range};
 
 pub mod alpha;
 pub mod classify;
+pub mod faces;
 pub mod footprint;
 pub mod partition;
 pub mod pole;
@@ -136,6 +138,22 @@ pub struct SpaceParams {
     /// columns the last one added, so a strip filled along one wall reaches
     /// the corners beside it (default 3, set by hand: a room's corner needs 2).
     pub snap_passes: u32,
+    /// Farthest outside a space's outline edge the points of the wall it
+    /// runs along are looked for, m ([`faces`]). Default 0.1: the face lies
+    /// in the column beyond the edge (a voxel of 7 cm) plus the points' noise.
+    /// 0 turns the step off.
+    pub face_reach: f64,
+    /// Farthest inside the edge they are looked for, m ([`faces`]). Default
+    /// 0.05: the wall's noise reaches back over the edge.
+    pub face_inside: f64,
+    /// Shortest edge moved onto its wall's face, m ([`faces`]). Default 0.3:
+    /// an edge shorter than the Douglas-Peucker tolerance and the two
+    /// `face_reach` trims at its ends is a corner's bevel.
+    pub face_min_length: f64,
+    /// Share of an edge's length the wall's points must cover for it to
+    /// move ([`faces`]). Default 0.5 (set by hand: a wall with a door in it
+    /// still moves, an edge across an opening with a jamb beside it does not).
+    pub face_min_cover: f64,
     /// Lowest height above the floor of the wall test, m (over desks and
     /// table tops, which are 0.7–0.8 m).
     pub wall_low: f64,
@@ -212,6 +230,10 @@ impl Default for SpaceParams {
             snap_reach: 2.0,
             snap_gap: 0.3,
             snap_passes: 3,
+            face_reach: 0.1,
+            face_inside: 0.05,
+            face_min_length: 0.3,
+            face_min_cover: 0.5,
             wall_low: 0.5,
             wall_high: 1.8,
             wall_fill: 0.5,
@@ -264,6 +286,10 @@ impl SpaceParams {
         check_nonneg("spaces.snap_reach", self.snap_reach, 10.0)?;
         check_nonneg("spaces.snap_gap", self.snap_gap, 2.0)?;
         check_count("spaces.snap_passes", self.snap_passes as usize, 0, 100)?;
+        check_nonneg("spaces.face_reach", self.face_reach, 1.0)?;
+        check_nonneg("spaces.face_inside", self.face_inside, 1.0)?;
+        check_nonneg("spaces.face_min_length", self.face_min_length, 10.0)?;
+        check_range("spaces.face_min_cover", self.face_min_cover, 0.0, 1.0)?;
         check_nonneg("spaces.wall_low", self.wall_low, 5.0)?;
         check_range("spaces.wall_high", self.wall_high, self.wall_low, 5.0)?;
         check_range("spaces.wall_fill", self.wall_fill, 0.0, 1.0)?;
@@ -293,6 +319,21 @@ impl SpaceParams {
             snap_steps: (self.snap_reach / voxel).round() as u32,
             snap_gap: (self.snap_gap / voxel).round() as u32,
             snap_passes: self.snap_passes,
+        }
+    }
+
+    /// The wall-face rule ([`faces::FaceRule`]); `bin` is the thinned
+    /// cloud's cell. The wall points are those of the wall test's heights
+    /// (`wall_low` to `wall_high`: over desks, under door heads).
+    pub fn face_rule(&self, bin: f64) -> faces::FaceRule {
+        faces::FaceRule {
+            reach: self.face_reach,
+            inside: self.face_inside,
+            min_length: self.face_min_length,
+            min_cover: self.face_min_cover,
+            low: self.wall_low,
+            high: self.wall_high,
+            bin,
         }
     }
 }
