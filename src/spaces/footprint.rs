@@ -12,8 +12,9 @@
 //! floor, a table, a cabinet, the ceiling) and not a *wall* (at least `wall_fill` of the
 //! voxels from `wall_low` to `wall_high` above the floor occupied: a wall or a
 //! full-height cabinet, which stop the growth), for at most `fill_distance`.
-//! Barrier columns (door frames, cut leaks) and other spaces' columns are
-//! never taken, and stairs and ramps keep their own cells; the growth of a
+//! Barrier columns (door frames, cut leaks), wall-sheet columns (a wall seen
+//! too sparsely for the wall test: the sill under a glass pane) and other
+//! spaces' columns are never taken, and stairs and ramps keep their own cells; the growth of a
 //! level never enters the columns of a stair or ramp that reaches it, nor
 //! those of one over or under it within `inside_high` (the floor under a
 //! stair's upper flight and the void over its lower flight belong to the
@@ -80,8 +81,9 @@ pub struct FillRule {
 /// The grown footprint of every space that is not `keep`: space id → its
 /// columns (its own and the added ones), each once.
 ///
-/// `walls` are the wall-sheet voxels: [`snap_to_walls`] never casts through them
-/// (a wall seen too sparsely to pass the wall test is still a wall).
+/// `walls` are the wall-sheet voxels: neither the growth nor [`snap_to_walls`]
+/// crosses them (a wall seen too sparsely to pass the wall test, such as the
+/// sill under a glass pane, is still a wall).
 pub fn fill_footprints(
     occupied: &HashSet<VoxelKey>,
     spaces: &[SpaceCells],
@@ -156,6 +158,10 @@ pub fn fill_footprints(
             })
             .collect();
         let blocked: HashSet<(i32, i32)> = blocked.union(&overhead).copied().collect();
+        // The level's wall sheets as columns: a wall seen too sparsely to pass the wall
+        // test (a sill under a glass pane, a far wall) still stops the growth and the rays.
+        let sheets: HashSet<(i32, i32)> =
+            walls.iter().filter(|w| w.2 >= klo + rule.wall_low && w.2 <= khi + rule.wall_high).map(|w| (w.0, w.1)).collect();
         // Breadth first from every space of the level at once.
         let mut queue: VecDeque<((i32, i32), i64, i32, u32)> = VecDeque::new();
         for s in &members {
@@ -173,14 +179,14 @@ pub fn fill_footprints(
             }
             for (di, dj) in [(1, 0), (-1, 0), (0, 1), (0, -1)] {
                 let c = (i + di, j + dj);
-                if taken.contains_key(&c) || blocked.contains(&c) || !fillable(occupied, c, kf, rule) {
+                if taken.contains_key(&c) || blocked.contains(&c) || sheets.contains(&c) || !fillable(occupied, c, kf, rule) {
                     continue;
                 }
                 taken.insert(c, id);
                 queue.push_back((c, id, kf, d + 1));
             }
         }
-        // Each space's grown columns, the level's wall directions and its wall sheets as columns.
+        // Each space's grown columns and the level's wall directions.
         if rule.snap_steps > 0 {
             let mut grown: HashMap<i64, Vec<(i32, i32)>> = HashMap::new();
             for (&c, &id) in &taken {
@@ -188,8 +194,6 @@ pub fn fill_footprints(
             }
             let footprints: Vec<Vec<(i32, i32)>> = members.iter().map(|s| grown.remove(&s.id).unwrap_or_default()).collect();
             if let Some(axes) = level_axes(&footprints) {
-                let sheets: HashSet<(i32, i32)> =
-                    walls.iter().filter(|w| w.2 >= klo + rule.wall_low && w.2 <= khi + rule.wall_high).map(|w| (w.0, w.1)).collect();
                 let scene = Obstacles { occupied, blocked: &blocked, sheets: &sheets };
                 for (s, own) in members.iter().zip(footprints) {
                     snap_to_walls(&scene, &mut taken, s.id, floor_k[&s.id], own, axes, rule);
@@ -685,6 +689,39 @@ mod test {
         // Without the sheet the rays run on through the sparse wall into the unseen outside, and take nothing.
         let without = fill_footprints(&occ, &space, &HashSet::new(), &HashSet::new(), &snap);
         assert_eq!(without[&1].len(), fill_footprints(&occ, &space, &HashSet::new(), &HashSet::new(), &rule())[&1].len());
+    }
+
+    #[test]
+    fn the_growth_does_not_pass_under_a_glass_pane_on_its_sill() {
+        // Two rooms of the first test's size side by side (i in 0..20 and 21..41), the wall
+        // between them at i = 20 with a window at j in 3..7: a sill up to k = 12 (under half
+        // of wall_low..wall_high, so the column passes the wall test) and unseen glass above.
+        let mut occ = HashSet::new();
+        for i in -1..=41 {
+            for j in -1..=10 {
+                occ.insert((i, j, 0));
+                let window = i == 20 && (3..7).contains(&j);
+                if i == -1 || i == 20 || i == 41 || j == -1 || j == 10 {
+                    for k in 1..40 {
+                        if !window || k <= 12 || k >= 30 {
+                            occ.insert((i, j, k));
+                        }
+                    }
+                }
+            }
+        }
+        // Room 1 walked near the window, room 2 only at its far end.
+        let a: Vec<VoxelKey> = (1..19).flat_map(|i| (1..9).map(move |j| (i, j, 0))).collect();
+        let b: Vec<VoxelKey> = (30..40).flat_map(|i| (1..9).map(move |j| (i, j, 0))).collect();
+        let spaces = [SpaceCells { id: 1, cells: a, keep: false }, SpaceCells { id: 2, cells: b, keep: false }];
+        let sheet: HashSet<VoxelKey> = (-1..=10).flat_map(|j| (1..40).map(move |k| (20, j, k))).collect();
+        let room_2 = |out: &HashMap<i64, Vec<(i32, i32)>>| out[&1].iter().filter(|c| c.0 > 20).count();
+        // Without the sheet room 1 grows under the glass and on into room 2.
+        assert!(room_2(&fill_footprints(&occ, &spaces, &HashSet::new(), &HashSet::new(), &rule())) > 0);
+        let with = fill_footprints(&occ, &spaces, &HashSet::new(), &sheet, &rule());
+        assert_eq!(room_2(&with), 0);
+        assert!(!with[&1].iter().chain(&with[&2]).any(|c| c.0 == 20), "the window's columns are nobody's");
+        assert_eq!(with[&1].len(), 200);
     }
 
     #[test]
