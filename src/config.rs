@@ -248,6 +248,18 @@ mod test {
     use super::*;
 
     #[test]
+    fn the_readme_parameter_example_parses_and_validates() {
+        // The `params.toml` a newcomer copies from README.md, section "Parameters".
+        let readme = include_str!("../README.md");
+        let section = &readme[readme.find("## Parameters").expect("README section Parameters")..];
+        let start = section.find("```toml\n").expect("a toml block") + "```toml\n".len();
+        let block = &section[start..start + section[start..].find("```").expect("the block's end")];
+        let c = Config::from_toml_str(block).unwrap_or_else(|e| panic!("README example: {e}"));
+        c.validate().unwrap_or_else(|e| panic!("README example: {e}"));
+        assert_eq!(c.spaces.face_reach, 0.1);
+    }
+
+    #[test]
     fn defaults_are_the_thesis_values_and_valid() {
         let c = Config::default();
         assert_eq!(c.voxel.size, 0.07);
