@@ -1,6 +1,7 @@
 //! Glue of the spaces stage (§4.3.3): the merged clusters read back from
 //! `indoor.voxel`, one α-shape floor polygon per cluster
-//! ([`crate::spaces::alpha`]), overlaps removed ([`crate::spaces::partition`](mod@crate::spaces::partition)),
+//! ([`crate::spaces::alpha`]) with its edges on the walls' faces
+//! ([`crate::spaces::faces`]), overlaps removed ([`crate::spaces::partition`](mod@crate::spaces::partition)),
 //! kind, floor height, clear height and interior point; written to
 //! `indoor.space` and `voxel.space_id` ([`crate::db::extraction::write_spaces`]).
 
