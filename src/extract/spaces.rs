@@ -97,16 +97,16 @@ pub async fn build_spaces(
         };
         let mut zs: Vec<f64> = c.cells.iter().map(|k| grid.center(*k)[2]).collect();
         let Some(floor_z) = median(&mut zs) else { continue };
+        let floor_local = floor_z - grid.origin[2];
         // Floors and rooms end on their walls' faces; stairs and ramps keep their voxels.
         let shape = if is_vertical(c) {
             shape
         } else {
-            let floor_local = floor_z - grid.origin[2];
             alpha::AlphaShape { polygon: faces::to_faces(&shape.polygon, &points, floor_local, &face_rule), ..shape }
         };
         let height = classify::clear_height(&all_voxels, &c.cells, grid.size, &config.spaces);
         let kind = classify::surface_kind(c.stair, c.slope, c.cells.len()).unwrap_or_else(|| {
-            let n_doors = classify::doors_of(&shape.polygon, floor_z - grid.origin[2], &doors_local, &config.spaces);
+            let n_doors = classify::doors_of(&shape.polygon, floor_local, &doors_local, &config.spaces);
             classify::kind_of(&shape.polygon, n_doors, &config.spaces)
         });
         meta.insert(cid as i64, (kind, floor_z, height, c.cells.len()));

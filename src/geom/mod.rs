@@ -73,6 +73,18 @@ pub fn sq_dist_point_segment(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
     sq_dist2d(p, nearest_on_segment(p, a, b))
 }
 
+/// Twice the signed area of an open ring (shoelace formula); positive when
+/// counter-clockwise.
+pub fn signed_area2(ring: &[[f64; 2]]) -> f64 {
+    let n = ring.len();
+    (0..n)
+        .map(|i| {
+            let (a, b) = (ring[i], ring[(i + 1) % n]);
+            a[0] * b[1] - b[0] * a[1]
+        })
+        .sum()
+}
+
 /// Weighted principal axis in xy (unit) and the weighted mean of `pts`
 /// (point, weight; total weight > 0).
 pub fn principal_axis(pts: &[([f64; 2], f64)]) -> ([f64; 2], [f64; 2]) {

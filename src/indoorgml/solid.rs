@@ -46,17 +46,7 @@ pub struct DegenerateRing {
     pub distinct: usize,
 }
 
-/// Twice the signed area of an open ring (shoelace formula); positive when
-/// counter-clockwise.
-pub fn signed_area2(ring: &[[f64; 2]]) -> f64 {
-    let n = ring.len();
-    (0..n)
-        .map(|i| {
-            let (a, b) = (ring[i], ring[(i + 1) % n]);
-            a[0] * b[1] - b[0] * a[1]
-        })
-        .sum()
-}
+pub use crate::geom::signed_area2;
 
 /// Drop repeated consecutive points and a closing point equal to the first.
 pub fn clean_ring(ring: &[[f64; 2]]) -> Vec<[f64; 2]> {

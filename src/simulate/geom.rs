@@ -105,17 +105,7 @@ impl Neg for V3 {
 /// A 2D point `[x, y]`.
 pub type P2 = [f64; 2];
 
-/// Twice the signed area of a ring (positive = counter-clockwise).
-pub fn signed_area2(ring: &[P2]) -> f64 {
-    let n = ring.len();
-    let mut s = 0.0;
-    for i in 0..n {
-        let a = ring[i];
-        let b = ring[(i + 1) % n];
-        s += a[0] * b[1] - b[0] * a[1];
-    }
-    s
-}
+pub use crate::geom::signed_area2;
 
 /// Area of a ring (absolute).
 pub fn area(ring: &[P2]) -> f64 {

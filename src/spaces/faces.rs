@@ -46,7 +46,11 @@
 
 use geo::{Coord, LineString, MultiPolygon, Polygon, Validation};
 
-use crate::geom::{PointIndex, median};
+use crate::geom::{PointIndex, median, signed_area2};
+
+/// Sine of the angle under which two edges count as near parallel in step
+/// 3 (about 15°): their lines meet far away or nowhere.
+const NEAR_PARALLEL_SIN: f64 = 0.25;
 
 /// What [`to_faces`] needs (from [`super::SpaceParams::face_rule`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -87,7 +91,7 @@ fn polygon_to_faces(p: &Polygon<f64>, pts: &PointIndex, floor_z: f64, rule: &Fac
         let v = vertices(r);
         let offsets: Vec<f64> = (0..v.len()).map(|i| edge_offset(v[i], v[(i + 1) % v.len()], pts, floor_z, rule).unwrap_or(0.0)).collect();
         let m = move_ring(&v, &offsets);
-        let kept = twice_signed_area(&m) * twice_signed_area(&v) > 0.0;
+        let kept = signed_area2(&m) * signed_area2(&v) > 0.0;
         let moved = close(m);
         if kept && Polygon::new(moved.clone(), vec![]).is_valid() { moved } else { r.clone() }
     };
@@ -109,13 +113,6 @@ fn vertices(r: &LineString<f64>) -> Vec<[f64; 2]> {
     v
 }
 
-/// Twice the signed area of ring `v` (positive: counter-clockwise).
-fn twice_signed_area(v: &[[f64; 2]]) -> f64 {
-    (0..v.len()).map(|i| {
-        let (a, b) = (v[i], v[(i + 1) % v.len()]);
-        a[0] * b[1] - b[0] * a[1]
-    }).sum()
-}
 
 fn close(v: Vec<[f64; 2]>) -> LineString<f64> {
     let mut c: Vec<Coord<f64>> = v.iter().map(|p| Coord { x: p[0], y: p[1] }).collect();
@@ -183,8 +180,7 @@ fn move_ring(v: &[[f64; 2]], offsets: &[f64]) -> Vec<[f64; 2]> {
             };
             let mean = [v[i][0] + (o1 * n1[0] + o2 * n2[0]) / 2.0, v[i][1] + (o1 * n1[1] + o2 * n2[1]) / 2.0];
             let cross = t1[0] * t2[1] - t1[1] * t2[0];
-            // Near parallel (under 15°): the lines meet far away or nowhere.
-            if cross.abs() < 0.25 {
+            if cross.abs() < NEAR_PARALLEL_SIN {
                 return mean;
             }
             // v + o1·n1 + s·t1 = v + o2·n2 + u·t2, solved for s.
