@@ -6,8 +6,8 @@
 //!    `stair` or a `slope`, from the angle of the walk over a short window
 //!    (stairs are steep, ramps gentle, floors flat).
 //! 2. [`dynamic_voxels`]: a voxel seen only during one short time window,
-//!    while the scanner was near it at other times too, held a moving
-//!    object (a person) and is ignored.
+//!    while another pass of the scanner had a clear line of sight to it,
+//!    held a moving object (a person) and is ignored ([`dynamic`]).
 //! 3. [`grow`]: the top surface voxels under the trajectory are seeds; the
 //!    walkable floor grows over neighbouring top voxels (4- or
 //!    8-connectivity in xy, at most `max_step` up or down), each voxel taking
@@ -34,10 +34,13 @@ use crate::grid::{Grid, VoxelKey};
 use crate::model::Sample;
 use crate::voxel::VoxelStat;
 
+pub mod dynamic;
 pub mod leaks;
 pub mod lintels;
 pub mod ramps;
 pub mod stair_ends;
+
+pub use dynamic::dynamic_voxels;
 
 pub use stair_ends::{StairEnd, stair_ends};
 
@@ -140,6 +143,10 @@ pub struct WalkableParams {
     /// Distance within which a pass of the scanner sees a voxel, m.
     /// Default 6.0 (set by hand: well inside the scanner's 30 m range, §5.1.2).
     pub dynamic_range: f64,
+    /// Spacing of the walk's positions from which the line of sight to a
+    /// possibly moving object is tested, m ([`dynamic`]).
+    /// Default 0.25 (a quarter stride: nearby positions see the same things).
+    pub dynamic_step: f64,
     /// Smallest cluster kept as its own space, m².
     /// Default 0.6 (set by hand: under the smallest toilet).
     pub min_cluster_area: f64,
@@ -204,6 +211,7 @@ impl Default for WalkableParams {
             dynamic_span: 3.0,
             dynamic_gap: 10.0,
             dynamic_range: 6.0,
+            dynamic_step: 0.25,
             min_cluster_area: 0.6,
             leak_walk_radius: 0.2,
             leak_join: 0.6,
@@ -243,6 +251,7 @@ impl WalkableParams {
         check_range("walkable.dynamic_span", self.dynamic_span, 0.0, 1e6)?;
         check_range("walkable.dynamic_gap", self.dynamic_gap, 0.0, 1e6)?;
         check_range("walkable.dynamic_range", self.dynamic_range, 0.0, 100.0)?;
+        check_range("walkable.dynamic_step", self.dynamic_step, 0.01, 10.0)?;
         check_range("walkable.min_cluster_area", self.min_cluster_area, 0.0, 1e6)?;
         check_range("walkable.leak_walk_radius", self.leak_walk_radius, 0.0, 2.0)?;
         check_range("walkable.leak_join", self.leak_join, 0.0, 10.0)?;
@@ -313,39 +322,6 @@ pub fn classify_trajectory(samples: &[Sample], p: &WalkableParams) -> Vec<Surfac
     out
 }
 
-
-/// Voxels that held a moving object (§5.2.1): seen for at most `dynamic_span`
-/// seconds, while the scanner was within `dynamic_range` of them also more
-/// than `dynamic_gap` seconds before or after (another pass that saw the
-/// place empty). Voxels without times are never dynamic.
-pub fn dynamic_voxels(grid: &Grid, voxels: &[(VoxelKey, VoxelStat)], samples: &[Sample], p: &WalkableParams) -> HashSet<VoxelKey> {
-    // Trajectory times per coarse xy cell.
-    let cell = p.dynamic_range.max(0.5);
-    let mut cells: HashMap<(i64, i64), Vec<f64>> = HashMap::new();
-    for s in samples.iter().step_by(10) {
-        let l = grid.to_local(s.p);
-        cells.entry(((l[0] / cell).floor() as i64, (l[1] / cell).floor() as i64)).or_default().push(s.t);
-    }
-    let mut out = HashSet::new();
-    for (k, st) in voxels {
-        if !(st.t_first.is_finite() && st.t_last.is_finite()) || st.t_last - st.t_first > p.dynamic_span {
-            continue;
-        }
-        let c = grid.to_local(grid.center(*k));
-        let (ci, cj) = ((c[0] / cell).floor() as i64, (c[1] / cell).floor() as i64);
-        let other_pass = (-1..=1).any(|di| {
-            (-1..=1).any(|dj| {
-                cells.get(&(ci + di, cj + dj)).is_some_and(|ts| {
-                    ts.iter().any(|&t| t < st.t_first - p.dynamic_gap || t > st.t_last + p.dynamic_gap)
-                })
-            })
-        });
-        if other_pass {
-            out.insert(*k);
-        }
-    }
-    out
-}
 
 /// Voxels seen only from below: the scanner was lower than the voxel both
 /// when it first and when it last saw it. Such a voxel is a ceiling (or the
@@ -793,21 +769,5 @@ mod test {
         assert!(b.contains(&(0, 0, 27)));
         assert!(!b.contains(&(0, 0, 0)));
         assert!(!b.contains(&(0, 0, 30)));
-    }
-
-    #[test]
-    fn a_person_seen_once_among_other_passes_is_dynamic() {
-        let g = grid();
-        let p = WalkableParams::default();
-        let st = |a: f64, b: f64| VoxelStat { n_points: 5, t_first: a, t_last: b };
-        let voxels = vec![((10, 10, 10), st(50.0, 51.0)), ((11, 10, 10), st(0.0, 100.0))];
-        // The scanner is near the place at t = 0..100.
-        let traj: Vec<Sample> = (0..1000).map(|i| Sample { t: i as f64 * 0.1, p: [1.0, 1.0, 1.3] }).collect();
-        let d = dynamic_voxels(&g, &voxels, &traj, &p);
-        assert!(d.contains(&(10, 10, 10)));
-        assert!(!d.contains(&(11, 10, 10)));
-        // Seen on the only pass: not dynamic.
-        let short: Vec<Sample> = (0..20).map(|i| Sample { t: 50.0 + i as f64 * 0.1, p: [1.0, 1.0, 1.3] }).collect();
-        assert!(dynamic_voxels(&g, &voxels, &short, &p).is_empty());
     }
 }

@@ -1,0 +1,265 @@
+//! Voxels of moving objects (thesis §5.2.1): a person walking through a room
+//! leaves voxels that a later pass of the scanner does not see again.
+//!
+//! # Method
+//! The thesis compares two passes of a room: "it is checked whether all
+//! voxels generated from the first round are also generated again in the
+//! second round". Here a voxel is a *candidate* when all its points were
+//! taken within `dynamic_span` seconds, and it held a moving object when
+//! another pass could have seen it again: a position of the walk (taken
+//! every `dynamic_step` metres) more than `dynamic_gap` seconds before its
+//! first point or after its last, within `dynamic_range` metres, with a
+//! clear line of sight to it through the static voxels (the occupied voxels
+//! that are not candidates; [`clear_line`]).
+//!
+//! The line of sight is what a pass behind a wall, on another storey, or
+//! one that meets the voxel only across its own surface lacks. Without it,
+//! any pass within range counted. A floor or a wall seen once, briefly (the
+//! far end of a corridor seen through a doorway, a wall at a grazing angle),
+//! was then taken for a person and left out of the occupancy. In the random
+//! buildings of `../shared/bench/simscan.py` that was 11–19 % of all voxels,
+//! and the walkable floor of an unwalked corridor end was lost with them. A
+//! ray to a floor or wall voxel at a grazing angle runs through the
+//! surface's neighbouring voxels, which are static, so such a pass does not
+//! count. A person's voxels have air and other candidates around them,
+//! which do not block.
+
+use std::collections::{HashMap, HashSet};
+use std::hash::BuildHasherDefault;
+
+use rayon::prelude::*;
+
+use super::WalkableParams;
+use crate::grid::{Grid, VoxelKey};
+use crate::keyhash::KeyHasher;
+use crate::model::Sample;
+use crate::voxel::VoxelStat;
+
+/// The static voxels (not candidates) and the time each was first and last seen.
+pub type Statics = HashMap<VoxelKey, (f64, f64), BuildHasherDefault<KeyHasher>>;
+
+/// Voxels that held a moving object (module docs): seen for at most
+/// `dynamic_span` seconds, while from another pass, more than `dynamic_gap`
+/// seconds away and within `dynamic_range`, the scanner saw through them
+/// ([`seen_through`]). Voxels without times are never dynamic.
+pub fn dynamic_voxels(grid: &Grid, voxels: &[(VoxelKey, VoxelStat)], samples: &[Sample], p: &WalkableParams) -> HashSet<VoxelKey> {
+    let candidate = |st: &VoxelStat| st.t_first.is_finite() && st.t_last.is_finite() && st.t_last - st.t_first <= p.dynamic_span;
+    let statics: Statics = voxels.iter().filter(|(_, st)| !candidate(st)).map(|(k, st)| (*k, (st.t_first, st.t_last))).collect();
+    let reach = grid.voxels(p.dynamic_range) as u32;
+    // The walk's positions (local coordinates) every dynamic_step metres, per coarse xy cell.
+    let cell = p.dynamic_range.max(0.5);
+    let mut cells: HashMap<(i64, i64), Vec<(f64, [f64; 3])>> = HashMap::new();
+    for s in walk_positions(samples, p.dynamic_step) {
+        let l = grid.to_local(s.p);
+        cells.entry(((l[0] / cell).floor() as i64, (l[1] / cell).floor() as i64)).or_default().push((s.t, l));
+    }
+    let seen_again = |k: &VoxelKey, st: &VoxelStat| {
+        let c = grid.to_local(grid.center(*k));
+        let (ci, cj) = ((c[0] / cell).floor() as i64, (c[1] / cell).floor() as i64);
+        (-1..=1).flat_map(|di| (-1..=1).map(move |dj| (ci + di, cj + dj))).any(|q| {
+            cells.get(&q).is_some_and(|ps| {
+                ps.iter().any(|&(t, l)| {
+                    (t < st.t_first - p.dynamic_gap || t > st.t_last + p.dynamic_gap)
+                        && dist(l, c) <= p.dynamic_range
+                        && seen_through(grid, &statics, l, t, *k, reach)
+                })
+            })
+        })
+    };
+    voxels.par_iter().filter(|(k, st)| candidate(st) && seen_again(k, st)).map(|(k, _)| *k).collect()
+}
+
+/// Whether the scanner at `from` (local coordinates, m) at time `t` saw
+/// through voxel `to`: the line from it to `to` is clear of static voxels
+/// ([`clear_line`]), and the first static voxel behind `to` on that line,
+/// within `reach` voxels, was seen before and after `t` (so the laser that
+/// reached it at `t` passed where `to` is). Without such a voxel behind,
+/// nothing says the place was seen empty.
+pub fn seen_through(grid: &Grid, statics: &Statics, from: [f64; 3], t: f64, to: VoxelKey, reach: u32) -> bool {
+    if !clear_line(grid, statics, from, to) {
+        return false;
+    }
+    let s = from.map(|v| v / grid.size);
+    let away = [to.0 as f64 + 0.5 - s[0], to.1 as f64 + 0.5 - s[1], to.2 as f64 + 0.5 - s[2]];
+    ray(to, away)
+        .take(reach as usize)
+        .find_map(|q| statics.get(&q))
+        .is_some_and(|&(a, b)| a <= t && t <= b)
+}
+
+/// Whether the segment from `from` (local coordinates, m) to the centre of
+/// voxel `to` crosses no static voxel on the way (the voxel `from` lies in
+/// and `to` itself do not count). The voxels are visited from `to`
+/// outwards: what hides a voxel is most often its own surface around it,
+/// found in the first steps.
+pub fn clear_line<V>(grid: &Grid, statics: &HashMap<VoxelKey, V, BuildHasherDefault<KeyHasher>>, from: [f64; 3], to: VoxelKey) -> bool {
+    let e = from.map(|v| v / grid.size);
+    let end = (e[0].floor() as i32, e[1].floor() as i32, e[2].floor() as i32);
+    let steps = (end.0 - to.0).abs() + (end.1 - to.1).abs() + (end.2 - to.2).abs();
+    let toward = [e[0] - (to.0 as f64 + 0.5), e[1] - (to.1 as f64 + 0.5), e[2] - (to.2 as f64 + 0.5)];
+    ray(to, toward).take(steps as usize).take_while(|&q| q != end).all(|q| !statics.contains_key(&q))
+}
+
+/// The voxels a ray from the centre of `start` along `d` (voxel units)
+/// enters, in order, `start` itself left out (a 3D digital differential
+/// analyser: one face-neighbour step at a time).
+pub fn ray(start: VoxelKey, d: [f64; 3]) -> impl Iterator<Item = VoxelKey> {
+    let mut c = [start.0, start.1, start.2];
+    let mut step = [0i32; 3];
+    let mut t_max = [f64::INFINITY; 3];
+    let mut t_delta = [f64::INFINITY; 3];
+    for a in 0..3 {
+        if d[a] != 0.0 {
+            step[a] = if d[a] > 0.0 { 1 } else { -1 };
+            t_delta[a] = 1.0 / d[a].abs();
+            t_max[a] = 0.5 * t_delta[a];
+        }
+    }
+    let moving = d.iter().any(|&v| v != 0.0);
+    std::iter::from_fn(move || {
+        if !moving {
+            return None;
+        }
+        let a = if t_max[0] <= t_max[1] && t_max[0] <= t_max[2] {
+            0
+        } else if t_max[1] <= t_max[2] {
+            1
+        } else {
+            2
+        };
+        c[a] += step[a];
+        t_max[a] += t_delta[a];
+        Some((c[0], c[1], c[2]))
+    })
+}
+
+/// The samples of the walk at least `step` metres apart (the first one
+/// always): nearby positions see the same things, and a walker standing
+/// still adds nothing.
+fn walk_positions(samples: &[Sample], step: f64) -> Vec<Sample> {
+    let mut out: Vec<Sample> = Vec::new();
+    for s in samples {
+        if out.last().is_none_or(|l| dist(l.p, s.p) >= step) {
+            out.push(*s);
+        }
+    }
+    out
+}
+
+fn dist(a: [f64; 3], b: [f64; 3]) -> f64 {
+    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+}
+
+#[cfg(test)]
+mod test {
+    use super::*;
+
+    fn grid() -> Grid {
+        Grid::new([0.0; 3], 0.1)
+    }
+
+    fn st(a: f64, b: f64) -> VoxelStat {
+        VoxelStat { n_points: 5, t_first: a, t_last: b }
+    }
+
+    fn statics(keys: impl IntoIterator<Item = VoxelKey>) -> Statics {
+        keys.into_iter().map(|k| (k, (0.0, 100.0))).collect()
+    }
+
+    /// A walk along x at 1.3 m from t = 0 to t = 100 s, 10 samples a second.
+    fn walk(x0: f64, x1: f64, y: f64) -> Vec<Sample> {
+        (0..1000).map(|i| Sample { t: i as f64 * 0.1, p: [x0 + (x1 - x0) * i as f64 / 1000.0, y, 1.3] }).collect()
+    }
+
+    /// A wall across y = `y` voxels, seen from t = 0 to t = 100.
+    fn wall_at(j: i32) -> Vec<(VoxelKey, VoxelStat)> {
+        (-40..80).flat_map(|i| (0..30).map(move |k| ((i, j, k), st(0.0, 100.0)))).collect()
+    }
+
+    #[test]
+    fn a_ray_steps_through_face_neighbours_toward_its_end() {
+        // From (0.5, 0.5) along (3, 1): x = 1 at t = 1/6, the corner (2, 1) at t = 1/2 (x first), x = 3 at t = 5/6.
+        let r: Vec<VoxelKey> = ray((0, 0, 0), [3.0, 1.0, 0.0]).take(4).collect();
+        assert_eq!(r, vec![(1, 0, 0), (2, 0, 0), (2, 1, 0), (3, 1, 0)]);
+        assert_eq!(ray((0, 0, 0), [0.0; 3]).count(), 0);
+        let back: Vec<VoxelKey> = ray((5, 5, 5), [0.0, 0.0, -2.0]).take(2).collect();
+        assert_eq!(back, vec![(5, 5, 4), (5, 5, 3)]);
+    }
+
+    #[test]
+    fn the_line_is_clear_through_air_and_blocked_by_a_static_voxel() {
+        let g = grid();
+        let empty = Statics::default();
+        assert!(clear_line(&g, &empty, [0.05, 0.05, 0.05], (20, 7, 3)));
+        assert!(clear_line(&g, &empty, [2.05, 0.75, 0.35], (0, 0, 0)), "backwards along every axis");
+        // A wall across x = 1.0 m.
+        let wall = statics((-5..20).flat_map(|j| (-5..20).map(move |k| (10, j, k))));
+        assert!(!clear_line(&g, &wall, [0.05, 0.05, 0.05], (20, 7, 3)));
+        assert!(clear_line(&g, &wall, [0.05, 0.05, 0.05], (9, 7, 3)), "up to the wall");
+        assert!(clear_line(&g, &wall, [0.05, 0.05, 0.05], (10, 7, 3)), "the wall voxel itself is seen");
+        // The voxel the line starts in does not block.
+        assert!(clear_line(&g, &wall, [1.05, 0.05, 0.05], (12, 0, 0)));
+    }
+
+    #[test]
+    fn a_floor_seen_at_a_grazing_angle_is_hidden_by_its_own_neighbours() {
+        let g = grid();
+        // A floor layer at k = 0; the scanner 1.3 m up and 4 m away.
+        let floor = statics((-10..60).flat_map(|i| (-10..10).map(move |j| (i, j, 0))).filter(|c| *c != (40, 0, 0)));
+        assert!(!clear_line(&g, &floor, [0.05, 0.05, 1.3], (40, 0, 0)));
+        // Straight below the scanner it is seen.
+        assert!(clear_line(&g, &floor, [4.05, 0.05, 1.3], (40, 0, 0)));
+    }
+
+    #[test]
+    fn a_voxel_is_seen_through_when_what_lies_behind_it_was_seen_then() {
+        let g = grid();
+        let back: Statics = wall_at(30).into_iter().map(|(k, s)| (k, (s.t_first, s.t_last))).collect();
+        let from = [1.05, 0.05, 1.05];
+        assert!(seen_through(&g, &back, from, 70.0, (10, 20, 10), 60));
+        // The wall behind was not being seen at t = 120.
+        assert!(!seen_through(&g, &back, from, 120.0, (10, 20, 10), 60));
+        // Out of reach behind, or nothing behind: no evidence.
+        assert!(!seen_through(&g, &back, from, 70.0, (10, 20, 10), 5));
+        assert!(!seen_through(&g, &Statics::default(), from, 70.0, (10, 20, 10), 60));
+    }
+
+    #[test]
+    fn a_person_seen_once_among_other_passes_is_dynamic() {
+        let g = grid();
+        let p = WalkableParams::default();
+        // A person at (1.05, 2.05, 1.05) seen at t = 50..51 in front of a wall at y = 3 m seen all along.
+        let mut voxels = vec![((10, 20, 10), st(50.0, 51.0))];
+        voxels.extend(wall_at(30));
+        let d = dynamic_voxels(&g, &voxels, &walk(-2.0, 4.0, 0.05), &p);
+        assert!(d.contains(&(10, 20, 10)));
+        assert_eq!(d.len(), 1, "the wall is not dynamic");
+        // Seen on the only pass: not dynamic.
+        let short: Vec<Sample> = (0..20).map(|i| Sample { t: 50.0 + i as f64 * 0.1, p: [1.0, 0.05, 1.3] }).collect();
+        assert!(dynamic_voxels(&g, &voxels, &short, &p).is_empty());
+    }
+
+    #[test]
+    fn a_pass_behind_a_wall_or_beyond_range_does_not_see_the_voxel_again() {
+        let g = grid();
+        let p = WalkableParams::default();
+        // The person and the wall behind it, and a wall at y = 1.0 m between it and the walk.
+        let mut voxels = vec![((10, 20, 10), st(50.0, 51.0))];
+        voxels.extend(wall_at(30));
+        let open = voxels.clone();
+        voxels.extend(wall_at(10));
+        assert!(!dynamic_voxels(&g, &voxels, &walk(-2.0, 4.0, 0.05), &p).contains(&(10, 20, 10)));
+        // Without the wall between but 8 m away (beyond dynamic_range): not dynamic either.
+        assert!(!dynamic_voxels(&g, &open, &walk(-2.0, 4.0, -6.0), &p).contains(&(10, 20, 10)));
+        assert!(dynamic_voxels(&g, &open, &walk(-2.0, 4.0, 0.05), &p).contains(&(10, 20, 10)));
+    }
+
+    #[test]
+    fn positions_are_taken_a_step_apart() {
+        let s: Vec<Sample> = (0..100).map(|i| Sample { t: i as f64, p: [i as f64 * 0.1, 0.0, 0.0] }).collect();
+        let w = walk_positions(&s, 0.25);
+        assert_eq!(w.first().map(|s| s.t), Some(0.0));
+        assert!(w.windows(2).all(|p| dist(p[0].p, p[1].p) >= 0.25 - 1e-9));
+        assert!(w.len() >= 30 && w.len() <= 34, "{} positions over 9.9 m", w.len());
+    }
+}
