@@ -5,24 +5,30 @@
 //! The thesis compares two passes of a room: "it is checked whether all
 //! voxels generated from the first round are also generated again in the
 //! second round". Here a voxel is a *candidate* when all its points were
-//! taken within `dynamic_span` seconds, and it held a moving object when
-//! another pass could have seen it again: a position of the walk (taken
-//! every `dynamic_step` metres) more than `dynamic_gap` seconds before its
-//! first point or after its last, within `dynamic_range` metres, with a
-//! clear line of sight to it through the static voxels (the occupied voxels
-//! that are not candidates; [`clear_line`]).
+//! taken within `dynamic_span` seconds. It held a moving object when
+//! another pass saw through it ([`seen_through`]): from a position of the
+//! walk (taken every `dynamic_step` metres) more than `dynamic_gap` seconds
+//! before its first point or after its last, within `dynamic_range` metres,
+//! the line to it is clear of static voxels (the occupied voxels that are
+//! not candidates; [`clear_line`]), and the first static voxel behind it on
+//! that line was seen before and after that moment, so the laser reached
+//! it through the place where the candidate was.
 //!
-//! The line of sight is what a pass behind a wall, on another storey, or
-//! one that meets the voxel only across its own surface lacks. Without it,
-//! any pass within range counted. A floor or a wall seen once, briefly (the
-//! far end of a corridor seen through a doorway, a wall at a grazing angle),
-//! was then taken for a person and left out of the occupancy. In the random
-//! buildings of `../shared/bench/simscan.py` that was 11–19 % of all voxels,
-//! and the walkable floor of an unwalked corridor end was lost with them. A
-//! ray to a floor or wall voxel at a grazing angle runs through the
-//! surface's neighbouring voxels, which are static, so such a pass does not
-//! count. A person's voxels have air and other candidates around them,
-//! which do not block.
+//! Before this, any pass within range counted: a pass behind a wall, on
+//! another storey, or one that meets the voxel only across its own surface.
+//! A floor or a wall seen once, briefly (the far end of a corridor seen
+//! through a doorway, a wall at a grazing angle), was then taken for a
+//! person and left out of the occupancy. The unwalked end of a corridor
+//! lost its walkable floor that way. A ray to a floor or wall voxel at a
+//! grazing angle runs through the surface's neighbouring voxels, which are
+//! static, so such a pass does not count. A person's voxels have air and
+//! other candidates around them, which do not block.
+//!
+//! Measured on the random buildings of `../shared/bench/simscan.py`
+//! (seeds 3, 7, 8, 9, 10 and 13, whose clouds carry the simulator's colour
+//! for people; `scripts/dynamic-check.py`):
+//! - people's voxels taken as moving: 882 of 884 before, 881 after;
+//! - static voxels taken as moving: 189,548 before, 46,607 after.
 
 use std::collections::{HashMap, HashSet};
 use std::hash::BuildHasherDefault;
@@ -34,6 +40,9 @@ use crate::grid::{Grid, VoxelKey};
 use crate::keyhash::KeyHasher;
 use crate::model::Sample;
 use crate::voxel::VoxelStat;
+
+/// The walk's positions (time, local coordinates) per coarse xy cell.
+type PassCells = HashMap<(i64, i64), Vec<(f64, [f64; 3])>>;
 
 /// The static voxels (not candidates) and the time each was first and last seen.
 pub type Statics = HashMap<VoxelKey, (f64, f64), BuildHasherDefault<KeyHasher>>;
@@ -48,7 +57,7 @@ pub fn dynamic_voxels(grid: &Grid, voxels: &[(VoxelKey, VoxelStat)], samples: &[
     let reach = grid.voxels(p.dynamic_range) as u32;
     // The walk's positions (local coordinates) every dynamic_step metres, per coarse xy cell.
     let cell = p.dynamic_range.max(0.5);
-    let mut cells: HashMap<(i64, i64), Vec<(f64, [f64; 3])>> = HashMap::new();
+    let mut cells: PassCells = HashMap::new();
     for s in walk_positions(samples, p.dynamic_step) {
         let l = grid.to_local(s.p);
         cells.entry(((l[0] / cell).floor() as i64, (l[1] / cell).floor() as i64)).or_default().push((s.t, l));
