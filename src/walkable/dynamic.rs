@@ -36,6 +36,7 @@ use std::hash::BuildHasherDefault;
 use rayon::prelude::*;
 
 use super::WalkableParams;
+use crate::geom::dist3d;
 use crate::grid::{Grid, VoxelKey};
 use crate::keyhash::KeyHasher;
 use crate::model::Sample;
@@ -69,7 +70,7 @@ pub fn dynamic_voxels(grid: &Grid, voxels: &[(VoxelKey, VoxelStat)], samples: &[
             cells.get(&q).is_some_and(|ps| {
                 ps.iter().any(|&(t, l)| {
                     (t < st.t_first - p.dynamic_gap || t > st.t_last + p.dynamic_gap)
-                        && dist(l, c) <= p.dynamic_range
+                        && dist3d(l, c) <= p.dynamic_range
                         && seen_through(grid, &statics, l, t, *k, reach)
                 })
             })
@@ -148,15 +149,11 @@ pub fn ray(start: VoxelKey, d: [f64; 3]) -> impl Iterator<Item = VoxelKey> {
 fn walk_positions(samples: &[Sample], step: f64) -> Vec<Sample> {
     let mut out: Vec<Sample> = Vec::new();
     for s in samples {
-        if out.last().is_none_or(|l| dist(l.p, s.p) >= step) {
+        if out.last().is_none_or(|l| dist3d(l.p, s.p) >= step) {
             out.push(*s);
         }
     }
     out
-}
-
-fn dist(a: [f64; 3], b: [f64; 3]) -> f64 {
-    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
 }
 
 #[cfg(test)]
@@ -268,7 +265,7 @@ mod test {
         let s: Vec<Sample> = (0..100).map(|i| Sample { t: i as f64, p: [i as f64 * 0.1, 0.0, 0.0] }).collect();
         let w = walk_positions(&s, 0.25);
         assert_eq!(w.first().map(|s| s.t), Some(0.0));
-        assert!(w.windows(2).all(|p| dist(p[0].p, p[1].p) >= 0.25 - 1e-9));
+        assert!(w.windows(2).all(|p| dist3d(p[0].p, p[1].p) >= 0.25 - 1e-9));
         assert!(w.len() >= 30 && w.len() <= 34, "{} positions over 9.9 m", w.len());
     }
 }
