@@ -6,13 +6,11 @@
 //! voxels generated from the first round are also generated again in the
 //! second round". Here a voxel is a *candidate* when all its points were
 //! taken within `dynamic_span` seconds. It held a moving object when
-//! another pass saw through it ([`seen_through`]): from a position of the
-//! walk (taken every `dynamic_step` metres) more than `dynamic_gap` seconds
-//! before its first point or after its last, within `dynamic_range` metres,
-//! the line to it is clear of static voxels (the occupied voxels that are
-//! not candidates; [`clear_line`]), and the first static voxel behind it on
-//! that line was seen before and after that moment, so the laser reached
-//! it through the place where the candidate was.
+//! another pass could have seen it again: from a position of the walk
+//! (taken every `dynamic_step` metres) more than `dynamic_gap` seconds
+//! before its first point or after its last, within `dynamic_range`
+//! metres, the line to it is clear of static voxels (the occupied voxels
+//! that are not candidates; [`clear_line`]).
 //!
 //! Before this, any pass within range counted: a pass behind a wall, on
 //! another storey, or one that meets the voxel only across its own surface.
@@ -27,8 +25,14 @@
 //! Measured on the random buildings of `../shared/bench/simscan.py`
 //! (seeds 3, 7, 8, 9, 10 and 13, whose clouds carry the simulator's colour
 //! for people; `scripts/dynamic-check.py`):
-//! - people's voxels taken as moving: 882 of 884 before, 881 after;
-//! - static voxels taken as moving: 189,548 before, 46,607 after.
+//! - people's voxels taken as moving: 882 of 884 before, 882 after;
+//! - static voxels taken as moving: 189,548 before, 99,662 after.
+//!
+//! Also requiring that the first static voxel *behind* the candidate was
+//! seen before and after that pass (so the laser went through the place)
+//! halved those again (46,607), but it left a gap between a ramp's polygon
+//! and the floor at its top on `two_storey` (a connectivity edge then had no
+//! line inside its cells), so it is not used; see the README.
 
 use std::collections::{HashMap, HashSet};
 use std::hash::BuildHasherDefault;
@@ -45,17 +49,16 @@ use crate::voxel::VoxelStat;
 /// The walk's positions (time, local coordinates) per coarse xy cell.
 type PassCells = HashMap<(i64, i64), Vec<(f64, [f64; 3])>>;
 
-/// The static voxels (not candidates) and the time each was first and last seen.
-pub type Statics = HashMap<VoxelKey, (f64, f64), BuildHasherDefault<KeyHasher>>;
+/// The static voxels (not candidates) a line of sight may not cross.
+pub type Statics = HashSet<VoxelKey, BuildHasherDefault<KeyHasher>>;
 
 /// Voxels that held a moving object (module docs): seen for at most
 /// `dynamic_span` seconds, while from another pass, more than `dynamic_gap`
-/// seconds away and within `dynamic_range`, the scanner saw through them
-/// ([`seen_through`]). Voxels without times are never dynamic.
+/// seconds away and within `dynamic_range`, the scanner had a clear line of
+/// sight to them ([`clear_line`]). Voxels without times are never dynamic.
 pub fn dynamic_voxels(grid: &Grid, voxels: &[(VoxelKey, VoxelStat)], samples: &[Sample], p: &WalkableParams) -> HashSet<VoxelKey> {
     let candidate = |st: &VoxelStat| st.t_first.is_finite() && st.t_last.is_finite() && st.t_last - st.t_first <= p.dynamic_span;
-    let statics: Statics = voxels.iter().filter(|(_, st)| !candidate(st)).map(|(k, st)| (*k, (st.t_first, st.t_last))).collect();
-    let reach = grid.voxels(p.dynamic_range) as u32;
+    let statics: Statics = voxels.iter().filter(|(_, st)| !candidate(st)).map(|(k, _)| *k).collect();
     // The walk's positions (local coordinates) every dynamic_step metres, per coarse xy cell.
     let cell = p.dynamic_range.max(0.5);
     let mut cells: PassCells = HashMap::new();
@@ -71,7 +74,7 @@ pub fn dynamic_voxels(grid: &Grid, voxels: &[(VoxelKey, VoxelStat)], samples: &[
                 ps.iter().any(|&(t, l)| {
                     (t < st.t_first - p.dynamic_gap || t > st.t_last + p.dynamic_gap)
                         && dist3d(l, c) <= p.dynamic_range
-                        && seen_through(grid, &statics, l, t, *k, reach)
+                        && clear_line(grid, &statics, l, *k)
                 })
             })
         })
@@ -79,35 +82,17 @@ pub fn dynamic_voxels(grid: &Grid, voxels: &[(VoxelKey, VoxelStat)], samples: &[
     voxels.par_iter().filter(|(k, st)| candidate(st) && seen_again(k, st)).map(|(k, _)| *k).collect()
 }
 
-/// Whether the scanner at `from` (local coordinates, m) at time `t` saw
-/// through voxel `to`: the line from it to `to` is clear of static voxels
-/// ([`clear_line`]), and the first static voxel behind `to` on that line,
-/// within `reach` voxels, was seen before and after `t` (so the laser that
-/// reached it at `t` passed where `to` is). Without such a voxel behind,
-/// nothing says the place was seen empty.
-pub fn seen_through(grid: &Grid, statics: &Statics, from: [f64; 3], t: f64, to: VoxelKey, reach: u32) -> bool {
-    if !clear_line(grid, statics, from, to) {
-        return false;
-    }
-    let s = from.map(|v| v / grid.size);
-    let away = [to.0 as f64 + 0.5 - s[0], to.1 as f64 + 0.5 - s[1], to.2 as f64 + 0.5 - s[2]];
-    ray(to, away)
-        .take(reach as usize)
-        .find_map(|q| statics.get(&q))
-        .is_some_and(|&(a, b)| a <= t && t <= b)
-}
-
 /// Whether the segment from `from` (local coordinates, m) to the centre of
 /// voxel `to` crosses no static voxel on the way (the voxel `from` lies in
 /// and `to` itself do not count). The voxels are visited from `to`
 /// outwards: what hides a voxel is most often its own surface around it,
 /// found in the first steps.
-pub fn clear_line<V>(grid: &Grid, statics: &HashMap<VoxelKey, V, BuildHasherDefault<KeyHasher>>, from: [f64; 3], to: VoxelKey) -> bool {
+pub fn clear_line(grid: &Grid, statics: &Statics, from: [f64; 3], to: VoxelKey) -> bool {
     let e = from.map(|v| v / grid.size);
     let end = (e[0].floor() as i32, e[1].floor() as i32, e[2].floor() as i32);
     let steps = (end.0 - to.0).abs() + (end.1 - to.1).abs() + (end.2 - to.2).abs();
     let toward = [e[0] - (to.0 as f64 + 0.5), e[1] - (to.1 as f64 + 0.5), e[2] - (to.2 as f64 + 0.5)];
-    ray(to, toward).take(steps as usize).take_while(|&q| q != end).all(|q| !statics.contains_key(&q))
+    ray(to, toward).take(steps as usize).take_while(|&q| q != end).all(|q| !statics.contains(&q))
 }
 
 /// The voxels a ray from the centre of `start` along `d` (voxel units)
@@ -169,7 +154,7 @@ mod test {
     }
 
     fn statics(keys: impl IntoIterator<Item = VoxelKey>) -> Statics {
-        keys.into_iter().map(|k| (k, (0.0, 100.0))).collect()
+        keys.into_iter().collect()
     }
 
     /// A walk along x at 1.3 m from t = 0 to t = 100 s, 10 samples a second.
@@ -215,19 +200,6 @@ mod test {
         assert!(!clear_line(&g, &floor, [0.05, 0.05, 1.3], (40, 0, 0)));
         // Straight below the scanner it is seen.
         assert!(clear_line(&g, &floor, [4.05, 0.05, 1.3], (40, 0, 0)));
-    }
-
-    #[test]
-    fn a_voxel_is_seen_through_when_what_lies_behind_it_was_seen_then() {
-        let g = grid();
-        let back: Statics = wall_at(30).into_iter().map(|(k, s)| (k, (s.t_first, s.t_last))).collect();
-        let from = [1.05, 0.05, 1.05];
-        assert!(seen_through(&g, &back, from, 70.0, (10, 20, 10), 60));
-        // The wall behind was not being seen at t = 120.
-        assert!(!seen_through(&g, &back, from, 120.0, (10, 20, 10), 60));
-        // Out of reach behind, or nothing behind: no evidence.
-        assert!(!seen_through(&g, &back, from, 70.0, (10, 20, 10), 5));
-        assert!(!seen_through(&g, &Statics::default(), from, 70.0, (10, 20, 10), 60));
     }
 
     #[test]
