@@ -40,7 +40,7 @@ use std::hash::BuildHasherDefault;
 use rayon::prelude::*;
 
 use super::WalkableParams;
-use crate::geom::dist3d;
+use crate::geom::{dist3d, sq_dist3d};
 use crate::grid::{Grid, VoxelKey};
 use crate::keyhash::KeyHasher;
 use crate::model::Sample;
@@ -61,19 +61,21 @@ pub fn dynamic_voxels(grid: &Grid, voxels: &[(VoxelKey, VoxelStat)], samples: &[
     let statics: Statics = voxels.iter().filter(|(_, st)| !candidate(st)).map(|(k, _)| *k).collect();
     // The walk's positions (local coordinates) every dynamic_step metres, per coarse xy cell.
     let cell = p.dynamic_range.max(0.5);
+    let cell_of = |l: [f64; 3]| ((l[0] / cell).floor() as i64, (l[1] / cell).floor() as i64);
     let mut cells: PassCells = HashMap::new();
     for s in walk_positions(samples, p.dynamic_step) {
         let l = grid.to_local(s.p);
-        cells.entry(((l[0] / cell).floor() as i64, (l[1] / cell).floor() as i64)).or_default().push((s.t, l));
+        cells.entry(cell_of(l)).or_default().push((s.t, l));
     }
+    let range2 = p.dynamic_range * p.dynamic_range;
     let seen_again = |k: &VoxelKey, st: &VoxelStat| {
         let c = grid.to_local(grid.center(*k));
-        let (ci, cj) = ((c[0] / cell).floor() as i64, (c[1] / cell).floor() as i64);
+        let (ci, cj) = cell_of(c);
         (-1..=1).flat_map(|di| (-1..=1).map(move |dj| (ci + di, cj + dj))).any(|q| {
             cells.get(&q).is_some_and(|ps| {
                 ps.iter().any(|&(t, l)| {
                     (t < st.t_first - p.dynamic_gap || t > st.t_last + p.dynamic_gap)
-                        && dist3d(l, c) <= p.dynamic_range
+                        && sq_dist3d(l, c) <= range2
                         && clear_line(grid, &statics, l, *k)
                 })
             })
@@ -162,7 +164,7 @@ mod test {
         (0..1000).map(|i| Sample { t: i as f64 * 0.1, p: [x0 + (x1 - x0) * i as f64 / 1000.0, y, 1.3] }).collect()
     }
 
-    /// A wall across y = `y` voxels, seen from t = 0 to t = 100.
+    /// A wall across y = `j` voxels, seen from t = 0 to t = 100.
     fn wall_at(j: i32) -> Vec<(VoxelKey, VoxelStat)> {
         (-40..80).flat_map(|i| (0..30).map(move |k| ((i, j, k), st(0.0, 100.0)))).collect()
     }
@@ -202,13 +204,18 @@ mod test {
         assert!(clear_line(&g, &floor, [4.05, 0.05, 1.3], (40, 0, 0)));
     }
 
+    /// A person at (1.05, 2.05, 1.05) seen at t = 50..51, in front of a wall at y = 3 m seen all along.
+    fn person_before_wall() -> Vec<(VoxelKey, VoxelStat)> {
+        let mut voxels = vec![((10, 20, 10), st(50.0, 51.0))];
+        voxels.extend(wall_at(30));
+        voxels
+    }
+
     #[test]
     fn a_person_seen_once_among_other_passes_is_dynamic() {
         let g = grid();
         let p = WalkableParams::default();
-        // A person at (1.05, 2.05, 1.05) seen at t = 50..51 in front of a wall at y = 3 m seen all along.
-        let mut voxels = vec![((10, 20, 10), st(50.0, 51.0))];
-        voxels.extend(wall_at(30));
+        let voxels = person_before_wall();
         let d = dynamic_voxels(&g, &voxels, &walk(-2.0, 4.0, 0.05), &p);
         assert!(d.contains(&(10, 20, 10)));
         assert_eq!(d.len(), 1, "the wall is not dynamic");
@@ -222,9 +229,8 @@ mod test {
         let g = grid();
         let p = WalkableParams::default();
         // The person and the wall behind it, and a wall at y = 1.0 m between it and the walk.
-        let mut voxels = vec![((10, 20, 10), st(50.0, 51.0))];
-        voxels.extend(wall_at(30));
-        let open = voxels.clone();
+        let open = person_before_wall();
+        let mut voxels = open.clone();
         voxels.extend(wall_at(10));
         assert!(!dynamic_voxels(&g, &voxels, &walk(-2.0, 4.0, 0.05), &p).contains(&(10, 20, 10)));
         // Without the wall between but 8 m away (beyond dynamic_range): not dynamic either.
