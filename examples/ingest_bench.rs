@@ -72,7 +72,7 @@ fn generate(path: &Path, n: u64, compressed: bool) {
 }
 
 fn vm_hwm() -> u64 {
-    indoorload::pipeline::peak_rss_bytes()
+    indoorload::stage::peak_rss_bytes()
 }
 
 fn url() -> String {

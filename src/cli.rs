@@ -137,13 +137,13 @@ pub struct ProcessArgs {
     /// Dataset name.
     #[arg(long)]
     pub dataset: String,
-    /// First stage to run again (`indoorload::pipeline::Stage`): `mat`
+    /// First stage to run again (`indoorload::stage::Stage`): `mat`
     /// (everything); `walkable`, `doors`, `clusters`, `leaks`, `spaces` (keep
     /// the wall sheets, rerun from the walkable floor); `graph` (keep doors and
     /// spaces: stair ends, both graphs, storeys); `subspace` (keep the
     /// connectivity graph too: navigation graph, storeys); `storeys`.
     #[arg(long, value_enum, default_value = "mat")]
-    pub from: indoorload::pipeline::Stage,
+    pub from: indoorload::stage::Stage,
     /// Parameters file (TOML; see README "Parameters").
     #[arg(long)]
     pub config: Option<PathBuf>,

@@ -5,8 +5,8 @@ use std::process::ExitCode;
 
 use crate::cli::{DatasetsAction, ExportArgs, ExportFormat, IngestArgs, ProcessArgs, RouteArgs};
 use crate::say;
-use indoorload::extract::{self, Stage};
-use indoorload::pipeline::RunStats;
+use indoorload::pipeline::{self, Stage};
+use indoorload::stage::RunStats;
 use indoorload::config::Config;
 use indoorload::db;
 use indoorload::ingest::{self, IngestRequest};
@@ -35,7 +35,7 @@ pub struct IngestOutcome {
     /// Points loaded.
     pub points: u64,
     /// Extraction counts (none with `--load-only`).
-    pub summary: Option<extract::Summary>,
+    pub summary: Option<pipeline::Summary>,
 }
 
 /// `indoorload ingest`: load, then (unless `--load-only`) extract, and
@@ -84,7 +84,7 @@ pub async fn ingest_cmd(url: &str, a: IngestArgs) -> Result<IngestOutcome> {
     }
     let (id, points, nvox) = (loaded.id, loaded.n_points, loaded.voxels.len());
     let mut stats = loaded.stats.clone();
-    let input = extract::Input {
+    let input = pipeline::Input {
         id,
         srid: loaded.srid,
         grid: loaded.grid,
@@ -114,10 +114,10 @@ pub async fn ingest_cmd(url: &str, a: IngestArgs) -> Result<IngestOutcome> {
 /// the brief publishing transaction ([`indoorload::db::dataset::publish`]):
 /// replace the old dataset of that name, write the QGIS layers and project
 /// (connecting as `url` does), mark it ready.
-async fn publish_extracted(client: &mut tokio_postgres::Client, url: &str, input: &extract::Input, name: &str, config: &Config, stats: &mut RunStats) -> Result<extract::Summary> {
+async fn publish_extracted(client: &mut tokio_postgres::Client, url: &str, input: &pipeline::Input, name: &str, config: &Config, stats: &mut RunStats) -> Result<pipeline::Summary> {
     use indoorload::db::QueryContext;
     let tx = client.transaction().await.what("begin").context("ingest")?;
-    let summary = extract::run(&tx, input, config, Stage::Mat, stats).await.context("extraction")?;
+    let summary = pipeline::run(&tx, input, config, Stage::Mat, stats).await.context("extraction")?;
     db::dataset::record_stats(&tx, input.id, &stats.to_json()).await.context("extraction")?;
     tx.commit().await.what("commit").context("extraction")?;
     let extra = LayersAndProject { id: input.id, connection: indoorload::project::Connection::from_url(url)? };
@@ -142,7 +142,7 @@ impl indoorload::db::dataset::PublishExtra for LayersAndProject {
 }
 
 /// Print what a run produced.
-pub fn print_summary(name: &str, points: u64, voxels: usize, s: &extract::Summary, stats: &RunStats) -> std::io::Result<()> {
+pub fn print_summary(name: &str, points: u64, voxels: usize, s: &pipeline::Summary, stats: &RunStats) -> std::io::Result<()> {
     say!(
         "dataset {name}: {points} points, {voxels} voxels, {} wall-sheet voxels, {} doors, {} spaces, {} nodes, {} edges",
         s.wall_voxels, s.doors, s.spaces, s.nodes, s.edges
@@ -183,8 +183,8 @@ async fn process_locked(client: &mut tokio_postgres::Client, url: &str, a: &Proc
     let input = indoorload::db::read::extraction_input(&*client, d, thin).await.context("reading the dataset")?;
     let mut stats = RunStats::default();
     let tx = client.transaction().await.what("begin")?;
-    db::extraction::clear_derived(&tx, d.id, a.from).await.context("process")?;
-    let summary = extract::run(&tx, &input, config, a.from, &mut stats).await.context("process")?;
+    pipeline::clear_from(&tx, d.id, a.from).await.context("process")?;
+    let summary = pipeline::run(&tx, &input, config, a.from, &mut stats).await.context("process")?;
     indoorload::db::layers::publish_layers(&tx, d.id).await.context("QGIS layers")?;
     indoorload::project::db::store(&tx, d.id, &indoorload::project::Connection::from_url(url)?).await.context("QGIS project")?;
     db::dataset::mark_processed(&tx, d.id, &config.to_json(), &stats.to_json()).await?;

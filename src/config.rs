@@ -181,8 +181,8 @@ impl Config {
             f("indoor.door_candidates", "sectors", f64::from(d.sectors), "doors.sectors"),
             f("indoor.mark_door_voxels", "depth", d.frame_depth, "doors.frame_depth"),
             f("indoor.mark_door_voxels", "margin", d.frame_margin, "doors.frame_margin"),
-            // The pipeline reaches 0.4 m past the marked frame (src/extract: frame_depth + 0.4).
-            f("indoor.assign_door_spaces", "reach", d.frame_depth + 0.4, "doors.frame_depth + 0.4"),
+            // The pipeline reaches past the marked frame (crate::spaces::DOOR_SPACE_REACH_PAST_FRAME).
+            f("indoor.assign_door_spaces", "reach", d.frame_depth + crate::spaces::DOOR_SPACE_REACH_PAST_FRAME, "doors.frame_depth + 0.4"),
             f("indoor.build_connectivity", "min_width", a.min_door_width, "access.min_door_width"),
             f("indoor.build_connectivity", "min_height", a.min_door_height, "access.min_door_height"),
             f("indoor.build_connectivity", "max_gradient", a.max_ramp_gradient, "access.max_ramp_gradient"),

@@ -1,13 +1,13 @@
 //! The library's top error: which step failed, and why (the typed cause
 //! chain; the binary prints it once with `{:#}`).
 
-use crate::pipeline::Stage;
+use crate::stage::Stage;
 
 /// A failed load or extraction.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum Error {
-    /// An extraction stage failed ([`crate::extract::run`]).
+    /// An extraction stage failed ([`crate::pipeline::run`]).
     #[error("stage {stage}: {source}")]
     Stage {
         /// The stage it failed in.

@@ -268,28 +268,57 @@ fn graph_rows(db: &ScratchDb) -> Vec<String> {
     rows
 }
 
+/// Every row a stage from `walkable` on writes, for comparing two runs.
+fn derived_rows(db: &ScratchDb) -> Vec<String> {
+    let mut rows = graph_rows(db);
+    rows.extend(db.query("SELECT 'door', id, ST_AsText(geom), width_m, height_m, method, space_a, space_b, storey FROM indoor.door ORDER BY id"));
+    rows.extend(db.query("SELECT 'space', id, kind, ST_AsText(geom), storey FROM indoor.space ORDER BY id"));
+    rows.extend(db.query(
+        "SELECT 'voxel', count(*) FILTER (WHERE walkable), count(*) FILTER (WHERE dynamic), count(*) FILTER (WHERE in_door),
+                count(DISTINCT cluster_id), count(DISTINCT space_id), sum(i * 7 + j * 3 + k) FILTER (WHERE cluster_id IS NOT NULL),
+                string_agg(DISTINCT surface, ',')
+         FROM indoor.voxel",
+    ));
+    rows.extend(db.query("SELECT 'stage_voxel', kind, count(*), sum(i * 7 + j * 3 + k + coalesce(value, 0)) FROM indoor.stage_voxel GROUP BY kind ORDER BY kind"));
+    rows
+}
+
+/// The stats keys of this dataset's last run, sorted.
+fn stage_keys(db: &ScratchDb) -> Vec<String> {
+    db.query("SELECT k FROM indoor.dataset, jsonb_object_keys(stats->'stages') k WHERE name = 't' ORDER BY k")
+}
+
 #[test]
-fn process_from_a_later_stage_reads_back_the_earlier_ones_and_gives_the_same_graphs() {
-    // Issue 12: `--from` takes every stage of the registry (pipeline::Stage).
+fn process_from_any_stage_runs_only_it_and_the_later_ones_and_gives_the_same_result() {
+    // `--from` takes every stage of the registry (indoorload::stage::Stage); what
+    // the earlier stages stored is read back, so they do not run again.
     let db = ScratchDb::new("from");
     let dir = simulate_scene("two_storey", "from", false);
     ingest_scene(&db, &dir, "t", false);
-    let first = graph_rows(&db);
-    let doors = db.query("SELECT id, ST_AsText(geom), width_m FROM indoor.door ORDER BY id");
-    for from in ["graph", "subspace", "storeys"] {
+    let first = derived_rows(&db);
+    let leaks = db.scalar("SELECT stats->'leaks' FROM indoor.dataset WHERE name = 't'");
+    assert!(first.iter().any(|r| r.starts_with("stage_voxel|component|")), "the clusters stage stored its components: {first:?}");
+    // The stats keys each stage records (indoorload::stage::Stage::stats_keys), in run order.
+    let keys: [(&str, &[&str]); 9] = [
+        ("mat", &["normals", "mat", "sheets", "wall_voxels"]),
+        ("walkable", &["walkable"]),
+        ("doors", &["doors"]),
+        ("clusters", &["clusters"]),
+        ("leaks", &["leaks", "merge"]),
+        ("spaces", &["spaces"]),
+        ("graph", &["graph"]),
+        ("subspace", &["subspace"]),
+        ("storeys", &[]),
+    ];
+    for n in (1..keys.len()).rev() {
+        let from = keys[n].0;
         let out = ok(&run(&db.url, &["process", "--dataset", "t", "--from", from]));
         assert!(out.contains("doors"), "{out}");
-        assert_eq!(graph_rows(&db), first, "--from {from} changed the graphs");
-        assert_eq!(db.query("SELECT id, ST_AsText(geom), width_m FROM indoor.door ORDER BY id"), doors);
-        // The stages before it did not run again: no stats of theirs from this run.
-        let stages = db.scalar("SELECT string_agg(k, ',' ORDER BY k) FROM indoor.dataset, jsonb_object_keys(stats->'stages') k WHERE name = 't'");
-        assert!(!stages.split(',').any(|s| s == "doors" || s == "mat"), "--from {from} ran: {stages}");
-        assert_eq!(stages.split(',').any(|s| s == "graph"), from == "graph", "--from {from} ran: {stages}");
+        let mut want: Vec<String> = keys[n..].iter().flat_map(|(_, k)| k.iter().map(|s| s.to_string())).collect();
+        want.sort();
+        assert_eq!(stage_keys(&db), want, "--from {from} ran other stages");
+        assert_eq!(derived_rows(&db), first, "--from {from} changed the result");
+        assert_eq!(db.scalar("SELECT stats->'leaks' FROM indoor.dataset WHERE name = 't'"), leaks, "--from {from}: the leak report");
     }
-    // The stages between walkable and spaces rerun from the walkable floor (their products are not stored).
-    ok(&run(&db.url, &["process", "--dataset", "t", "--from", "spaces"]));
-    assert_eq!(graph_rows(&db), first);
-    let stages = db.scalar("SELECT string_agg(k, ',' ORDER BY k) FROM indoor.dataset, jsonb_object_keys(stats->'stages') k WHERE name = 't'");
-    assert!(stages.contains("walkable") && stages.contains("doors") && !stages.contains("normals"), "{stages}");
     assert!(!run(&db.url, &["process", "--dataset", "t", "--from", "nosuch"]).status.success());
 }

@@ -48,7 +48,7 @@ pub const RAW: &[&str] = &["point_patch", "trajectory", "voxel", "trajectory_vox
 /// Derived partitioned tables, rebuilt by processing.
 pub const DERIVED_PARTITIONED: &[&str] = &["mat_point", "wall_voxel"];
 /// Plain tables holding rows of many datasets.
-pub const PLAIN: &[&str] = &["mat_sheet", "door", "space", "node", "edge", "stair_end", "storey"];
+pub const PLAIN: &[&str] = &["mat_sheet", "door", "space", "node", "edge", "stair_end", "storey", "stage_voxel"];
 
 /// The partition of `table` for dataset `id` (trusted: built from constants).
 pub fn partition(table: &str, id: i32) -> String {

@@ -2,8 +2,7 @@
 //! `mat_point`, `mat_sheet`, `wall_voxel`, `indoor.door`, the walkable flags
 //! of `indoor.voxel` and the trajectory's surfaces, `indoor.stair_end`,
 //! `indoor.space`, and the navigation graph's `indoor.node` / `indoor.edge`
-//! rows, and clearing what a rerun from a stage replaces. Bulk rows by
-//! binary COPY; the SQL joins run set-based.
+//! rows. Bulk rows by binary COPY; the SQL joins run set-based.
 
 use std::collections::{HashMap, HashSet};
 
@@ -17,46 +16,7 @@ use crate::grid::VoxelKey;
 use crate::mat::MatOutput;
 use crate::model::SpaceOut;
 use crate::subspace::graph::NavGraph;
-use crate::pipeline::Stage;
 use crate::walkable::{self, StairEnd, Surface};
-
-/// Remove what the stages from `from` on (its [`Stage::resume_point`](crate::pipeline::Stage::resume_point)) derive of dataset `id`
-/// (inside the transaction); the raw data and what earlier stages stored stay.
-pub async fn clear_derived(tx: &Transaction<'_>, id: i32, from: Stage) -> Result<(), DbError> {
-    let from = from.resume_point();
-    if from >= Stage::Graph {
-        // Stair ends and both graphs (graph), or only the navigation graph (subspace); storeys rewrite their own rows.
-        if from <= Stage::Graph {
-            tx.execute("DELETE FROM indoor.stair_end WHERE dataset_id = $1", &[&id]).await.what("clearing stair_end")?;
-        }
-        if from <= Stage::Subspace {
-            let graph = if from <= Stage::Graph { "%" } else { "navigation" };
-            for t in ["edge", "node"] {
-                tx.execute(&format!("DELETE FROM indoor.{t} WHERE dataset_id = $1 AND graph LIKE $2"), &[&id, &graph]).await.what(&format!("clearing {t}"))?;
-            }
-        }
-        return Ok(());
-    }
-    if from <= Stage::Mat {
-        // Rows, not partitions: dropping a partition would lock its parent (every
-        // dataset's readers) until this transaction ends; readers see the old rows till then.
-        for t in dataset::DERIVED_PARTITIONED {
-            tx.execute(&format!("DELETE FROM indoor.{t} WHERE dataset_id = $1"), &[&id]).await.what("clearing derived partitions")?;
-        }
-        tx.execute("DELETE FROM indoor.mat_sheet WHERE dataset_id = $1", &[&id]).await.what("clearing mat_sheet")?;
-    }
-    for t in ["door", "space", "node", "edge", "stair_end"] {
-        tx.execute(&format!("DELETE FROM indoor.{t} WHERE dataset_id = $1"), &[&id]).await.what(&format!("clearing {t}"))?;
-    }
-    tx.execute(
-            "UPDATE indoor.voxel SET walkable = false, surface = NULL, in_door = false, cluster_id = NULL, space_id = NULL, dynamic = false, geom = NULL
-             WHERE dataset_id = $1 AND (walkable OR in_door OR dynamic OR cluster_id IS NOT NULL OR space_id IS NOT NULL)",
-            &[&id],
-        )
-        .await
-        .what("resetting voxel flags")?;
-    Ok(())
-}
 
 /// The doors found, ids from 1 in order, into `indoor.door`.
 pub async fn write_doors(tx: &Transaction<'_>, input: &ExtractionInput, doors: &[DoorFound]) -> Result<(), DbError> {

@@ -150,7 +150,7 @@ pub async fn model<C: GenericClient>(c: &C, name: &str) -> Result<NavModel, DbEr
     Ok(NavModel { dataset: name.to_string(), srid: d.srid, spaces, doors, nodes, edges })
 }
 
-/// What the extraction ([`crate::extract::run`]) works on: a loaded dataset.
+/// What the extraction ([`crate::pipeline::run`]) works on: a loaded dataset.
 #[derive(Debug, Clone)]
 pub struct ExtractionInput {
     /// Dataset id.

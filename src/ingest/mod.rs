@@ -33,7 +33,7 @@ use crate::db::points;
 use crate::db::dataset::{self, NewDataset, RAW};
 use crate::db::{self, DbError, QueryContext};
 use crate::grid::{Grid, VoxelKey};
-use crate::pipeline::RunStats;
+use crate::stage::RunStats;
 use crate::progress::Progress;
 use crate::voxel::{CentroidAccumulator, TrajectoryVoxel, VoxelAccumulator, VoxelStat, voxelise_trajectory};
 use las::{Batch, CloudInfo, CloudReader, LasError};

@@ -1,12 +1,12 @@
-//! The stage registry: the extraction's stages in order ([`Stage`]: name,
-//! order, thesis section, the stats keys it records, where `process --from`
-//! resumes), and their timing (written to `indoor.dataset.stats` as
-//! `{"stages": {"<key>": {"seconds", "input", "output"}}, "peak_rss_bytes"}`).
+//! The stages of the extraction (after the load) and what a run of them
+//! records: [`Stage`] gives each one's name, order, thesis section and the
+//! stats keys it writes; [`RunStats`] their timing (written to
+//! `indoor.dataset.stats` as `{"stages": {"<key>": {"seconds", "input",
+//! "output"}}, "peak_rss_bytes"}`).
 //!
-//! [`crate::extract::run`] runs the stages in [`Stage::ALL`] order, checks
-//! for an interrupt before each, logs each by name and records its stats
-//! under [`Stage::stats_keys`]; the CLI's `process --from` takes any
-//! [`Stage::name`].
+//! The runner that drives them in this order ([`crate::pipeline::run`])
+//! and each stage's glue live in [`crate::pipeline`]; this module is the
+//! plain description every layer may read (errors, the CLI's `--from`).
 
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -89,23 +89,6 @@ impl Stage {
             Stage::Storeys => &[],
         }
     }
-
-    /// Where `process --from self` starts: the stage itself when everything
-    /// before it is stored and read back (`mat`: the wall sheets; `graph`:
-    /// doors, spaces, walkable voxels; `subspace`: also the connectivity
-    /// graph; `storeys`: all of it), else the latest earlier stage that is.
-    /// `walkable` … `spaces` hand in-memory results (the occupancy, the
-    /// walkable floor, leak cuts) to each other, which are not stored, so
-    /// they all rerun from `walkable` (keeping the wall sheets).
-    pub fn resume_point(self) -> Stage {
-        match self {
-            Stage::Mat => Stage::Mat,
-            Stage::Walkable | Stage::Doors | Stage::Clusters | Stage::Leaks | Stage::Spaces => Stage::Walkable,
-            Stage::Graph => Stage::Graph,
-            Stage::Subspace => Stage::Subspace,
-            Stage::Storeys => Stage::Storeys,
-        }
-    }
 }
 
 impl std::fmt::Display for Stage {
@@ -173,8 +156,6 @@ mod test {
     fn stages_in_order_with_unique_names_and_keys() {
         for (n, s) in Stage::ALL.iter().enumerate() {
             assert_eq!(s.order(), n);
-            assert!(s.resume_point() <= *s);
-            assert_eq!(s.resume_point().resume_point(), s.resume_point());
         }
         let mut names: Vec<&str> = Stage::ALL.iter().map(|s| s.name()).collect();
         let mut keys: Vec<&str> = Stage::ALL.iter().flat_map(|s| s.stats_keys().iter().copied()).collect();

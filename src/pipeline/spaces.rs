@@ -1,4 +1,5 @@
-//! Glue of the spaces stage (§4.3.3): the merged clusters read back from
+//! Glue of the `spaces` stage (§4.3.3): each door's two spaces
+//! (`indoor.assign_door_spaces`), then the merged clusters read back from
 //! `indoor.voxel`, one α-shape floor polygon per cluster
 //! ([`crate::spaces::alpha`]) with its edges on the walls' faces
 //! ([`crate::spaces::faces`]), overlaps removed ([`crate::spaces::partition`](mod@crate::spaces::partition)),
@@ -10,8 +11,11 @@ use std::collections::{HashMap, HashSet};
 use geo::{Area, MultiPolygon};
 use tokio_postgres::Transaction;
 
-use super::{ExtractError, Input, SpaceOut};
+use super::{Counts, Ctx, ExtractError, Input, SpaceOut, StageDef, what};
 use crate::config::Config;
+use crate::params::ParamError;
+use crate::spaces::{DOOR_SPACE_REACH_PAST_FRAME, SpaceParams};
+use crate::stage::Stage;
 use crate::db::extraction::{self, SpaceRow};
 use crate::db::read;
 use crate::grid::VoxelKey;
@@ -23,6 +27,60 @@ use crate::spaces::{alpha, classify, faces, footprint, partition, pole};
 /// Cell of the point index the wall faces are measured on, m (a few
 /// thinned points a cell: an edge's box query touches few empty cells).
 const FACE_INDEX_CELL: f64 = 0.25;
+
+/// Width taken for a door whose width was not measured, m (a common single door).
+const UNMEASURED_DOOR_WIDTH: f64 = 0.9;
+
+/// The `spaces` stage.
+pub struct SpacesStage;
+
+impl StageDef for SpacesStage {
+    const STAGE: Stage = Stage::Spaces;
+    type Params = SpaceParams;
+
+    fn params(config: &Config) -> &SpaceParams {
+        &config.spaces
+    }
+
+    fn validate(config: &Config) -> Result<(), ParamError> {
+        config.spaces.validate()
+    }
+
+    async fn run(ctx: &mut Ctx<'_, '_>) -> Result<Option<Counts>, ExtractError> {
+        let (tx, id, config) = (ctx.tx, ctx.id(), ctx.config);
+        let dp = &config.doors;
+        let reach = dp.frame_depth + DOOR_SPACE_REACH_PAST_FRAME;
+        what(tx.query_one("SELECT indoor.assign_door_spaces($1, $2)", &[&id, &reach]).await, "indoor.assign_door_spaces")?;
+        ctx.door_voxels().await?;
+        ctx.cuts().await?;
+        ctx.occupancy().await?;
+        ctx.wall().await?;
+        ctx.walk().await?;
+        let a = &ctx.art;
+        let (door_vox, cuts, occ, wall) =
+            (a.door_voxels.as_ref().expect("loaded"), a.cuts.as_ref().expect("loaded"), a.occupancy.as_ref().expect("loaded"), a.wall.as_ref().expect("loaded"));
+        let n_walk = a.walk.as_ref().expect("loaded").len();
+        let barriers: HashSet<VoxelKey> = door_vox.union(cuts).copied().collect();
+        let spaces = build_spaces(tx, ctx.input, config, occ.set(), &barriers, wall).await?;
+        // A leak that is left: a walked door whose two sides are one space.
+        let suspects = read::self_joining_doors(tx, id).await?;
+        if !suspects.is_empty() {
+            tracing::warn!(
+                "{} door(s) join a space to itself (ids {:?}): the rooms on their two sides leak into each other elsewhere",
+                suspects.len(),
+                suspects
+            );
+        }
+        let leaks = ctx.leaks().await?;
+        leaks.suspect_doors = suspects.len();
+        leaks.suspect_door_ids = suspects;
+        ctx.stats.leaks = ctx.art.leaks.clone();
+        ctx.summary.spaces = spaces.len();
+        let counts = Counts::new(n_walk, spaces.len());
+        ctx.art.spaces = Some(spaces);
+        Ok(Some(counts))
+    }
+}
 
 /// One merged cluster's voxels.
 #[derive(Debug, Default, Clone)]
@@ -59,7 +117,7 @@ pub async fn build_spaces(
     }
     let all_voxels: HashSet<VoxelKey> = input.voxels.iter().map(|(k, _)| *k).collect();
     let doors = read::space_doors(tx, id).await?;
-    let door_pts: Vec<([f64; 3], f64)> = doors.iter().map(|d| (d.at, d.width.unwrap_or(0.9))).collect();
+    let door_pts: Vec<([f64; 3], f64)> = doors.iter().map(|d| (d.at, d.width.unwrap_or(UNMEASURED_DOOR_WIDTH))).collect();
     let doors_local: Vec<[f64; 3]> = door_pts.iter().map(|(p, _)| grid.to_local(*p)).collect();
     let door_sides: Vec<(i64, i64)> = doors.iter().map(|d| (d.spaces[0].map_or(-1, i64::from), d.spaces[1].map_or(-1, i64::from))).collect();
 
