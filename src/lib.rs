@@ -14,7 +14,8 @@
 //! | normals, shrinking-ball MAT, medial sheets, wall sheets | [`mat`] | §2.4.2, §4.1, §5.2.2 |
 //! | walkable voxels, floor/stair/slope | [`walkable`] | §2.2.2, §5.2.1 |
 //! | doorways above/around the trajectory | [`doors`] | §4.2.2, §5.2.3 |
-//! | clusters, α-shapes, space nodes, connectivity | [`spaces`] | §4.3 |
+//! | clusters of the walkable floor, doors as barriers | [`clusters`] | §4.3.1 |
+//! | α-shapes, space nodes, connectivity | [`spaces`] | §4.3 |
 //! | 2D medial axis, subspacing, navigation graph | [`subspace`] | §4.4 |
 //! | storeys, and the storey of every space, door, node, edge | [`storeys`] | §4.3.2 |
 //! | IndoorGML and GeoJSON | [`indoorgml`] | §2.1 |
@@ -23,6 +24,8 @@
 //! | synthetic scans with ground truth | [`simulate`] | §5.1.2 |
 #![deny(missing_docs)]
 
+/// Walkable components with door voxels as barriers (§4.3.1).
+pub mod clusters;
 pub mod config;
 pub mod db;
 pub mod doors;

@@ -8,7 +8,7 @@
 //! | `mat` | [`crate::mat::run_thinned`] | COPY into `mat_point`, `mat_sheet`, `wall_voxel` |
 //! | `walkable` | [`crate::walkable`]: trajectory surfaces, dynamic voxels, growth | |
 //! | `doors` | [`crate::doors`]: passages, fallback, measuring, merging | `indoor.door_candidates`, `indoor.mark_door_voxels` |
-//! | `clusters` | [`crate::walkable::clusters`] | `indoor.merge_clusters` |
+//! | `clusters` | [`crate::clusters::clusters`] | `indoor.merge_clusters` |
 //! | `spaces` | [`crate::spaces`]: α-shapes, partition, interior points | `indoor.assign_door_spaces` |
 //! | `graph` | stair ends | `indoor.build_connectivity`, `indoor.mark_transition_spaces` |
 //! | `subspace` | [`crate::subspace`]: navigation graph | |
@@ -235,7 +235,7 @@ async fn doors_to_spaces(
     // --- clusters (§4.3.1): components with door voxels as barriers, merged in SQL.
     let t = Instant::now();
     let door_vox: HashSet<VoxelKey> = crate::db::read::door_voxel_keys(tx, id).await?.into_iter().collect();
-    let clusters = walkable::clusters(grid, walk, &door_vox, wp);
+    let clusters = crate::clusters::clusters(grid, walk, &door_vox, wp);
     stats.record(Stage::Clusters.name(), t.elapsed().as_secs_f64(), walk.len() as u64, clusters.values().collect::<HashSet<_>>().len() as u64);
 
     enter(at, Stage::Leaks)?;

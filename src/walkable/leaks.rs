@@ -271,7 +271,7 @@ fn on_door(doors: &HashSet<VoxelKey>, k: VoxelKey, dmin: i32, dmax: i32) -> bool
 }
 
 /// The main surface of each cluster (most of its voxels): a small part of
-/// another surface merged into it ([`super::clusters`]) does not change it.
+/// another surface merged into it ([`crate::clusters::clusters`]) does not change it.
 fn cluster_surfaces(walk: &Walkable, labels: &HashMap<VoxelKey, i32>) -> HashMap<i32, Surface> {
     let mut count: HashMap<(i32, Surface), usize> = HashMap::new();
     for (k, &c) in labels {
@@ -476,7 +476,7 @@ pub fn cut_leaks(
     let before = labels.len();
     labels.retain(|_, l| visited.contains(l));
     report.unvisited_voxels += before - labels.len();
-    (super::renumber_by_size(labels), cut_set, report)
+    (crate::clusters::renumber_by_size(labels), cut_set, report)
 }
 
 /// Share of the cut voxels with a wall-sheet voxel over them (within

@@ -16,7 +16,7 @@
 //!    and risers stop the growth while floors under tables still count.
 //!    A voxel reached from a slope seed stays slope only on the walked
 //!    incline ([`ramps`]); off it the growth goes on as floor.
-//! 4. [`FloorGraph`], [`clusters()`]: the walkable voxels joined to their neighbours, the
+//! 4. [`FloorGraph`]: the walkable voxels joined to their neighbours, the
 //!    graph the later stages (clusters, leaks) walk on.
 //!
 //! 4-connectivity is the default, not the thesis's 8: a thin wall that is
@@ -30,7 +30,6 @@ mod growth;
 mod occupancy;
 mod params;
 pub mod ramps;
-mod clusters;
 pub mod leaks;
 pub mod lintels;
 pub mod stair_ends;
@@ -54,8 +53,5 @@ pub use params::WalkableParams;
 pub use seeds::seeds;
 /// What a walker stands on, and the surface of each trajectory sample.
 pub use surface::{Surface, classify_trajectory};
-/// Connected parts of the walkable floor, doors as barriers.
-pub use clusters::clusters;
-pub(crate) use clusters::renumber_by_size;
 /// Stair and slope ends.
 pub use stair_ends::{StairEnd, stair_ends};
