@@ -15,6 +15,7 @@
 //! | walkable voxels, floor/stair/slope | [`walkable`] | §2.2.2, §5.2.1 |
 //! | doorways above/around the trajectory | [`doors`] | §4.2.2, §5.2.3 |
 //! | clusters of the walkable floor, doors as barriers | [`clusters`] | §4.3.1 |
+//! | leaks: gaps and doorways no walk went through | [`leaks`] | |
 //! | α-shapes, space nodes, connectivity | [`spaces`] | §4.3 |
 //! | 2D medial axis, subspacing, navigation graph | [`subspace`] | §4.4 |
 //! | storeys, and the storey of every space, door, node, edge | [`storeys`] | §4.3.2 |
@@ -37,6 +38,8 @@ pub mod indoorgml;
 pub mod interrupt;
 pub mod ingest;
 pub mod keyhash;
+/// Leaks between spaces: gaps no walk went through, unwalked doorways.
+pub mod leaks;
 pub mod mat;
 pub mod model;
 pub mod params;

@@ -133,9 +133,9 @@ pub struct RunStats {
     /// Peak resident memory of the process (VmHWM), bytes.
     pub peak_rss_bytes: u64,
     /// What the leak cutting did and the doors that still join a space to
-    /// itself ([`crate::walkable::leaks`]); absent for a load without extraction.
+    /// itself ([`crate::leaks`]); absent for a load without extraction.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub leaks: Option<crate::walkable::leaks::LeakReport>,
+    pub leaks: Option<crate::leaks::LeakReport>,
 }
 
 impl RunStats {

@@ -239,17 +239,17 @@ async fn doors_to_spaces(
     stats.record(Stage::Clusters.name(), t.elapsed().as_secs_f64(), walk.len() as u64, clusters.values().collect::<HashSet<_>>().len() as u64);
 
     enter(at, Stage::Leaks)?;
-    // --- leaks: gaps no walk went through separate spaces (beyond §4.3.1, see walkable::leaks).
+    // --- leaks: gaps no walk went through separate spaces (beyond §4.3.1, see crate::leaks).
     let t = Instant::now();
-    let door_lines: Vec<walkable::leaks::DoorLine> = found
+    let door_lines: Vec<crate::leaks::DoorLine> = found
         .iter()
-        .map(|d| walkable::leaks::DoorLine { center: [d.center[0], d.center[1]], normal: d.normal, half_width: d.width / 2.0 })
+        .map(|d| crate::leaks::DoorLine { center: [d.center[0], d.center[1]], normal: d.normal, half_width: d.width / 2.0 })
         .collect();
     let (mut clusters, mut cut_voxels, mut leaks) =
-        walkable::leaks::cut_leaks(grid, walk, &clusters, &door_vox, &door_lines, wall, &input.trajectory, wp);
+        crate::leaks::cut_leaks(grid, walk, &clusters, &door_vox, &door_lines, wall, &input.trajectory, wp);
     let graph = walkable::FloorGraph::new(grid, walk, wp);
     let (lintel_barrier, lintel) =
-        walkable::lintels::cut_unwalked_doorways(grid, &graph, &|v| occ.occupied(v) || dynamic.contains(&v), &mut clusters, &input.trajectory, wp);
+        crate::leaks::lintels::cut_unwalked_doorways(grid, &graph, &|v| occ.occupied(v) || dynamic.contains(&v), &mut clusters, &input.trajectory, wp);
     (leaks.lintel_cuts, leaks.lintel_voxels) = (lintel.doorways, lintel.voxels);
     cut_voxels.extend(lintel_barrier);
     tracing::debug!("leaks: {leaks:?}");

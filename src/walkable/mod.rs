@@ -30,8 +30,6 @@ mod growth;
 mod occupancy;
 mod params;
 pub mod ramps;
-pub mod leaks;
-pub mod lintels;
 pub mod stair_ends;
 mod seeds;
 mod surface;

@@ -1,8 +1,8 @@
 //! Unwalked doorways: a lintel that no walk passed under separates spaces
-//! (beyond the thesis; its §6.2 and §7.4 list rooms that merged, issue 10).
+//! (beyond the thesis; its §6.2 and §7.4 list rooms that merged).
 //!
 //! # Why
-//! [`super::leaks::cut_leaks`] cuts between two *walked* regions of one
+//! [`super::cut_leaks`] cuts between two *walked* regions of one
 //! cluster. A doorway that the walk never went through, into a space the
 //! walk never entered, has no walked region beyond it: the floor growth runs
 //! through the opening, the floor seen beyond it joins the cluster, and the
@@ -33,7 +33,7 @@
 //!    nothing changes.
 //!
 //! The occupancy here is every voxel, the ones held by a moving object too
-//! ([`super::dynamic_voxels`]): nobody walks 2–3 m up, and a lintel seen only
+//! ([`crate::walkable::dynamic_voxels`]): nobody walks 2–3 m up, and a lintel seen only
 //! while the walker passed the doorway's far end looks like one.
 
 use std::collections::{HashMap, HashSet, VecDeque};
@@ -42,7 +42,7 @@ use crate::geom::principal_axis;
 use crate::grid::{Grid, VoxelKey};
 use crate::model::Sample;
 
-use super::{FloorGraph, WalkableParams};
+use crate::walkable::{FloorGraph, WalkableParams};
 
 /// What [`cut_unwalked_doorways`] did.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -103,6 +103,20 @@ const MIN_LINTEL_LAYERS: usize = 2;
 /// Columns of one head lie at most this many voxels apart: the scan leaves
 /// holes in a lintel seen at a grazing angle from a doorway's far side.
 const HEAD_LINK: i32 = 3;
+
+/// How far (voxels, Chebyshev, xy) around a head the floor is cut: the
+/// head's own columns and one beyond, so the cut closes the opening
+/// between the jambs.
+const CUT_REACH: i32 = 1;
+
+/// How far (voxels, Chebyshev, xy) around a head the opening's columns
+/// under the lintel become barriers: one beyond the cut, the strips along
+/// the jambs that hold no walkable voxel.
+const BARRIER_REACH: i32 = 2;
+
+/// Layers up or down from a head voxel's height that [`near`] covers: the
+/// floor under an opening is level within a voxel of noise.
+const LAYER_SLACK: i32 = 1;
 
 /// Groups of voxels within [`HEAD_LINK`] voxels (Chebyshev, xy) of each other.
 fn heads(voxels: &[VoxelKey]) -> Vec<Vec<VoxelKey>> {
@@ -204,7 +218,7 @@ pub fn cut_unwalked_doorways(
             if long < p.lintel_min_span || long > p.leak_max_gap || short > p.lintel_max_depth {
                 continue;
             }
-            let cut: HashSet<VoxelKey> = near(&head, 1).filter(|v| labels.get(v) == Some(&c)).collect();
+            let cut: HashSet<VoxelKey> = near(&head, CUT_REACH).filter(|v| labels.get(v) == Some(&c)).collect();
             if cut.iter().any(|&v| walked.contains(v)) {
                 continue;
             }
@@ -226,7 +240,7 @@ pub fn cut_unwalked_doorways(
             }
             barrier.extend(cut);
             // The opening's columns that hold no walkable voxel (a strip along a jamb) bar the footprints too.
-            barrier.extend(near(&head, 2).filter(|&v| under_lintel(solid, v, ceil, &h)));
+            barrier.extend(near(&head, BARRIER_REACH).filter(|&v| under_lintel(solid, v, ceil, &h)));
         }
     }
     (barrier, done)
@@ -237,7 +251,7 @@ fn near(group: &[VoxelKey], r: i32) -> impl Iterator<Item = VoxelKey> + '_ {
     let mut seen = HashSet::new();
     group
         .iter()
-        .flat_map(move |v| (-r..=r).flat_map(move |di| (-r..=r).flat_map(move |dj| (-1..=1).map(move |dk| (v.0 + di, v.1 + dj, v.2 + dk)))))
+        .flat_map(move |v| (-r..=r).flat_map(move |di| (-r..=r).flat_map(move |dj| (-LAYER_SLACK..=LAYER_SLACK).map(move |dk| (v.0 + di, v.1 + dj, v.2 + dk)))))
         .filter(move |v| seen.insert(*v))
 }
 
