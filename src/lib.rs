@@ -17,6 +17,7 @@
 //! | clusters of the walkable floor, doors as barriers | [`clusters`] | §4.3.1 |
 //! | leaks: gaps and doorways no walk went through | [`leaks`] | |
 //! | α-shapes, space nodes, connectivity | [`spaces`] | §4.3 |
+//! | stair and slope ends | [`graph`] | §4.3.2, §4.4.2 |
 //! | 2D medial axis, subspacing, navigation graph | [`subspace`] | §4.4 |
 //! | storeys, and the storey of every space, door, node, edge | [`storeys`] | §4.3.2 |
 //! | IndoorGML and GeoJSON | [`indoorgml`] | §2.1 |
@@ -33,6 +34,8 @@ pub mod doors;
 pub mod error;
 pub mod extract;
 pub mod geom;
+/// The graph stage's computation: stair and slope ends (§4.3.2, §4.4.2).
+pub mod graph;
 pub mod grid;
 pub mod indoorgml;
 pub mod interrupt;

@@ -18,7 +18,8 @@ use crate::mat::MatOutput;
 use crate::model::SpaceOut;
 use crate::subspace::graph::NavGraph;
 use crate::pipeline::Stage;
-use crate::walkable::{self, StairEnd, Surface};
+use crate::graph::StairEnd;
+use crate::walkable::{self, Surface};
 
 /// Remove what the stages from `from` on (its [`Stage::resume_point`](crate::pipeline::Stage::resume_point)) derive of dataset `id`
 /// (inside the transaction); the raw data and what earlier stages stored stay.

@@ -143,7 +143,7 @@ async fn run_stages(tx: &Transaction<'_>, input: &Input, config: &Config, from: 
     // --- graph (§4.3.2, §4.4.2): stair ends, connectivity graph.
     if from <= Stage::Graph {
         let t = Instant::now();
-        let ends = walkable::stair_ends(grid, &occ, &input.trajectory, &surfaces, wp);
+        let ends = crate::graph::stair_ends(grid, &occ, &input.trajectory, &surfaces, wp);
         crate::db::extraction::write_stair_ends(tx, input, &ends).await?;
         let n: i32 = what(
             tx.query_one(

@@ -30,7 +30,6 @@ mod growth;
 mod occupancy;
 mod params;
 pub mod ramps;
-pub mod stair_ends;
 mod seeds;
 mod surface;
 
@@ -51,5 +50,3 @@ pub use params::WalkableParams;
 pub use seeds::seeds;
 /// What a walker stands on, and the surface of each trajectory sample.
 pub use surface::{Surface, classify_trajectory};
-/// Stair and slope ends.
-pub use stair_ends::{StairEnd, stair_ends};

@@ -15,10 +15,15 @@
 //!    closer than [`WalkableParams::stair_end_merge`] are one end, at the mean
 //!    of their positions.
 
-use super::{Occupancy, Surface, WalkableParams, top_in_column};
+use crate::walkable::{Occupancy, Surface, WalkableParams, top_in_column};
 use crate::geom::{dist3d, hdist};
 use crate::grid::Grid;
 use crate::model::Sample;
+
+/// Layers under the scanner's own voxel where the search for the floor
+/// under an end starts: the scanner's voxel is air, any voxel below it may
+/// hold the floor.
+const BELOW_SCANNER: i32 = 1;
 
 /// An end of a stair or slope flight.
 #[derive(Debug, Clone, PartialEq)]
@@ -39,7 +44,7 @@ pub struct StairEnd {
 ///
 /// # Parameters
 /// - `traj`, `surfaces`: the trajectory and the surface of each sample
-///   ([`super::classify_trajectory`]); the same length.
+///   ([`crate::walkable::classify_trajectory`]); the same length.
 /// - `occ`: the occupied voxels, for the floor under each end.
 ///
 /// # Returns
@@ -62,7 +67,7 @@ pub fn stair_ends(grid: &Grid, occ: &Occupancy, traj: &[Sample], surfaces: &[Sur
         let (lo, hi) = if a.0[2] <= b.0[2] { (a, b) } else { (b, a) };
         for ((at, q), top) in [(lo, false), (hi, true)] {
             let k = grid.key(at);
-            let fk = top_in_column(occ, k.0, k.1, k.2 - 1, k.2 - grid.voxels(p.seed_max));
+            let fk = top_in_column(occ, k.0, k.1, k.2 - BELOW_SCANNER, k.2 - grid.voxels(p.seed_max));
             let z = fk.map(|v| grid.center(v)[2]).unwrap_or(at[2] - p.stair_floor_fallback);
             raw.push(StairEnd { at: [at[0], at[1], z], approach: [q[0], q[1], z], top, surface: s, n: 1 });
         }

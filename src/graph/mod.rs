@@ -1,0 +1,8 @@
+//! The graph stage's own computation (thesis §4.3.2, §4.4.2): the stair and
+//! slope ends, where the navigation graph leaves a floor space for a stair
+//! or slope space.
+
+mod stair_ends;
+
+/// The ends of every stair or slope run of the walk.
+pub use stair_ends::{StairEnd, stair_ends};
