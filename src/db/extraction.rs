@@ -16,7 +16,8 @@ use crate::grid::VoxelKey;
 use crate::mat::MatOutput;
 use crate::model::SpaceOut;
 use crate::subspace::graph::NavGraph;
-use crate::walkable::{self, StairEnd, Surface};
+use crate::graph::StairEnd;
+use crate::walkable::{self, Surface};
 
 /// The doors found, ids from 1 in order, into `indoor.door`.
 pub async fn write_doors(tx: &Transaction<'_>, input: &ExtractionInput, doors: &[DoorFound]) -> Result<(), DbError> {

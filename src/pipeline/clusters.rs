@@ -1,6 +1,6 @@
 //! Glue of the `clusters` stage (§4.3.1): the walkable floor split into
 //! components with the door voxels as barriers
-//! ([`crate::walkable::clusters`]); stored as `indoor.stage_voxel` rows of
+//! ([`crate::clusters::clusters`]); stored as `indoor.stage_voxel` rows of
 //! kind `component` for the leaks stage.
 
 use std::collections::HashSet;
@@ -9,7 +9,7 @@ use super::{Counts, Ctx, ExtractError, StageDef, store};
 use crate::config::Config;
 use crate::params::ParamError;
 use crate::stage::Stage;
-use crate::walkable::{self, WalkableParams};
+use crate::walkable::WalkableParams;
 
 /// The `clusters` stage.
 pub struct ClustersStage;
@@ -30,7 +30,7 @@ impl StageDef for ClustersStage {
         ctx.walk().await?;
         ctx.door_voxels().await?;
         let (walk, door_vox) = (ctx.art.walk.as_ref().expect("loaded"), ctx.art.door_voxels.as_ref().expect("loaded"));
-        let components = walkable::clusters(&ctx.input.grid, walk, door_vox, &ctx.config.walkable);
+        let components = crate::clusters::clusters(&ctx.input.grid, walk, door_vox, &ctx.config.walkable);
         store::write_stage_voxels(ctx.tx, ctx.id(), store::COMPONENT, store::valued(&components)).await?;
         let counts = Counts::new(walk.len(), components.values().collect::<HashSet<_>>().len());
         ctx.art.components = Some(components);

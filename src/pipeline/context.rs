@@ -30,7 +30,7 @@ use crate::error::ExtractError;
 use crate::grid::VoxelKey;
 use crate::model::SpaceOut;
 use crate::stage::RunStats;
-use crate::walkable::leaks::{DoorLine, LeakReport};
+use crate::leaks::{DoorLine, LeakReport};
 use crate::walkable::{self, Occupancy, Surface, Walkable};
 
 use super::store;

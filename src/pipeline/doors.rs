@@ -10,7 +10,7 @@ use crate::doors::{self, DoorFound, DoorParams};
 use crate::params::ParamError;
 use crate::stage::Stage;
 use crate::walkable::Surface;
-use crate::walkable::leaks::DoorLine;
+use crate::leaks::DoorLine;
 
 /// Cell of the point index doors are measured on, m.
 const REFINE_INDEX_CELL: f64 = 0.25;

@@ -1,5 +1,5 @@
 //! Glue of the `graph` stage (§4.3.2, §4.4.2): the stair ends along the
-//! trajectory ([`crate::walkable::stair_ends`]) into `indoor.stair_end`, the
+//! trajectory ([`crate::graph::stair_ends`]) into `indoor.stair_end`, the
 //! connectivity graph (`indoor.build_connectivity`), and the landings and
 //! vestibules marked as transition spaces (`indoor.mark_transition_spaces`).
 
@@ -7,7 +7,6 @@ use super::{Counts, Ctx, ExtractError, StageDef, what};
 use crate::config::{AccessParams, Config};
 use crate::params::ParamError;
 use crate::stage::Stage;
-use crate::walkable;
 
 /// The `graph` stage.
 pub struct GraphStage;
@@ -29,7 +28,7 @@ impl StageDef for GraphStage {
         ctx.occupancy().await?;
         ctx.surfaces().await?;
         let (occ, surfaces) = (ctx.art.occupancy.as_ref().expect("loaded"), ctx.art.surfaces.as_deref().expect("loaded"));
-        let ends = walkable::stair_ends(&input.grid, occ, &input.trajectory, surfaces, &config.walkable);
+        let ends = crate::graph::stair_ends(&input.grid, occ, &input.trajectory, surfaces, &config.walkable);
         crate::db::extraction::write_stair_ends(ctx.tx, input, &ends).await?;
         let a = &config.access;
         let n: i32 = what(

@@ -1,6 +1,6 @@
 //! Glue of the `leaks` stage (beyond §4.3.1): gaps in a wall that no walk
-//! went through are cut ([`crate::walkable::leaks::cut_leaks`]), and so are
-//! unwalked doorways under a lintel ([`crate::walkable::lintels`]); the
+//! went through are cut ([`crate::leaks::cut_leaks`]), and so are
+//! unwalked doorways under a lintel ([`crate::leaks::lintels`]); the
 //! clusters are written to `indoor.voxel.cluster_id`, the cut voxels to
 //! `indoor.stage_voxel` (kind `leak_cut`), and `indoor.merge_clusters`
 //! merges clusters that touch (Algorithm 4.2).
@@ -51,10 +51,10 @@ impl StageDef for LeaksStage {
             a.dynamic.as_ref().expect("loaded with the occupancy"),
         );
         let (mut clusters, mut cut_voxels, mut leaks) =
-            walkable::leaks::cut_leaks(grid, walk, components, door_vox, door_lines, wall, &input.trajectory, wp);
+            crate::leaks::cut_leaks(grid, walk, components, door_vox, door_lines, wall, &input.trajectory, wp);
         let graph = walkable::FloorGraph::new(grid, walk, wp);
         let (lintel_barrier, lintel) =
-            walkable::lintels::cut_unwalked_doorways(grid, &graph, &|v| occ.occupied(v) || dynamic.contains(&v), &mut clusters, &input.trajectory, wp);
+            crate::leaks::lintels::cut_unwalked_doorways(grid, &graph, &|v| occ.occupied(v) || dynamic.contains(&v), &mut clusters, &input.trajectory, wp);
         (leaks.lintel_cuts, leaks.lintel_voxels) = (lintel.doorways, lintel.voxels);
         cut_voxels.extend(lintel_barrier);
         tracing::debug!("leaks: {leaks:?}");

@@ -23,10 +23,10 @@
 //! | [`mat`] | [`crate::mat::run_thinned`] | COPY into `mat_point`, `mat_sheet`, `wall_voxel` |
 //! | [`walkable`] | [`crate::walkable`]: trajectory surfaces, moving objects, growth | |
 //! | [`doors`] | [`crate::doors`]: passages, fallback, measuring, merging | `indoor.door_candidates`, `indoor.mark_door_voxels` |
-//! | [`clusters`] | [`crate::walkable::clusters`] | |
-//! | [`leaks`] | [`crate::walkable::leaks`], [`crate::walkable::lintels`] | `indoor.merge_clusters` |
+//! | [`clusters`] | [`crate::clusters`] | |
+//! | [`leaks`] | [`crate::leaks`], [`crate::leaks::lintels`] | `indoor.merge_clusters` |
 //! | [`spaces`] | [`crate::spaces`]: α-shapes, partition, interior points | `indoor.assign_door_spaces` |
-//! | [`graph`] | stair ends | `indoor.build_connectivity`, `indoor.mark_transition_spaces` |
+//! | [`graph`] | [`crate::graph`]: stair ends | `indoor.build_connectivity`, `indoor.mark_transition_spaces` |
 //! | [`subspace`] | [`crate::subspace`]: navigation graph | |
 //! | [`storeys`] | [`crate::storeys`] | `indoor.assign_storeys` |
 

@@ -13,7 +13,7 @@ use crate::db::copy::CopyWriter;
 use crate::db::{DbError, QueryContext, dataset};
 use crate::grid::VoxelKey;
 use crate::stage::Stage;
-use crate::walkable::leaks::{DoorLine, LeakReport};
+use crate::leaks::{DoorLine, LeakReport};
 use crate::walkable::{Surface, Walkable};
 
 /// `indoor.stage_voxel.kind` of the walkable components (stage `clusters`; value: component id).
