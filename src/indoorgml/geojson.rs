@@ -21,7 +21,7 @@ use super::GmlError;
 use super::layers::edge_line;
 use super::options::GmlOptions;
 use super::error::unique_ids;
-use super::writer::{checked_polygon, finite};
+use super::plan::{checked_polygon, finite};
 use crate::model::{NavModel, Polygon2};
 
 /// Write `model` as one GeoJSON FeatureCollection to `out`.
