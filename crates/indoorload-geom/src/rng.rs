@@ -14,7 +14,7 @@ pub fn mix(mut z: u64) -> u64 {
 ///
 /// # Examples
 /// ```
-/// use indoorload::geom::SplitMix64;
+/// use indoorload_geom::SplitMix64;
 /// let mut r = SplitMix64::from_state(7);
 /// let u = r.uniform();
 /// assert!((0.0..1.0).contains(&u));
