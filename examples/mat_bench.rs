@@ -8,7 +8,7 @@
 //! precision of the wall-sheet voxels (7 cm grid) against the known walls.
 
 use indoorload::grid::Grid;
-use indoorload::mat::testscene::{OfficeLayout, ScanParams, office};
+use indoorload_sim::testscene::{OfficeLayout, ScanParams, office};
 use indoorload::mat::{MatParams, run, wall_voxels};
 use std::time::Instant;
 

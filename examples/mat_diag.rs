@@ -5,7 +5,7 @@
 //! ```text
 //! cargo run --release --example mat_diag [DENSITY] [PARAMS.toml]   # TOML of MatParams
 //! ```
-use indoorload::mat::testscene::{ScanParams, test_building};
+use indoorload_sim::testscene::{ScanParams, test_building};
 use indoorload::mat::{MatParams, run};
 
 fn main() {

@@ -24,7 +24,7 @@
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
-use indoorload::simulate::{SimOptions, simulate_builtin};
+use indoorload_sim::{SimOptions, simulate_builtin};
 
 type P = [f64; 3];
 

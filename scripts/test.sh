@@ -11,12 +11,12 @@ bash scripts/setup-qgis.sh || echo "test: QGIS unavailable: $(cat /tmp/indoorloa
 export INDOORLOAD_TEST_PG="${INDOORLOAD_TEST_PG:-postgres://postgres@127.0.0.1:5432}"
 psql "$INDOORLOAD_TEST_PG/postgres" -qAt -c "DROP DATABASE IF EXISTS indoorload_test WITH (FORCE)" -c "CREATE DATABASE indoorload_test"
 export DATABASE_URL="$INDOORLOAD_TEST_PG/indoorload_test"
-cargo build --release --all-targets
+cargo build --release --workspace --all-targets
 mkdir -p target
 skips=target/test-skips.txt
 rm -f "$skips"
 status=0
-cargo test --release -- --test-threads=2 || status=$?
+cargo test --release --workspace -- --test-threads=2 || status=$?
 n=0
 [ -f "$skips" ] && n=$(wc -l < "$skips")
 if [ "$n" -gt 0 ]; then

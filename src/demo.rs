@@ -12,7 +12,7 @@ use anyhow::{Context, Result};
 use crate::say;
 
 use crate::cli::{DemoArgs, ExportFormat, IngestArgs, SimCloudFormat, SimTrajectoryFormat, SimulateArgs};
-use indoorload::simulate::{self, CloudFormat, SimOptions, SimReport, TrajectoryFormat};
+use indoorload_sim::{self as simulate, CloudFormat, SimOptions, SimReport, TrajectoryFormat};
 
 /// Run the simulator on a scene file or a built-in scene name.
 pub fn simulate_to(scene: &str, out: &Path, opts: &SimOptions) -> Result<SimReport> {

@@ -20,7 +20,6 @@
 //! | IndoorGML and GeoJSON | [`indoorgml`] | §2.1 |
 //! | floor-plan SVG/PNG | [`plot`] | |
 //! | QGIS project per dataset, stored in the database | [`project`] | |
-//! | synthetic scans with ground truth | [`simulate`] | §5.1.2 |
 #![deny(missing_docs)]
 
 pub mod config;
@@ -42,7 +41,6 @@ pub mod plot;
 pub mod progress;
 pub mod project;
 pub mod route;
-pub mod simulate;
 pub mod spaces;
 pub mod storeys;
 pub mod subspace;

@@ -1,11 +1,11 @@
 //! End-to-end tests of the MAT stage on the synthetic test building
-//! (`indoorload::mat::testscene::test_building`), σ = 1.5 cm noise.
+//! (`indoorload_sim::testscene::test_building`), σ = 1.5 cm noise.
 //!
 //! Run with `cargo test --release --test mat -- --nocapture` to see the
 //! measured coverage, precision and radii (the MAT is slow in debug builds).
 
 use indoorload::grid::Grid;
-use indoorload::mat::testscene::{ScanParams, ScanSample, Scene, TestSolids, test_building};
+use indoorload_sim::testscene::{ScanParams, ScanSample, Scene, TestSolids, test_building};
 use indoorload::mat::{MatOutput, MatParams, run, wall_voxels};
 use std::sync::OnceLock;
 
@@ -83,7 +83,7 @@ fn floor_slab_between_storeys_is_rejected_by_nz() {
         .scene
         .solids
         .iter()
-        .filter(|s| matches!(s.kind, indoorload::mat::testscene::SolidKind::Wall { .. }))
+        .filter(|s| matches!(s.kind, indoorload_sim::testscene::SolidKind::Wall { .. }))
         .map(|s| s.aabb)
         .collect();
     // Balls in the slab, away from every wall: the slab's own medial sheet.

@@ -52,7 +52,7 @@
 //! ```
 //! use indoorload::grid::Grid;
 //! use indoorload::mat::{run, wall_voxels, MatParams};
-//! use indoorload::mat::testscene::{test_building, ScanParams};
+//! use indoorload_sim::testscene::{test_building, ScanParams};
 //! let (scene, _) = test_building();
 //! let scan = scene.scan(&ScanParams { density: 600.0, ..ScanParams::default() });
 //! let out = run(&scan.points, &MatParams::default()).unwrap();
@@ -65,8 +65,6 @@ pub mod filter;
 pub mod normals;
 pub mod sheets;
 pub mod shrink;
-#[cfg(any(test, feature = "testkit"))]
-pub mod testscene;
 pub mod thin;
 
 pub use filter::FilterParams;

@@ -225,7 +225,7 @@ pub fn estimate(points: &[[f64; 3]], params: &NormalParams) -> SurfacePoints {
 #[cfg(test)]
 mod test {
     use super::*;
-    use crate::mat::testscene::{Rng, seeded};
+    use indoorload_sim::testscene::{Rng, seeded};
 
     /// Points on the plane through the origin with unit normal `n`, σ noise along `n`.
     fn noisy_plane(n: [f64; 3], sigma: f64, spacing: f64, half: f64, rng: &mut Rng) -> Vec<[f64; 3]> {

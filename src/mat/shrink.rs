@@ -273,7 +273,7 @@ pub fn shrink_all(points: &[[f64; 3]], normals: &[[f64; 3]], params: &ShrinkPara
 #[cfg(test)]
 mod test {
     use super::*;
-    use crate::mat::testscene::{Rng, seeded};
+    use indoorload_sim::testscene::{Rng, seeded};
     use std::f64::consts::PI;
 
     /// Two parallel faces x = 0 and x = t, 1 m x 1 m, spacing `s`, σ noise along x.

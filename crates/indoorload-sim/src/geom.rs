@@ -6,7 +6,7 @@
 
 use std::ops::{Add, Mul, Neg, Sub};
 
-use crate::geom::orient;
+use indoorload_geom::orient;
 
 /// A 3D vector / point.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -105,7 +105,7 @@ impl Neg for V3 {
 /// A 2D point `[x, y]`.
 pub type P2 = [f64; 2];
 
-pub use crate::geom::signed_area2;
+pub use indoorload_geom::signed_area2;
 
 /// Area of a ring (absolute).
 pub fn area(ring: &[P2]) -> f64 {
@@ -113,11 +113,11 @@ pub fn area(ring: &[P2]) -> f64 {
 }
 
 /// Even-odd point-in-polygon test (points on the boundary may go either way).
-pub use crate::geom::point_in_ring;
+pub use indoorload_geom::point_in_ring;
 
 /// Distance from `p` to the segment `a`–`b`.
 pub fn dist_point_segment(p: P2, a: P2, b: P2) -> f64 {
-    crate::geom::sq_dist_point_segment(p, a, b).sqrt()
+    indoorload_geom::sq_dist_point_segment(p, a, b).sqrt()
 }
 
 /// Distance from `p` to the boundary of `ring`.

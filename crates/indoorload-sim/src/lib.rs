@@ -1,7 +1,7 @@
 //! A simulated hand-held rotating-head laser scanner with ground truth (thesis §5.1.2).
 //!
 //! There is no public indoor scan with its trajectory small enough to ship,
-//! so this module makes them: a building described in TOML (`scenes/*.toml`,
+//! so this crate makes them: a building described in TOML (`scenes/*.toml`,
 //! documented in `docs/scenes.md`) is scanned along a walk by a
 //! GeoSLAM ZEB-REVO-like scanner, and written as
 //!
@@ -27,13 +27,19 @@
 //! | [`scan`] | the rotating-head line scanner, noise, drift |
 //! | [`truth`] | truth.json |
 //! | [`output`] | LAS/LAZ and trajectory writers |
+//! | [`testscene`] | synthetic axis-aligned scenes with known walls, for the MAT's tests and benchmarks |
+//!
+//! The `indoorload` binary (`simulate`, `demo`) and the tests and examples of
+//! `indoorload` use this crate; the `indoorload` library does not.
 //!
 //! # Examples
 //! ```no_run
-//! use indoorload::simulate::{SimOptions, simulate_builtin};
+//! use indoorload_sim::{SimOptions, simulate_builtin};
 //! let report = simulate_builtin("tiny", "target/tiny".as_ref(), &SimOptions::default()).unwrap();
 //! println!("{} points, doors walked: {:?}", report.points, report.walked_doors);
 //! ```
+
+#![deny(missing_docs)]
 
 pub mod build;
 pub mod bvh;
@@ -42,6 +48,7 @@ pub mod output;
 pub mod rng;
 pub mod scan;
 pub mod scene;
+pub mod testscene;
 pub mod truth;
 pub mod walk;
 
@@ -172,9 +179,9 @@ pub struct SimReport {
 
 /// The built-in scenes (name, file, text).
 pub const BUILTIN: &[(&str, &str, &str)] = &[
-    ("tiny", "scenes/tiny.toml", include_str!("../../scenes/tiny.toml")),
-    ("office", "scenes/office.toml", include_str!("../../scenes/office.toml")),
-    ("two_storey", "scenes/two_storey.toml", include_str!("../../scenes/two_storey.toml")),
+    ("tiny", "scenes/tiny.toml", include_str!("../../../scenes/tiny.toml")),
+    ("office", "scenes/office.toml", include_str!("../../../scenes/office.toml")),
+    ("two_storey", "scenes/two_storey.toml", include_str!("../../../scenes/two_storey.toml")),
 ];
 
 /// The TOML text of a built-in scene (`tiny`, `office`, `two_storey`).

@@ -2,7 +2,7 @@
 //! seeded by `(seed, ray index)`, so the cloud does not depend on how rayon
 //! splits the work or how many threads there are.
 
-pub use crate::geom::{SplitMix64 as Rng, mix};
+pub use indoorload_geom::{SplitMix64 as Rng, mix};
 
 /// The stream `stream` of seed `seed`.
 #[inline]

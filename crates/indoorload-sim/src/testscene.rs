@@ -1,6 +1,6 @@
 //! Synthetic indoor scenes with known walls, for tests and benchmarks of the MAT.
-//! A test fixture: compiled only for tests and with the `testkit` feature
-//! (the integration tests, examples and doctests enable it).
+//! A test fixture, not part of the release library: the unit tests,
+//! integration tests, examples and doctests of `indoorload` use it.
 //!
 //! A [`Scene`] is constructive solid geometry of axis-aligned boxes: solid
 //! boxes (walls, floor slabs) minus empty boxes (rooms, door openings). A
@@ -27,7 +27,7 @@
 //!
 //! These definitions use axis-aligned walls; the generators only build those.
 
-use crate::grid::{Grid, VoxelKey};
+use indoorload_geom::{Grid, VoxelKey};
 use std::collections::{HashMap, HashSet};
 
 /// An axis-aligned box `[min, max]` in local metres.
@@ -206,8 +206,8 @@ impl std::fmt::Display for WallMetrics {
     }
 }
 
-/// The scenes' random source ([`crate::geom::SplitMix64`]).
-pub type Rng = crate::geom::SplitMix64;
+/// The scenes' random source ([`indoorload_geom::SplitMix64`]).
+pub type Rng = indoorload_geom::SplitMix64;
 
 /// The scenes' generator for `seed`.
 pub fn seeded(seed: u64) -> Rng {
