@@ -23,7 +23,6 @@
 //! | IndoorGML and GeoJSON | [`indoorgml`] | §2.1 |
 //! | floor-plan SVG/PNG | [`plot`] | |
 //! | QGIS project per dataset, stored in the database | [`project`] | |
-//! | synthetic scans with ground truth | [`simulate`] | §5.1.2 |
 #![deny(missing_docs)]
 
 /// Walkable components with door voxels as barriers (§4.3.1).
@@ -50,7 +49,6 @@ pub mod plot;
 pub mod progress;
 pub mod project;
 pub mod route;
-pub mod simulate;
 pub mod stage;
 pub mod spaces;
 pub mod storeys;
