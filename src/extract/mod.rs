@@ -172,7 +172,7 @@ async fn run_stages(tx: &Transaction<'_>, input: &Input, config: &Config, from: 
 
     enter(at, Stage::Storeys)?;
     // --- storeys (issue 15): indoor.storey and every row's storey.
-    crate::db::storeys::assign(tx, id, &config.storeys).await?;
+    crate::storeys::db::assign(tx, id, &config.storeys).await?;
 
     let counts = what(
         tx.query_one(

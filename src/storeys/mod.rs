@@ -27,7 +27,7 @@
 //!    edge) references the storeys of its bottom and its top (`storey`,
 //!    `storey_to`).
 //!
-//! The pure functions here take slices and return values; [`crate::db::storeys`] writes
+//! The pure functions here take slices and return values; [`db`] writes
 //! `indoor.storey` and the storey references (set-based SQL,
 //! `migrations/V12__storeys.sql`, functions in `sql/34_storeys.sql`).
 //!
@@ -46,6 +46,9 @@
 //! assert_eq!(storey_at(&s, 3.05), 2);
 //! assert_eq!(s[2].level, 1);
 //! ```
+
+/// The stage's database glue: floors read, storeys derived, written and assigned.
+pub mod db;
 
 use serde::{Deserialize, Serialize};
 

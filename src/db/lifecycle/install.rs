@@ -25,7 +25,7 @@
 
 use tokio_postgres::Client;
 
-use super::{DbError, QueryContext};
+use crate::db::{DbError, QueryContext};
 
 macro_rules! sql_file {
     ($f:literal) => {
@@ -90,7 +90,7 @@ pub async fn install(client: &mut Client) -> Result<Installed, DbError> {
         .map(|r| r.get(0))
         .collect();
     for id in &layered {
-        super::layers::drop_layers(&tx, *id).await?;
+        crate::db::io::layers::drop_layers(&tx, *id).await?;
     }
     // 2. The old functions and views (not those of extensions installed into indoor).
     let not_extension = "NOT EXISTS (SELECT 1 FROM pg_depend d WHERE d.objid = o.oid AND d.classid = $1::text::regclass AND d.deptype = 'e')";
@@ -120,7 +120,7 @@ pub async fn install(client: &mut Client) -> Result<Installed, DbError> {
         }
         // One statement: dependencies among the dropped objects are fine, others are not.
         if let Err(e) = tx.batch_execute(&format!("DROP {kind} {} RESTRICT", list.join(", "))).await {
-            let detail = super::pg_message(&e);
+            let detail = crate::db::pg_message(&e);
             return Err(DbError::Migrate {
                 message: format!(
                     "cannot replace the SQL functions and views of schema indoor with this build's: {detail}. \
@@ -134,7 +134,7 @@ pub async fn install(client: &mut Client) -> Result<Installed, DbError> {
         tx.batch_execute(text).await.what(&format!("installing sql/{file}"))?;
     }
     for id in &layered {
-        super::layers::publish_layers(&tx, *id).await?;
+        crate::db::io::layers::publish_layers(&tx, *id).await?;
     }
     tx.execute("DELETE FROM indoor.sql_version", &[]).await.what("recording the installed SQL")?;
     let by = format!("indoorload {}", env!("CARGO_PKG_VERSION"));

@@ -7,8 +7,8 @@ use futures_util::{TryStreamExt, pin_mut};
 use std::collections::HashMap;
 use tokio_postgres::GenericClient;
 
-use super::pcpatch::{self, PatchFormat};
-use super::{DbError, QueryContext};
+use crate::db::codec::pcpatch::{self, PatchFormat};
+use crate::db::{DbError, QueryContext};
 
 /// Fail with [`DbError::NoPointcloud`] unless the server offers pgpointcloud
 /// (and its PostGIS bridge, which the envelope index needs).

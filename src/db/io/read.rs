@@ -4,8 +4,8 @@
 
 use tokio_postgres::GenericClient;
 
-use super::ewkb::{self, Geometry};
-use super::{DbError, QueryContext};
+use crate::db::codec::ewkb::{self, Geometry};
+use crate::db::{DbError, QueryContext};
 use crate::grid::{Grid, VoxelKey};
 use crate::model::Sample;
 use crate::model::{Door, Edge, GraphKind, NavModel, Node, NodeKind, Polygon2, Space, SpaceKind};

@@ -5,7 +5,7 @@
 
 use tokio_postgres::GenericClient;
 
-use super::{DbError, QueryContext};
+use crate::db::{DbError, QueryContext};
 use crate::storeys::{Floor, Storey, StoreyParams, derive};
 
 /// Derive and write the storeys of dataset `dataset_id` (replacing earlier

@@ -38,7 +38,7 @@
 use serde_json::Value;
 use tokio_postgres::{Client, GenericClient};
 
-use super::{DbError, LOCK_NS, QueryContext};
+use crate::db::{DbError, LOCK_NS, QueryContext};
 use crate::grid::Grid;
 
 /// The LIST-partitioned tables, one partition per dataset.
@@ -408,7 +408,7 @@ pub async fn publish(client: &mut Client, id: i32, name: &str, status: &str, ext
             }
         }
         if let Some(o) = old {
-            match remove(client, o, super::session().publish_attempts).await {
+            match remove(client, o, crate::db::session().publish_attempts).await {
                 Ok(()) => tracing::info!("replaced the earlier dataset {name} (id {o})"),
                 Err(e) => tracing::warn!("the replaced dataset {name} (id {o}) is unpublished but not yet removed ({e}); the next command removes it"),
             }
@@ -423,7 +423,7 @@ pub async fn abort(client: &mut Client, id: i32) {
     if crate::interrupt::cancelled() {
         crate::interrupt::set_cleaning();
     }
-    if let Err(e) = remove(client, id, super::session().publish_attempts).await {
+    if let Err(e) = remove(client, id, crate::db::session().publish_attempts).await {
         tracing::warn!("could not remove the failed load {id}: {e}; it will be removed by the next command");
     }
     unlock_dataset(client, id).await;
@@ -517,7 +517,7 @@ pub async fn drop(client: &mut Client, name: &str) -> Result<(), DbError> {
     lock_dataset(client, d.id, name).await?;
     let r = brief!(client, "unpublishing the dataset", |tx| {
         // Its QGIS layers and styles go with it (the schema ds_<name>).
-        super::layers::drop_layers(&tx, d.id).await?;
+        crate::db::io::layers::drop_layers(&tx, d.id).await?;
         tx.execute(
             "UPDATE indoor.dataset SET name = NULL, pending_name = name, status = 'loading', updated_at = now() WHERE id = $1 AND name = $2",
             &[&d.id, &name],
@@ -529,7 +529,7 @@ pub async fn drop(client: &mut Client, name: &str) -> Result<(), DbError> {
         // Replaced or dropped while this command waited for it.
         Ok(0) => Err(DbError::NotFound { name: name.into() }),
         Ok(_) => {
-            if let Err(e) = remove(client, d.id, super::session().publish_attempts).await {
+            if let Err(e) = remove(client, d.id, crate::db::session().publish_attempts).await {
                 tracing::warn!("dataset {name} is dropped from view; its partitions stay until a later command removes them ({e})");
             }
             Ok(())

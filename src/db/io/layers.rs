@@ -11,7 +11,7 @@
 
 use tokio_postgres::GenericClient;
 
-use super::{DbError, QueryContext};
+use crate::db::{DbError, QueryContext};
 
 /// Publish dataset `dataset_id` for QGIS: (re)create its layer schema with
 /// `indoor.publish_layers` and write every layer's default style with

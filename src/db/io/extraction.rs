@@ -11,7 +11,9 @@ use tokio_postgres::Transaction;
 
 use super::copy::CopyWriter;
 use super::read::ExtractionInput;
-use super::{DbError, QueryContext, dataset, ewkb};
+use crate::db::codec::ewkb;
+use crate::db::lifecycle::dataset;
+use crate::db::{DbError, QueryContext};
 use crate::doors::DoorFound;
 use crate::grid::VoxelKey;
 use crate::mat::MatOutput;

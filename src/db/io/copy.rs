@@ -164,7 +164,7 @@ impl CopyBuf {
     #[inline]
     pub fn point_z(&mut self, srid: i32, p: [f64; 3]) {
         self.scratch.clear();
-        super::ewkb::point_z(&mut self.scratch, srid, p);
+        crate::db::codec::ewkb::point_z(&mut self.scratch, srid, p);
         self.buf.put_i32(self.scratch.len() as i32);
         self.buf.put_slice(&self.scratch);
     }
