@@ -1,6 +1,6 @@
 -- Storeys (issue 15; tables: migrations/V12__storeys.sql, rule: src/storeys/mod.rs):
 -- the storey of a height, and the storey references of one dataset's rows.
--- Reinstalled by src/db/install.rs whenever this file changes.
+-- Reinstalled by src/db/lifecycle/install.rs whenever this file changes.
 
 -- The storey of dataset ds whose band holds floor-level height z.
 CREATE OR REPLACE FUNCTION indoor.storey_at(ds integer, z double precision)

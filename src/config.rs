@@ -151,7 +151,8 @@ pub struct Config {
     pub points: PointParams,
 }
 
-/// One SQL function parameter whose `DEFAULT` (sql/02_extraction.sql) must be
+/// One SQL function parameter whose `DEFAULT` (`sql/12_doors.sql`, `sql/15_spaces.sql`,
+/// `sql/16_graph.sql`) must be
 /// the pipeline's value of a Rust parameter, so an analyst's by-hand call
 /// (`SELECT * FROM indoor.door_candidates(1)`) finds what `ingest` finds.
 #[derive(Debug, Clone, Copy, PartialEq)]

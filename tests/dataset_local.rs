@@ -7,7 +7,8 @@
 //! distributed by `dataset_id` (Citus-style colocation).
 //!
 //! Not covered here: the statements inside the plpgsql functions of
-//! `sql/02_extraction.sql` (EXPLAIN of a call shows only the call).
+//! the stage files of `sql/` (`12_doors.sql` … `16_graph.sql`; EXPLAIN of a
+//! call shows only the call).
 
 mod common;
 use common::*;

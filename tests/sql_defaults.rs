@@ -26,7 +26,7 @@ fn sql_function_defaults_are_the_pipeline_defaults() {
         let v: f64 = default.trim_end_matches("::double precision").trim().parse().unwrap_or_else(|_| panic!("{arg}"));
         assert!(
             (v - w.value).abs() < 1e-9,
-            "{}({} DEFAULT {v}) differs from the pipeline's {} = {}: change the DEFAULT in sql/02_extraction.sql",
+            "{}({} DEFAULT {v}) differs from the pipeline's {} = {}: change the DEFAULT in the stage's file of sql/ (12_doors.sql, 15_spaces.sql, 16_graph.sql)",
             w.function,
             w.parameter,
             w.from,

@@ -168,7 +168,7 @@ fn changed_functions_are_reinstalled_and_layers_survive() {
 
     // A user's view over an indoorload view stops the upgrade with a clear message and nothing changes.
     db.query("CREATE VIEW public.my_subspaces AS SELECT * FROM indoor.subspace");
-    db.query("UPDATE indoor.sql_version SET hash = 'other' WHERE file = '02_extraction.sql'");
+    db.query("UPDATE indoor.sql_version SET hash = 'other' WHERE file = '17_subspace.sql'");
     let out = run(&db.url, &["datasets", "list"]);
     assert!(!out.status.success());
     let msg = String::from_utf8_lossy(&out.stderr);

@@ -35,7 +35,15 @@ macro_rules! sql_file {
 
 /// The function/view files of `sql/`, in installation order (file name, text).
 pub const ROUTINES: &[(&str, &str)] = &[
-    sql_file!("02_extraction.sql"),
+    // The voxel grid's helpers first: the stages' SQL functions call them.
+    sql_file!("02_voxels.sql"),
+    // One file per pipeline stage with SQL, in run order (10 + the stage's place in `Stage::ALL`).
+    sql_file!("12_doors.sql"),
+    sql_file!("14_leaks.sql"),
+    sql_file!("15_spaces.sql"),
+    sql_file!("16_graph.sql"),
+    sql_file!("17_subspace.sql"),
+    // Layers, styles, the analysts' API, the points, the storeys.
     sql_file!("30_layers.sql"),
     sql_file!("31_styles.sql"),
     sql_file!("32_api.sql"),
