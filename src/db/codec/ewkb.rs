@@ -4,10 +4,24 @@
 //! column is exactly this EWKB, so a row's geometry goes into the COPY as is
 //! (FINDINGS: putting the geometry in the COPY is 5× faster than an UPDATE).
 //!
-//! Also a reader for (E)WKB coming back from `ST_AsEWKB`/`ST_AsBinary`, for
-//! the exporters.
+//! # Writing: by hand
+//! The writers here are not the `wkb` crate's: its writer (0.9) produces ISO
+//! WKB only. Its [`wkb::writer::WriteOptions`] holds the byte order alone, so
+//! it can neither set the EWKB SRID flag (`0x2000_0000`) nor write the SRID
+//! after the type code, and it marks Z the ISO way (type `1001`, `1003`, …)
+//! where the COPY needs EWKB's Z flag (`0x8000_0000`, here on every member
+//! of a multipolygon too). Its polygons are also written as given, where
+//! [`polygon_z`] and [`multipolygon_z`] close open rings.
+//!
+//! # Reading: the `wkb` crate
+//! [`read`] decodes (E)WKB or ISO WKB coming back from `ST_AsEWKB` /
+//! `ST_AsBinary` with [`wkb::reader`] (which skips an EWKB SRID), for the
+//! exporters; [`Geometry`] is also a [`FromSql`](postgres_types::FromSql) of
+//! a `bytea` or `geometry` column.
 
-use super::le_bytes::{ByteCursor, LITTLE_ENDIAN, put_count, put_f64, put_u32};
+use geo_traits::{CoordTrait, GeometryTrait, GeometryType, LineStringTrait, MultiPolygonTrait, PointTrait, PolygonTrait};
+
+use super::le_bytes::{LITTLE_ENDIAN, put_count, put_f64, put_u32};
 
 const WKB_POINT: u32 = 1;
 const WKB_LINESTRING: u32 = 2;
@@ -15,7 +29,6 @@ const WKB_POLYGON: u32 = 3;
 const WKB_MULTIPOLYGON: u32 = 6;
 const EWKB_Z: u32 = 0x8000_0000;
 const EWKB_SRID: u32 = 0x2000_0000;
-const ISO_Z: u32 = 1000;
 
 fn header(buf: &mut Vec<u8>, ty: u32, srid: Option<i32>) {
     buf.push(LITTLE_ENDIAN);
@@ -92,101 +105,48 @@ pub enum Geometry {
 
 /// (E)WKB that cannot be decoded.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("bad WKB at byte {offset}: {what}")]
+#[error("bad WKB: {what}")]
 pub struct WkbError {
-    /// Byte offset where decoding failed.
-    pub offset: usize,
     /// What was wrong.
     pub what: String,
 }
 
-/// A read position in (E)WKB of either byte order (the last geometry
-/// header's, [`read_geom`]).
-struct Cursor<'a> {
-    bytes: ByteCursor<'a>,
-    le: bool,
+/// x, y and z (0 when the geometry has none) of one coordinate.
+fn xyz(c: impl CoordTrait<T = f64>, has_z: bool) -> [f64; 3] {
+    [c.x(), c.y(), if has_z { c.nth_or_panic(2) } else { 0.0 }]
 }
 
-impl<'a> Cursor<'a> {
-    fn err(&self, what: &str) -> WkbError {
-        WkbError { offset: self.bytes.at, what: what.to_string() }
-    }
-    fn take(&mut self, n: usize) -> Result<&'a [u8], WkbError> {
-        self.bytes.take(n).ok_or_else(|| self.err("truncated"))
-    }
-    fn array<const N: usize>(&mut self) -> Result<[u8; N], WkbError> {
-        self.bytes.array().ok_or_else(|| self.err("truncated"))
-    }
-    fn u32(&mut self) -> Result<u32, WkbError> {
-        let s = self.array()?;
-        Ok(if self.le { u32::from_le_bytes(s) } else { u32::from_be_bytes(s) })
-    }
-    fn f64(&mut self) -> Result<f64, WkbError> {
-        let s = self.array()?;
-        Ok(if self.le { f64::from_le_bytes(s) } else { f64::from_be_bytes(s) })
-    }
-    fn count(&mut self, item_bytes: usize) -> Result<usize, WkbError> {
-        let n = self.u32()? as usize;
-        if n.saturating_mul(item_bytes) > self.bytes.remaining() {
-            return Err(self.err("element count exceeds the data"));
-        }
-        Ok(n)
-    }
+fn read_ring(r: impl LineStringTrait<T = f64>, has_z: bool) -> Vec<[f64; 3]> {
+    r.coords().map(|c| xyz(c, has_z)).collect()
 }
 
-fn read_geom(c: &mut Cursor<'_>) -> Result<Geometry, WkbError> {
-    c.le = match c.take(1)?[0] {
-        0 => false,
-        1 => true,
-        _ => return Err(c.err("byte order must be 0 or 1")),
-    };
-    let code = c.u32()?;
-    let mut has_z = code & EWKB_Z != 0;
-    if code & EWKB_SRID != 0 {
-        c.u32()?;
-    }
-    let mut ty = code & 0x0fff_ffff;
-    if ty > ISO_Z {
-        has_z |= (ty / 1000) % 2 == 1;
-        ty %= 1000;
-    }
-    let dim = if has_z { 3 } else { 2 };
-    let pt = |c: &mut Cursor<'_>| -> Result<[f64; 3], WkbError> {
-        let x = c.f64()?;
-        let y = c.f64()?;
-        let z = if dim == 3 { c.f64()? } else { 0.0 };
-        Ok([x, y, z])
-    };
-    let ring = |c: &mut Cursor<'_>| -> Result<Vec<[f64; 3]>, WkbError> {
-        let n = c.count(8 * dim)?;
-        (0..n).map(|_| pt(c)).collect()
-    };
-    Ok(match ty {
-        WKB_POINT => Geometry::Point(pt(c)?),
-        WKB_LINESTRING => Geometry::LineString(ring(c)?),
-        WKB_POLYGON => {
-            let n = c.count(4)?;
-            Geometry::Polygon((0..n).map(|_| ring(c)).collect::<Result<_, _>>()?)
-        }
-        WKB_MULTIPOLYGON => {
-            let n = c.count(9)?;
-            let mut polys = Vec::with_capacity(n);
-            for _ in 0..n {
-                match read_geom(c)? {
-                    Geometry::Polygon(p) => polys.push(p),
-                    _ => return Err(c.err("multipolygon member is not a polygon")),
-                }
-            }
-            Geometry::MultiPolygon(polys)
-        }
-        other => return Err(c.err(&format!("unsupported geometry type {other}"))),
-    })
+fn read_rings(p: impl PolygonTrait<T = f64>, has_z: bool) -> Vec<Vec<[f64; 3]>> {
+    p.exterior().into_iter().map(|r| read_ring(r, has_z)).chain(p.interiors().map(|r| read_ring(r, has_z))).collect()
 }
 
 /// Decode one (E)WKB or ISO WKB geometry.
 pub fn read(bytes: &[u8]) -> Result<Geometry, WkbError> {
-    let mut c = Cursor { bytes: ByteCursor::new(bytes), le: true };
-    read_geom(&mut c)
+    let g = wkb::reader::read_wkb(bytes).map_err(|e| WkbError { what: e.to_string() })?;
+    let has_z = matches!(g.dimension(), wkb::reader::Dimension::Xyz | wkb::reader::Dimension::Xyzm);
+    Ok(match g.as_type() {
+        // An empty point is stored as NaN coordinates.
+        GeometryType::Point(p) => Geometry::Point(p.coord().map_or([f64::NAN, f64::NAN, if has_z { f64::NAN } else { 0.0 }], |c| xyz(c, has_z))),
+        GeometryType::LineString(l) => Geometry::LineString(read_ring(l, has_z)),
+        GeometryType::Polygon(p) => Geometry::Polygon(read_rings(p, has_z)),
+        GeometryType::MultiPolygon(m) => Geometry::MultiPolygon(m.polygons().map(|p| read_rings(p, has_z)).collect()),
+        _ => return Err(WkbError { what: format!("unsupported geometry type {:?}", g.geometry_type()) }),
+    })
+}
+
+impl<'a> postgres_types::FromSql<'a> for Geometry {
+    fn from_sql(_: &postgres_types::Type, raw: &'a [u8]) -> Result<Self, Box<dyn std::error::Error + Sync + Send>> {
+        Ok(read(raw)?)
+    }
+
+    /// `bytea` (`ST_AsEWKB`, `ST_AsBinary`) or PostGIS `geometry` (whose binary output is EWKB).
+    fn accepts(ty: &postgres_types::Type) -> bool {
+        *ty == postgres_types::Type::BYTEA || ty.name() == "geometry"
+    }
 }
 
 #[cfg(test)]
@@ -222,6 +182,222 @@ mod test {
         assert!(read(&b[..b.len() - 3]).is_err());
         let mut h = b.clone();
         h[9..13].copy_from_slice(&u32::MAX.to_le_bytes());
-        assert!(read(&h).unwrap_err().what.contains("count"));
+        assert!(read(&h).is_err());
+    }
+
+    #[test]
+    fn point_bytes_are_ewkb_with_z_and_srid() {
+        let mut b = Vec::new();
+        point_z(&mut b, 28992, [1.0, 2.0, 3.0]);
+        let mut want = vec![1, 0x01, 0, 0, 0xa0, 0x40, 0x71, 0, 0];
+        for v in [1.0f64, 2.0, 3.0] {
+            want.extend_from_slice(&v.to_le_bytes());
+        }
+        assert_eq!(b, want);
+        let mut m = Vec::new();
+        multipolygon_z(&mut m, 7415, &[vec![vec![[0.0; 3], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]]]);
+        // Multipolygon: Z and SRID flags; its polygon: the Z flag only.
+        assert_eq!(&m[..13], &[1, 6, 0, 0, 0xa0, 0xf7, 0x1c, 0, 0, 1, 0, 0, 0]);
+        assert_eq!(&m[13..18], &[1, 3, 0, 0, 0x80]);
+    }
+
+    /// Sample (E)WKB: what this module writes, ISO WKB with and without Z in
+    /// both byte orders, and an empty point.
+    fn samples() -> Vec<Vec<u8>> {
+        let ring = vec![[0.0, 0.0, 1.5], [4.0, 0.0, 1.5], [4.0, 3.0, 1.5], [0.0, 3.0, 1.5]];
+        let hole = vec![[1.0, 1.0, 1.5], [2.0, 1.0, 1.5], [2.0, 2.0, 1.5], [1.0, 1.0, 1.5]];
+        let mut out = Vec::new();
+        let mut b = Vec::new();
+        point_z(&mut b, 28992, [85000.125, 446000.5, -1.25]);
+        out.push(std::mem::take(&mut b));
+        point_z(&mut b, 0, [f64::NAN; 3]);
+        out.push(std::mem::take(&mut b));
+        linestring_z(&mut b, 28992, &[[0.0, 0.0, 0.0], [1.0, 2.0, 3.0], [4.0, 5.0, 6.0]]);
+        out.push(std::mem::take(&mut b));
+        linestring_z(&mut b, 28992, &[]);
+        out.push(std::mem::take(&mut b));
+        polygon_z(&mut b, 28992, &[ring.clone(), hole.clone()]);
+        out.push(std::mem::take(&mut b));
+        polygon_z(&mut b, 28992, &[]);
+        out.push(std::mem::take(&mut b));
+        multipolygon_z(&mut b, 28992, &[vec![ring.clone(), hole], vec![ring.iter().map(|p| [p[0] + 10.0, p[1], 4.5]).collect()]]);
+        out.push(std::mem::take(&mut b));
+        multipolygon_z(&mut b, 28992, &[]);
+        out.push(std::mem::take(&mut b));
+        // ISO WKB, little-endian: Point (2D), LineString Z (1002).
+        let mut iso = vec![1];
+        iso.extend_from_slice(&1u32.to_le_bytes());
+        iso.extend_from_slice(&3.5f64.to_le_bytes());
+        iso.extend_from_slice(&(-7.25f64).to_le_bytes());
+        out.push(iso);
+        let mut iso = vec![1];
+        iso.extend_from_slice(&1002u32.to_le_bytes());
+        iso.extend_from_slice(&2u32.to_le_bytes());
+        for v in [1.0f64, 2.0, 3.0, 4.0, 5.0, 6.0] {
+            iso.extend_from_slice(&v.to_le_bytes());
+        }
+        out.push(iso);
+        // Big-endian: Polygon (2D) with one ring, and an EWKB PointZ with SRID.
+        let mut be = vec![0];
+        be.extend_from_slice(&3u32.to_be_bytes());
+        be.extend_from_slice(&1u32.to_be_bytes());
+        be.extend_from_slice(&4u32.to_be_bytes());
+        for v in [0.0f64, 0.0, 1.0, 0.0, 1.0, 1.0, 0.0, 0.0] {
+            be.extend_from_slice(&v.to_be_bytes());
+        }
+        out.push(be);
+        let mut be = vec![0];
+        be.extend_from_slice(&(WKB_POINT | EWKB_Z | EWKB_SRID).to_be_bytes());
+        be.extend_from_slice(&4326u32.to_be_bytes());
+        for v in [5.0f64, 52.0, 2.0] {
+            be.extend_from_slice(&v.to_be_bytes());
+        }
+        out.push(be);
+        out
+    }
+
+    /// NaN-aware equality of two coordinate lists.
+    fn same(a: &[[f64; 3]], b: &[[f64; 3]]) -> bool {
+        a.len() == b.len() && a.iter().zip(b).all(|(p, q)| p.iter().zip(q).all(|(x, y)| x.to_bits() == y.to_bits()))
+    }
+
+    #[test]
+    fn the_wkb_crate_reads_what_the_hand_written_reader_read() {
+        for (n, b) in samples().iter().enumerate() {
+            let new = read(b).unwrap_or_else(|e| panic!("sample {n}: {e}"));
+            let old = old::old_read(b).unwrap_or_else(|e| panic!("sample {n}: {e:?}"));
+            let ok = match (&new, &old) {
+                (Geometry::Point(p), old::OldGeometry::Point(q)) => same(&[*p], &[*q]),
+                (Geometry::LineString(p), old::OldGeometry::LineString(q)) => same(p, q),
+                (Geometry::Polygon(p), old::OldGeometry::Polygon(q)) => p.len() == q.len() && p.iter().zip(q).all(|(a, b)| same(a, b)),
+                (Geometry::MultiPolygon(p), old::OldGeometry::MultiPolygon(q)) => {
+                    p.len() == q.len() && p.iter().zip(q).all(|(a, b)| a.len() == b.len() && a.iter().zip(b).all(|(x, y)| same(x, y)))
+                }
+                _ => false,
+            };
+            assert!(ok, "sample {n}: {new:?} vs {old:?}");
+        }
+        // What the old reader refused, the new one refuses too.
+        for bad in [&[][..], &[2, 1, 0, 0, 0][..], &[1, 4, 0, 0, 0, 0, 0, 0, 0][..]] {
+            assert!(read(bad).is_err() && old::old_read(bad).is_err(), "{bad:?}");
+        }
+    }
+
+    /// The hand-written reader the `wkb` crate's replaced, as the reference.
+    mod old {
+        use super::super::*;
+        use crate::db::codec::le_bytes::ByteCursor;
+        const ISO_Z: u32 = 1000;
+
+        #[derive(Debug, Clone, PartialEq)]
+        pub(super) enum OldGeometry {
+            /// A point.
+            Point([f64; 3]),
+            /// A line.
+            LineString(Vec<[f64; 3]>),
+            /// Rings, exterior first (closed, as stored).
+            Polygon(Vec<Vec<[f64; 3]>>),
+            /// Polygons.
+            MultiPolygon(Vec<Vec<Vec<[f64; 3]>>>),
+        }
+
+        /// (E)WKB that cannot be decoded.
+        #[derive(Debug)]
+        #[allow(dead_code)]
+        pub(super) struct OldWkbError {
+            /// Byte offset where decoding failed.
+            pub offset: usize,
+            /// What was wrong.
+            pub what: String,
+        }
+
+        /// A read position in (E)WKB of either byte order (the last geometry
+        /// header's, [`read_geom`]).
+        struct Cursor<'a> {
+            bytes: ByteCursor<'a>,
+            le: bool,
+        }
+
+        impl<'a> Cursor<'a> {
+            fn err(&self, what: &str) -> OldWkbError {
+                OldWkbError { offset: self.bytes.at, what: what.to_string() }
+            }
+            fn take(&mut self, n: usize) -> Result<&'a [u8], OldWkbError> {
+                self.bytes.take(n).ok_or_else(|| self.err("truncated"))
+            }
+            fn array<const N: usize>(&mut self) -> Result<[u8; N], OldWkbError> {
+                self.bytes.array().ok_or_else(|| self.err("truncated"))
+            }
+            fn u32(&mut self) -> Result<u32, OldWkbError> {
+                let s = self.array()?;
+                Ok(if self.le { u32::from_le_bytes(s) } else { u32::from_be_bytes(s) })
+            }
+            fn f64(&mut self) -> Result<f64, OldWkbError> {
+                let s = self.array()?;
+                Ok(if self.le { f64::from_le_bytes(s) } else { f64::from_be_bytes(s) })
+            }
+            fn count(&mut self, item_bytes: usize) -> Result<usize, OldWkbError> {
+                let n = self.u32()? as usize;
+                if n.saturating_mul(item_bytes) > self.bytes.remaining() {
+                    return Err(self.err("element count exceeds the data"));
+                }
+                Ok(n)
+            }
+        }
+
+        fn read_geom(c: &mut Cursor<'_>) -> Result<OldGeometry, OldWkbError> {
+            c.le = match c.take(1)?[0] {
+                0 => false,
+                1 => true,
+                _ => return Err(c.err("byte order must be 0 or 1")),
+            };
+            let code = c.u32()?;
+            let mut has_z = code & EWKB_Z != 0;
+            if code & EWKB_SRID != 0 {
+                c.u32()?;
+            }
+            let mut ty = code & 0x0fff_ffff;
+            if ty > ISO_Z {
+                has_z |= (ty / 1000) % 2 == 1;
+                ty %= 1000;
+            }
+            let dim = if has_z { 3 } else { 2 };
+            let pt = |c: &mut Cursor<'_>| -> Result<[f64; 3], OldWkbError> {
+                let x = c.f64()?;
+                let y = c.f64()?;
+                let z = if dim == 3 { c.f64()? } else { 0.0 };
+                Ok([x, y, z])
+            };
+            let ring = |c: &mut Cursor<'_>| -> Result<Vec<[f64; 3]>, OldWkbError> {
+                let n = c.count(8 * dim)?;
+                (0..n).map(|_| pt(c)).collect()
+            };
+            Ok(match ty {
+                WKB_POINT => OldGeometry::Point(pt(c)?),
+                WKB_LINESTRING => OldGeometry::LineString(ring(c)?),
+                WKB_POLYGON => {
+                    let n = c.count(4)?;
+                    OldGeometry::Polygon((0..n).map(|_| ring(c)).collect::<Result<_, _>>()?)
+                }
+                WKB_MULTIPOLYGON => {
+                    let n = c.count(9)?;
+                    let mut polys = Vec::with_capacity(n);
+                    for _ in 0..n {
+                        match read_geom(c)? {
+                            OldGeometry::Polygon(p) => polys.push(p),
+                            _ => return Err(c.err("multipolygon member is not a polygon")),
+                        }
+                    }
+                    OldGeometry::MultiPolygon(polys)
+                }
+                other => return Err(c.err(&format!("unsupported geometry type {other}"))),
+            })
+        }
+
+        /// Decode one (E)WKB or ISO WKB geometry.
+        pub(super) fn old_read(bytes: &[u8]) -> Result<OldGeometry, OldWkbError> {
+            let mut c = Cursor { bytes: ByteCursor::new(bytes), le: true };
+            read_geom(&mut c)
+        }
     }
 }

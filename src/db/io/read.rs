@@ -4,7 +4,7 @@
 
 use tokio_postgres::GenericClient;
 
-use crate::db::codec::ewkb::{self, Geometry};
+use crate::db::codec::ewkb::Geometry;
 use crate::db::{DbError, QueryContext};
 use crate::grid::{Grid, VoxelKey};
 use crate::model::Sample;
@@ -53,11 +53,17 @@ fn rings(g: Geometry) -> Vec<Polygon2> {
     }
 }
 
-fn point(b: &[u8]) -> [f64; 3] {
-    match ewkb::read(b) {
+/// A point column (EWKB); NaN when it cannot be read.
+fn point(r: &tokio_postgres::Row, i: usize) -> [f64; 3] {
+    match r.try_get(i) {
         Ok(Geometry::Point(p)) => p,
         _ => [f64::NAN; 3],
     }
+}
+
+/// A nullable geometry column (EWKB); `None` when NULL or unreadable.
+fn geometry(r: &tokio_postgres::Row, i: usize) -> Option<Geometry> {
+    r.try_get::<_, Option<Geometry>>(i).ok().flatten()
 }
 
 /// Everything `export`, `plot` and `route` need of dataset `name`.
@@ -73,7 +79,7 @@ pub async fn model<C: GenericClient>(c: &C, name: &str) -> Result<NavModel, DbEr
         .await
         .what("reading spaces")?
     {
-        let g: Option<Vec<u8>> = r.get(5);
+        let g = geometry(&r, 5);
         let kind = SpaceKind::parse(r.get(1)).unwrap_or(SpaceKind::Room);
         spaces.push(Space {
             id: r.get::<_, i32>(0) as i64,
@@ -82,7 +88,7 @@ pub async fn model<C: GenericClient>(c: &C, name: &str) -> Result<NavModel, DbEr
             floor_z: r.get(2),
             height_m: r.get(3),
             area_m2: r.get(4),
-            polygons: g.and_then(|b| ewkb::read(&b).ok()).map(rings).unwrap_or_default(),
+            polygons: g.map(rings).unwrap_or_default(),
         });
     }
     let mut doors = Vec::new();
@@ -98,7 +104,7 @@ pub async fn model<C: GenericClient>(c: &C, name: &str) -> Result<NavModel, DbEr
         let ny: Option<f64> = r.get(8);
         doors.push(Door {
             id: r.get::<_, i32>(0) as i64,
-            center: point(r.get(1)),
+            center: point(&r, 1),
             width_m: r.get(2),
             height_m: r.get(3),
             method: r.get(4),
@@ -119,7 +125,7 @@ pub async fn model<C: GenericClient>(c: &C, name: &str) -> Result<NavModel, DbEr
             kind: NodeKind::parse(r.get(2)).unwrap_or(NodeKind::Subspace),
             space_id: r.get::<_, Option<i32>>(3).map(i64::from),
             door_id: r.get::<_, Option<i32>>(4).map(i64::from),
-            pos: point(r.get(5)),
+            pos: point(&r, 5),
         });
     }
     let mut edges = Vec::new();
@@ -131,8 +137,7 @@ pub async fn model<C: GenericClient>(c: &C, name: &str) -> Result<NavModel, DbEr
         .await
         .what("reading edges")?
     {
-        let g: Option<Vec<u8>> = r.get(7);
-        let line = match g.and_then(|b| ewkb::read(&b).ok()) {
+        let line = match geometry(&r, 7) {
             Some(Geometry::LineString(l)) => l,
             _ => Vec::new(),
         };
@@ -240,10 +245,9 @@ pub async fn extraction_spaces<C: GenericClient>(c: &C, id: i32) -> Result<Vec<S
     let mut out = Vec::with_capacity(rows.len());
     for r in &rows {
         let kind = SpaceKind::parse(r.get(1)).unwrap_or(SpaceKind::Room);
-        let geom: Vec<u8> = r.get(3);
-        let polygon = match ewkb::read(&geom) {
-            Ok(Geometry::MultiPolygon(ps)) => geo::MultiPolygon(ps.iter().map(polygon).collect()),
-            Ok(Geometry::Polygon(p)) => geo::MultiPolygon(vec![polygon(&p)]),
+        let polygon = match geometry(r, 3) {
+            Some(Geometry::MultiPolygon(ps)) => geo::MultiPolygon(ps.iter().map(polygon).collect()),
+            Some(Geometry::Polygon(p)) => geo::MultiPolygon(vec![polygon(&p)]),
             _ => geo::MultiPolygon(vec![]),
         };
         out.push(SpaceOut { id: r.get(0), kind, floor_z: r.get(2), polygon, node: [r.get(4), r.get(5)] });
