@@ -25,7 +25,7 @@ impl StageDef for StoreysStage {
     }
 
     async fn run(ctx: &mut Ctx<'_, '_>) -> Result<Option<Counts>, ExtractError> {
-        crate::db::storeys::assign(ctx.tx, ctx.id(), &ctx.config.storeys).await?;
+        crate::storeys::db::assign(ctx.tx, ctx.id(), &ctx.config.storeys).await?;
         Ok(None)
     }
 }
