@@ -4,7 +4,7 @@
 //! floor the free width across the walk drops below `fallback_max_width`
 //! over at most `max_fallback_run` metres, with wider space before and
 //! after, the walk goes straight through, and both sides are walls up to
-//! 2.2 m. [`super::measure`] then asks for a top over the opening.
+//! 2.2 m. [`super::measure()`] then asks for a top over the opening.
 
 use super::crossings::runs;
 use super::model::{Crossing, Method};
@@ -38,7 +38,7 @@ const FALLBACK_DIR_REACH: f64 = 0.3;
 /// Share of `min_width` a narrow stretch's width at [`WIDTH_HEIGHT`] may
 /// fall to: the width across the walk's direction is measured in steps of
 /// voxels and across a slightly slanted walk, so a door of `min_width` may
-/// show a little narrower here; [`super::measure`] checks `min_width`
+/// show a little narrower here; [`super::measure()`] checks `min_width`
 /// itself between the jambs.
 const MIN_WIDTH_SHARE: f64 = 0.8;
 

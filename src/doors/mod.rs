@@ -5,7 +5,7 @@
 //! 1. Candidates (SQL, `indoor.door_candidates`): trajectory voxels under a
 //!    wall-sheet voxel (*above*) or between wall-sheet voxels on opposite
 //!    sides (*around*).
-//! 2. [`crossings`]: candidate samples in trajectory order form runs, one per
+//! 2. [`crossings()`]: candidate samples in trajectory order form runs, one per
 //!    passage; an *around*-only run longer than `max_around_run` is a narrow
 //!    corridor, not a door frame, and is dropped (§4.2.2).
 //! 3. **Fallback** ([`fallback_crossings`], beyond the thesis): its scan lost
@@ -16,11 +16,11 @@
 //!    most `max_fallback_run` metres, with wider space before and after, and
 //!    the opening has a top (a lintel or the ceiling) over it. Furniture and
 //!    lamps are too low or too short to pass both tests.
-//! 4. [`measure`]: the wall line through the passage (from wall-sheet voxels
+//! 4. [`measure()`]: the wall line through the passage (from wall-sheet voxels
 //!    when there are, else across the walk), clear width between the jambs
 //!    at 0.4–1.8 m above the floor, clear height to the lintel, floor level;
-//!    [`refine`] then re-measures it on the thinned points.
-//! 5. [`merge`]: a door crossed several times is one door (§4.3.2).
+//!    [`refine()`] then re-measures it on the thinned points.
+//! 5. [`merge()`]: a door crossed several times is one door (§4.3.2).
 //!
 //! The door voxels for the region growing are then marked in SQL
 //! (`indoor.mark_door_voxels`).
@@ -59,5 +59,5 @@ pub use model::{Crossing, DoorFound, Method};
 pub use params::DoorParams;
 /// Re-measure a door on the thinned points (step 4, refined).
 pub use refine::refine;
-/// The point index [`refine`] takes (from [`crate::geom`]).
+/// The point index [`refine()`] takes (from [`crate::geom`]).
 pub use crate::geom::PointIndex;

@@ -87,6 +87,6 @@ pub struct DoorFound {
     /// Passages merged into it.
     pub crossings: usize,
     /// Found by the fallback and open up to the ceiling (no lintel), so
-    /// nothing but the walk's narrowing says it is a door ([`merge`](super::merge)).
+    /// nothing but the walk's narrowing says it is a door ([`merge`](super::merge())).
     pub open_fallback: bool,
 }

@@ -1,5 +1,5 @@
 //! Voxel probes shared by the fallback ([`super::fallback_crossings`]) and
-//! the measure ([`super::measure`]): the free run along a direction at one
+//! the measure ([`super::measure()`]): the free run along a direction at one
 //! voxel layer, and the floor layer under a point.
 
 use crate::grid::Grid;

@@ -1,5 +1,5 @@
 //! Step 4, refined: re-measure a door on the thinned points (thesis §5.2.3).
-//! The voxel measure ([`super::measure`]) quantises floor, lintel and jambs
+//! The voxel measure ([`super::measure()`]) quantises floor, lintel and jambs
 //! to a voxel each; the points give them to the noise level.
 
 use super::measure::median;

@@ -1,4 +1,4 @@
-//! Trajectory helpers shared by the passage steps ([`super::crossings`],
+//! Trajectory helpers shared by the passage steps ([`super::crossings()`],
 //! [`super::fallback_crossings`]): the walking direction at a sample and the
 //! length of walk between two samples.
 
