@@ -47,7 +47,7 @@ if [ "${#need[@]}" -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${need[@]}" >/dev/null
 fi
 
-# TLS (tests/tls.rs): a local CA and a server certificate for 127.0.0.1 and
+# TLS (tests/e2e/tls.rs): a local CA and a server certificate for 127.0.0.1 and
 # localhost, made once; ssl = on through conf.d. Plain connections keep working
 # (pg_hba's host lines accept both). The CA certificate is world-readable at
 # $TLS_DIR/ca.crt for sslrootcert.

@@ -169,7 +169,7 @@ pub struct SqlDefault {
 impl Config {
     /// Every SQL function default that mirrors a parameter of this
     /// configuration, with the value the pipeline passes (the one source:
-    /// `tests/sql_defaults.rs` checks the SQL `DEFAULT` clauses against it).
+    /// `tests/e2e/sql_defaults.rs` checks the SQL `DEFAULT` clauses against it).
     pub fn sql_defaults(&self) -> Vec<SqlDefault> {
         let d = &self.doors;
         let a = &self.access;

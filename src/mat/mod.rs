@@ -20,7 +20,7 @@
 //! Steps 2–4 are what made wall sheets appear on σ = 1.5 cm hand-held noise
 //! (the plain method gives ≈ 0.2 % wall balls, `/work/shared/FINDINGS.md`).
 //!
-//! # Measured (σ = 1.5 cm, defaults; `tests/mat.rs`, `examples/mat_bench.rs`)
+//! # Measured (σ = 1.5 cm, defaults; `tests/offline/mat.rs`, `examples/mat_bench.rs`)
 //! - `testscene::test_building` at 1500 pts/m² (346 k points): coverage
 //!   0.79 of the both-sides wall cells, precision 0.999; median wall-sheet
 //!   radius 0.0413 / 0.0516 / 0.1016 / 0.1513 m in the 0.08 / 0.10 / 0.20 /

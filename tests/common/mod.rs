@@ -4,7 +4,9 @@
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
+use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex, OnceLock};
 
 /// Server URL without a database: `INDOORLOAD_TEST_PG` or the machine default.
 pub fn server() -> String {
@@ -126,10 +128,49 @@ fn quiet_args<'a>(quiet: bool, args: &[&'a str]) -> Vec<&'a str> {
     v
 }
 
-/// `simulate` the built-in `scene` into a fresh temp dir named after `tag`; returns the dir.
-pub fn simulate_scene(scene: &str, tag: &str, quiet: bool) -> PathBuf {
+/// The simulations of this run: `simulate` of each (scene, options) runs once
+/// into `target/test-tmp/scenes_<pid>/` and every test gets a copy.
+static SCENES: Mutex<BTreeMap<String, Arc<OnceLock<PathBuf>>>> = Mutex::new(BTreeMap::new());
+
+/// What `simulate <scene> <options…>` writes, simulated once per test run
+/// (the simulator is deterministic: same scene and options, same files);
+/// the directory is shared, so callers only read it.
+pub fn simulated_once(scene: &str, options: &[&str]) -> PathBuf {
+    let key: String = std::iter::once(scene).chain(options.iter().copied()).collect::<Vec<_>>().join(" ");
+    let cell = SCENES.lock().unwrap_or_else(|e| e.into_inner()).entry(key.clone()).or_default().clone();
+    cell.get_or_init(|| {
+        let name: String = key.chars().map(|c| if c.is_ascii_alphanumeric() { c } else { '_' }).collect();
+        let dir = root().join(format!("target/test-tmp/scenes_{}", std::process::id())).join(format!("{name}_{}", N.fetch_add(1, Ordering::SeqCst)));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let mut args = vec!["-q", "simulate", scene, "-o", dir.to_str().unwrap()];
+        args.extend_from_slice(options);
+        ok(&run("", &args));
+        dir
+    })
+    .clone()
+}
+
+/// Copy the files of `from` into `to` (recursively).
+fn copy_tree(from: &Path, to: &Path) {
+    for e in std::fs::read_dir(from).unwrap() {
+        let e = e.unwrap();
+        let dst = to.join(e.file_name());
+        if e.file_type().unwrap().is_dir() {
+            std::fs::create_dir_all(&dst).unwrap();
+            copy_tree(&e.path(), &dst);
+        } else {
+            std::fs::copy(e.path(), &dst).unwrap();
+        }
+    }
+}
+
+/// `simulate` the built-in `scene` (default options) into a fresh temp dir
+/// named after `tag`; returns the dir. The scene is simulated once per run
+/// ([`simulated_once`]); each caller gets its own copy to write beside.
+pub fn simulate_scene(scene: &str, tag: &str) -> PathBuf {
     let dir = temp_dir(tag);
-    ok(&run("", &quiet_args(quiet, &["simulate", scene, "-o", dir.to_str().unwrap()])));
+    copy_tree(&simulated_once(scene, &[]), &dir);
     dir
 }
 
@@ -137,6 +178,48 @@ pub fn simulate_scene(scene: &str, tag: &str, quiet: bool) -> PathBuf {
 pub fn ingest_scene(db: &ScratchDb, dir: &Path, name: &str, quiet: bool) -> String {
     let (cloud, trajectory) = (dir.join("cloud.laz"), dir.join("trajectory.txt"));
     ok(&run(&db.url, &quiet_args(quiet, &["ingest", cloud.to_str().unwrap(), "--trajectory", trajectory.to_str().unwrap(), "--dataset", name])))
+}
+
+/// The databases of this run that [`ingested_once`] made, dropped when the
+/// test binary exits ([`drop_shared_dbs`]).
+static SHARED_DBS: Mutex<Vec<String>> = Mutex::new(Vec::new());
+static SHARED: Mutex<BTreeMap<String, &'static OnceLock<ScratchDb>>> = Mutex::new(BTreeMap::new());
+
+unsafe extern "C" {
+    /// The C library's exit hook (std's `process::exit` and a return from `main` run it).
+    safe fn atexit(f: extern "C" fn()) -> i32;
+}
+
+/// Drop the databases of [`SHARED_DBS`] (unless `INDOORLOAD_KEEP_TEST_DB`).
+extern "C" fn drop_shared_dbs() {
+    if std::env::var("INDOORLOAD_KEEP_TEST_DB").is_ok() {
+        return;
+    }
+    for name in SHARED_DBS.lock().unwrap_or_else(|e| e.into_inner()).drain(..) {
+        let _ = Command::new("psql")
+            .args([&format!("{}/postgres", server()), "-qAt", "-c", &format!("DROP DATABASE IF EXISTS {name} WITH (FORCE)")])
+            .output();
+    }
+}
+
+/// A scratch database holding the built-in `scene` (simulated once,
+/// [`simulated_once`]) ingested with the full extraction as dataset `scene`,
+/// made once per test run for the tests that only read it (they must not
+/// change it); dropped when the test binary exits.
+pub fn ingested_once(scene: &str) -> &'static ScratchDb {
+    let cell = *SHARED.lock().unwrap_or_else(|e| e.into_inner()).entry(scene.to_string()).or_insert_with(|| Box::leak(Box::new(OnceLock::new())));
+    cell.get_or_init(|| {
+        let db = ScratchDb::new(&format!("shared_{scene}"));
+        {
+            let mut names = SHARED_DBS.lock().unwrap_or_else(|e| e.into_inner());
+            if names.is_empty() {
+                atexit(drop_shared_dbs);
+            }
+            names.push(db.name.clone());
+        }
+        ingest_scene(&db, &simulated_once(scene, &[]), scene, true);
+        db
+    })
 }
 
 /// The IndoorGML 1.0 navigation schema among the offline OGC schemas in `../shared`.
@@ -254,54 +337,48 @@ pub fn skip(test: &str, reason: &str) {
 /// The release whose databases the current build must upgrade.
 pub const OLD_RELEASE: &str = "3bfa16b";
 
-/// The `indoorload` binary of commit [`OLD_RELEASE`], built once from git
-/// history (`git archive` into `target/old-3bfa16b/src`, `cargo build
-/// --release` with its own target directory) and cached at
-/// `target/old-3bfa16b/indoorload`.
-pub fn old_release() -> Result<PathBuf, String> {
-    let base = root().join(format!("target/old-{OLD_RELEASE}"));
-    let cached = base.join("indoorload");
-    if cached.exists() {
-        return Ok(cached);
-    }
-    let built = base.join("target/release/indoorload");
-    let src = base.join("src");
-    if !src.join("Cargo.toml").exists() {
-        std::fs::create_dir_all(&src).map_err(|e| e.to_string())?;
-        let archive = Command::new("git")
-            .args(["-C", &root().display().to_string(), "archive", "--format=tar", OLD_RELEASE])
-            .output()
-            .map_err(|e| format!("git: {e}"))?;
-        if !archive.status.success() {
-            let _ = std::fs::remove_dir_all(&src);
-            return Err(format!("git archive {OLD_RELEASE}: {} (a checkout with history is needed)", String::from_utf8_lossy(&archive.stderr).trim()));
-        }
-        let mut tar = Command::new("tar")
-            .args(["-x", "-C"])
-            .arg(&src)
-            .stdin(std::process::Stdio::piped())
-            .spawn()
-            .map_err(|e| format!("tar: {e}"))?;
-        use std::io::Write;
-        tar.stdin.take().unwrap().write_all(&archive.stdout).map_err(|e| e.to_string())?;
-        if !tar.wait().map_err(|e| e.to_string())?.success() {
-            return Err("tar -x of the old release failed".into());
-        }
-    }
-    let out = Command::new("cargo")
-        .args(["build", "--release", "--bin", "indoorload", "--target-dir"])
-        .arg(base.join("target"))
-        .current_dir(&src)
-        .output()
-        .map_err(|e| format!("cargo: {e}"))?;
-    if !out.status.success() || !built.exists() {
-        return Err(format!("building {OLD_RELEASE}: {}", String::from_utf8_lossy(&out.stderr)));
-    }
-    std::fs::copy(&built, &cached).map_err(|e| e.to_string())?;
-    Ok(cached)
+/// The fixture of [`OLD_RELEASE`] (made by scripts/make-upgrade-fixture.sh):
+/// `database.sql.gz`, a plain `pg_dump` of a database that release made and
+/// loaded (`simulate tiny`, `ingest … --dataset old_scan`), and
+/// `migrations/`, the migrations that release embedded, as refinery named
+/// and checksummed them.
+pub fn old_release_fixture() -> PathBuf {
+    root().join(format!("tests/fixtures/upgrade-{OLD_RELEASE}"))
 }
 
-/// Run `exe` with `DATABASE_URL = db`.
-pub fn run_exe(exe: &Path, db: &str, args: &[&str]) -> Output {
-    Command::new(exe).env("DATABASE_URL", db).env("NO_COLOR", "1").args(args).output().expect("binary runs")
+/// Restore the [`old_release_fixture`]'s dump into the empty database `db`.
+pub fn restore_old_release_dump(db: &ScratchDb) {
+    let dump = old_release_fixture().join("database.sql.gz");
+    let gz = std::fs::File::open(&dump).unwrap_or_else(|e| panic!("{}: {e}", dump.display()));
+    let unzip = Command::new("gzip").arg("-dc").stdin(gz).stdout(std::process::Stdio::piped()).spawn().expect("gzip runs");
+    let out = Command::new("psql")
+        .args([&db.url, "-qX", "-v", "ON_ERROR_STOP=1", "-f", "-"])
+        .stdin(unzip.stdout.unwrap())
+        .output()
+        .expect("psql runs");
+    assert!(out.status.success(), "restoring {}: {}", dump.display(), String::from_utf8_lossy(&out.stderr));
+}
+
+/// What [`OLD_RELEASE`]'s binary does first on any command (after checking
+/// for PostGIS): refinery's runner over its embedded migrations
+/// ([`old_release_fixture`]`/migrations`), with divergent migrations refused;
+/// refinery's error, if any.
+pub fn old_release_migrate(db: &ScratchDb) -> Result<(), String> {
+    let dir = old_release_fixture().join("migrations");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().path()).collect();
+    files.sort();
+    let migrations: Vec<refinery::Migration> = files
+        .iter()
+        .map(|f| {
+            let name = f.file_stem().unwrap().to_str().unwrap();
+            refinery::Migration::unapplied(name, &std::fs::read_to_string(f).unwrap()).unwrap()
+        })
+        .collect();
+    assert!(!migrations.is_empty(), "{}: no migrations", dir.display());
+    let rt = tokio::runtime::Builder::new_current_thread().enable_all().build().unwrap();
+    rt.block_on(async {
+        let (mut client, conn) = tokio_postgres::connect(&db.url, tokio_postgres::NoTls).await.map_err(|e| e.to_string())?;
+        tokio::spawn(conn);
+        refinery::Runner::new(&migrations).set_abort_divergent(true).run_async(&mut client).await.map(|_| ()).map_err(|e| e.to_string())
+    })
 }

@@ -3,18 +3,15 @@
 //! of other datasets never wait for its extraction; `process` and `datasets
 //! drop` of the same or another dataset, run at the same time, never deadlock.
 
-mod common;
+use crate::common;
 use common::*;
 
 use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-/// The built-in `tiny` scene simulated into a fresh directory: (cloud, trajectory).
-fn tiny(tag: &str) -> (String, String) {
-    let dir = temp_dir(tag);
-    let d = dir.display().to_string();
-    let out = run("", &["simulate", "tiny", "-o", &d]);
-    assert!(out.status.success(), "simulate: {}", String::from_utf8_lossy(&out.stderr));
+/// The built-in `tiny` scene, simulated once per run: (cloud, trajectory).
+fn tiny() -> (String, String) {
+    let d = simulated_once("tiny", &[]).display().to_string();
     (format!("{d}/cloud.laz"), format!("{d}/trajectory.txt"))
 }
 
@@ -55,7 +52,7 @@ fn gone(db: &ScratchDb, id: i32) -> bool {
 #[test]
 fn readers_of_another_dataset_never_wait_for_a_replacing_ingest() {
     let db = ScratchDb::new("pubread");
-    let scan = tiny("pubread");
+    let scan = tiny();
     ingest(&db, &scan, "b");
     ingest(&db, &scan, "a");
     let (b, old_a) = (id_of(&db, "b"), id_of(&db, "a"));
@@ -134,7 +131,7 @@ fn no_deadlock(out: &Output, what: &str) {
 #[test]
 fn process_and_drop_at_the_same_time_never_deadlock() {
     let db = ScratchDb::new("pubdrop");
-    let scan = tiny("pubdrop");
+    let scan = tiny();
     for n in ["a", "b", "c"] {
         ingest(&db, &scan, n);
     }

@@ -4,7 +4,7 @@
 //! runs the release binary as a child process on a simulated office (its MAT
 //! takes seconds).
 
-mod common;
+use crate::common;
 use common::*;
 
 use std::process::{Child, Command, Output, Stdio};
@@ -13,11 +13,9 @@ use std::time::{Duration, Instant};
 /// The promise: stopped this soon after the signal.
 const STOP_WITHIN: Duration = Duration::from_secs(2);
 
-fn office(tag: &str) -> (String, String) {
-    let dir = temp_dir(tag);
-    let d = dir.display().to_string();
-    let out = run("", &["simulate", "office", "-o", &d]);
-    assert!(out.status.success(), "simulate: {}", String::from_utf8_lossy(&out.stderr));
+/// The built-in `office` scene, simulated once per run: (cloud, trajectory).
+fn office() -> (String, String) {
+    let d = simulated_once("office", &[]).display().to_string();
     (format!("{d}/cloud.laz"), format!("{d}/trajectory.txt"))
 }
 
@@ -92,7 +90,7 @@ fn clean(db: &ScratchDb) {
 #[test]
 fn signals_stop_the_mat_within_two_seconds_and_kill_9_leaves_nothing_behind() {
     let db = ScratchDb::new("interrupt");
-    let scan = office("interrupt");
+    let scan = office();
     let ingest = ["ingest", &scan.0, "--trajectory", &scan.1, "--dataset", "office"];
     let out = run(&db.url, &ingest);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));

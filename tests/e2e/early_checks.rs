@@ -2,7 +2,7 @@
 //! COPY row, with a message naming the problem, and leave no dataset and no
 //! orphan partition.
 
-mod common;
+use crate::common;
 use common::*;
 use std::io::{Seek, SeekFrom, Write};
 

@@ -2,11 +2,16 @@
 //! 3bfa16b works with this build — data intact, every command works on the old
 //! dataset — and this build's functions and views are installed again whenever
 //! their text changes, without losing the QGIS layer schemas.
+//!
+//! The old database is the checked-in dump `tests/fixtures/upgrade-3bfa16b/`
+//! (scripts/make-upgrade-fixture.sh builds that release once and makes it);
+//! the old binary's first step on the upgraded database, its refinery
+//! migrations, is replayed from the migrations it embedded.
 
-mod common;
-mod support;
+use crate::common;
+use crate::support;
 
-use common::{ScratchDb, run, run_exe, temp_dir};
+use common::{ScratchDb, run, simulated_once, temp_dir};
 
 fn ok(out: &std::process::Output, what: &str) -> String {
     assert!(out.status.success(), "{what}: {}\n{}", String::from_utf8_lossy(&out.stderr), String::from_utf8_lossy(&out.stdout));
@@ -70,18 +75,12 @@ fn assert_points_survive(before: &[[f64; 4]], after: &[[f64; 4]]) {
 
 #[test]
 fn a_database_of_release_3bfa16b_upgrades_and_every_command_works() {
-    let old = match common::old_release() {
-        Ok(p) => p,
-        Err(e) => return common::skip("upgrade", &format!("cannot build release {}: {e}", common::OLD_RELEASE)),
-    };
+    // The database release 3bfa16b made: `simulate tiny`, `ingest … --dataset old_scan`.
     let db = ScratchDb::new("upgrade");
+    common::restore_old_release_dump(&db);
+    // The old release's migrations are the ones its database records (refinery's checksums agree).
+    common::old_release_migrate(&db).expect("release 3bfa16b's migrations on its own database");
     let dir = temp_dir("upgrade");
-    let d = dir.display().to_string();
-    ok(&run_exe(&old, &db.url, &["simulate", "tiny", "-o", &d]), "old simulate");
-    ok(
-        &run_exe(&old, &db.url, &["ingest", &format!("{d}/cloud.laz"), "--trajectory", &format!("{d}/trajectory.txt"), "--dataset", "old_scan"]),
-        "old ingest",
-    );
     assert_eq!(db.scalar("SELECT count(*) FROM refinery_schema_history"), "5");
     let before = counts(&db, "old_scan");
     let points_before = points(&db, "old_scan");
@@ -126,15 +125,15 @@ fn a_database_of_release_3bfa16b_upgrades_and_every_command_works() {
     let processed = ok(&run(&db.url, &["process", "--dataset", "old_scan"]), "process");
     assert!(processed.contains("doors"), "{processed}");
     assert_eq!(db.scalar("SELECT count(*) FROM indoor.door").parse::<i64>().unwrap(), doors_before, "the same doors after re-processing");
+    let d = simulated_once("tiny", &[]).display().to_string();
     ok(&run(&db.url, &["ingest", &format!("{d}/cloud.laz"), "--trajectory", &format!("{d}/trajectory.txt"), "--dataset", "new_scan"]), "new ingest");
 
-    // The old binary refuses the upgraded database with a clear message and changes nothing
+    // The old binary (its first step, the migrations) refuses the upgraded database with a clear message and changes nothing
     // (refinery 0.10 aborts on applied migrations it does not know): no silent downgrade.
     let before_old = counts(&db, "old_scan");
     let points_old = points_text(&db, "old_scan");
-    let out = run_exe(&old, &db.url, &["datasets", "list"]);
-    assert!(!out.status.success());
-    assert!(String::from_utf8_lossy(&out.stderr).contains("missing from the filesystem"), "{}", String::from_utf8_lossy(&out.stderr));
+    let err = common::old_release_migrate(&db).expect_err("the old release's migrations refuse the upgraded database");
+    assert!(err.contains("missing from the filesystem"), "{err}");
     assert_eq!(counts(&db, "old_scan"), before_old);
     assert!(points_text(&db, "old_scan") == points_old, "the old binary changed no point");
     let list = ok(&run(&db.url, &["datasets", "list"]), "datasets list");

@@ -3,7 +3,7 @@
 //! pipeline passes (`Config::default().sql_defaults()`), so an analyst's
 //! by-hand call finds the same doors as `ingest`.
 
-mod common;
+use crate::common;
 use common::*;
 
 #[test]

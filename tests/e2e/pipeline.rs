@@ -2,7 +2,7 @@
 //! contract tables, scorer against truth.json, `export` validated against
 //! the OGC schemas, `route`, `process` reruns and their atomicity.
 
-mod common;
+use crate::common;
 
 use common::*;
 use std::path::Path;
@@ -17,7 +17,7 @@ fn validate_gml(gml: &Path) {
 #[test]
 fn tiny_scene_end_to_end() {
     let db = ScratchDb::new("tiny");
-    let dir = simulate_scene("tiny", "tiny", false);
+    let dir = simulate_scene("tiny", "tiny");
     let summary = ingest_scene(&db, &dir, "tiny", false);
     assert!(summary.contains("doors"), "{summary}");
 
@@ -130,7 +130,7 @@ fn tiny_scene_end_to_end() {
 #[test]
 fn process_reruns_with_new_parameters_and_a_failed_rerun_keeps_the_old_result() {
     let db = ScratchDb::new("rerun");
-    let dir = simulate_scene("tiny", "rerun", false);
+    let dir = simulate_scene("tiny", "rerun");
     ingest_scene(&db, &dir, "t", false);
     let doors = db.scalar("SELECT count(*) FROM indoor.door");
     let nodes = db.scalar("SELECT count(*) FROM indoor.node");
@@ -240,9 +240,9 @@ fn demo_runs_the_two_storey_building_with_the_hard_cases() {
 
 #[test]
 fn office_floor_scores() {
-    let db = ScratchDb::new("office");
-    let dir = simulate_scene("office", "office", false);
-    ingest_scene(&db, &dir, "office", false);
+    // shared with indoorgml_scenes::office_scene_exports_a_clean_partition_and_graph (both only read it)
+    let db = ingested_once("office");
+    let dir = simulate_scene("office", "office");
     let s = score(&db, &dir.join("truth.json"), "office");
     assert_eq!(s["door_recall"], 1.0, "{s:?}");
     assert_eq!(s["door_precision"], 1.0, "{s:?}");
@@ -272,7 +272,7 @@ fn graph_rows(db: &ScratchDb) -> Vec<String> {
 fn process_from_a_later_stage_reads_back_the_earlier_ones_and_gives_the_same_graphs() {
     // Issue 12: `--from` takes every stage of the registry (pipeline::Stage).
     let db = ScratchDb::new("from");
-    let dir = simulate_scene("two_storey", "from", false);
+    let dir = simulate_scene("two_storey", "from");
     ingest_scene(&db, &dir, "t", false);
     let first = graph_rows(&db);
     let doors = db.query("SELECT id, ST_AsText(geom), width_m FROM indoor.door ORDER BY id");

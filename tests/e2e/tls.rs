@@ -3,7 +3,7 @@
 //! a certificate for 127.0.0.1/localhost signed by a local CA), the `PG*`
 //! environment, passwords never printed, per-session timeouts.
 
-mod common;
+use crate::common;
 
 use common::{ScratchDb, bin, server};
 use std::process::Command;

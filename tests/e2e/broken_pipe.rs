@@ -1,7 +1,7 @@
 //! Output into a reader that went away (`indoorload datasets list | head -1`,
 //! issue 12): the command exits 0 without a panic message, as `ls | head` does.
 
-mod common;
+use crate::common;
 use common::*;
 
 use std::io::Read;

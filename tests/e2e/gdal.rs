@@ -2,8 +2,8 @@
 //! dataset into a GeoPackage and ogrinfo finds the right counts, geometry types and CRS.
 //! Without ogr2ogr the test fails under `CI=true`; elsewhere it prints `SKIPPED gdal: <reason>` and returns (`common::skip`).
 
-mod common;
-mod support;
+use crate::common;
+use crate::support;
 use common::*;
 use support::*;
 

@@ -9,7 +9,7 @@
 //! Not covered here: the statements inside the plpgsql functions of
 //! `sql/02_extraction.sql` (EXPLAIN of a call shows only the call).
 
-mod common;
+use crate::common;
 use common::*;
 
 /// Every "Relation Name" of a JSON plan with the node's conditions.
@@ -37,10 +37,7 @@ fn relations(plan: &serde_json::Value, out: &mut Vec<(String, String)>) {
 #[test]
 fn every_statement_touches_only_one_datasets_partitions() {
     let db = ScratchDb::new("local");
-    let dir = temp_dir("local");
-    let d = dir.display().to_string();
-    let out = run("", &["simulate", "tiny", "-o", &d]);
-    assert!(out.status.success());
+    let d = simulated_once("tiny", &[]).display().to_string();
     for n in ["one", "two"] {
         let out = run(&db.url, &["ingest", &format!("{d}/cloud.laz"), "--trajectory", &format!("{d}/trajectory.txt"), "--dataset", n]);
         assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));

@@ -8,8 +8,8 @@
 //! the strict GML 3.2.1 rule (gml:id required on every GML object), then
 //! parsed back and checked against the model.
 
-mod common;
-mod gml_checks;
+use crate::common;
+use crate::gml_checks;
 
 use std::collections::{BTreeMap, BTreeSet, HashMap};
 use std::path::{Path, PathBuf};

@@ -7,14 +7,17 @@
 //! dual both ways, no self-loop, zero-length or out-of-cell Transition, and
 //! the document validates against the OGC schemas.
 
-mod common;
-mod gml_checks;
+use crate::common;
+use crate::gml_checks;
 
 use common::*;
 use std::process::Command;
 
-fn scene(name: &str) -> (gml_checks::Defects, String) {
-    scene_with(name, None)
+/// A fresh database with the built-in scene `name` ingested as dataset `name`.
+fn ingested(name: &str) -> ScratchDb {
+    let db = ScratchDb::new(&format!("gml_{name}"));
+    ingest_scene(&db, &simulated_once(name, &[]), name, true);
+    db
 }
 
 /// The solids checked exactly by PostGIS SFCGAL ([`gml_checks::sfcgal_sql`]):
@@ -30,13 +33,12 @@ fn assert_exact_solids(db: &ScratchDb, name: &str, text: &str, cells: usize) {
     assert_eq!(defects, "", "{name}: SFCGAL defects");
 }
 
-/// `scene`, also exporting with `--gml-options FILE` when `options` is
-/// given (that second document is left in `OPTIONS_DOC`); returns the
-/// defects and the document.
-fn scene_with(name: &str, options: Option<&str>) -> (gml_checks::Defects, String) {
-    let db = ScratchDb::new(&format!("gml_{name}"));
-    let dir = simulate_scene(name, &format!("gml_{name}"), true);
-    ingest_scene(&db, &dir, name, true);
+/// Export the built-in scene `name` ingested in `db` as dataset `name` and
+/// check the document, also exporting with `--gml-options FILE` when
+/// `options` is given (that second document is left in `OPTIONS_DOC`);
+/// returns the defects and the document.
+fn scene_with(name: &str, db: &ScratchDb, options: Option<&str>) -> (gml_checks::Defects, String) {
+    let dir = temp_dir(&format!("gml_{name}"));
     let gml = dir.join("model.gml");
     let (_, log) = ok_output(&run(&db.url, &["export", "--dataset", name, "--format", "indoorgml", "-o", gml.to_str().unwrap()]));
     let summary = log.lines().find(|l| l.starts_with("indoorgml: ")).expect("the export's repair summary").to_string();
@@ -50,7 +52,7 @@ fn scene_with(name: &str, options: Option<&str>) -> (gml_checks::Defects, String
     let d = gml_checks::check(&text);
     println!("{name}: {}", d.summary());
     d.assert_clean();
-    assert_exact_solids(&db, name, &text, d.cells);
+    assert_exact_solids(db, name, &text, d.cells);
     assert!(d.doors > 0 && d.connection_boundaries >= d.doors, "{name}: {}", d.summary());
     // what the exporter could not repair it says, and it is none here
     assert!(summary.contains(" 0 written without geometry"), "{name}: {summary}");
@@ -79,7 +81,7 @@ thread_local! {
 
 #[test]
 fn tiny_scene_exports_a_clean_partition_and_graph() {
-    scene_with("tiny", Some("coordinates = \"pos\"\nsrs_name = \"urn:ogc:def:crs,crs:EPSG::28992,crs:EPSG::5709\"\n"));
+    scene_with("tiny", &ingested("tiny"), Some("coordinates = \"pos\"\nsrs_name = \"urn:ogc:def:crs,crs:EPSG::28992,crs:EPSG::5709\"\n"));
     let text = OPTIONS_DOC.with(|c| c.borrow().clone());
     assert!(!text.contains("gml:posList") && text.contains("<gml:pos>"), "--gml-options coordinates = pos");
     assert!(text.contains(r#"srsName="urn:ogc:def:crs,crs:EPSG::28992,crs:EPSG::5709""#));
@@ -95,12 +97,13 @@ fn tiny_scene_exports_a_clean_partition_and_graph() {
 
 #[test]
 fn office_scene_exports_a_clean_partition_and_graph() {
-    scene("office");
+    // the office's database is shared with pipeline::office_floor_scores (both only read it)
+    scene_with("office", ingested_once("office"), None);
 }
 
 #[test]
 fn two_storey_scene_exports_a_clean_partition_and_graph() {
-    let (d, text) = scene("two_storey");
+    let (d, text) = scene_with("two_storey", &ingested("two_storey"), None);
     assert!(d.transfer_boundaries > 0, "the stairs meet their floors without doors: {}", d.summary());
     // the ramp's cell follows its slope (0.3 m up onto the stage): its floor face rises
     let doc = roxmltree::Document::parse(&text).unwrap();

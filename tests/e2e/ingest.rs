@@ -1,6 +1,6 @@
 //! Ingest against a real PostGIS: counts, precision, atomic replace, bad input, the LAS corpus, Ctrl-C.
 
-mod common;
+use crate::common;
 use common::*;
 use std::path::Path;
 use std::time::{Duration, Instant};

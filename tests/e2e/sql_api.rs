@@ -5,8 +5,8 @@
 //! stair and is longer, pgRouting and the PL/pgSQL fallback agree on every pair,
 //! one-way edges are respected, every layer has a unique key and typed geometry.
 
-mod common;
-mod support;
+use crate::common;
+use crate::support;
 use common::*;
 use support::*;
 

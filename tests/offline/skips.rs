@@ -2,7 +2,7 @@
 //! `CI=true` and otherwise prints `SKIPPED` and records the reason for
 //! scripts/test.sh's count. Checked by running this test binary's probe twice.
 
-mod common;
+use crate::common;
 
 use std::process::Command;
 
@@ -20,7 +20,7 @@ fn a_test_that_cannot_run_fails_in_ci_and_is_counted_locally() {
     let file = common::temp_dir("skips").join("skips.txt");
     let probe = |ci: Option<&str>| {
         let mut c = Command::new(&exe);
-        c.args(["--exact", "probe_skip", "--test-threads=1", "--nocapture"]).env("INDOORLOAD_SKIP_PROBE", "1").env("INDOORLOAD_SKIP_FILE", &file);
+        c.args(["--exact", "skips::probe_skip", "--test-threads=1", "--nocapture"]).env("INDOORLOAD_SKIP_PROBE", "1").env("INDOORLOAD_SKIP_FILE", &file);
         match ci {
             Some(v) => c.env("CI", v),
             None => c.env_remove("CI"),

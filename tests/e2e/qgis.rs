@@ -5,8 +5,8 @@
 //! Without QGIS (`/usr/bin/python3 -c "import qgis"` fails) the test prints
 //! `SKIPPED qgis: <reason>` and returns, or fails under `CI=true` (`common::skip`; scripts/setup-qgis.sh installs it).
 
-mod common;
-mod support;
+use crate::common;
+use crate::support;
 use common::*;
 use support::*;
 

@@ -1,7 +1,7 @@
 //! End-to-end tests of the MAT stage on the synthetic test building
 //! (`indoorload::mat::testscene::test_building`), σ = 1.5 cm noise.
 //!
-//! Run with `cargo test --release --test mat -- --nocapture` to see the
+//! Run with `cargo test --release --test offline mat:: -- --nocapture` to see the
 //! measured coverage, precision and radii (the MAT is slow in debug builds).
 
 use indoorload::grid::Grid;

@@ -3,7 +3,7 @@
 //! (`PC_AsText`, `PC_Explode`, `PC_Summary`), the `indoor.point` view, the
 //! envelope index, and the migration that converts per-point datasets.
 
-mod common;
+use crate::common;
 use common::*;
 use indoorload::db::pcpatch::{self, PatchColumns, PatchFormat};
 use std::path::Path;

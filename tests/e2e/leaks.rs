@@ -16,7 +16,7 @@
 //! walked door joins its two rooms in the connectivity graph, and the floor
 //! polygons are the rooms (mean IoU ≥ 0.9).
 
-mod common;
+use crate::common;
 
 use common::*;
 use std::collections::HashMap;

@@ -2,7 +2,7 @@
 //! (CHECK `dataset_name_rule` of migration V7), unique regardless of case
 //! (`Scan` and `scan` would share the layer schema `ds_scan`).
 
-mod common;
+use crate::common;
 use common::*;
 
 fn sql_str(s: &str) -> String {
