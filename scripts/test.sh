@@ -11,12 +11,35 @@ bash scripts/setup-qgis.sh || echo "test: QGIS unavailable: $(cat /tmp/indoorloa
 export INDOORLOAD_TEST_PG="${INDOORLOAD_TEST_PG:-postgres://postgres@127.0.0.1:5432}"
 psql "$INDOORLOAD_TEST_PG/postgres" -qAt -c "DROP DATABASE IF EXISTS indoorload_test WITH (FORCE)" -c "CREATE DATABASE indoorload_test"
 export DATABASE_URL="$INDOORLOAD_TEST_PG/indoorload_test"
-cargo build --release --all-targets
+# One build of every target with the release's code (profile `ci`: the release
+# without debuginfo, which made linking the test binaries slow): the library,
+# the binary, the two test binaries, the examples.
+profile=(--profile ci)
+cargo build "${profile[@]}" --all-targets
 mkdir -p target
 skips=target/test-skips.txt
-rm -f "$skips"
+log=target/test-output.txt
+rm -f "$skips" "$log"
 status=0
-cargo test --release -- --test-threads=2 || status=$?
+# INDOORLOAD_TEST_ARGS: more arguments for the test harness of the unit tests and
+# test binaries (e.g. `-Z unstable-options --report-time` with
+# CARGO_TARGET_X86_64_UNKNOWN_LINUX_GNU_RUNNER="env RUSTC_BOOTSTRAP=1").
+read -r -a extra <<< "${INDOORLOAD_TEST_ARGS:-}"
+tier() {
+  local what="$1"
+  shift
+  echo "test: $what" >&2
+  local t0=$SECONDS
+  "$@" 2>&1 | tee -a "$log" || status=$?
+  echo "test: $what: $((SECONDS - t0)) s" | tee -a "$log" >&2
+}
+# Fast tier, no PostGIS: the unit tests, tests/offline, the doctests.
+tier "unit tests and tests/offline" cargo test "${profile[@]}" --lib --bins --test offline -- --test-threads=2 "${extra[@]}"
+tier "doctests" cargo test "${profile[@]}" --doc -- --test-threads=2
+# Everything against PostGIS, end to end through the binary (tests/e2e).
+tier "end to end (tests/e2e)" cargo test "${profile[@]}" --test e2e -- --test-threads=2 "${extra[@]}"
+echo "test: results (unit tests of the library and the binary, tests/offline, doctests, tests/e2e):" >&2
+grep -E '^test result:|^test: .*: [0-9]+ s$' "$log" >&2 || true
 n=0
 [ -f "$skips" ] && n=$(wc -l < "$skips")
 if [ "$n" -gt 0 ]; then
