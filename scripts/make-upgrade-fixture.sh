@@ -2,10 +2,10 @@
 # Regenerate tests/fixtures/upgrade-3bfa16b/, the old database of tests/e2e/upgrade.rs:
 # build the release at commit 3bfa16b once (from git history, its own target
 # directory), let it make and load a database as a user of that release did
-# (`simulate tiny`, `ingest … --dataset old_scan`), and keep
-#   database.sql.gz  a plain pg_dump of that database (no owners, no grants),
-#   migrations/      the migrations that release embedded, as refinery named and
-#                    checksummed them (the SQL its migrations/V*.rs returned).
+# (`simulate tiny`, `ingest … --dataset old_scan`), and keep database.sql.gz,
+# a plain pg_dump of that database (no owners, no grants). The migrations that
+# release embedded are V1-V5 of migrations/ (their text never changes; the test
+# checks that refinery accepts them on the restored database).
 # Needs git history, cargo, PostGIS (scripts/setup-postgis.sh) and pg_dump.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -31,18 +31,7 @@ export NO_COLOR=1 DATABASE_URL="$pg/$db"
 "$old" simulate tiny -o "$work/scene"
 "$old" ingest "$work/scene/cloud.laz" --trajectory "$work/scene/trajectory.txt" --dataset old_scan
 
-rm -rf "$out" && mkdir -p "$out/migrations"
+rm -rf "$out" && mkdir -p "$out"
 pg_dump --no-owner --no-privileges --format=plain "$pg/$db" | gzip -9n > "$out/database.sql.gz"
-for m in $(git ls-tree --name-only "$rel" migrations/ | grep -E '/V[0-9]+__.*\.(rs|sql)$'); do
-  name="$(basename "${m%.*}")"
-  case "$m" in
-    *.sql) git show "$rel:$m" > "$out/migrations/$name.sql" ;;
-    # V*.rs: `include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/sql/…"))`, the SQL file it returns.
-    *.rs)
-      sql="$(git show "$rel:$m" | sed -n 's|.*CARGO_MANIFEST_DIR"), "/\([^"]*\)").*|\1|p')"
-      [ "$(printf '%s\n' "$sql" | grep -c .)" = 1 ] || { echo "make-upgrade-fixture: $m does not return one SQL file" >&2; exit 1; }
-      git show "$rel:$sql" > "$out/migrations/$name.sql" ;;
-  esac
-done
 psql "$pg/postgres" -qAtX -c "DROP DATABASE IF EXISTS $db WITH (FORCE)"
-echo "make-upgrade-fixture: $(du -h "$out/database.sql.gz" | cut -f1) dump, $(ls "$out/migrations" | wc -l) migrations in $out"
+echo "make-upgrade-fixture: $out/database.sql.gz, $(du -h "$out/database.sql.gz" | cut -f1)"

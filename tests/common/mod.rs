@@ -207,7 +207,7 @@ extern "C" fn drop_shared_dbs() {
 /// made once per test run for the tests that only read it (they must not
 /// change it); dropped when the test binary exits.
 pub fn ingested_once(scene: &str) -> &'static ScratchDb {
-    let cell = *SHARED.lock().unwrap_or_else(|e| e.into_inner()).entry(scene.to_string()).or_insert_with(|| Box::leak(Box::new(OnceLock::new())));
+    let cell = *SHARED.lock().unwrap_or_else(|e| e.into_inner()).entry(scene.to_string()).or_insert_with(|| &*Box::leak(Box::new(OnceLock::new())));
     cell.get_or_init(|| {
         let db = ScratchDb::new(&format!("shared_{scene}"));
         {
@@ -337,11 +337,13 @@ pub fn skip(test: &str, reason: &str) {
 /// The release whose databases the current build must upgrade.
 pub const OLD_RELEASE: &str = "3bfa16b";
 
+/// The migrations [`OLD_RELEASE`] embedded: V1 to V5 of `migrations/`
+/// (a released migration's text never changes).
+pub const OLD_RELEASE_MIGRATIONS: u32 = 5;
+
 /// The fixture of [`OLD_RELEASE`] (made by scripts/make-upgrade-fixture.sh):
 /// `database.sql.gz`, a plain `pg_dump` of a database that release made and
-/// loaded (`simulate tiny`, `ingest … --dataset old_scan`), and
-/// `migrations/`, the migrations that release embedded, as refinery named
-/// and checksummed them.
+/// loaded (`simulate tiny`, `ingest … --dataset old_scan`).
 pub fn old_release_fixture() -> PathBuf {
     root().join(format!("tests/fixtures/upgrade-{OLD_RELEASE}"))
 }
@@ -361,12 +363,17 @@ pub fn restore_old_release_dump(db: &ScratchDb) {
 
 /// What [`OLD_RELEASE`]'s binary does first on any command (after checking
 /// for PostGIS): refinery's runner over its embedded migrations
-/// ([`old_release_fixture`]`/migrations`), with divergent migrations refused;
+/// ([`OLD_RELEASE_MIGRATIONS`]), with divergent migrations refused;
 /// refinery's error, if any.
 pub fn old_release_migrate(db: &ScratchDb) -> Result<(), String> {
-    let dir = old_release_fixture().join("migrations");
-    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().path()).collect();
-    files.sort();
+    let dir = root().join("migrations");
+    let version = |f: &Path| f.file_name().and_then(|n| n.to_str()).and_then(|n| n.strip_prefix('V')?.split_once("__")?.0.parse::<u32>().ok());
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|f| f.extension().is_some_and(|e| e == "sql") && version(f.as_path()).is_some_and(|v| v <= OLD_RELEASE_MIGRATIONS))
+        .collect();
+    files.sort_by_key(|f| version(f.as_path()));
     let migrations: Vec<refinery::Migration> = files
         .iter()
         .map(|f| {
@@ -374,7 +381,7 @@ pub fn old_release_migrate(db: &ScratchDb) -> Result<(), String> {
             refinery::Migration::unapplied(name, &std::fs::read_to_string(f).unwrap()).unwrap()
         })
         .collect();
-    assert!(!migrations.is_empty(), "{}: no migrations", dir.display());
+    assert_eq!(migrations.len(), OLD_RELEASE_MIGRATIONS as usize, "{}: V1 to V{OLD_RELEASE_MIGRATIONS}", dir.display());
     let rt = tokio::runtime::Builder::new_current_thread().enable_all().build().unwrap();
     rt.block_on(async {
         let (mut client, conn) = tokio_postgres::connect(&db.url, tokio_postgres::NoTls).await.map_err(|e| e.to_string())?;

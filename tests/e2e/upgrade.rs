@@ -6,7 +6,7 @@
 //! The old database is the checked-in dump `tests/fixtures/upgrade-3bfa16b/`
 //! (scripts/make-upgrade-fixture.sh builds that release once and makes it);
 //! the old binary's first step on the upgraded database, its refinery
-//! migrations, is replayed from the migrations it embedded.
+//! migrations, is replayed with the migrations it embedded (V1-V5).
 
 use crate::common;
 use crate::support;
