@@ -20,7 +20,7 @@ async fn main() -> anyhow::Result<()> {
 async fn expect_json(client: &tokio_postgres::Client, dataset: &str) -> anyhow::Result<serde_json::Value> {
     let d = indoorload::db::read::grid(client, dataset).await?;
     let schema: String = client.query_one("SELECT indoor._il_layer_schema($1)", &[&dataset]).await?.get(0);
-    let storeys = indoorload::storeys::db::read(client, d.id).await?;
+    let storeys = indoorload::db::io::storeys::read(client, d.id).await?;
     let mut groups = serde_json::Map::new();
     for s in &storeys {
         let mut layers = serde_json::Map::new();

@@ -13,7 +13,7 @@ COMMENT ON FUNCTION indoor.storey_at(integer, double precision) IS
   'storey_at(dataset_id, z) -> the id of the storey whose height band [z_min, z_max) holds z (issue 15).';
 
 -- Set the storey references of every space, door, stair end, node and edge of
--- dataset ds from its indoor.storey rows (written before, by src/storeys/db.rs).
+-- dataset ds from its indoor.storey rows (written before, by src/db/io/storeys.rs).
 CREATE OR REPLACE FUNCTION indoor.assign_storeys(ds integer)
 RETURNS integer
 LANGUAGE plpgsql AS $$

@@ -248,7 +248,7 @@ pub async fn export_cmd(url: &str, a: ExportArgs) -> Result<ExitCode> {
     if a.format == ExportFormat::Gpkg {
         let d = indoorload::db::read::grid(&client, &a.dataset).await?;
         let schema = db::dataset::layer_schema(&client, &a.dataset).await?;
-        let storeys = indoorload::storeys::db::read(&client, d.id).await?;
+        let storeys = indoorload::db::io::storeys::read(&client, d.id).await?;
         if is_special_file(&a.output) {
             anyhow::bail!("{}: --format gpkg needs a regular file (a GeoPackage is a database, not a stream)", a.output.display());
         }
@@ -286,7 +286,7 @@ pub async fn plot_to(client: &tokio_postgres::Client, dataset: &str, storey: Opt
     let format = indoorload::plot::PlotFormat::from_path(path).with_context(|| format!("{}: the picture must be .png or .svg", path.display()))?;
     let model = indoorload::db::read::model(client, dataset).await?;
     let d = indoorload::db::read::grid(client, dataset).await?;
-    let storeys = indoorload::storeys::db::read_or_derive(client, d.id, &model.spaces).await?;
+    let storeys = indoorload::pipeline::storeys::read_or_derive(client, d.id, &model.spaces).await?;
     let chosen = match storey {
         None => None,
         Some(n) => Some(storeys.get(n).with_context(|| format!("--storey {n}: dataset {dataset} has {} storeys (0..{})", storeys.len(), storeys.len().saturating_sub(1)))?),

@@ -25,7 +25,7 @@ pub async fn spec<C: GenericClient>(client: &C, dataset_id: i32, connection: &Co
         .what("reading the dataset for its QGIS project")?;
     let (dataset, schema): (String, String) = (r.get(0), r.get(1));
     let crs = Crs { srid: r.get(2), authid: r.get(3), wkt: r.get(4), proj4: r.get(5), description: r.get(6) };
-    let storeys = crate::storeys::db::read(client, dataset_id).await?;
+    let storeys = crate::db::io::storeys::read(client, dataset_id).await?;
     // The default style of each view (indoor.publish_styles).
     let styles = client
         .query(

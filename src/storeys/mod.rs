@@ -27,7 +27,8 @@
 //!    edge) references the storeys of its bottom and its top (`storey`,
 //!    `storey_to`).
 //!
-//! The pure functions here take slices and return values; [`db`] writes
+//! The pure functions here take slices and return values; the glue
+//! (`crate::pipeline::storeys`) and `crate::db::io::storeys` write
 //! `indoor.storey` and the storey references (set-based SQL,
 //! `migrations/V12__storeys.sql`, functions in `sql/34_storeys.sql`).
 //!
@@ -47,8 +48,6 @@
 //! assert_eq!(s[2].level, 1);
 //! ```
 
-/// The stage's database glue: floors read, storeys derived, written and assigned.
-pub mod db;
 
 use serde::{Deserialize, Serialize};
 

@@ -146,7 +146,7 @@ fn project_expectation(db: &ScratchDb, dataset: &str) -> serde_json::Map<String,
     let storeys = rt.block_on(async {
         let client = indoorload::db::connect(&db.url).await.expect("connect");
         let d = indoorload::db::read::grid(&client, dataset).await.expect("dataset");
-        indoorload::storeys::db::read(&client, d.id).await.expect("storeys")
+        indoorload::db::io::storeys::read(&client, d.id).await.expect("storeys")
     });
     let schema = db.scalar(&format!("SELECT indoor._il_layer_schema('{dataset}')"));
     let mut groups = serde_json::Map::new();

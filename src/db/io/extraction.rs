@@ -11,7 +11,7 @@ use tokio_postgres::Transaction;
 use super::copy::CopyWriter;
 use super::read::ExtractionInput;
 use crate::db::codec::ewkb;
-use crate::db::lifecycle::dataset;
+use crate::db::io::tables as dataset;
 use crate::db::{DbError, QueryContext};
 use crate::doors::DoorFound;
 use crate::grid::VoxelKey;

@@ -10,3 +10,7 @@ pub mod layers;
 pub mod points;
 /// Reading a dataset back (model, extraction input, earlier stages' rows).
 pub mod read;
+/// `indoor.storey`: read and written.
+pub mod storeys;
+/// Which tables hold a dataset's rows, and their partitions' names.
+pub mod tables;

@@ -10,27 +10,6 @@ use tokio_postgres::GenericClient;
 use crate::db::codec::pcpatch::{self, PatchFormat};
 use crate::db::{DbError, QueryContext};
 
-/// Fail with [`DbError::NoPointcloud`] unless the server offers pgpointcloud
-/// (and its PostGIS bridge, which the envelope index needs).
-pub async fn check_extension<C: GenericClient>(client: &C) -> Result<(), DbError> {
-    let missing: Vec<String> = client
-        .query(
-            "SELECT e FROM unnest(ARRAY['pointcloud', 'pointcloud_postgis']) e
-             WHERE NOT EXISTS (SELECT 1 FROM pg_available_extensions a WHERE a.name = e)",
-            &[],
-        )
-        .await
-        .what("checking for pgpointcloud")?
-        .iter()
-        .map(|r| r.get(0))
-        .collect();
-    if missing.is_empty() {
-        Ok(())
-    } else {
-        Err(DbError::NoPointcloud { message: format!("extension {} is not available", missing.join(" and ")) })
-    }
-}
-
 /// The pcid of `format` with `srid` (registered on first use; a format
 /// identical to an earlier dataset's is shared).
 pub async fn register_format<C: GenericClient>(client: &C, srid: i32, format: &PatchFormat) -> Result<u32, DbError> {

@@ -41,20 +41,7 @@ use tokio_postgres::{Client, GenericClient};
 use crate::db::{DbError, LOCK_NS, QueryContext};
 use crate::grid::Grid;
 
-/// The LIST-partitioned tables, one partition per dataset.
-pub const PARTITIONED: &[&str] = &["point_patch", "trajectory", "voxel", "trajectory_voxel", "mat_point", "wall_voxel"];
-/// The tables loaded by ingest (the rest are derived by processing).
-pub const RAW: &[&str] = &["point_patch", "trajectory", "voxel", "trajectory_voxel"];
-/// Derived partitioned tables, rebuilt by processing.
-pub const DERIVED_PARTITIONED: &[&str] = &["mat_point", "wall_voxel"];
-/// Plain tables holding rows of many datasets.
-pub const PLAIN: &[&str] = &["mat_sheet", "door", "space", "node", "edge", "stair_end", "storey", "stage_voxel"];
-
-/// The partition of `table` for dataset `id` (trusted: built from constants).
-pub fn partition(table: &str, id: i32) -> String {
-    debug_assert!(PARTITIONED.contains(&table));
-    format!("indoor.{table}_p{id}")
-}
+pub use crate::db::io::tables::{DERIVED_PARTITIONED, PARTITIONED, PLAIN, RAW, partition};
 
 /// Index statements of one partition (they mirror the parents' indexes in
 /// sql/01_schema.sql, so ATTACH reuses them), in two steps: the builds

@@ -2,7 +2,7 @@
 //! build's functions and views ([`super::install`]), under one advisory lock;
 //! [`open`] also collects what interrupted loads left.
 
-use tokio_postgres::Client;
+use tokio_postgres::{Client, GenericClient};
 
 use crate::db::{DbError, QueryContext};
 
@@ -26,7 +26,7 @@ pub async fn migrate(client: &mut Client) -> Result<(), DbError> {
     if has_postgis == 0 {
         return Err(DbError::NoPostgis { message: "extension postgis is not available".into() });
     }
-    crate::db::io::points::check_extension(client).await?;
+    check_extension(client).await?;
     client.execute("SELECT pg_advisory_lock($1, $2)", &[&LOCK_NS, &LOCK_MIGRATE]).await.what("locking for migration")?;
     let r = match embedded::migrations::runner().set_abort_divergent(true).run_async(client).await {
         Ok(_) => super::install::install(client).await.map(|_| ()),
@@ -76,5 +76,26 @@ mod test {
         let m = super::migrate_advice("applied migration V2__x is different than filesystem one V2__x");
         assert!(m.contains("use a new database"), "{m}");
         assert_eq!(super::migrate_advice("other"), "other");
+    }
+}
+
+/// Fail with [`DbError::NoPointcloud`] unless the server offers pgpointcloud
+/// (and its PostGIS bridge, which the envelope index needs).
+pub async fn check_extension<C: GenericClient>(client: &C) -> Result<(), DbError> {
+    let missing: Vec<String> = client
+        .query(
+            "SELECT e FROM unnest(ARRAY['pointcloud', 'pointcloud_postgis']) e
+             WHERE NOT EXISTS (SELECT 1 FROM pg_available_extensions a WHERE a.name = e)",
+            &[],
+        )
+        .await
+        .what("checking for pgpointcloud")?
+        .iter()
+        .map(|r| r.get(0))
+        .collect();
+    if missing.is_empty() {
+        Ok(())
+    } else {
+        Err(DbError::NoPointcloud { message: format!("extension {} is not available", missing.join(" and ")) })
     }
 }

@@ -1,44 +1,12 @@
-//! Reader and writer of the storey stage ([`crate::storeys`]): the floor
-//! spaces of a dataset read back, [`derive()`](crate::storeys::derive)d into storeys, written to `indoor.storey`, and
-//! every space, door, stair end, node and edge given its storey by
-//! `indoor.assign_storeys` (sql/34_storeys.sql, set-based).
+//! The storeys' table (`indoor.storey`): read back, and written with every
+//! storey reference set by `indoor.assign_storeys` (sql/34_storeys.sql,
+//! set-based). Deriving them is the storeys stage's ([`crate::storeys`],
+//! glue in `crate::pipeline::storeys`).
 
 use tokio_postgres::GenericClient;
 
 use crate::db::{DbError, QueryContext};
-use crate::storeys::{Floor, Storey, StoreyParams, derive};
-
-/// Derive and write the storeys of dataset `dataset_id` (replacing earlier
-/// ones) and set the storey references of its rows. Runs after the spaces and
-/// both graphs exist, inside the caller's transaction.
-///
-/// # Returns
-/// The storeys, lowest first.
-pub async fn assign<C: GenericClient>(client: &C, dataset_id: i32, params: &StoreyParams) -> Result<Vec<Storey>, DbError> {
-    // The floor spaces: rooms, corridors and halls (stairs and ramps join storeys).
-    let rows = client
-        .query(
-            "SELECT floor_z, coalesce(height_m, 0) FROM indoor.space WHERE dataset_id = $1 AND kind NOT IN ('stair', 'slope') ORDER BY id",
-            &[&dataset_id],
-        )
-        .await
-        .what("reading the floor heights of the spaces")?;
-    let floors: Vec<Floor> = rows.iter().map(|r| Floor { z: r.get(0), height: r.get(1) }).collect();
-    let storeys = derive(&floors, params);
-    write(client, dataset_id, &storeys).await?;
-    Ok(storeys)
-}
-
-/// The storeys of dataset `dataset_id` from `indoor.storey`; for a dataset
-/// processed before storeys existed, derived from its `spaces` by the same
-/// rule ([`derive()`], default parameters).
-pub async fn read_or_derive<C: GenericClient>(client: &C, dataset_id: i32, spaces: &[crate::model::Space]) -> Result<Vec<Storey>, DbError> {
-    let s = read(client, dataset_id).await?;
-    if !s.is_empty() {
-        return Ok(s);
-    }
-    Ok(derive(&crate::storeys::floors_of(spaces), &StoreyParams::default()))
-}
+use crate::storeys::Storey;
 
 /// Replace the `indoor.storey` rows of dataset `dataset_id` by `storeys` and
 /// set every storey reference (`indoor.assign_storeys`).
