@@ -5,7 +5,7 @@ Reads the files of the library's modules (those src/lib.rs declares), or
 with CRATE=bin those of the binary (src/main.rs and its `mod`s), drops comments and string literals, collects the `crate::a::b`
 paths each file uses (in `use` lines and in code), and builds the graph
 "module -> module it uses" at the chosen depth (1: top-level modules such as
-`db`, `extract`; 2: `db::read`, `walkable::leaks`, ...). A use of a module's
+`db`, `pipeline`; 2: `db::io`, `pipeline::leaks`, ...). A use of a module's
 own descendants or ancestors is not an edge (a parent re-exporting its child
 is not a cycle between stages). Prints every strongly connected component
 of more than one module, with one edge path round it; exits 1 when there is one.

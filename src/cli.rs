@@ -137,11 +137,10 @@ pub struct ProcessArgs {
     /// Dataset name.
     #[arg(long)]
     pub dataset: String,
-    /// First stage to run again (`indoorload::stage::Stage`): `mat`
-    /// (everything); `walkable`, `doors`, `clusters`, `leaks`, `spaces` (keep
-    /// the wall sheets, rerun from the walkable floor); `graph` (keep doors and
-    /// spaces: stair ends, both graphs, storeys); `subspace` (keep the
-    /// connectivity graph too: navigation graph, storeys); `storeys`.
+    /// First stage to run again (`indoorload::stage::Stage`): it and the
+    /// later stages run; what the earlier ones made is read back from where
+    /// they stored it (`mat`: everything runs; `storeys`: only the storeys
+    /// are reassigned).
     #[arg(long, value_enum, default_value = "mat")]
     pub from: indoorload::stage::Stage,
     /// Parameters file (TOML; see README "Parameters").
@@ -174,8 +173,8 @@ pub struct ExportArgs {
     pub output: PathBuf,
     /// IndoorGML writer options: a TOML file of `GmlOptions` keys, each
     /// optional (e.g. `coordinates = "pos"` for one gml:pos per vertex,
-    /// `vertical_srid = 5709` for a compound 3D srsName; see README,
-    /// "IndoorGML document").
+    /// `vertical_srid = 5709` for a compound 3D srsName; see
+    /// docs/indoorgml.md).
     #[arg(long, value_name = "FILE")]
     pub gml_options: Option<PathBuf>,
 }

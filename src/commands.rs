@@ -111,7 +111,7 @@ pub async fn ingest_cmd(url: &str, a: IngestArgs) -> Result<IngestOutcome> {
 
 /// The extraction of the new (nameless, attached) dataset in its own
 /// transaction, which locks nothing readers of other datasets wait for; then
-/// the brief publishing transaction ([`indoorload::db::dataset::publish`]):
+/// the brief publishing transaction ([`indoorload::db::lifecycle::dataset::publish`]):
 /// replace the old dataset of that name, write the QGIS layers and project
 /// (connecting as `url` does), mark it ready.
 async fn publish_extracted(client: &mut tokio_postgres::Client, url: &str, input: &pipeline::Input, name: &str, config: &Config, stats: &mut RunStats) -> Result<pipeline::Summary> {

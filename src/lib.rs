@@ -16,13 +16,22 @@
 //! | doorways above/around the trajectory | [`doors`] | §4.2.2, §5.2.3 |
 //! | clusters of the walkable floor, doors as barriers | [`clusters`] | §4.3.1 |
 //! | leaks: gaps and doorways no walk went through | [`leaks`] | |
-//! | α-shapes, space nodes, connectivity | [`spaces`] | §4.3 |
-//! | stair and slope ends | [`graph`] | §4.3.2, §4.4.2 |
+//! | α-shapes, space nodes | [`spaces`] | §4.3.3 |
+//! | stair and slope ends; the connectivity graph (SQL) | [`graph`] | §4.3.2, §4.4.2 |
 //! | 2D medial axis, subspacing, navigation graph | [`subspace`] | §4.4 |
 //! | storeys, and the storey of every space, door, node, edge | [`storeys`] | §4.3.2 |
 //! | IndoorGML and GeoJSON | [`indoorgml`] | §2.1 |
 //! | floor-plan SVG/PNG | [`plot`] | |
 //! | QGIS project per dataset, stored in the database | [`project`] | |
+//!
+//! Running them:
+//!
+//! | what | module |
+//! |---|---|
+//! | the stage list: names, order, thesis sections, stats keys | [`stage`] |
+//! | the registry that runs the stages (`process --from STAGE` starts at STAGE), and each stage's glue: what it reads, which compute it calls, what it stores for the later stages | [`pipeline`] |
+//! | PostGIS: connecting, codecs, per-table readers and writers, datasets and migrations | [`db`] |
+//! | every parameter, gathered from the stages' own structs | [`config`] |
 #![deny(missing_docs)]
 
 /// Walkable components with door voxels as barriers (§4.3.1).

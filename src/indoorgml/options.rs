@@ -37,7 +37,7 @@ pub struct GmlOptions {
     pub max_epsg_srid: i32,
     /// Prefix of the `srsName` of a local engineering CRS (SRID 0 or above
     /// `max_epsg_srid`); the SRID is appended. The CRS it names is the
-    /// scanner's: right-handed Cartesian, metres, z up (README, "CRS").
+    /// scanner's: right-handed Cartesian, metres, z up (docs/indoorgml.md, "CRS").
     pub local_srs_prefix: String,
     /// Depth (across the wall) of a door's ConnectionSpace box, in metres:
     /// the model does not store wall thickness. 0.3 m: the thesis's example
@@ -194,8 +194,8 @@ impl GmlOptions {
     /// an EPSG code the OGC URN `urn:ogc:def:crs:EPSG::N` (OGC 07-092r3,
     /// what GDAL and QGIS resolve), or the compound
     /// `urn:ogc:def:crs,crs:EPSG::N,crs:EPSG::V` with a `vertical_srid`;
-    /// else the local engineering CRS `local_srs_prefix` + SRID (see the
-    /// README: a right-handed Cartesian CRS in metres, z up, origin the
+    /// else the local engineering CRS `local_srs_prefix` + SRID (see
+    /// docs/indoorgml.md: a right-handed Cartesian CRS in metres, z up, origin the
     /// scan's).
     pub fn srs_name_for(&self, srid: i32) -> String {
         match (&self.srs_name, self.vertical_srid) {

@@ -129,8 +129,8 @@ fn state_name(n: &Node) -> String {
 
 /// Scheme of the typed accessibility attributes written as
 /// `core:externalReference`s: `informationSystem` is this prefix followed by
-/// the attribute name, `externalObject/name` its value (README, "IndoorGML
-/// attributes").
+/// the attribute name, `externalObject/name` its value (docs/indoorgml.md,
+/// "Names and attributes").
 pub const ACCESS_SCHEME: &str = "urn:x-indoorload:attribute:";
 
 impl Plan<'_> {

@@ -1,10 +1,10 @@
 //! Streaming ingest: LAS/LAZ points and the trajectory into PostGIS, voxelised
-//! on the way (thesis §2.2.1), invisible until complete (see [`crate::db::dataset`]).
+//! on the way (thesis §2.2.1), invisible until complete (see [`crate::db::lifecycle::dataset`]).
 //!
 //! # Data flow
 //! A blocking worker thread reads the cloud in batches and groups the points
 //! into pgpointcloud patches ([`patches`]: one 1 m cube, up to 2000 points,
-//! each patch's WKB written by [`crate::db::pcpatch`]); a second thread gets
+//! each patch's WKB written by [`crate::db::codec::pcpatch`]); a second thread gets
 //! every batch too and voxelises it (the voxel map's random access was most
 //! of one core). The encoded COPY chunks (whole rows of `indoor.point_patch`)
 //! go to two database connections in turn. After the last point the voxels

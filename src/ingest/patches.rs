@@ -1,5 +1,5 @@
 //! Grouping the streamed points into pgpointcloud patches and encoding them
-//! as rows of a text COPY into `indoor.point_patch` (see [`crate::db::pcpatch`]).
+//! as rows of a text COPY into `indoor.point_patch` (see [`crate::db::codec::pcpatch`]).
 //!
 //! # Layouts
 //! * [`PatchLayout::Block`] (default): a patch holds the points of one cube
@@ -13,7 +13,7 @@
 //!   part of one sweep, spanning the room). Cheapest to build, nothing
 //!   buffered, GPS times pack into few bits.
 //!
-//! Measured (`examples/ingest_bench.rs`, README "Performance") on the
+//! Measured (`examples/ingest_bench.rs`, docs/performance.md) on the
 //! 10 M-point two-storey scan: 11.61 (block) vs 11.53 (time) bytes a point;
 //! load stage 17.1 vs 12.8 s; peak RSS of the whole run 605 vs 489 MiB; a
 //! 1 m × 1 m box query reads 196 vs 1509 patches (0.4 M vs 3 M points). The

@@ -37,7 +37,7 @@ impl StageDef for MatStage {
         if input.thinned.len() < MIN_THINNED_POINTS {
             return Err(ExtractError::Empty { stage: "mat", message: format!("{} points in the thinned cloud; a scan needs thousands", input.thinned.len()) });
         }
-        // Thinned while streaming (ingest, db::read::extraction_input): not thinned again.
+        // Thinned while streaming (ingest, db::io::read::extraction_input): not thinned again.
         let out = mat::run_thinned(&input.thinned, input.thin_cell, &ctx.config.mat)?;
         let local = Grid::new([0.0; 3], input.grid.size);
         let wv = mat::wall_voxels(&out, &local);

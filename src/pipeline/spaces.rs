@@ -4,7 +4,7 @@
 //! ([`crate::spaces::alpha`]) with its edges on the walls' faces
 //! ([`crate::spaces::faces`]), overlaps removed ([`crate::spaces::partition`](mod@crate::spaces::partition)),
 //! kind, floor height, clear height and interior point; written to
-//! `indoor.space` and `voxel.space_id` ([`crate::db::extraction::write_spaces`]).
+//! `indoor.space` and `voxel.space_id` ([`crate::db::io::extraction::write_spaces`]).
 
 use std::collections::{HashMap, HashSet};
 

@@ -2,7 +2,7 @@
 //! the navigation graph built by [`crate::subspace::graph::navigation_graph`]
 //! (node and edge ids documented there), written as `graph = 'navigation'`
 //! rows of `indoor.node` / `indoor.edge`
-//! ([`crate::db::extraction::write_navigation`]).
+//! ([`crate::db::io::extraction::write_navigation`]).
 
 use tokio_postgres::Transaction;
 

@@ -1,9 +1,9 @@
 //! Subspacing along the 2D medial axis and the navigation graph (thesis §4.4).
 //!
-//! Pure geometry: the glue ([`crate::extract`]) reads the spaces, doors and
+//! Pure geometry: the glue ([`crate::pipeline::subspace`]) reads the spaces, doors and
 //! stair ends, calls [`graph::navigation_graph`] (which calls
 //! [`navigate_space`] per space), and writes its nodes and edges
-//! (`graph = 'navigation'`, [`crate::db::extraction::write_navigation`]).
+//! (`graph = 'navigation'`, [`crate::db::io::extraction::write_navigation`]).
 //!
 //! | file | algorithm | thesis |
 //! |---|---|---|

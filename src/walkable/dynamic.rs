@@ -32,7 +32,7 @@
 //! seen before and after that pass (so the laser went through the place)
 //! halved those again (46,607), but it left a gap between a ramp's polygon
 //! and the floor at its top on `two_storey` (a connectivity edge then had no
-//! line inside its cells), so it is not used; see the README.
+//! line inside its cells), so it is not used; see docs/method.md, "Moving objects".
 
 use std::collections::{HashMap, HashSet};
 use std::hash::BuildHasherDefault;

@@ -47,7 +47,7 @@ fn every_statement_touches_only_one_datasets_partitions() {
     let other: i32 = db.scalar("SELECT id FROM indoor.dataset WHERE name = 'one'").parse().unwrap();
     // ($1 = the dataset's id, as the Rust code binds it; planned with the value, as a custom plan is.)
     let statements = [
-        // extract::run, read::extraction_input, plot
+        // pipeline::run (the stages' reads), db::io::read::extraction_input, plot
         "SELECT i, j, k FROM indoor.wall_voxel WHERE dataset_id = $1",
         "SELECT i, j, k FROM indoor.voxel WHERE dataset_id = $1 AND in_door",
         "SELECT i, j, k, n_points, t_first, t_last FROM indoor.voxel WHERE dataset_id = $1",
@@ -58,7 +58,7 @@ fn every_statement_touches_only_one_datasets_partitions() {
         "SELECT count(*) FROM indoor.point WHERE dataset_id = $1",
         "SELECT count(*) FROM indoor.point_patch WHERE dataset_id = $1",
         "SELECT count(*) FROM indoor.trajectory_voxel WHERE dataset_id = $1",
-        // db::extraction::clear_derived (process)
+        // pipeline::clear_from (process)
         "DELETE FROM indoor.mat_point WHERE dataset_id = $1",
         "DELETE FROM indoor.wall_voxel WHERE dataset_id = $1",
         "UPDATE indoor.voxel SET walkable = false, surface = NULL, in_door = false, cluster_id = NULL, space_id = NULL, dynamic = false

@@ -1,5 +1,5 @@
 //! The raw cloud in the database: pgpointcloud patches in
-//! `indoor.point_patch` (one row per patch, [`crate::db::pcpatch`]), their
+//! `indoor.point_patch` (one row per patch, [`crate::db::codec::pcpatch`]), their
 //! formats in `pointcloud_formats`, and the view `indoor.point` that explodes
 //! them into the contract's one row per point (`sql/33_points.sql`).
 
