@@ -21,12 +21,12 @@
 //! (the plain method gives ≈ 0.2 % wall balls, `/work/shared/FINDINGS.md`).
 //!
 //! # Measured (σ = 1.5 cm, defaults; `tests/offline/mat.rs`, `examples/mat_bench.rs`)
-//! - `testscene::test_building` at 1500 pts/m² (346 k points): coverage
+//! - `indoorload_sim::testscene::test_building` at 1500 pts/m² (346 k points): coverage
 //!   0.79 of the both-sides wall cells, precision 0.999; median wall-sheet
 //!   radius 0.0413 / 0.0516 / 0.1016 / 0.1513 m in the 0.08 / 0.10 / 0.20 /
 //!   0.30 m walls (≤ 3.3 % from half the thickness); no wall ball in the
 //!   slab between the storeys nor in the wall scanned from one side.
-//! - `testscene::office` (two storeys, 1.6 M raw points → 714 k thinned →
+//! - `indoorload_sim::testscene::office` (two storeys, 1.6 M raw points → 714 k thinned →
 //!   1.34 M balls): coverage 0.83, precision 1.000, 20.3 CPU seconds in all
 //!   (≈ 10 s wall on two free cores); the shrinking balls are 65 % of it.
 //!
