@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Quality on buildings the pipeline was not tuned on (issue 10): seeds 1..N of
+# Quality on buildings the pipeline was not tuned on: seeds 1..N of
 # the second scanner model's random building (../shared/bench/simscan.py
 # --scene R), plus the built-in `indoorload simulate` scenes; each scan is
 # ingested with the full extraction and scored (../shared/bench/score.py), and
