@@ -201,42 +201,27 @@ mod test {
         assert_eq!(&m[13..18], &[1, 3, 0, 0, 0x80]);
     }
 
-    /// Sample (E)WKB: what this module writes, ISO WKB with and without Z in
-    /// both byte orders, and an empty point.
-    fn samples() -> Vec<Vec<u8>> {
-        let ring = vec![[0.0, 0.0, 1.5], [4.0, 0.0, 1.5], [4.0, 3.0, 1.5], [0.0, 3.0, 1.5]];
-        let hole = vec![[1.0, 1.0, 1.5], [2.0, 1.0, 1.5], [2.0, 2.0, 1.5], [1.0, 1.0, 1.5]];
-        let mut out = Vec::new();
+    #[test]
+    fn iso_wkb_big_endian_and_empty_points_are_read() {
         let mut b = Vec::new();
-        point_z(&mut b, 28992, [85000.125, 446000.5, -1.25]);
-        out.push(std::mem::take(&mut b));
         point_z(&mut b, 0, [f64::NAN; 3]);
-        out.push(std::mem::take(&mut b));
-        linestring_z(&mut b, 28992, &[[0.0, 0.0, 0.0], [1.0, 2.0, 3.0], [4.0, 5.0, 6.0]]);
-        out.push(std::mem::take(&mut b));
-        linestring_z(&mut b, 28992, &[]);
-        out.push(std::mem::take(&mut b));
-        polygon_z(&mut b, 28992, &[ring.clone(), hole.clone()]);
-        out.push(std::mem::take(&mut b));
-        polygon_z(&mut b, 28992, &[]);
-        out.push(std::mem::take(&mut b));
-        multipolygon_z(&mut b, 28992, &[vec![ring.clone(), hole], vec![ring.iter().map(|p| [p[0] + 10.0, p[1], 4.5]).collect()]]);
-        out.push(std::mem::take(&mut b));
-        multipolygon_z(&mut b, 28992, &[]);
-        out.push(std::mem::take(&mut b));
+        assert!(matches!(read(&b).unwrap(), Geometry::Point(p) if p.iter().all(|v| v.is_nan())));
+        let mut l = Vec::new();
+        linestring_z(&mut l, 28992, &[]);
+        assert_eq!(read(&l).unwrap(), Geometry::LineString(vec![]));
         // ISO WKB, little-endian: Point (2D), LineString Z (1002).
         let mut iso = vec![1];
         iso.extend_from_slice(&1u32.to_le_bytes());
         iso.extend_from_slice(&3.5f64.to_le_bytes());
         iso.extend_from_slice(&(-7.25f64).to_le_bytes());
-        out.push(iso);
+        assert_eq!(read(&iso).unwrap(), Geometry::Point([3.5, -7.25, 0.0]));
         let mut iso = vec![1];
         iso.extend_from_slice(&1002u32.to_le_bytes());
         iso.extend_from_slice(&2u32.to_le_bytes());
         for v in [1.0f64, 2.0, 3.0, 4.0, 5.0, 6.0] {
             iso.extend_from_slice(&v.to_le_bytes());
         }
-        out.push(iso);
+        assert_eq!(read(&iso).unwrap(), Geometry::LineString(vec![[1.0, 2.0, 3.0], [4.0, 5.0, 6.0]]));
         // Big-endian: Polygon (2D) with one ring, and an EWKB PointZ with SRID.
         let mut be = vec![0];
         be.extend_from_slice(&3u32.to_be_bytes());
@@ -245,159 +230,40 @@ mod test {
         for v in [0.0f64, 0.0, 1.0, 0.0, 1.0, 1.0, 0.0, 0.0] {
             be.extend_from_slice(&v.to_be_bytes());
         }
-        out.push(be);
+        let ring = vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 0.0, 0.0]];
+        assert_eq!(read(&be).unwrap(), Geometry::Polygon(vec![ring]));
         let mut be = vec![0];
         be.extend_from_slice(&(WKB_POINT | EWKB_Z | EWKB_SRID).to_be_bytes());
         be.extend_from_slice(&4326u32.to_be_bytes());
         for v in [5.0f64, 52.0, 2.0] {
             be.extend_from_slice(&v.to_be_bytes());
         }
-        out.push(be);
-        out
-    }
-
-    /// NaN-aware equality of two coordinate lists.
-    fn same(a: &[[f64; 3]], b: &[[f64; 3]]) -> bool {
-        a.len() == b.len() && a.iter().zip(b).all(|(p, q)| p.iter().zip(q).all(|(x, y)| x.to_bits() == y.to_bits()))
+        assert_eq!(read(&be).unwrap(), Geometry::Point([5.0, 52.0, 2.0]));
+        for bad in [&[][..], &[2, 1, 0, 0, 0][..], &[1, 4, 0, 0, 0, 0, 0, 0, 0][..]] {
+            assert!(read(bad).is_err(), "{bad:?}");
+        }
     }
 
     #[test]
-    fn the_wkb_crate_reads_what_the_hand_written_reader_read() {
-        for (n, b) in samples().iter().enumerate() {
-            let new = read(b).unwrap_or_else(|e| panic!("sample {n}: {e}"));
-            let old = old::old_read(b).unwrap_or_else(|e| panic!("sample {n}: {e:?}"));
-            let ok = match (&new, &old) {
-                (Geometry::Point(p), old::OldGeometry::Point(q)) => same(&[*p], &[*q]),
-                (Geometry::LineString(p), old::OldGeometry::LineString(q)) => same(p, q),
-                (Geometry::Polygon(p), old::OldGeometry::Polygon(q)) => p.len() == q.len() && p.iter().zip(q).all(|(a, b)| same(a, b)),
-                (Geometry::MultiPolygon(p), old::OldGeometry::MultiPolygon(q)) => {
-                    p.len() == q.len() && p.iter().zip(q).all(|(a, b)| a.len() == b.len() && a.iter().zip(b).all(|(x, y)| same(x, y)))
-                }
-                _ => false,
-            };
-            assert!(ok, "sample {n}: {new:?} vs {old:?}");
-        }
-        // What the old reader refused, the new one refuses too.
-        for bad in [&[][..], &[2, 1, 0, 0, 0][..], &[1, 4, 0, 0, 0, 0, 0, 0, 0][..]] {
-            assert!(read(bad).is_err() && old::old_read(bad).is_err(), "{bad:?}");
-        }
-    }
-
-    /// The hand-written reader the `wkb` crate's replaced, as the reference.
-    mod old {
-        use super::super::*;
-        use crate::db::codec::le_bytes::ByteCursor;
-        const ISO_Z: u32 = 1000;
-
-        #[derive(Debug, Clone, PartialEq)]
-        pub(super) enum OldGeometry {
-            /// A point.
-            Point([f64; 3]),
-            /// A line.
-            LineString(Vec<[f64; 3]>),
-            /// Rings, exterior first (closed, as stored).
-            Polygon(Vec<Vec<[f64; 3]>>),
-            /// Polygons.
-            MultiPolygon(Vec<Vec<Vec<[f64; 3]>>>),
-        }
-
-        /// (E)WKB that cannot be decoded.
-        #[derive(Debug)]
-        #[allow(dead_code)]
-        pub(super) struct OldWkbError {
-            /// Byte offset where decoding failed.
-            pub offset: usize,
-            /// What was wrong.
-            pub what: String,
-        }
-
-        /// A read position in (E)WKB of either byte order (the last geometry
-        /// header's, [`read_geom`]).
-        struct Cursor<'a> {
-            bytes: ByteCursor<'a>,
-            le: bool,
-        }
-
-        impl<'a> Cursor<'a> {
-            fn err(&self, what: &str) -> OldWkbError {
-                OldWkbError { offset: self.bytes.at, what: what.to_string() }
+    fn polygon_and_multipolygon_round_trip_with_holes() {
+        let ring = vec![[0.0, 0.0, 1.5], [4.0, 0.0, 1.5], [4.0, 3.0, 1.5], [0.0, 3.0, 1.5]];
+        let hole = vec![[1.0, 1.0, 1.5], [2.0, 1.0, 1.5], [2.0, 2.0, 1.5], [1.0, 1.0, 1.5]];
+        let closed = |r: &Vec<[f64; 3]>| {
+            let mut c = r.clone();
+            if c.first() != c.last() {
+                c.push(c[0]);
             }
-            fn take(&mut self, n: usize) -> Result<&'a [u8], OldWkbError> {
-                self.bytes.take(n).ok_or_else(|| self.err("truncated"))
-            }
-            fn array<const N: usize>(&mut self) -> Result<[u8; N], OldWkbError> {
-                self.bytes.array().ok_or_else(|| self.err("truncated"))
-            }
-            fn u32(&mut self) -> Result<u32, OldWkbError> {
-                let s = self.array()?;
-                Ok(if self.le { u32::from_le_bytes(s) } else { u32::from_be_bytes(s) })
-            }
-            fn f64(&mut self) -> Result<f64, OldWkbError> {
-                let s = self.array()?;
-                Ok(if self.le { f64::from_le_bytes(s) } else { f64::from_be_bytes(s) })
-            }
-            fn count(&mut self, item_bytes: usize) -> Result<usize, OldWkbError> {
-                let n = self.u32()? as usize;
-                if n.saturating_mul(item_bytes) > self.bytes.remaining() {
-                    return Err(self.err("element count exceeds the data"));
-                }
-                Ok(n)
-            }
-        }
-
-        fn read_geom(c: &mut Cursor<'_>) -> Result<OldGeometry, OldWkbError> {
-            c.le = match c.take(1)?[0] {
-                0 => false,
-                1 => true,
-                _ => return Err(c.err("byte order must be 0 or 1")),
-            };
-            let code = c.u32()?;
-            let mut has_z = code & EWKB_Z != 0;
-            if code & EWKB_SRID != 0 {
-                c.u32()?;
-            }
-            let mut ty = code & 0x0fff_ffff;
-            if ty > ISO_Z {
-                has_z |= (ty / 1000) % 2 == 1;
-                ty %= 1000;
-            }
-            let dim = if has_z { 3 } else { 2 };
-            let pt = |c: &mut Cursor<'_>| -> Result<[f64; 3], OldWkbError> {
-                let x = c.f64()?;
-                let y = c.f64()?;
-                let z = if dim == 3 { c.f64()? } else { 0.0 };
-                Ok([x, y, z])
-            };
-            let ring = |c: &mut Cursor<'_>| -> Result<Vec<[f64; 3]>, OldWkbError> {
-                let n = c.count(8 * dim)?;
-                (0..n).map(|_| pt(c)).collect()
-            };
-            Ok(match ty {
-                WKB_POINT => OldGeometry::Point(pt(c)?),
-                WKB_LINESTRING => OldGeometry::LineString(ring(c)?),
-                WKB_POLYGON => {
-                    let n = c.count(4)?;
-                    OldGeometry::Polygon((0..n).map(|_| ring(c)).collect::<Result<_, _>>()?)
-                }
-                WKB_MULTIPOLYGON => {
-                    let n = c.count(9)?;
-                    let mut polys = Vec::with_capacity(n);
-                    for _ in 0..n {
-                        match read_geom(c)? {
-                            OldGeometry::Polygon(p) => polys.push(p),
-                            _ => return Err(c.err("multipolygon member is not a polygon")),
-                        }
-                    }
-                    OldGeometry::MultiPolygon(polys)
-                }
-                other => return Err(c.err(&format!("unsupported geometry type {other}"))),
-            })
-        }
-
-        /// Decode one (E)WKB or ISO WKB geometry.
-        pub(super) fn old_read(bytes: &[u8]) -> Result<OldGeometry, OldWkbError> {
-            let mut c = Cursor { bytes: ByteCursor::new(bytes), le: true };
-            read_geom(&mut c)
-        }
+            c
+        };
+        let mut b = Vec::new();
+        polygon_z(&mut b, 28992, &[ring.clone(), hole.clone()]);
+        assert_eq!(read(&b).unwrap(), Geometry::Polygon(vec![closed(&ring), hole.clone()]));
+        let moved: Vec<[f64; 3]> = ring.iter().map(|p| [p[0] + 10.0, p[1], 4.5]).collect();
+        let mut m = Vec::new();
+        multipolygon_z(&mut m, 28992, &[vec![ring.clone(), hole.clone()], vec![moved.clone()]]);
+        assert_eq!(read(&m).unwrap(), Geometry::MultiPolygon(vec![vec![closed(&ring), hole], vec![closed(&moved)]]));
+        let mut e = Vec::new();
+        multipolygon_z(&mut e, 28992, &[]);
+        assert_eq!(read(&e).unwrap(), Geometry::MultiPolygon(vec![]));
     }
 }
