@@ -12,6 +12,7 @@ use super::model::{Crossing, DoorFound, Method};
 use super::params::DoorParams;
 use super::probe::{floor_k, free_run};
 use super::wall_line::wall_direction;
+use crate::geom::median;
 use crate::grid::{Grid, VoxelKey};
 use crate::walkable::Occupancy;
 
@@ -146,8 +147,8 @@ pub fn measure(grid: &Grid, occ: &Occupancy, wall: &HashSet<VoxelKey>, c: &Cross
     if widths.len() < MIN_WIDTH_LAYERS {
         return None;
     }
-    let width = median(&mut widths) + grid.size * WIDTH_VOXEL_CORRECTION;
-    let shift = median(&mut mids);
+    let width = median(&mut widths).unwrap_or(f64::NAN) + grid.size * WIDTH_VOXEL_CORRECTION;
+    let shift = median(&mut mids).unwrap_or(f64::NAN);
     if width < p.min_width || width > p.max_width {
         return None;
     }
@@ -164,7 +165,7 @@ pub fn measure(grid: &Grid, occ: &Occupancy, wall: &HashSet<VoxelKey>, c: &Cross
     if heights.is_empty() {
         return None;
     }
-    let height = median(&mut heights);
+    let height = median(&mut heights).unwrap_or(f64::NAN);
     // A fallback door has a lintel or lies in a wall: a narrow stretch of
     // corridor between two openings in its side walls (a pier between a door
     // and a glass pane) is open up to the ceiling and has no wall beyond its
@@ -276,17 +277,12 @@ fn ceiling_beside(grid: &Grid, occ: &Occupancy, centre: [f64; 2], normal: [f64; 
             .filter_map(|(i, j)| (fk + grid.voxels(TOP_FROM)..=fk + grid.voxels(CEILING_TO)).find(|&k| occ.occupied((i, j, k))))
             .map(|k| grid.z_bottom(k) - floor_z)
             .collect();
-        if hs.is_empty() { None } else { Some(median(&mut hs)) }
+        median(&mut hs)
     };
     match (side(1.0), side(-1.0)) {
         (Some(a), Some(b)) => Some(a.min(b)),
         (a, b) => a.or(b),
     }
-}
-
-/// [`crate::geom::median`]; NaN for an empty slice (the callers pass none).
-pub(super) fn median(v: &mut [f64]) -> f64 {
-    crate::geom::median(v).unwrap_or(f64::NAN)
 }
 
 #[cfg(test)]

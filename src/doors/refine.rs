@@ -2,10 +2,9 @@
 //! The voxel measure ([`super::measure()`]) quantises floor, lintel and jambs
 //! to a voxel each; the points give them to the noise level.
 
-use super::measure::median;
 use super::model::DoorFound;
 use super::params::DoorParams;
-use crate::geom::PointIndex;
+use crate::geom::{PointIndex, median};
 
 /// How far beyond each jamb, along the wall, points are gathered, m: the
 /// reveal and the wall's face beside it.
@@ -99,7 +98,7 @@ pub fn refine(d: &DoorFound, pts: &PointIndex, p: &DoorParams) -> DoorFound {
     let mut fz: Vec<f64> =
         local.iter().filter(|(a, x, z)| a.abs() < d.width / 2.0 - FLOOR_JAMB_MARGIN && x.abs() < FLOOR_ACROSS && (z - d.center[2]).abs() < FLOOR_DZ).map(|t| t.2).collect();
     if fz.len() >= MIN_FLOOR_POINTS {
-        out.center[2] = median(&mut fz);
+        out.center[2] = median(&mut fz).unwrap_or(f64::NAN);
     }
     let floor = out.center[2];
     // Jambs: per height band and side, the points along the wall nearest the
@@ -113,7 +112,7 @@ pub fn refine(d: &DoorFound, pts: &PointIndex, p: &DoorParams) -> DoorFound {
         }
         v.sort_by(f64::total_cmp);
         let mut near: Vec<f64> = v.iter().copied().take_while(|a| *a <= v[0] + FACE_DEPTH).collect();
-        Some(median(&mut near))
+        Some(median(&mut near).unwrap_or(f64::NAN))
     };
     let mut lefts = Vec::new();
     let mut rights = Vec::new();
@@ -130,7 +129,7 @@ pub fn refine(d: &DoorFound, pts: &PointIndex, p: &DoorParams) -> DoorFound {
         h += JAMB_BAND;
     }
     if lefts.len() >= MIN_JAMB_BANDS {
-        let (l, r) = (median(&mut lefts), median(&mut rights));
+        let (l, r) = (median(&mut lefts).unwrap_or(f64::NAN), median(&mut rights).unwrap_or(f64::NAN));
         let w = l + r;
         if (w - d.width).abs() < MAX_CHANGE {
             out.width = w;

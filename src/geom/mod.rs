@@ -62,8 +62,10 @@ pub fn principal_axis(pts: &[([f64; 2], f64)]) -> ([f64; 2], [f64; 2]) {
     ([theta.cos(), theta.sin()], m)
 }
 
-/// Median of `v` (reordered): the element at index `len / 2` of the sorted
-/// slice (the upper middle for an even length); `None` for an empty slice.
+/// Median of `v` (reordered): the element at index `len / 2` of the slice
+/// sorted in [`f64::total_cmp`] order (the upper of the two middle elements
+/// for an even length, no averaging); `None` for an empty slice, so each
+/// caller states its own empty-case value.
 pub fn median(v: &mut [f64]) -> Option<f64> {
     if v.is_empty() {
         return None;

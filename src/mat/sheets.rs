@@ -44,7 +44,7 @@
 use super::KdTree3;
 use super::normals::fit_plane;
 use super::shrink::{MedialBall, angle};
-use crate::geom::{UnionFind, dist3d};
+use crate::geom::{UnionFind, dist3d, median};
 use crate::params::{ParamError, check_range};
 use kiddo::SquaredEuclidean;
 use rayon::prelude::*;
@@ -268,11 +268,6 @@ pub fn grow(balls: &mut [MedialBall], points: &[[f64; 3]], params: &SheetParams)
     next as usize
 }
 
-/// Median of `v` (reordered); 0 for an empty slice ([`crate::geom::median`]).
-pub fn median(v: &mut [f64]) -> f64 {
-    crate::geom::median(v).unwrap_or(0.0)
-}
-
 /// Statistics of the balls `members` (indices into `balls`); see the module docs.
 pub fn sheet_stats(balls: &[MedialBall], members: &[u32], area_cell: f64) -> SheetStats {
     let n = members.len();
@@ -286,10 +281,10 @@ pub fn sheet_stats(balls: &[MedialBall], members: &[u32], area_cell: f64) -> She
     let mut nz: Vec<f64> = members.iter().map(|&i| balls[i as usize].nz().abs()).collect();
     SheetStats {
         n_points: n,
-        median_radius: median(&mut r),
+        median_radius: median(&mut r).unwrap_or(0.0),
         std_radius: var.sqrt(),
-        median_theta: median(&mut th),
-        median_nz: median(&mut nz),
+        median_theta: median(&mut th).unwrap_or(0.0),
+        median_nz: median(&mut nz).unwrap_or(0.0),
         area_m2: area(balls, members, area_cell),
     }
 }
@@ -416,12 +411,5 @@ mod test {
         let n = grow(&mut balls, &pts, &SheetParams::default());
         assert_eq!(n, 2);
         assert_ne!(balls[0].sheet, balls[1].sheet);
-    }
-
-    #[test]
-    fn median_of_odd_and_even() {
-        assert_eq!(median(&mut [3.0, 1.0, 2.0]), 2.0);
-        assert_eq!(median(&mut [4.0, 1.0, 3.0, 2.0]), 3.0);
-        assert_eq!(median(&mut []), 0.0);
     }
 }

@@ -189,8 +189,7 @@ pub fn derive(floors: &[Floor], params: &StoreyParams) -> Vec<Storey> {
         let members: Vec<&Floor> = floors.iter().zip(&level_of).filter(|(_, lv)| **lv == l).map(|(f, _)| f).collect();
         let floor_z = members.iter().map(|f| f.z).fold(f64::INFINITY, f64::min);
         let mut ceil: Vec<f64> = members.iter().filter(|f| f.height > 0.0).map(|f| f.z + f.height).collect();
-        ceil.sort_by(f64::total_cmp);
-        let ceiling_z = (!ceil.is_empty()).then(|| ceil[ceil.len() / 2]);
+        let ceiling_z = crate::geom::median(&mut ceil);
         let (level, half_level, name) = match last_full {
             Some((n, base)) if floor_z - base < params.min_height => (n, true, format!("half-level {} m", signed_metres(floor_z - base))),
             Some((n, _)) => (n + 1, false, (n + 1).to_string()),
