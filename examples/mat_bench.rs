@@ -52,8 +52,8 @@ fn main() {
         t.wall_sheets,
         t.sheets_n
     );
-    for s in t.stages() {
-        println!("stage {:<8} {:>6.2} s  {} -> {}", s.stage, s.seconds, s.input, s.output);
+    for (key, s) in t.stages() {
+        println!("stage {:<8} {:>6.2} s  {} -> {}", key, s.seconds, s.input, s.output);
     }
     let grid = Grid::new([0.0; 3], 0.07);
     let vox = wall_voxels(&out, &grid);

@@ -74,6 +74,7 @@ pub use shrink::{MedialBall, ShrinkParams};
 
 use crate::params::ParamError;
 use crate::grid::{Grid, VoxelKey};
+use crate::stage::{Stage, StageStat};
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
@@ -181,33 +182,24 @@ pub struct MatTimings {
     pub wall_balls: usize,
 }
 
-/// One pipeline stage's entry of `indoor.dataset.stats.stages`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct StageStat {
-    /// Stage name of the contract: `normals`, `mat` or `sheets`.
-    pub stage: &'static str,
-    /// Seconds.
-    pub seconds: f64,
-    /// Items in.
-    pub input: usize,
-    /// Items out.
-    pub output: usize,
-}
-
 impl MatTimings {
     /// Total seconds.
     pub fn total(&self) -> f64 {
         self.thin + self.normals + self.shrink + self.sheets + self.filter
     }
 
-    /// The three contract stages: `normals` (thinning + normals: input points
-    /// → surface points), `mat` (shrinking: surface points → balls), `sheets`
-    /// (growing + filter: balls → wall balls).
-    pub fn stages(&self) -> [StageStat; 3] {
+    /// The first three entries the `mat` stage records in
+    /// `indoor.dataset.stats -> 'stages'` ([`Stage::stats_keys`]), by key:
+    /// `normals` (thinning + normals: input points → surface points), `mat`
+    /// (shrinking: surface points → balls), `sheets` (growing + filter: balls
+    /// → wall sheets). The fourth, `wall_voxels`, the stage's glue times.
+    pub fn stages(&self) -> [(&'static str, StageStat); 3] {
+        let [normals, mat, sheets, ..] = Stage::Mat.stats_keys() else { unreachable!("the mat stage records four entries") };
+        let stat = |seconds: f64, input: usize, output: usize| StageStat { seconds, input: input as u64, output: output as u64 };
         [
-            StageStat { stage: "normals", seconds: self.thin + self.normals, input: self.input_points, output: self.thinned_points },
-            StageStat { stage: "mat", seconds: self.shrink, input: self.thinned_points, output: self.balls },
-            StageStat { stage: "sheets", seconds: self.sheets + self.filter, input: self.balls, output: self.wall_balls },
+            (normals, stat(self.thin + self.normals, self.input_points, self.thinned_points)),
+            (mat, stat(self.shrink, self.thinned_points, self.balls)),
+            (sheets, stat(self.sheets + self.filter, self.balls, self.wall_sheets)),
         ]
     }
 }

@@ -43,10 +43,10 @@ impl StageDef for MatStage {
         let wv = mat::wall_voxels(&out, &local);
         crate::db::extraction::write_mat(ctx.tx, input, &out, &wv, || check_interrupt("mat")).await?;
         let tm = &out.timings;
-        let [normals, mat_key, sheets, wall_key] = Stage::Mat.stats_keys() else { unreachable!() };
-        ctx.stats.record(normals, tm.thin + tm.normals, tm.input_points as u64, tm.thinned_points as u64);
-        ctx.stats.record(mat_key, tm.shrink, tm.thinned_points as u64, tm.balls as u64);
-        ctx.stats.record(sheets, tm.sheets + tm.filter, tm.balls as u64, tm.wall_sheets as u64);
+        for (key, s) in tm.stages() {
+            ctx.stats.record(key, s.seconds, s.input, s.output);
+        }
+        let [.., wall_key] = Stage::Mat.stats_keys() else { unreachable!("the mat stage records four entries") };
         ctx.stats.record(wall_key, t.elapsed().as_secs_f64() - tm.total(), tm.wall_balls as u64, wv.len() as u64);
         let wall: HashSet<_> = wv.into_iter().collect();
         ctx.summary.wall_voxels = wall.len();

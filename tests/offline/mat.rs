@@ -180,6 +180,6 @@ fn output_is_consistent() {
         assert!(!b.is_wall || b.sheet.is_some_and(|s| o.sheets[s as usize].is_wall));
     }
     let st = o.timings.stages();
-    assert_eq!(st.map(|s| s.stage), ["normals", "mat", "sheets"]);
-    assert_eq!(st[2].output, o.balls.iter().filter(|b| b.is_wall).count());
+    assert_eq!(st.map(|(key, _)| key), ["normals", "mat", "sheets"]);
+    assert_eq!(st[2].1.output, o.sheets.iter().filter(|s| s.is_wall).count() as u64);
 }
