@@ -2,7 +2,9 @@
 //! (`indoor.space`, `indoor.door`, `indoor.node`, `indoor.edge`).
 //!
 //! The database reader fills a [`NavModel`]; the IndoorGML and GeoJSON
-//! exporters, the router and the plotter read it. Coordinates are world
+//! exporters, the router and the plotter read it. A [`Door`] is also what
+//! the extraction stages after `doors` read back of `indoor.door`, and
+//! [`DoorLine`] its line on the plan. Coordinates are world
 //! coordinates in the dataset's CRS; heights are floor level (contract).
 
 use serde::{Deserialize, Serialize};
@@ -125,6 +127,46 @@ pub struct Door {
     /// Unit vector across the opening in the horizontal plane (the walking
     /// direction through it), when known.
     pub normal: Option<[f64; 2]>,
+}
+
+impl Door {
+    /// The door as a line on the plan; an unknown normal is `[0, 0]` and an
+    /// unmeasured width 0 (a line no walk crosses).
+    pub fn line(&self) -> DoorLine {
+        DoorLine::across([self.center[0], self.center[1]], self.normal.unwrap_or([0.0, 0.0]), self.width_m.unwrap_or(0.0))
+    }
+}
+
+/// A door as a line on the floor plan (world xy, like the trajectory): the
+/// walker passed through it when his path crosses the line within its width.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DoorLine {
+    /// Centre of the opening, xy.
+    pub center: [f64; 2],
+    /// Unit normal of the wall (the walking direction through it).
+    pub normal: [f64; 2],
+    /// Half the opening's width, m.
+    pub half_width: f64,
+}
+
+impl DoorLine {
+    /// The line of an opening `width` m wide centred on `center`, across `normal`.
+    pub fn across(center: [f64; 2], normal: [f64; 2], width: f64) -> Self {
+        DoorLine { center, normal, half_width: width / 2.0 }
+    }
+
+    /// Does the segment a→b cross the line within the opening (plus `margin` m each side)?
+    pub fn crossed_by(&self, a: [f64; 2], b: [f64; 2], margin: f64) -> bool {
+        let side = |q: [f64; 2]| (q[0] - self.center[0]) * self.normal[0] + (q[1] - self.center[1]) * self.normal[1];
+        let (sa, sb) = (side(a), side(b));
+        if sa * sb > 0.0 || sa == sb {
+            return false;
+        }
+        let f = sa / (sa - sb);
+        let x = [a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1])];
+        let along = (x[0] - self.center[0]) * -self.normal[1] + (x[1] - self.center[1]) * self.normal[0];
+        along.abs() <= self.half_width + margin
+    }
 }
 
 /// Which graph a node or edge belongs to.

@@ -3,6 +3,8 @@
 //! ([`Crossing`], steps 2–3) and a measured doorway ([`DoorFound`],
 //! steps 4–5).
 
+use crate::model::DoorLine;
+
 /// How a door was found.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Method {
@@ -89,4 +91,11 @@ pub struct DoorFound {
     /// Found by the fallback and open up to the ceiling (no lintel), so
     /// nothing but the walk's narrowing says it is a door ([`merge`](super::merge())).
     pub open_fallback: bool,
+}
+
+impl DoorFound {
+    /// The door as the line the leak cutting tests the walk against.
+    pub fn line(&self) -> DoorLine {
+        DoorLine::across([self.center[0], self.center[1]], self.normal, self.width)
+    }
 }

@@ -8,7 +8,8 @@ use super::join::join_walked_across;
 use super::min_cut::min_vertex_cut;
 use super::parts::{components, walked_parts};
 use super::regions::{Region, walk_regions};
-use super::{DoorLine, LeakReport};
+use super::LeakReport;
+use crate::model::DoorLine;
 use crate::clusters::renumber_by_size;
 use crate::grid::{Grid, VoxelKey};
 use crate::model::Sample;
@@ -327,7 +328,7 @@ mod test {
         let doors: HashSet<VoxelKey> = (40..52).flat_map(|i| (9..12).map(move |j| (i, j, 0))).collect();
         let labels = labels_without(&walk, &doors);
         let traj = walk_along(&[[0.5, 1.0], [9.5, 1.0]]);
-        let line = DoorLine { center: [4.6, 1.2], normal: [0.0, 1.0], half_width: 0.6 };
+        let line = DoorLine::across([4.6, 1.2], [0.0, 1.0], 1.2);
         let (out, _, report) = cut_leaks(&grid(), &walk, &labels, &doors, &[line], &HashSet::new(), &traj, &WalkableParams::default());
         assert_eq!((report.regions, report.cuts), (2, 0), "{report:?}");
         assert_eq!(out.values().collect::<HashSet<_>>().len(), 1);

@@ -2,7 +2,7 @@
 
 use std::collections::{HashMap, HashSet};
 
-use super::DoorLine;
+use crate::model::DoorLine;
 use crate::grid::VoxelKey;
 use crate::model::Sample;
 use crate::walkable::{Surface, Walkable};
@@ -26,7 +26,7 @@ pub(super) fn two_rooms() -> (Walkable, HashSet<VoxelKey>) {
 
 /// The door of `two_rooms` as a line: x = 3.05, y from 0.95 to 1.95.
 pub(super) fn door_line() -> DoorLine {
-    DoorLine { center: [3.05, 1.45], normal: [1.0, 0.0], half_width: 0.5 }
+    DoorLine::across([3.05, 1.45], [1.0, 0.0], 1.0)
 }
 
 /// A walk along `pts` (x, y) at 1.3 m, a sample every 2 cm.

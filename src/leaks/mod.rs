@@ -49,7 +49,6 @@
 //! floor seen through a gap) leave the cluster too: a space is visited.
 
 mod cut;
-mod door_line;
 mod join;
 pub mod lintels;
 mod min_cut;
@@ -62,8 +61,6 @@ mod fixtures;
 
 /// Cutting the leaks between walked regions of a cluster.
 pub use cut::cut_leaks;
-/// A found door as a line on the floor plan.
-pub use door_line::DoorLine;
 /// A minimum vertex cut between two vertex sets of a graph.
 pub use min_cut::min_vertex_cut;
 /// The walked regions of each cluster.

@@ -3,7 +3,7 @@
 
 use std::collections::{HashMap, HashSet};
 
-use super::DoorLine;
+use crate::model::DoorLine;
 use crate::geom::{UnionFind, sq_dist2d as dist2};
 use crate::grid::{Grid, VoxelKey};
 use crate::model::Sample;

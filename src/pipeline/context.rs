@@ -30,7 +30,8 @@ use crate::error::ExtractError;
 use crate::grid::VoxelKey;
 use crate::model::SpaceOut;
 use crate::stage::RunStats;
-use crate::leaks::{DoorLine, LeakReport};
+use crate::leaks::LeakReport;
+use crate::model::DoorLine;
 use crate::walkable::{self, Occupancy, Surface, Walkable};
 
 use super::store;

@@ -10,7 +10,6 @@ use crate::doors::{self, DoorFound, DoorParams};
 use crate::params::ParamError;
 use crate::stage::Stage;
 use crate::walkable::Surface;
-use crate::leaks::DoorLine;
 
 /// Cell of the point index doors are measured on, m.
 const REFINE_INDEX_CELL: f64 = 0.25;
@@ -61,12 +60,7 @@ impl StageDef for DoorsStage {
         .get(0);
         tracing::debug!("{marked} door voxels");
         ctx.summary.doors = found.len();
-        ctx.art.door_lines = Some(found.iter().map(door_line).collect());
+        ctx.art.door_lines = Some(found.iter().map(DoorFound::line).collect());
         Ok(Some(Counts::new(cand.len(), found.len())))
     }
-}
-
-/// A found door as the line the leak cutting tests the walk against.
-pub fn door_line(d: &DoorFound) -> DoorLine {
-    DoorLine { center: [d.center[0], d.center[1]], normal: d.normal, half_width: d.width / 2.0 }
 }

@@ -116,10 +116,10 @@ pub async fn build_spaces(
         }
     }
     let all_voxels: HashSet<VoxelKey> = input.voxels.iter().map(|(k, _)| *k).collect();
-    let doors = read::space_doors(tx, id).await?;
-    let door_pts: Vec<([f64; 3], f64)> = doors.iter().map(|d| (d.at, d.width.unwrap_or(UNMEASURED_DOOR_WIDTH))).collect();
+    let doors = read::doors_in_table_order(tx, id).await?;
+    let door_pts: Vec<([f64; 3], f64)> = doors.iter().map(|d| (d.center, d.width_m.unwrap_or(UNMEASURED_DOOR_WIDTH))).collect();
     let doors_local: Vec<[f64; 3]> = door_pts.iter().map(|(p, _)| grid.to_local(*p)).collect();
-    let door_sides: Vec<(i64, i64)> = doors.iter().map(|d| (d.spaces[0].map_or(-1, i64::from), d.spaces[1].map_or(-1, i64::from))).collect();
+    let door_sides: Vec<(i64, i64)> = doors.iter().map(|d| (d.space_a.unwrap_or(-1), d.space_b.unwrap_or(-1))).collect();
 
     // Polygons per cluster in local coordinates (relative to the grid origin: spade and geo stay precise).
     let mut polys: Vec<(i64, MultiPolygon<f64>)> = Vec::new();

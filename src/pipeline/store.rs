@@ -13,7 +13,8 @@ use crate::db::copy::CopyWriter;
 use crate::db::{DbError, QueryContext, dataset};
 use crate::grid::VoxelKey;
 use crate::stage::Stage;
-use crate::leaks::{DoorLine, LeakReport};
+use crate::leaks::LeakReport;
+use crate::model::{Door, DoorLine};
 use crate::walkable::{Surface, Walkable};
 
 /// `indoor.stage_voxel.kind` of the walkable components (stage `clusters`; value: component id).
@@ -63,18 +64,7 @@ pub async fn read_trajectory_surfaces(tx: &Transaction<'_>, id: i32) -> Result<O
 
 /// The doors of dataset `id` as lines on the plan, in id order.
 pub async fn read_door_lines(tx: &Transaction<'_>, id: i32) -> Result<Vec<DoorLine>, DbError> {
-    let rows = tx
-        .query("SELECT ST_X(geom), ST_Y(geom), normal_x, normal_y, width_m FROM indoor.door WHERE dataset_id = $1 ORDER BY id", &[&id])
-        .await
-        .what("reading the doors")?;
-    Ok(rows
-        .iter()
-        .map(|r| DoorLine {
-            center: [r.get(0), r.get(1)],
-            normal: [r.get::<_, Option<f64>>(2).unwrap_or(0.0), r.get::<_, Option<f64>>(3).unwrap_or(0.0)],
-            half_width: r.get::<_, Option<f64>>(4).unwrap_or(0.0) / 2.0,
-        })
-        .collect())
+    Ok(crate::db::read::doors(tx, id).await?.iter().map(Door::line).collect())
 }
 
 /// The stage voxels of `kind` of dataset `id`, with their value (`-1` for none).

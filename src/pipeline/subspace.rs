@@ -40,7 +40,7 @@ impl StageDef for SubspaceStage {
 
 /// Build and write the navigation graph; returns (nodes, edges).
 pub async fn build_navigation(tx: &Transaction<'_>, input: &Input, config: &Config, spaces: &[SpaceOut]) -> Result<(usize, usize), ExtractError> {
-    let doors = read::navigation_doors(tx, input.id).await?;
+    let doors = read::doors(tx, input.id).await?;
     let ends = read::navigation_stair_ends(tx, input.id).await?;
     let limits = AccessLimits {
         min_width: config.access.min_door_width,

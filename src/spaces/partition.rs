@@ -45,6 +45,7 @@ use geo::{
 };
 
 use super::SpaceParams;
+use crate::model::DoorLine;
 use super::pole::segment_dist2;
 
 /// Ray-march step when measuring the gap between a door and a polygon, metres.
@@ -124,7 +125,7 @@ pub fn partition_with(
     let index = |id: i64| spaces.iter().position(|(s, _)| *s == id);
 
     // 1 + 2: door directions and bridges (directions measured on the input)
-    let mut lines: Vec<DoorLine> = Vec::new();
+    let mut lines: Vec<SidedLine> = Vec::new();
     for &(c, w, a, b) in doors {
         let (Some(ia), Some(ib)) = (index(a), index(b)) else { continue };
         if ia == ib || !(c[0].is_finite() && c[1].is_finite()) {
@@ -134,12 +135,12 @@ pub fn partition_with(
         let own_a = spaces[ia].1.difference(&spaces[ib].1);
         let own_b = spaces[ib].1.difference(&spaces[ia].1);
         let Some((n, da, db)) = door_direction(c, &own_a, &own_b, params.door_max_gap) else { continue };
-        let line = DoorLine { c, n, half_width: width / 2.0, a: ia, b: ib };
+        let line = SidedLine { line: DoorLine::across(c, n, width), a: ia, b: ib };
         if da > 0.0 {
-            polys[ia] = polys[ia].union(&line.rect(-(da + BRIDGE_OVERLAP), 0.0));
+            polys[ia] = polys[ia].union(&rect(&line.line, -(da + BRIDGE_OVERLAP), 0.0));
         }
         if db > 0.0 {
-            polys[ib] = polys[ib].union(&line.rect(0.0, db + BRIDGE_OVERLAP));
+            polys[ib] = polys[ib].union(&rect(&line.line, 0.0, db + BRIDGE_OVERLAP));
         }
         lines.push(line);
     }
@@ -155,11 +156,11 @@ pub fn partition_with(
                 let cm = MultiPolygon(vec![comp.clone()]);
                 let door = lines.iter().find(|l| {
                     ((l.a == i && l.b == j) || (l.a == j && l.b == i))
-                        && boundary_distance(&cm, l.c) <= l.half_width + params.door_max_gap
+                        && boundary_distance(&cm, l.line.center) <= l.line.half_width + params.door_max_gap
                 });
                 if let Some(l) = door {
                     // the half plane on the door's `a` side, clipped to the component's box
-                    let side_a = cm.intersection(&l.half_plane(comp));
+                    let side_a = cm.intersection(&half_plane(&l.line, comp));
                     let side_b = cm.difference(&side_a);
                     let (to_i, to_j) = if l.a == i { (side_a, side_b) } else { (side_b, side_a) };
                     polys[i] = polys[i].difference(&to_j);
@@ -187,38 +188,35 @@ pub fn partition_with(
         .collect()
 }
 
-/// A door's line: centre, unit walking direction `n` (from `a` to `b`), half width.
+/// A door's line (its normal the walking direction from space `a` to `b`)
+/// with the indices of those spaces.
 #[derive(Debug, Clone, Copy)]
-struct DoorLine {
-    c: [f64; 2],
-    n: [f64; 2],
-    half_width: f64,
+struct SidedLine {
+    line: DoorLine,
     a: usize,
     b: usize,
 }
 
-impl DoorLine {
-    /// Rectangle of the door's width between offsets `s0 < s1` along `n`.
-    fn rect(&self, s0: f64, s1: f64) -> Polygon<f64> {
-        let [nx, ny] = self.n;
-        let (ux, uy) = (-ny * self.half_width, nx * self.half_width);
-        let p = |s: f64, sign: f64| (self.c[0] + s * nx + sign * ux, self.c[1] + s * ny + sign * uy);
-        let ring = vec![p(s0, -1.0), p(s1, -1.0), p(s1, 1.0), p(s0, 1.0), p(s0, -1.0)];
-        Polygon::new(LineString::from(ring), vec![]).orient(Direction::Default)
-    }
+/// Rectangle of door line `l`'s width between offsets `s0 < s1` along its normal.
+fn rect(l: &DoorLine, s0: f64, s1: f64) -> Polygon<f64> {
+    let [nx, ny] = l.normal;
+    let (ux, uy) = (-ny * l.half_width, nx * l.half_width);
+    let p = |s: f64, sign: f64| (l.center[0] + s * nx + sign * ux, l.center[1] + s * ny + sign * uy);
+    let ring = vec![p(s0, -1.0), p(s1, -1.0), p(s1, 1.0), p(s0, 1.0), p(s0, -1.0)];
+    Polygon::new(LineString::from(ring), vec![]).orient(Direction::Default)
+}
 
-    /// The half plane `n · (x − c) ≤ 0` (the `a` side), as a polygon large
-    /// enough to cover `around`.
-    fn half_plane(&self, around: &Polygon<f64>) -> Polygon<f64> {
-        let r = around.bounding_rect().unwrap_or(Rect::new((0.0, 0.0), (0.0, 0.0)));
-        let reach = {
-            let dx = (r.min().x - self.c[0]).abs().max((r.max().x - self.c[0]).abs());
-            let dy = (r.min().y - self.c[1]).abs().max((r.max().y - self.c[1]).abs());
-            2.0 * (dx * dx + dy * dy).sqrt() + 1.0
-        };
-        let big = DoorLine { half_width: reach, ..*self };
-        big.rect(-reach, 0.0)
-    }
+/// The half plane `n · (x − c) ≤ 0` of door line `l` (the `a` side), as a
+/// polygon large enough to cover `around`.
+fn half_plane(l: &DoorLine, around: &Polygon<f64>) -> Polygon<f64> {
+    let r = around.bounding_rect().unwrap_or(Rect::new((0.0, 0.0), (0.0, 0.0)));
+    let reach = {
+        let dx = (r.min().x - l.center[0]).abs().max((r.max().x - l.center[0]).abs());
+        let dy = (r.min().y - l.center[1]).abs().max((r.max().y - l.center[1]).abs());
+        2.0 * (dx * dx + dy * dy).sqrt() + 1.0
+    };
+    let big = DoorLine { half_width: reach, ..*l };
+    rect(&big, -reach, 0.0)
 }
 
 /// The walking direction through a door and the gaps on both sides:

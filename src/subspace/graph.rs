@@ -37,7 +37,7 @@ use geo::BooleanOps;
 use super::portal::{Portal, Toward, anchor, frame_half};
 use super::{SubNodeKind, SubspaceParams, navigate_space_in, shortcuts};
 use crate::geom::sq_dist3d;
-use crate::model::{NodeKind, SpaceKind};
+use crate::model::{Door, NodeKind, SpaceKind};
 use crate::model::SpaceOut;
 
 /// First node id of the door nodes (`+ door id`).
@@ -64,26 +64,15 @@ pub struct DoorFrame {
 impl DoorFrame {
     /// Door `d`'s frame as [`Portal::frame`] holds it (none when its width
     /// was not measured).
-    pub fn of(&self, d: &NavDoor) -> Option<[f64; 2]> {
-        d.width.map(|w| [w / 2.0 + self.margin, self.depth])
+    pub fn of(&self, d: &Door) -> Option<[f64; 2]> {
+        d.width_m.map(|w| [w / 2.0 + self.margin, self.depth])
     }
 }
 
-/// A door (`indoor.door`).
-#[derive(Debug, Clone)]
-pub struct NavDoor {
-    /// Door id.
-    pub id: i32,
-    /// Centre of the opening at floor level, world.
-    pub at: [f64; 3],
-    /// Clear width, m, when measured.
-    pub width: Option<f64>,
-    /// Clear height, m, when measured.
-    pub height: Option<f64>,
-    /// The spaces on its two sides, when known.
-    pub spaces: [Option<i32>; 2],
-    /// Horizontal unit vector across the opening, when known.
-    pub normal: Option<[f64; 2]>,
+/// An id of an `integer` column (`indoor.door.id`, `space_a`, `space_b`)
+/// that a [`Door`] holds as an `i64`.
+fn int_id(id: i64) -> i32 {
+    i32::try_from(id).expect("ids of indoor.door are integers")
 }
 
 /// A stair end (`indoor.stair_end`).
@@ -117,8 +106,8 @@ pub struct AccessLimits {
 
 impl AccessLimits {
     /// A door is open to wheelchairs unless a measured width or height is below the limit.
-    pub fn accessible(&self, d: &NavDoor) -> bool {
-        d.width.is_none_or(|w| w >= self.min_width) && d.height.is_none_or(|h| h >= self.min_height)
+    pub fn accessible(&self, d: &Door) -> bool {
+        d.width_m.is_none_or(|w| w >= self.min_width) && d.height_m.is_none_or(|h| h >= self.min_height)
     }
 
     /// A slope flight from `a` to `b` is open to wheelchairs unless it rises
@@ -223,11 +212,21 @@ pub fn flight_pairs(ends: &[([f64; 3], bool)]) -> Vec<(usize, usize)> {
 /// use indoorload::model::SpaceKind;
 /// use indoorload::subspace::SubspaceParams;
 /// use indoorload::model::SpaceOut;
-/// use indoorload::subspace::graph::{AccessLimits, DoorFrame, NavDoor, navigation_graph};
+/// use indoorload::model::Door;
+/// use indoorload::subspace::graph::{AccessLimits, DoorFrame, navigation_graph};
 /// // two 4 m x 3 m rooms side by side, one door in the wall between them
 /// let room = |x0: f64| MultiPolygon(vec![polygon![(x: x0, y: 0.0), (x: x0 + 4.0, y: 0.0), (x: x0 + 4.0, y: 3.0), (x: x0, y: 3.0)]]);
 /// let spaces = [1, 2].map(|id| SpaceOut { id, kind: SpaceKind::Room, floor_z: 0.0, polygon: room(4.0 * (id - 1) as f64), node: [0.0; 2] });
-/// let door = NavDoor { id: 1, at: [4.0, 1.5, 0.0], width: Some(0.9), height: Some(2.0), spaces: [Some(1), Some(2)], normal: Some([1.0, 0.0]) };
+/// let door = Door {
+///     id: 1,
+///     center: [4.0, 1.5, 0.0],
+///     width_m: Some(0.9),
+///     height_m: Some(2.0),
+///     method: "above".into(),
+///     space_a: Some(1),
+///     space_b: Some(2),
+///     normal: Some([1.0, 0.0]),
+/// };
 /// let limits = AccessLimits { min_width: 0.8, min_height: 1.9, max_gradient: 1.0 / 12.0 };
 /// let frame = DoorFrame { depth: 0.25, margin: 0.15 };
 /// let g = navigation_graph(&spaces, &[door], &[], [0.0; 3], limits, frame, &SubspaceParams::default());
@@ -237,7 +236,7 @@ pub fn flight_pairs(ends: &[([f64; 3], bool)]) -> Vec<(usize, usize)> {
 /// ```
 pub fn navigation_graph(
     spaces: &[SpaceOut],
-    doors: &[NavDoor],
+    doors: &[Door],
     ends: &[NavStairEnd],
     origin: [f64; 3],
     limits: AccessLimits,
@@ -255,12 +254,12 @@ pub fn navigation_graph(
 
     // Door nodes, shared by the door's two spaces.
     for d in doors {
-        let node = DOOR_BASE + d.id;
-        nodes.push(NavNode { id: node, kind: NodeKind::Door, space: None, door: Some(d.id), at: d.at });
+        let node = DOOR_BASE + int_id(d.id);
+        nodes.push(NavNode { id: node, kind: NodeKind::Door, space: None, door: Some(int_id(d.id)), at: d.center });
         let toward = d.normal.map_or(Toward::Unknown, Toward::Normal);
         let accessible = limits.accessible(d);
-        for s in d.spaces.into_iter().flatten() {
-            portals.entry(s).or_default().push(Portal { node, at: d.at, toward, accessible, frame: frame.of(d) });
+        for s in [d.space_a, d.space_b].into_iter().flatten().map(int_id) {
+            portals.entry(s).or_default().push(Portal { node, at: d.center, toward, accessible, frame: frame.of(d) });
         }
     }
     // Stair ends: a portal of the floor space they lead to, and an end of their flight.
@@ -393,8 +392,8 @@ mod test {
         SpaceOut { id, kind, floor_z, polygon, node: [0.0; 2] }
     }
 
-    fn door(id: i32, at: [f64; 3], width: f64, spaces: [Option<i32>; 2], normal: [f64; 2]) -> NavDoor {
-        NavDoor { id, at, width: Some(width), height: Some(2.0), spaces, normal: Some(normal) }
+    fn door(id: i64, center: [f64; 3], width: f64, [space_a, space_b]: [Option<i64>; 2], normal: [f64; 2]) -> Door {
+        Door { id, center, width_m: Some(width), height_m: Some(2.0), method: "above".into(), space_a, space_b, normal: Some(normal) }
     }
 
     const LIMITS: AccessLimits = AccessLimits { min_width: 0.8, min_height: 1.9, max_gradient: 1.0 / 12.0 };
@@ -411,7 +410,7 @@ mod test {
     /// x = 2 with its normal turned 9° (as a leaf open at an angle turns it),
     /// door 2 at x = 7. The hall's polygon has a bay where each frame was
     /// kept out of it.
-    fn hall_with_door_bays() -> (Vec<SpaceOut>, Vec<NavDoor>) {
+    fn hall_with_door_bays() -> (Vec<SpaceOut>, Vec<Door>) {
         let t = 9f64.to_radians();
         let doors = vec![
             door(1, [2.0, -0.05, 0.0], 0.9, [Some(1), None], [-t.sin(), t.cos()]),
@@ -419,8 +418,8 @@ mod test {
         ];
         let mut hall = rect(0.0, 0.0, 10.0, 4.0);
         for d in &doors {
-            let p = Portal { node: 0, at: d.at, toward: Toward::Normal(d.normal.unwrap()), accessible: true, frame: FRAME.of(d) };
-            let into = [d.at[0] + d.normal.unwrap()[0], d.at[1] + d.normal.unwrap()[1], 0.0];
+            let p = Portal { node: 0, at: d.center, toward: Toward::Normal(d.normal.unwrap()), accessible: true, frame: FRAME.of(d) };
+            let into = [d.center[0] + d.normal.unwrap()[0], d.center[1] + d.normal.unwrap()[1], 0.0];
             hall = hall.difference(&MultiPolygon(vec![frame_half(&p, into).unwrap()]));
         }
         (vec![space(1, SpaceKind::Corridor, 0.0, hall)], doors)
@@ -434,7 +433,7 @@ mod test {
         let corner = door(3, [0.5, -0.05, 0.0], 0.9, [Some(1), None], [0.0, 1.0]);
         let portals: Vec<Portal> = doors.iter().chain([&corner]).map(|d| Portal {
             node: 0,
-            at: d.at,
+            at: d.center,
             toward: Toward::Normal(d.normal.unwrap()),
             accessible: true,
             frame: FRAME.of(d),
@@ -447,8 +446,8 @@ mod test {
         assert!(sight.unsigned_area() > hall.unsigned_area() + 0.2, "the bays are filled");
         for d in &doors {
             let n = d.normal.unwrap();
-            let in_bay = geo::Point::new(d.at[0] + 0.15 * n[0], d.at[1] + 0.15 * n[1]);
-            assert!(!hall.contains(&in_bay) && sight.contains(&in_bay), "{:?}", d.at);
+            let in_bay = geo::Point::new(d.center[0] + 0.15 * n[0], d.center[1] + 0.15 * n[1]);
+            assert!(!hall.contains(&in_bay) && sight.contains(&in_bay), "{:?}", d.center);
         }
     }
 
@@ -467,7 +466,7 @@ mod test {
         assert!((len - (0.3 + 5.05 + 0.3)).abs() < 0.05, "{len} {:?}", d2d[0].line);
         // Without the frames the turned door's bay cuts that line of sight.
         let no_frames = DoorFrame { depth: 0.0, margin: 0.0 };
-        let unmeasured: Vec<NavDoor> = doors.iter().map(|d| NavDoor { width: None, ..d.clone() }).collect();
+        let unmeasured: Vec<Door> = doors.iter().map(|d| Door { width_m: None, ..d.clone() }).collect();
         for (ds, f) in [(&doors, no_frames), (&unmeasured, FRAME)] {
             let g = navigation_graph(&spaces, ds, &[], [0.0; 3], LIMITS, f, &SubspaceParams::default());
             assert!(door_to_door(&g).is_empty(), "{:?}", g.edges);
@@ -479,7 +478,7 @@ mod test {
     }
 
     /// Two 4 m x 3 m rooms side by side (x 0–4 and 4–8), one door in the wall between them.
-    fn two_rooms(width: f64) -> (Vec<SpaceOut>, Vec<NavDoor>) {
+    fn two_rooms(width: f64) -> (Vec<SpaceOut>, Vec<Door>) {
         let spaces = vec![space(1, SpaceKind::Room, 0.0, rect(0.0, 0.0, 4.0, 3.0)), space(2, SpaceKind::Room, 0.0, rect(4.0, 0.0, 8.0, 3.0))];
         (spaces, vec![door(7, [4.0, 1.5, 0.0], width, [Some(1), Some(2)], [1.0, 0.0])])
     }
@@ -494,7 +493,7 @@ mod test {
             SpaceOut { polygon: s.polygon.map_coords(|c| geo::Coord { x: c.x + o[0], y: c.y + o[1] }), ..s.clone() }
         };
         let spaces: Vec<SpaceOut> = spaces.iter().map(shift).collect();
-        let doors: Vec<NavDoor> = doors.into_iter().map(|d| NavDoor { at: [d.at[0] + o[0], d.at[1] + o[1], 0.0], ..d }).collect();
+        let doors: Vec<Door> = doors.into_iter().map(|d| Door { center: [d.center[0] + o[0], d.center[1] + o[1], 0.0], ..d }).collect();
         let g = navigation_graph(&spaces, &doors, &[], o, LIMITS, FRAME, &SubspaceParams::default());
         // The door node (its id after the door's), then one space node per room (one door each).
         let ids: Vec<(i32, NodeKind, Option<i32>, Option<i32>)> = g.nodes.iter().map(|n| (n.id, n.kind, n.space, n.door)).collect();
@@ -510,7 +509,7 @@ mod test {
         let ends: Vec<(i32, i32, i32, bool)> = g.edges.iter().map(|e| (e.id, e.source, e.target, e.wheelchair)).collect();
         assert_eq!(ends, [(1_000_000, 1_000_007, 1_400_000, true), (1_000_001, 1_000_007, 1_400_001, true)]);
         for (e, n) in g.edges.iter().zip(&g.nodes[1..]) {
-            assert_eq!(e.line[0], doors[0].at);
+            assert_eq!(e.line[0], doors[0].center);
             assert!(close(*e.line.last().unwrap(), n.at, 1e-9), "{:?} ends at {:?}", e.line, n.at);
         }
         // The line enters the room door_approach (0.3 m) along the door's normal.
@@ -525,7 +524,7 @@ mod test {
         assert_eq!(g.edges.len(), 2);
         assert!(g.edges.iter().all(|e| !e.wheelchair));
         // Unmeasured width and height: open.
-        let doors = vec![NavDoor { width: None, height: None, ..doors[0].clone() }];
+        let doors = vec![Door { width_m: None, height_m: None, ..doors[0].clone() }];
         let g = navigation_graph(&spaces, &doors, &[], [0.0; 3], LIMITS, FRAME, &SubspaceParams::default());
         assert!(g.edges.iter().all(|e| e.wheelchair));
     }
@@ -628,7 +627,7 @@ mod test {
         let g = navigation_graph(&spaces, &doors, &ends, [0.0; 3], LIMITS, FRAME, &SubspaceParams::default());
         // The flight (second space) makes its bottom-to-top edge, then the door's straight join to the top end,
         // closed to wheelchairs (a stair); the upper room's graph joins the door and the top end again, through the room.
-        let join = NavEdge { id: 1_000_002, source: 1_000_004, target: 1_200_002, wheelchair: false, line: vec![doors[0].at, ends[1].at] };
+        let join = NavEdge { id: 1_000_002, source: 1_000_004, target: 1_200_002, wheelchair: false, line: vec![doors[0].center, ends[1].at] };
         assert_eq!(g.edges[2], join, "{:?}", g.edges);
         assert!(!g.edges.iter().any(|e| e.source == 1_000_004 && e.target == 1_200_001), "{:?}", g.edges);
         assert!(g.edges[3..].iter().all(|e| e.line.len() > 2 && e.wheelchair), "{:?}", g.edges);

@@ -10,7 +10,7 @@ use crate::grid::{Grid, VoxelKey};
 use crate::model::Sample;
 use crate::model::{Door, Edge, GraphKind, NavModel, Node, NodeKind, Polygon2, Space, SpaceKind};
 use crate::model::SpaceOut;
-use crate::subspace::graph::{NavDoor, NavStairEnd};
+use crate::subspace::graph::NavStairEnd;
 use crate::voxel::{CentroidAccumulator, VoxelStat};
 
 /// A dataset's grid and CRS.
@@ -91,28 +91,7 @@ pub async fn model<C: GenericClient>(c: &C, name: &str) -> Result<NavModel, DbEr
             polygons: g.map(rings).unwrap_or_default(),
         });
     }
-    let mut doors = Vec::new();
-    for r in c
-        .query(
-            "SELECT id, ST_AsEWKB(geom), width_m, height_m, method, space_a, space_b, normal_x, normal_y FROM indoor.door WHERE dataset_id = $1 ORDER BY id",
-            &[&id],
-        )
-        .await
-        .what("reading doors")?
-    {
-        let nx: Option<f64> = r.get(7);
-        let ny: Option<f64> = r.get(8);
-        doors.push(Door {
-            id: r.get::<_, i32>(0) as i64,
-            center: point(&r, 1),
-            width_m: r.get(2),
-            height_m: r.get(3),
-            method: r.get(4),
-            space_a: r.get::<_, Option<i32>>(5).map(i64::from),
-            space_b: r.get::<_, Option<i32>>(6).map(i64::from),
-            normal: nx.zip(ny).map(|(x, y)| [x, y]),
-        });
-    }
+    let doors = doors(c, id).await?;
     let mut nodes = Vec::new();
     for r in c
         .query("SELECT id, graph, kind, space_id, door_id, ST_AsEWKB(geom) FROM indoor.node WHERE dataset_id = $1 ORDER BY graph, id", &[&id])
@@ -255,27 +234,42 @@ pub async fn extraction_spaces<C: GenericClient>(c: &C, id: i32) -> Result<Vec<S
     Ok(out)
 }
 
-/// The doors of dataset `id` as the navigation graph needs them, by id.
-pub async fn navigation_doors<C: GenericClient>(c: &C, id: i32) -> Result<Vec<NavDoor>, DbError> {
+/// The doors of dataset `id` (`indoor.door`), by id; a centre that cannot
+/// be read is NaN.
+pub async fn doors<C: GenericClient>(c: &C, id: i32) -> Result<Vec<Door>, DbError> {
+    read_doors(c, id, "ORDER BY id").await
+}
+
+/// The doors of dataset `id` in the table's order (no `ORDER BY`; the
+/// spaces stage's partition depends on it), else as [`doors`].
+pub async fn doors_in_table_order<C: GenericClient>(c: &C, id: i32) -> Result<Vec<Door>, DbError> {
+    read_doors(c, id, "").await
+}
+
+/// The one reader of `indoor.door` rows; `order` ends the query.
+async fn read_doors<C: GenericClient>(c: &C, id: i32, order: &str) -> Result<Vec<Door>, DbError> {
     let rows = c
         .query(
-            "SELECT id, ST_X(geom), ST_Y(geom), ST_Z(geom), width_m, height_m, space_a, space_b, normal_x, normal_y FROM indoor.door WHERE dataset_id = $1 ORDER BY id",
+            &format!("SELECT id, ST_AsEWKB(geom), width_m, height_m, method, space_a, space_b, normal_x, normal_y FROM indoor.door WHERE dataset_id = $1 {order}"),
             &[&id],
         )
         .await
         .what("reading doors")?;
     Ok(rows
         .iter()
-        .map(|r| NavDoor {
-            id: r.get(0),
-            at: [r.get(1), r.get(2), r.get(3)],
-            width: r.get(4),
-            height: r.get(5),
-            spaces: [r.get(6), r.get(7)],
-            normal: match (r.get::<_, Option<f64>>(8), r.get::<_, Option<f64>>(9)) {
-                (Some(x), Some(y)) => Some([x, y]),
-                _ => None,
-            },
+        .map(|r| {
+            let nx: Option<f64> = r.get(7);
+            let ny: Option<f64> = r.get(8);
+            Door {
+                id: r.get::<_, i32>(0) as i64,
+                center: point(r, 1),
+                width_m: r.get(2),
+                height_m: r.get(3),
+                method: r.get(4),
+                space_a: r.get::<_, Option<i32>>(5).map(i64::from),
+                space_b: r.get::<_, Option<i32>>(6).map(i64::from),
+                normal: nx.zip(ny).map(|(x, y)| [x, y]),
+            }
         })
         .collect())
 }
@@ -373,24 +367,4 @@ pub async fn cluster_voxels<C: GenericClient>(c: &C, id: i32) -> Result<Vec<Clus
         .await
         .what("reading clusters")?;
     Ok(rows.iter().map(|r| ClusterVoxel { cluster: r.get(0), key: (r.get(1), r.get(2), r.get(3)), surface: r.get(4) }).collect())
-}
-
-/// A door as the spaces stage needs it: its point (world), width if measured, and the spaces on its sides.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SpaceDoor {
-    /// Centre of the opening at floor level, world.
-    pub at: [f64; 3],
-    /// Clear width, m, when measured.
-    pub width: Option<f64>,
-    /// The spaces on its two sides, when known.
-    pub spaces: [Option<i32>; 2],
-}
-
-/// The doors of dataset `id` for the spaces stage, in the table's order.
-pub async fn space_doors<C: GenericClient>(c: &C, id: i32) -> Result<Vec<SpaceDoor>, DbError> {
-    let rows = c
-        .query("SELECT ST_X(geom), ST_Y(geom), ST_Z(geom), width_m, space_a, space_b FROM indoor.door WHERE dataset_id = $1", &[&id])
-        .await
-        .what("reading doors")?;
-    Ok(rows.iter().map(|r| SpaceDoor { at: [r.get(0), r.get(1), r.get(2)], width: r.get(3), spaces: [r.get(4), r.get(5)] }).collect())
 }
