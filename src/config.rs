@@ -18,6 +18,7 @@ use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 pub use crate::params::{ParamError, check_range};
+use crate::params::read_section;
 
 use crate::doors::DoorParams;
 use crate::mat::MatParams;
@@ -136,12 +137,16 @@ pub struct Config {
     /// Normals, shrinking balls, medial sheets, wall-sheet filter.
     pub mat: MatParams,
     /// Walkable space and dynamic objects.
+    #[serde(deserialize_with = "read_section")]
     pub walkable: WalkableParams,
     /// Doorway detection.
+    #[serde(deserialize_with = "read_section")]
     pub doors: DoorParams,
     /// Space polygons.
+    #[serde(deserialize_with = "read_section")]
     pub spaces: SpaceParams,
     /// Subspacing and navigation graph.
+    #[serde(deserialize_with = "read_section")]
     pub subspace: SubspaceParams,
     /// Storeys from floor heights (one rule for the whole tool).
     pub storeys: StoreyParams,
@@ -257,7 +262,7 @@ mod test {
         let block = &section[start..start + section[start..].find("```").expect("the block's end")];
         let c = Config::from_toml_str(block).unwrap_or_else(|e| panic!("README example: {e}"));
         c.validate().unwrap_or_else(|e| panic!("README example: {e}"));
-        assert_eq!(c.spaces.face_reach, 0.1);
+        assert_eq!(c.spaces.face.reach, 0.1);
     }
 
     #[test]
@@ -282,5 +287,106 @@ mod test {
         c.voxel.size = -1.0;
         let e = c.validate().unwrap_err();
         assert_eq!(e.param, "voxel.size");
+    }
+
+    /// The sections whose groups were nested, read from the nested and the old flat form.
+    const NESTED_TOML: &str = "[doors]\nmax_width = 1.7\n[doors.fallback]\nenabled = false\nmax_width = 1.5\nmax_run = 0.8\n\
+        [walkable]\nheadroom = 1.9\n[walkable.dynamic]\nspan = 2.0\n[walkable.leak]\nmax_gap = 1.6\n[walkable.lintel]\ndrop = 0.25\n\
+        [walkable.stair_ends]\nmerge = 0.9\n[spaces]\nmin_hole_area = 0.2\n[spaces.alpha]\nfixed = 0.3\nstep = 1.5\n\
+        [spaces.face]\nreach = 0.08\n[spaces.snap]\npasses = 2\n[spaces.ceiling]\nsample_every = 5\n\
+        [subspace]\nprune_length = 0.4\n[subspace.shortcut]\ngain = 0.8\n";
+    const FLAT_TOML: &str = "[doors]\nmax_width = 1.7\nfallback = false\nfallback_max_width = 1.5\nmax_fallback_run = 0.8\n\
+        [walkable]\nheadroom = 1.9\ndynamic_span = 2.0\nleak_max_gap = 1.6\nlintel_drop = 0.25\nstair_end_merge = 0.9\n\
+        [spaces]\nmin_hole_area = 0.2\nalpha = 0.3\nalpha_step = 1.5\nface_reach = 0.08\nsnap_passes = 2\nceiling_sample_every = 5\npole_precision = 0.02\n\
+        [subspace]\nprune_length = 0.4\nshortcut_gain = 0.8\n";
+
+    #[test]
+    fn old_flat_names_read_as_the_nested_ones() {
+        let nested = Config::from_toml_str(NESTED_TOML).unwrap();
+        assert_eq!(nested.doors.fallback.max_width, 1.5);
+        assert!(!nested.doors.fallback.enabled);
+        assert_eq!(nested.spaces.alpha.fixed, Some(0.3));
+        assert_ne!(nested, Config::default());
+        let flat = Config::from_toml_str(FLAT_TOML).unwrap();
+        assert_eq!(flat, nested);
+        // The same in JSON, as `indoor.dataset.params` stored it.
+        let flat_json: serde_json::Value = serde_json::from_str(
+            r#"{"doors": {"max_width": 1.7, "fallback": false, "fallback_max_width": 1.5, "max_fallback_run": 0.8},
+                "walkable": {"headroom": 1.9, "dynamic_span": 2.0, "leak_max_gap": 1.6, "lintel_drop": 0.25, "stair_end_merge": 0.9},
+                "spaces": {"min_hole_area": 0.2, "alpha": 0.3, "alpha_step": 1.5, "face_reach": 0.08, "snap_passes": 2,
+                           "ceiling_sample_every": 5, "pole_precision": 0.02},
+                "subspace": {"prune_length": 0.4, "shortcut_gain": 0.8}}"#,
+        )
+        .unwrap();
+        assert_eq!(serde_json::from_value::<Config>(flat_json).unwrap(), nested);
+        assert_eq!(serde_json::from_value::<Config>(nested.to_json()).unwrap(), nested);
+        // A stored `"alpha": null` (automatic α) is `alpha.fixed` unset.
+        let auto: Config = serde_json::from_str(r#"{"spaces": {"alpha": null, "alpha_min_voxels": 0.8}}"#).unwrap();
+        assert_eq!(auto.spaces.alpha.fixed, None);
+        assert_eq!(auto.spaces.alpha.min_voxels, 0.8);
+    }
+
+    #[test]
+    fn every_default_round_trips_through_json_nested() {
+        let d = Config::default();
+        let json = d.to_json();
+        assert!(json["doors"]["fallback"]["max_width"].is_number(), "{json}");
+        assert!(json["doors"].get("fallback_max_width").is_none());
+        assert!(json["spaces"].get("pole_precision").is_none());
+        for section in ["walkable", "doors", "spaces", "subspace"] {
+            assert!(json[section].as_object().unwrap().values().any(|v| v.is_object()), "{section} has groups");
+        }
+        assert_eq!(serde_json::from_value::<Config>(json.clone()).unwrap(), d);
+        // And through its text, as the database hands it back.
+        assert_eq!(serde_json::from_str::<Config>(&json.to_string()).unwrap(), d);
+    }
+
+    #[test]
+    fn unknown_keys_old_or_new_style_are_named() {
+        for (text, bad) in [
+            ("[doors]\nfallback_max_widht = 1.5\n", "fallback_max_widht"),
+            ("[doors.fallback]\nmax_widht = 1.5\n", "max_widht"),
+            ("[walkable]\nleak_max_gapp = 1.5\n", "leak_max_gapp"),
+            ("[walkable.leak]\nmax_gapp = 1.5\n", "max_gapp"),
+            ("[spaces]\nalfa = 0.3\n", "alfa"),
+            ("[subspace.shortcut]\ngian = 0.8\n", "gian"),
+        ] {
+            let e = Config::from_toml_str(text).unwrap_err();
+            assert!(e.contains(bad), "{text}: {e}");
+        }
+        let e = serde_json::from_str::<Config>(r#"{"doors": {"fallback": {"enabeld": true}}}"#).unwrap_err().to_string();
+        assert!(e.contains("enabeld"), "{e}");
+        // One value under both names is refused, naming both.
+        let e = Config::from_toml_str("[doors]\nfallback_lintel = 0.2\n[doors.fallback]\nlintel = 0.3\n").unwrap_err();
+        assert!(e.contains("fallback_lintel") && e.contains("fallback.lintel"), "{e}");
+    }
+
+    #[test]
+    fn validate_names_the_nested_key() {
+        let mut c = Config::default();
+        c.doors.fallback.max_width = 5.0;
+        assert_eq!(c.validate().unwrap_err().param, "doors.fallback.max_width");
+        let mut c = Config::default();
+        c.walkable.lintel.min_span = 3.0;
+        assert_eq!(c.validate().unwrap_err().param, "walkable.lintel.min_span");
+    }
+
+    #[test]
+    fn params_stored_before_the_groups_still_read() {
+        // `Config::default().to_json()` of the flat layout (every key of the
+        // old structs, `spaces.pole_precision` included): the defaults, unchanged.
+        let old: Config = serde_json::from_str(include_str!("../tests/fixtures/params-c7a378c.json")).unwrap();
+        assert_eq!(old, Config::default());
+        // Params a dataset of an older release stored (tests/fixtures/upgrade-3bfa16b).
+        let text = include_str!("../tests/fixtures/params-3bfa16b.json");
+        let stored: serde_json::Value = serde_json::from_str(text).unwrap();
+        let c: Config = serde_json::from_str(text).unwrap();
+        assert_eq!(c.doors.fallback.enabled, stored["doors"]["fallback"].as_bool().unwrap());
+        assert_eq!(c.doors.fallback.widening, stored["doors"]["fallback_widening"].as_f64().unwrap());
+        assert_eq!(c.doors.fallback.max_run, stored["doors"]["max_fallback_run"].as_f64().unwrap());
+        assert_eq!(c.walkable.dynamic.span, stored["walkable"]["dynamic_span"].as_f64().unwrap());
+        assert_eq!(c.spaces.alpha.min_voxels, stored["spaces"]["alpha_min_voxels"].as_f64().unwrap());
+        assert_eq!(c.spaces.alpha.fixed, stored["spaces"]["alpha"].as_f64());
+        assert_eq!(c.doors.max_width, stored["doors"]["max_width"].as_f64().unwrap());
     }
 }

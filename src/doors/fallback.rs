@@ -1,8 +1,8 @@
 //! Step 3: fallback passages without wall sheets (beyond the thesis; its
 //! scan lost 7 of 23 doors without wall sheets on both faces, §6.1–6.2).
 //! A doorway is also a short narrow stretch of the walk: at 1 m above the
-//! floor the free width across the walk drops below `fallback_max_width`
-//! over at most `max_fallback_run` metres, with wider space before and
+//! floor the free width across the walk drops below `fallback.max_width`
+//! over at most `fallback.max_run` metres, with wider space before and
 //! after, the walk goes straight through, and both sides are walls up to
 //! 2.2 m. [`super::measure()`] then asks for a top over the opening.
 
@@ -42,8 +42,8 @@ const FALLBACK_DIR_REACH: f64 = 0.3;
 /// itself between the jambs.
 const MIN_WIDTH_SHARE: f64 = 0.8;
 
-/// A narrow sample lies within this share of `fallback_lintel_widening` of
-/// the narrowest width over `max_fallback_run` around it: otherwise the
+/// A narrow sample lies within this share of `fallback.lintel_widening` of
+/// the narrowest width over `fallback.max_run` around it: otherwise the
 /// corridor next to a doorway would be part of the doorway's stretch.
 const NARROWEST_SLACK: f64 = 0.5;
 
@@ -136,25 +136,25 @@ pub fn fallback_crossings(grid: &Grid, occ: &Occupancy, samples: &[Sample], p: &
         .collect();
     let sub: Vec<Sample> = idx.iter().map(|&i| samples[i]).collect();
     let widths: Vec<Option<f64>> = info.iter().map(|x| x.map(|x| x.0)).collect();
-    // Narrow: under `fallback_max_width`, and narrower by `fallback_lintel_widening`
+    // Narrow: under `fallback.max_width`, and narrower by `fallback.lintel_widening`
     // than somewhere within [`WIDER_REACH`] of walk before and after it, so that a
-    // doorway in a corridor that is itself under `fallback_max_width` (a
+    // doorway in a corridor that is itself under `fallback.max_width` (a
     // partition's door) stands out from the corridor.
     // It must also be near the narrowest of its own stretch (within
-    // [`NARROWEST_SLACK`] × `fallback_lintel_widening` of the narrowest over `max_fallback_run`), or the
+    // [`NARROWEST_SLACK`] × `fallback.lintel_widening` of the narrowest over `fallback.max_run`), or the
     // corridor next to a doorway would be part of the doorway's stretch.
     let max = |v: Vec<f64>| v.into_iter().fold(0.0, f64::max);
     let min = |v: Vec<f64>| v.into_iter().fold(f64::INFINITY, f64::min);
     let narrow: Vec<bool> = (0..sub.len())
         .map(|i| {
             widths[i].is_some_and(|w| {
-                let half = p.max_fallback_run / 2.0;
+                let half = p.fallback.max_run / 2.0;
                 let narrowest = min(widths_within(&sub, &widths, i, -1, half)).min(min(widths_within(&sub, &widths, i, 1, half)));
-                w < p.fallback_max_width
+                w < p.fallback.max_width
                     && w >= p.min_width * MIN_WIDTH_SHARE
-                    && w <= narrowest + p.fallback_lintel_widening * NARROWEST_SLACK
-                    && max(widths_within(&sub, &widths, i, -1, WIDER_REACH)) > w + p.fallback_lintel_widening
-                    && max(widths_within(&sub, &widths, i, 1, WIDER_REACH)) > w + p.fallback_lintel_widening
+                    && w <= narrowest + p.fallback.lintel_widening * NARROWEST_SLACK
+                    && max(widths_within(&sub, &widths, i, -1, WIDER_REACH)) > w + p.fallback.lintel_widening
+                    && max(widths_within(&sub, &widths, i, 1, WIDER_REACH)) > w + p.fallback.lintel_widening
             })
         })
         .collect();
@@ -162,7 +162,7 @@ pub fn fallback_crossings(grid: &Grid, occ: &Occupancy, samples: &[Sample], p: &
     for (a, b) in runs(&sub, &narrow, FALLBACK_RUN_GAP) {
         let len = path_len(&sub, a, b);
         tracing::trace!("fallback run at {:?}: {len:.2} m", sub[(a + b) / 2].p);
-        if len > p.max_fallback_run {
+        if len > p.fallback.max_run {
             continue;
         }
         let w_in = (a..=b).filter_map(|i| info[i].map(|x| x.0)).fold(f64::INFINITY, f64::min);
@@ -183,7 +183,7 @@ pub fn fallback_crossings(grid: &Grid, occ: &Occupancy, samples: &[Sample], p: &
                 }
                 if let Some((w, _, l, r)) = info[i] {
                     widest = widest.max(w - w_in);
-                    both |= l > l_in + p.fallback_side_widening && r > r_in + p.fallback_side_widening;
+                    both |= l > l_in + p.fallback.side_widening && r > r_in + p.fallback.side_widening;
                 }
             }
             (widest, both)
@@ -193,7 +193,7 @@ pub fn fallback_crossings(grid: &Grid, occ: &Occupancy, samples: &[Sample], p: &
         // A doorway opens out on both sides of the walk at least on one side
         // of the wall; a stretch of corridor between two openings in its side
         // walls widens on one side only, before and after.
-        if !(widening > p.fallback_lintel_widening && (before.1 || after.1)) {
+        if !(widening > p.fallback.lintel_widening && (before.1 || after.1)) {
             tracing::trace!("fallback run at {:?}: not wider before and after", sub[(a + b) / 2].p);
             continue;
         }
@@ -205,7 +205,7 @@ pub fn fallback_crossings(grid: &Grid, occ: &Occupancy, samples: &[Sample], p: &
         // A doorway is walked straight through; where the walk turns (into
         // a door beside it, round a corner) the width across it shrinks and
         // grows with the turn, not with the walls.
-        if turn_angle(samples, idx[mid], p.fallback_turn_reach) > p.fallback_max_turn_deg.to_radians() {
+        if turn_angle(samples, idx[mid], p.fallback.turn_reach) > p.fallback.max_turn_deg.to_radians() {
             tracing::trace!("fallback run at {:?}: the walk turns", s.p);
             continue;
         }
@@ -222,16 +222,16 @@ pub fn fallback_crossings(grid: &Grid, occ: &Occupancy, samples: &[Sample], p: &
             scanner_z: s.p[2],
             dir: walk_dir(samples, idx[mid], CROSSING_DIR_REACH),
             method: Method::Fallback,
-            needs_lintel: widening < p.fallback_widening || in_narrow_corridor(&sub, &widths, a, b, p),
+            needs_lintel: widening < p.fallback.widening || in_narrow_corridor(&sub, &widths, a, b, p),
         });
     }
     out
 }
 
-/// Does the walk's passage stay under `fallback_max_width` over more than
-/// `max_fallback_run` around samples `a..=b` (a narrow corridor)?
+/// Does the walk's passage stay under `fallback.max_width` over more than
+/// `fallback.max_run` around samples `a..=b` (a narrow corridor)?
 fn in_narrow_corridor(sub: &[Sample], widths: &[Option<f64>], a: usize, b: usize, p: &DoorParams) -> bool {
-    let narrow = |i: usize| widths[i].is_some_and(|w| w < p.fallback_max_width);
+    let narrow = |i: usize| widths[i].is_some_and(|w| w < p.fallback.max_width);
     let (mut lo, mut hi) = (a, b);
     while lo > 0 && narrow(lo - 1) {
         lo -= 1;
@@ -239,7 +239,7 @@ fn in_narrow_corridor(sub: &[Sample], widths: &[Option<f64>], a: usize, b: usize
     while hi + 1 < sub.len() && narrow(hi + 1) {
         hi += 1;
     }
-    path_len(sub, lo, hi) > p.max_fallback_run
+    path_len(sub, lo, hi) > p.fallback.max_run
 }
 
 /// The widths over the walk up to `reach` metres from sample `i`,
@@ -312,7 +312,7 @@ mod test {
         let g = Grid::new([0.0; 3], 0.05);
         let wp = WalkableParams::default();
         let p = DoorParams::default();
-        assert!(1.25 < p.fallback_max_width && 1.25 - 0.85 < p.fallback_widening, "the case this test is about");
+        assert!(1.25 < p.fallback.max_width && 1.25 - 0.85 < p.fallback.widening, "the case this test is about");
         let w: Vec<Sample> = (0..700).map(|i| Sample { t: i as f64 * 0.01, p: [0.5 + i as f64 * 0.01, 0.72, 1.35] }).collect();
         let occ = Occupancy::new(partition_in_narrow_corridor(true), &g, &wp);
         let cs = fallback_crossings(&g, &occ, &w, &p, wp.seed_max);

@@ -107,7 +107,7 @@ const BEYOND_HIGH: f64 = 1.8;
 /// reveal and the door frame's casing.
 const BEYOND_FROM: f64 = 0.1;
 
-/// How far beyond `fallback_plane_band` the free side of the door line is
+/// How far beyond `fallback.plane_band` the free side of the door line is
 /// probed, m: past the wall's own faces and their noise (about three
 /// voxels of 7 cm).
 const FREE_SIDE_MARGIN: f64 = 0.2;
@@ -182,15 +182,15 @@ pub fn measure(grid: &Grid, occ: &Occupancy, wall: &HashSet<VoxelKey>, c: &Cross
     // Found by the fallback and open to the ceiling (set below: the fallback is always checked).
     let mut open_fallback = false;
     if checked {
-        // The opening's top is a lintel when it is at least `fallback_lintel`
+        // The opening's top is a lintel when it is at least `fallback.lintel`
         // below the ceiling beside it (or no ceiling is seen there).
-        let ceiling = ceiling_beside(grid, occ, centre, normal, fk, p.fallback_lintel_probe);
+        let ceiling = ceiling_beside(grid, occ, centre, normal, fk, p.fallback.lintel_probe);
         if ceiling.is_none() && c.method == Method::Fallback {
             return None;
         }
-        let lintel = ceiling.is_none_or(|ceiling| height <= ceiling - p.fallback_lintel);
+        let lintel = ceiling.is_none_or(|ceiling| height <= ceiling - p.fallback.lintel);
         let beyond = [1.0, -1.0].map(|sign| wall_beyond(grid, occ, centre, [u[0] * sign, u[1] * sign], width / 2.0, fk, p));
-        let in_wall = beyond.iter().all(|&share| share >= p.fallback_wall_share);
+        let in_wall = beyond.iter().all(|&share| share >= p.fallback.wall_share);
         let any_alongside = alongside(1.0) || alongside(-1.0);
         tracing::debug!(
             "{} door at {centre:?}: width {width:.2}, lintel {lintel}, in wall {in_wall} ({:.2}, {:.2}), sheet alongside {any_alongside}",
@@ -234,10 +234,10 @@ fn wall_alongside(grid: &Grid, wall: &HashSet<VoxelKey>, centre: [f64; 2], dir: 
     hits >= ALONGSIDE_MIN_HITS
 }
 
-/// Share of the positions from 0.1 m to `fallback_wall_probe` beyond a jamb
+/// Share of the positions from 0.1 m to `fallback.wall_probe` beyond a jamb
 /// (at `half` metres from the door centre along `dir`) where a wall lies in
 /// the door line: something stands 1.0–1.8 m above the floor within
-/// `fallback_plane_band` of the line, and on at least one side, 0.2 m beyond
+/// `fallback.plane_band` of the line, and on at least one side, 0.2 m beyond
 /// that band, nothing does. A wall continuing beyond the jamb shows its faces
 /// there; a corridor's side wall, which a false door across the corridor
 /// ends on, runs across the door line and fills both sides; a corridor wall
@@ -245,13 +245,13 @@ fn wall_alongside(grid: &Grid, wall: &HashSet<VoxelKey>, centre: [f64; 2], dir: 
 fn wall_beyond(grid: &Grid, occ: &Occupancy, centre: [f64; 2], dir: [f64; 2], half: f64, fk: i32, p: &DoorParams) -> f64 {
     let n = [-dir[1], dir[0]];
     let (klo, khi) = (fk + grid.voxels(BEYOND_LOW), fk + grid.voxels(BEYOND_HIGH));
-    let steps = ((p.fallback_wall_probe - BEYOND_FROM) / grid.size).ceil().max(1.0) as usize;
-    let band = (p.fallback_plane_band / grid.size).ceil() as i32;
+    let steps = ((p.fallback.wall_probe - BEYOND_FROM) / grid.size).ceil().max(1.0) as usize;
+    let band = (p.fallback.plane_band / grid.size).ceil() as i32;
     let occupied_at = |s: f64, o: f64| {
         let key = grid.key([centre[0] + dir[0] * s + n[0] * o, centre[1] + dir[1] * s + n[1] * o, 0.0]);
         (klo..=khi).any(|k| occ.occupied((key.0, key.1, k)))
     };
-    let free_side = p.fallback_plane_band + FREE_SIDE_MARGIN;
+    let free_side = p.fallback.plane_band + FREE_SIDE_MARGIN;
     let hit = (0..steps)
         .filter(|&st| {
             let s = half + BEYOND_FROM + st as f64 * grid.size;
@@ -319,7 +319,7 @@ mod test {
         }
         let occ = Occupancy::new(in_line, &g, &wp);
         let share = wall_beyond(&g, &occ, [0.0, 0.0], [0.0, 1.0], 0.5, 0, &p);
-        assert!(share >= p.fallback_wall_share, "a wall in the line: {share}");
+        assert!(share >= p.fallback.wall_share, "a wall in the line: {share}");
         // (b) A corridor's side wall beyond the "jamb", running across the
         // line (x -1..1), as thick as the probe is long (y 0.55..1.0): it fills
         // the line beyond the jamb, but both sides of it too.
@@ -335,7 +335,7 @@ mod test {
         }
         let occ = Occupancy::new(across, &g, &wp);
         let share = wall_beyond(&g, &occ, [0.0, 0.0], [0.0, 1.0], 0.5, 0, &p);
-        assert!(share < p.fallback_wall_share, "a side wall across the line: {share}");
+        assert!(share < p.fallback.wall_share, "a side wall across the line: {share}");
         // (c) A corridor's side wall that ends at an opening beside the "door" (a door or a
         // glass pane facing another across the corridor): beyond the jamb only its end,
         // 0.3 m of wall and 0.1 m of frame (y 0.5..0.9), with the opening on one side
@@ -352,7 +352,7 @@ mod test {
         }
         let occ = Occupancy::new(end, &g, &wp);
         let share = wall_beyond(&g, &occ, [0.0, 0.0], [0.0, 1.0], 0.5, 0, &p);
-        assert!(share < p.fallback_wall_share, "a side wall's end at an opening: {share}");
+        assert!(share < p.fallback.wall_share, "a side wall's end at an opening: {share}");
     }
 
     #[test]

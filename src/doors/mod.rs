@@ -13,7 +13,7 @@
 //!    thin partition had no medial sheet (§6.1–6.2). Without any wall sheet,
 //!    a doorway is also a short narrow passage of the walk: at 1 m above the
 //!    floor the free width across the walk drops below `max_width` over at
-//!    most `max_fallback_run` metres, with wider space before and after, and
+//!    most `fallback.max_run` metres, with wider space before and after, and
 //!    the opening has a top (a lintel or the ceiling) over it. Furniture and
 //!    lamps are too low or too short to pass both tests.
 //! 4. [`measure()`]: the wall line through the passage (from wall-sheet voxels

@@ -64,8 +64,8 @@ pub struct Crossing {
     /// How it was found.
     pub method: Method,
     /// Fallback only: the narrow stretch stands out from the walk's passage
-    /// only weakly (by less than `fallback_widening`, or inside a corridor
-    /// narrower than `fallback_max_width` all along), so only a lintel makes
+    /// only weakly (by less than `fallback.widening`, or inside a corridor
+    /// narrower than `fallback.max_width` all along), so only a lintel makes
     /// it a door (a partition's door across a narrow corridor has one; the
     /// corridor between two openings in its side walls does not).
     pub needs_lintel: bool,

@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::params::{ParamError, check_range};
+use crate::params::{LegacyKeys, ParamError, check_range};
 
 /// Parameters of door detection.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -30,80 +30,20 @@ pub struct DoorParams {
     /// Time gap that splits runs, s.
     /// Default 0.3 (a few trajectory samples missing inside one passage).
     pub run_gap: f64,
-    /// Use the fallback test (no wall sheet needed; both sides must be walls up to 2.2 m).
-    /// Default true (the thesis lost 7 of 23 doors without it, §6.1–6.2).
-    pub fallback: bool,
+    /// The fallback test (no wall sheet needed), `[doors.fallback]`.
+    pub fallback: FallbackParams,
     /// Widest opening called a door, m (a double door of two 0.9 m leaves is 1.8 m).
     /// Default 1.8.
     pub max_width: f64,
     /// Narrowest opening called a door, m.
     /// Default 0.5 (narrower is not walkable with a scanner).
     pub min_width: f64,
-    /// Widest passage the fallback calls narrow, m: below `max_width`. A
-    /// corridor narrower than this is a long narrow stretch; a door in it is
-    /// told by being `fallback_lintel_widening` narrower than the corridor on both
-    /// sides within 1 m of walk.
-    /// Default 1.65 (set by hand, under `max_width`).
-    pub fallback_max_width: f64,
-    /// Longest narrow stretch the fallback accepts, m of walk.
-    /// Default 0.9 (the deepest door frame and the walk's noise).
-    pub max_fallback_run: f64,
-    /// How much wider the passage must be before and after the fallback's
-    /// narrow stretch, m, for a door open up to the ceiling.
-    /// Default 0.5 (on simscan seed 2, 0.3 for every stretch made the corridor between two offset doors a door).
-    pub fallback_widening: f64,
-    /// The same for a door with a lintel, m. 0.3: a door in a partition
-    /// across a corridor leaves jambs of at least 0.15 m each side in the
-    /// narrowest corridors seen (free width ≥ door width + 0.3 m), which
-    /// `fallback_widening` missed; open to the ceiling, such a stretch is as
-    /// often the corridor between two openings in its side walls.
-    /// Default 0.3 (simscan's corridors: see above).
-    pub fallback_lintel_widening: f64,
-    /// Largest turn of the walk through a fallback passage, degrees (between
-    /// its direction over `fallback_turn_reach` before and after).
-    /// Default 45 (set by hand: a turn into a side door is 90°).
-    pub fallback_max_turn_deg: f64,
-    /// Walk over which the turn is measured on each side, m.
-    /// Default 0.4 (set by hand: a stride).
-    pub fallback_turn_reach: f64,
-    /// How much wider on each side of the walk at once the passage must be,
-    /// before or after the fallback's narrow stretch, m.
-    /// Default 0.15 (two voxels of 7 cm).
-    pub fallback_side_widening: f64,
     /// Height above the floor where widths are measured, m (low: under door handles, over skirting).
     /// Default 0.4 (over skirting boards, under door handles at about 1 m).
     pub measure_low: f64,
     /// Upper end of the width measurement band, m.
     /// Default 1.8 (under a 2.0 m lintel).
     pub measure_high: f64,
-    /// A fallback door's lintel must be at least this far below the ceiling
-    /// beside the door, m: without a wall sheet, a narrow stretch of corridor
-    /// (a leaf open into it, two doors facing each other) would otherwise
-    /// pass, and it is open up to the ceiling (measured on simscan seeds:
-    /// every false fallback door had the ceiling as its "lintel").
-    /// Default 0.1 (over a voxel of 7 cm).
-    pub fallback_lintel: f64,
-    /// How far on either side of a fallback door the ceiling is probed, m.
-    /// Default 0.8 (beyond the door frame, `frame_depth` + a voxel, on both sides).
-    pub fallback_lintel_probe: f64,
-    /// A fallback door open to the ceiling must lie in a wall: along the door
-    /// line beyond each jamb, up to this far, the wall is seen, m.
-    /// Default 0.8: at `fallback_wall_share` the wall must run on for about
-    /// half a metre beyond the jamb, farther than a side wall is thick
-    /// (interior walls 0.1–0.3 m). A stretch of corridor between a door and
-    /// a glass pane facing it has, beyond its "jambs", only the ends of its
-    /// side walls at the openings (measured on simscan R 1–40: such false
-    /// doors filled 0.67 of a 0.5 m probe, every real door ≥ 0.83).
-    pub fallback_wall_probe: f64,
-    /// Share of the positions beyond each jamb where the wall is seen.
-    /// Default 0.6 (set by hand).
-    pub fallback_wall_share: f64,
-    /// Half the thickest wall, m: the wall beyond a fallback door's jamb lies
-    /// within this far of the door line, and the floor is free this far plus
-    /// 0.2 m on at least one side of it (a wall *in* the door line, not a
-    /// corridor's side wall running across it).
-    /// Default 0.2 (half of a 40 cm wall).
-    pub fallback_plane_band: f64,
     /// A fallback door open to the ceiling with found doors this close in
     /// front of it and behind it is dropped, m: it is the corridor between
     /// two facing doors, at most half the widest corridor (2.8 m) from each.
@@ -130,23 +70,11 @@ impl Default for DoorParams {
             max_around_run: 0.9,
             max_run: 2.0,
             run_gap: 0.3,
-            fallback: true,
+            fallback: FallbackParams::default(),
             max_width: 1.8,
             min_width: 0.5,
-            fallback_max_width: 1.65,
-            max_fallback_run: 0.9,
-            fallback_widening: 0.5,
-            fallback_lintel_widening: 0.3,
-            fallback_side_widening: 0.15,
-            fallback_max_turn_deg: 45.0,
-            fallback_turn_reach: 0.4,
             measure_low: 0.4,
             measure_high: 1.8,
-            fallback_lintel: 0.1,
-            fallback_lintel_probe: 0.8,
-            fallback_wall_probe: 0.8,
-            fallback_wall_share: 0.6,
-            fallback_plane_band: 0.2,
             facing_reach: 1.5,
             merge_distance: 0.6,
             frame_depth: 0.25,
@@ -167,26 +95,133 @@ impl DoorParams {
         check_range("doors.max_around_run", self.max_around_run, 0.0, 10.0)?;
         check_range("doors.max_run", self.max_run, 0.0, 20.0)?;
         check_range("doors.run_gap", self.run_gap, 0.0, 60.0)?;
-        check_range("doors.max_fallback_run", self.max_fallback_run, 0.0, 10.0)?;
-        check_range("doors.fallback_widening", self.fallback_widening, 0.0, 5.0)?;
-        check_range("doors.fallback_side_widening", self.fallback_side_widening, 0.0, 5.0)?;
+        check_range("doors.fallback.max_run", self.fallback.max_run, 0.0, 10.0)?;
+        check_range("doors.fallback.widening", self.fallback.widening, 0.0, 5.0)?;
+        check_range("doors.fallback.side_widening", self.fallback.side_widening, 0.0, 5.0)?;
         check_range("doors.measure_low", self.measure_low, 0.0, 5.0)?;
         check_range("doors.min_width", self.min_width, 0.1, 5.0)?;
         check_range("doors.max_width", self.max_width, self.min_width, 10.0)?;
-        check_range("doors.fallback_lintel_widening", self.fallback_lintel_widening, 0.0, self.fallback_widening)?;
-        check_range("doors.fallback_max_width", self.fallback_max_width, self.min_width, self.max_width)?;
+        check_range("doors.fallback.lintel_widening", self.fallback.lintel_widening, 0.0, self.fallback.widening)?;
+        check_range("doors.fallback.max_width", self.fallback.max_width, self.min_width, self.max_width)?;
         check_range("doors.measure_high", self.measure_high, self.measure_low, 5.0)?;
         check_range("doors.merge_distance", self.merge_distance, 0.0, 5.0)?;
         check_range("doors.facing_reach", self.facing_reach, 0.0, 10.0)?;
-        check_range("doors.fallback_lintel", self.fallback_lintel, 0.0, 2.0)?;
-        check_range("doors.fallback_lintel_probe", self.fallback_lintel_probe, 0.1, 5.0)?;
-        check_range("doors.fallback_max_turn_deg", self.fallback_max_turn_deg, 0.0, 180.0)?;
-        check_range("doors.fallback_turn_reach", self.fallback_turn_reach, 0.05, 5.0)?;
-        check_range("doors.fallback_wall_probe", self.fallback_wall_probe, 0.15, 5.0)?;
-        check_range("doors.fallback_wall_share", self.fallback_wall_share, 0.0, 1.0)?;
-        check_range("doors.fallback_plane_band", self.fallback_plane_band, 0.0, 2.0)?;
+        check_range("doors.fallback.lintel", self.fallback.lintel, 0.0, 2.0)?;
+        check_range("doors.fallback.lintel_probe", self.fallback.lintel_probe, 0.1, 5.0)?;
+        check_range("doors.fallback.max_turn_deg", self.fallback.max_turn_deg, 0.0, 180.0)?;
+        check_range("doors.fallback.turn_reach", self.fallback.turn_reach, 0.05, 5.0)?;
+        check_range("doors.fallback.wall_probe", self.fallback.wall_probe, 0.15, 5.0)?;
+        check_range("doors.fallback.wall_share", self.fallback.wall_share, 0.0, 1.0)?;
+        check_range("doors.fallback.plane_band", self.fallback.plane_band, 0.0, 2.0)?;
         check_range("doors.frame_depth", self.frame_depth, 0.0, 2.0)?;
         check_range("doors.frame_margin", self.frame_margin, 0.0, 2.0)?;
         Ok(())
     }
+}
+
+/// The fallback test of door detection (`[doors.fallback]`): a door
+/// found from the walls on both sides of the walk, with no wall sheet.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct FallbackParams {
+    /// Use the fallback test (no wall sheet needed; both sides must be walls up to 2.2 m).
+    /// Default true (the thesis lost 7 of 23 doors without it, §6.1–6.2).
+    pub enabled: bool,
+    /// Widest passage the fallback calls narrow, m: below `doors.max_width`. A
+    /// corridor narrower than this is a long narrow stretch; a door in it is
+    /// told by being `lintel_widening` narrower than the corridor on both
+    /// sides within 1 m of walk.
+    /// Default 1.65 (set by hand, under `doors.max_width`).
+    pub max_width: f64,
+    /// Longest narrow stretch the fallback accepts, m of walk.
+    /// Default 0.9 (the deepest door frame and the walk's noise).
+    pub max_run: f64,
+    /// How much wider the passage must be before and after the fallback's
+    /// narrow stretch, m, for a door open up to the ceiling.
+    /// Default 0.5 (on simscan seed 2, 0.3 for every stretch made the corridor between two offset doors a door).
+    pub widening: f64,
+    /// The same for a door with a lintel, m. 0.3: a door in a partition
+    /// across a corridor leaves jambs of at least 0.15 m each side in the
+    /// narrowest corridors seen (free width ≥ door width + 0.3 m), which
+    /// `widening` missed; open to the ceiling, such a stretch is as
+    /// often the corridor between two openings in its side walls.
+    /// Default 0.3 (simscan's corridors: see above).
+    pub lintel_widening: f64,
+    /// Largest turn of the walk through a fallback passage, degrees (between
+    /// its direction over `turn_reach` before and after).
+    /// Default 45 (set by hand: a turn into a side door is 90°).
+    pub max_turn_deg: f64,
+    /// Walk over which the turn is measured on each side, m.
+    /// Default 0.4 (set by hand: a stride).
+    pub turn_reach: f64,
+    /// How much wider on each side of the walk at once the passage must be,
+    /// before or after the fallback's narrow stretch, m.
+    /// Default 0.15 (two voxels of 7 cm).
+    pub side_widening: f64,
+    /// A fallback door's lintel must be at least this far below the ceiling
+    /// beside the door, m: without a wall sheet, a narrow stretch of corridor
+    /// (a leaf open into it, two doors facing each other) would otherwise
+    /// pass, and it is open up to the ceiling (measured on simscan seeds:
+    /// every false fallback door had the ceiling as its "lintel").
+    /// Default 0.1 (over a voxel of 7 cm).
+    pub lintel: f64,
+    /// How far on either side of a fallback door the ceiling is probed, m.
+    /// Default 0.8 (beyond the door frame, `doors.frame_depth` + a voxel, on both sides).
+    pub lintel_probe: f64,
+    /// A fallback door open to the ceiling must lie in a wall: along the door
+    /// line beyond each jamb, up to this far, the wall is seen, m.
+    /// Default 0.8: at `wall_share` the wall must run on for about
+    /// half a metre beyond the jamb, farther than a side wall is thick
+    /// (interior walls 0.1–0.3 m). A stretch of corridor between a door and
+    /// a glass pane facing it has, beyond its "jambs", only the ends of its
+    /// side walls at the openings (measured on simscan R 1–40: such false
+    /// doors filled 0.67 of a 0.5 m probe, every real door ≥ 0.83).
+    pub wall_probe: f64,
+    /// Share of the positions beyond each jamb where the wall is seen.
+    /// Default 0.6 (set by hand).
+    pub wall_share: f64,
+    /// Half the thickest wall, m: the wall beyond a fallback door's jamb lies
+    /// within this far of the door line, and the floor is free this far plus
+    /// 0.2 m on at least one side of it (a wall *in* the door line, not a
+    /// corridor's side wall running across it).
+    /// Default 0.2 (half of a 40 cm wall).
+    pub plane_band: f64,
+}
+
+impl Default for FallbackParams {
+    fn default() -> Self {
+        Self {
+            enabled: true,
+            max_width: 1.65,
+            max_run: 0.9,
+            widening: 0.5,
+            lintel_widening: 0.3,
+            side_widening: 0.15,
+            max_turn_deg: 45.0,
+            turn_reach: 0.4,
+            lintel: 0.1,
+            lintel_probe: 0.8,
+            wall_probe: 0.8,
+            wall_share: 0.6,
+            plane_band: 0.2,
+        }
+    }
+}
+
+impl LegacyKeys for DoorParams {
+    const MOVED: &'static [(&'static str, &'static str)] = &[
+        ("fallback", "fallback.enabled"),
+        ("fallback_max_width", "fallback.max_width"),
+        ("max_fallback_run", "fallback.max_run"),
+        ("fallback_widening", "fallback.widening"),
+        ("fallback_lintel_widening", "fallback.lintel_widening"),
+        ("fallback_max_turn_deg", "fallback.max_turn_deg"),
+        ("fallback_turn_reach", "fallback.turn_reach"),
+        ("fallback_side_widening", "fallback.side_widening"),
+        ("fallback_lintel", "fallback.lintel"),
+        ("fallback_lintel_probe", "fallback.lintel_probe"),
+        ("fallback_wall_probe", "fallback.wall_probe"),
+        ("fallback_wall_share", "fallback.wall_share"),
+        ("fallback_plane_band", "fallback.plane_band"),
+    ];
 }

@@ -7,12 +7,12 @@
 //!    bottom, the higher one the top.
 //! 2. An end's height is the top voxel under it within
 //!    [`WalkableParams::seed_max`] (the floor); without one it is
-//!    [`WalkableParams::stair_floor_fallback`] under the scanner.
-//! 3. Its *approach* is where the walk is [`WalkableParams::stair_approach`]
+//!    [`StairEndParams::floor_fallback`](crate::graph::StairEndParams::floor_fallback) under the scanner.
+//! 3. Its *approach* is where the walk is [`StairEndParams::approach`](crate::graph::StairEndParams::approach)
 //!    metres of horizontal walk beyond the end on the floor side (the graph
 //!    enters the floor space there).
 //! 4. Ends of several passes with the same role (bottom/top, stair/slope)
-//!    closer than [`WalkableParams::stair_end_merge`] are one end, at the mean
+//!    closer than [`StairEndParams::merge`](crate::graph::StairEndParams::merge) are one end, at the mean
 //!    of their positions.
 
 use crate::walkable::{Occupancy, Surface, WalkableParams, top_in_column};
@@ -62,18 +62,18 @@ pub fn stair_ends(grid: &Grid, occ: &Occupancy, traj: &[Sample], surfaces: &[Sur
         while j + 1 < traj.len() && surfaces[j + 1] == s {
             j += 1;
         }
-        // Each end with the point `stair_approach` of walk beyond it on the floor side.
-        let (a, b) = ((traj[i].p, beyond(traj, i, false, p.stair_approach)), (traj[j].p, beyond(traj, j, true, p.stair_approach)));
+        // Each end with the point `stair_ends.approach` of walk beyond it on the floor side.
+        let (a, b) = ((traj[i].p, beyond(traj, i, false, p.stair_ends.approach)), (traj[j].p, beyond(traj, j, true, p.stair_ends.approach)));
         let (lo, hi) = if a.0[2] <= b.0[2] { (a, b) } else { (b, a) };
         for ((at, q), top) in [(lo, false), (hi, true)] {
             let k = grid.key(at);
             let fk = top_in_column(occ, k.0, k.1, k.2 - BELOW_SCANNER, k.2 - grid.voxels(p.seed_max));
-            let z = fk.map(|v| grid.center(v)[2]).unwrap_or(at[2] - p.stair_floor_fallback);
+            let z = fk.map(|v| grid.center(v)[2]).unwrap_or(at[2] - p.stair_ends.floor_fallback);
             raw.push(StairEnd { at: [at[0], at[1], z], approach: [q[0], q[1], z], top, surface: s, n: 1 });
         }
         i = j + 1;
     }
-    merge(raw, p.stair_end_merge)
+    merge(raw, p.stair_ends.merge)
 }
 
 /// Ends with the same role within `radius` of the first of their group become one (running mean).
@@ -113,6 +113,7 @@ pub fn beyond(traj: &[Sample], i: usize, forward: bool, dist: f64) -> [f64; 3] {
 #[cfg(test)]
 mod test {
     use super::*;
+    use crate::graph::StairEndParams;
     use std::collections::HashSet;
 
     /// A walk along x at 0.1 m per sample: floor at z = 0 for x < 2, a stair
@@ -174,7 +175,7 @@ mod test {
         assert_eq!(ends.len(), 2, "{ends:?}");
         assert!(ends.iter().all(|e| e.n == 2));
         // Merging off: every pass keeps its ends.
-        let p = WalkableParams { stair_end_merge: 0.0, ..WalkableParams::default() };
+        let p = WalkableParams { stair_ends: StairEndParams { merge: 0.0, ..StairEndParams::default() }, ..WalkableParams::default() };
         assert_eq!(stair_ends(&grid, &occ, &traj, &surfaces, &p).len(), 4);
     }
 

@@ -39,8 +39,8 @@ pub fn cut_leaks(
     let mut cut_set: HashSet<VoxelKey> = HashSet::new();
     let mut labels = join_walked_across(grid, &graph, walk, labels, doors, samples, p);
     let mut report = LeakReport::default();
-    let max_cut = (p.leak_max_gap / grid.size).floor() as usize;
-    let radius = (p.leak_walk_radius / grid.size).ceil() as i32;
+    let max_cut = (p.leak.max_gap / grid.size).floor() as usize;
+    let radius = (p.leak.walk_radius / grid.size).ceil() as i32;
     let regions = walk_regions(grid, &graph, &labels, doors, door_lines, samples, p);
     report.regions = regions.by_cluster.values().map(Vec::len).sum();
     // Clusters a walk went through; the others are not spaces (floor seen through a gap, behind furniture).
@@ -80,7 +80,7 @@ pub fn cut_leaks(
             .filter(|cut| {
                 let share = in_wall_line(grid, wall, cut.iter().map(|&v| members[v]), p);
                 tracing::debug!("leak cut of {} voxels at {:?}: {share:.2} under a wall sheet", cut.len(), cut.first().map(|&v| grid.center(members[v])));
-                door_step || share >= p.leak_min_wall_share
+                door_step || share >= p.leak.min_wall_share
             });
         match cut {
             Some(cut) => {
@@ -160,13 +160,13 @@ pub fn cut_leaks(
 }
 
 /// Share of the cut voxels with a wall-sheet voxel over them (within
-/// `leak_wall_reach` in xy: the sheet runs along the wall's middle, the cut
+/// `leak.wall_reach` in xy: the sheet runs along the wall's middle, the cut
 /// may follow either face; [`WALL_SHEET_LOW`]–[`WALL_SHEET_HIGH`] up): a gap in a wall has the wall's lintel or head over it
 /// (a glass pane, an unwalked doorway, the part of an opening beside a door
 /// frame); a narrow stretch of open floor (a landing, a hall's waist) has none.
 fn in_wall_line(grid: &Grid, wall: &HashSet<VoxelKey>, cut: impl Iterator<Item = VoxelKey>, p: &WalkableParams) -> f64 {
     let (lo, hi) = (grid.voxels(WALL_SHEET_LOW), grid.voxels(WALL_SHEET_HIGH));
-    let r = grid.voxels(p.leak_wall_reach).max(1);
+    let r = grid.voxels(p.leak.wall_reach).max(1);
     let (mut n, mut hit) = (0usize, 0usize);
     for v in cut {
         n += 1;
@@ -250,7 +250,7 @@ mod test {
 
     #[test]
     fn the_walked_band_is_never_cut() {
-        // A 1 m wide corridor (narrower than leak_max_gap) walked end to end in one run: nothing to cut.
+        // A 1 m wide corridor (narrower than leak.max_gap) walked end to end in one run: nothing to cut.
         let mut walk = Walkable::new();
         for i in 0..100 {
             for j in 0..10 {

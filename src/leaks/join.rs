@@ -31,7 +31,7 @@ fn cluster_surfaces(walk: &Walkable, labels: &HashMap<VoxelKey, i32>) -> HashMap
 /// split them): their labels joined. The step counts only when the two
 /// clusters are of the same main surface (a floor is not joined to a stair
 /// whose foot holds a scrap of floor), the walker crossed at most
-/// `leak_join` metres of unknown ground between them, and the straight line
+/// `leak.join` metres of unknown ground between them, and the straight line
 /// between the two samples passes no door voxel (a door the samples
 /// straddled is still a door).
 pub(super) fn join_walked_across(
@@ -60,7 +60,7 @@ pub(super) fn join_walked_across(
         };
         let Some(&c) = labels.get(&f) else { continue };
         if let Some((c0, s0)) = last {
-            let near = dist2([s0.p[0], s0.p[1]], [s.p[0], s.p[1]]) <= p.leak_join * p.leak_join;
+            let near = dist2([s0.p[0], s0.p[1]], [s.p[0], s.p[1]]) <= p.leak.join * p.leak.join;
             if c0 != c && near && surface[&c0] == surface[&c] && !passes_door(grid, doors, s0, s, p) {
                 uf.union(pos[&c0], pos[&c]);
             }

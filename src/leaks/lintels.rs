@@ -15,17 +15,17 @@
 //! # Method
 //! 1. [`ceiling`]: a cluster's ceiling is the median height, over its floor
 //!    voxels, of the first occupied voxel at least `headroom` above the floor
-//!    (up to `lintel_reach`).
+//!    (up to `lintel.reach`).
 //! 2. [`under_lintel`]: a column is under a lintel when that first occupied
-//!    voxel lies at least `lintel_drop` below the ceiling, and there are
+//!    voxel lies at least `lintel.drop` below the ceiling, and there are
 //!    more solid layers up to there (a lintel is solid to the ceiling; a lamp
 //!    or a cable is not).
 //! 3. [`heads`]: floor voxels under a lintel, within three voxels of each other,
 //!    are one head. A head is a doorway's when its long axis is
-//!    `lintel_min_span`..`leak_max_gap` and its short axis at most
-//!    `lintel_max_depth` (a beam across a room is longer, a lowered ceiling
+//!    `lintel.min_span`..`leak.max_gap` and its short axis at most
+//!    `lintel.max_depth` (a beam across a room is longer, a lowered ceiling
 //!    wider), and no walk passed under it (none of its voxels within
-//!    `leak_walk_radius` of the walk: a walked doorway is a door).
+//!    `leak.walk_radius` of the walk: a walked doorway is a door).
 //! 4. [`cut_unwalked_doorways`]: the floor within one voxel of such a head
 //!    is cut out of its cluster. If parts of the cluster that no walk reaches
 //!    fall off, they leave it (the floor seen through the doorway), and the
@@ -66,7 +66,7 @@ struct Heights {
 
 impl Heights {
     fn new(grid: &Grid, p: &WalkableParams) -> Self {
-        Self { low: grid.voxels(p.headroom).max(1), high: grid.voxels(p.lintel_reach).max(1), drop: grid.voxels(p.lintel_drop).max(1) }
+        Self { low: grid.voxels(p.headroom).max(1), high: grid.voxels(p.lintel.reach).max(1), drop: grid.voxels(p.lintel.drop).max(1) }
     }
 }
 
@@ -95,7 +95,7 @@ fn under_lintel(solid: &dyn Fn(VoxelKey) -> bool, (i, j, k): VoxelKey, ceil: i32
     (first..=ceil - h.drop).filter(|&d| solid((i, j, k + d))).count() >= MIN_LINTEL_LAYERS
 }
 
-/// Solid layers a lintel shows at least under `lintel_drop` below the
+/// Solid layers a lintel shows at least under `lintel.drop` below the
 /// ceiling: a lamp or a cable is one voxel; a lintel is solid to the
 /// ceiling, though its edge columns are seen in parts only.
 const MIN_LINTEL_LAYERS: usize = 2;
@@ -159,7 +159,7 @@ fn extents(grid: &Grid, group: &[VoxelKey]) -> (f64, f64) {
     (span(&|x, y| x * c + y * s), span(&|x, y| -x * s + y * c))
 }
 
-/// Floor voxels within `leak_walk_radius` (xy) of a trajectory sample standing
+/// Floor voxels within `leak.walk_radius` (xy) of a trajectory sample standing
 /// `seed_min`..`seed_max` above them: where the walk went.
 struct Walked {
     by_col: HashMap<(i32, i32), Vec<i32>>,
@@ -174,7 +174,7 @@ impl Walked {
             let k = grid.key(s.p);
             by_col.entry((k.0, k.1)).or_default().push(k.2);
         }
-        Self { by_col, radius: grid.voxels(p.leak_walk_radius), band: (grid.voxels(p.seed_min), grid.voxels(p.seed_max)) }
+        Self { by_col, radius: grid.voxels(p.leak.walk_radius), band: (grid.voxels(p.seed_min), grid.voxels(p.seed_max)) }
     }
 
     fn contains(&self, v: VoxelKey) -> bool {
@@ -215,7 +215,7 @@ pub fn cut_unwalked_doorways(
         let lintel: Vec<VoxelKey> = members.iter().copied().filter(|&v| under_lintel(solid, v, ceil, &h)).collect();
         for head in heads(&lintel) {
             let (long, short) = extents(grid, &head);
-            if long < p.lintel_min_span || long > p.leak_max_gap || short > p.lintel_max_depth {
+            if long < p.lintel.min_span || long > p.leak.max_gap || short > p.lintel.max_depth {
                 continue;
             }
             let cut: HashSet<VoxelKey> = near(&head, CUT_REACH).filter(|v| labels.get(v) == Some(&c)).collect();

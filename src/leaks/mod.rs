@@ -14,7 +14,7 @@
 //! # Method
 //! 1. [`walk_regions`]: the trajectory is cut into *runs* at every door it
 //!    crosses (a sample standing on a door voxel); each run lies in one
-//!    cluster. Runs of one cluster that come within `leak_join` metres of
+//!    cluster. Runs of one cluster that come within `leak.join` metres of
 //!    each other over that cluster's own floor (the straight line between
 //!    the two samples never leaves it) are one *walked region*: the walker
 //!    was in one room. A correct room or corridor has one walked region; a
@@ -23,8 +23,8 @@
 //! 2. [`cut_leaks`]: between two walked regions of one cluster, the
 //!    narrowest unwalked cross-section (a minimum vertex cut on the
 //!    cluster's floor voxels, by augmenting paths; voxels within
-//!    `leak_walk_radius` of the walk cannot be cut) is the gap. If it is at
-//!    most `leak_max_gap` metres wide, it is a wall gap: its voxels leave the
+//!    `leak.walk_radius` of the walk cannot be cut) is the gap. If it is at
+//!    most `leak.max_gap` metres wide, it is a wall gap: its voxels leave the
 //!    cluster, which falls apart into the rooms. If it is wider, the two
 //!    regions are one open space entered twice, and they are joined.
 //!    Repeated until no cluster holds two walked regions.
@@ -37,12 +37,12 @@
 //!    barrier did not cover. Between regions with no door step (one space
 //!    entered twice, or two rooms each entered from elsewhere), a cut counts
 //!    only where it lies in a wall line: most of its voxels have a wall sheet
-//!    over them (`leak_min_wall_share`; the lintel over a glass pane or an
+//!    over them (`leak.min_wall_share`; the lintel over a glass pane or an
 //!    unwalked doorway). A narrow stretch of open floor walked twice (a stair
 //!    landing, a hall's waist) has none and stays whole.
 //!
 //! Before that, clusters of one main surface that the walk steps between
-//! without crossing a door (over at most `leak_join` of unknown ground) are
+//! without crossing a door (over at most `leak.join` of unknown ground) are
 //! joined: the walker went through no doorway.
 //!
 //! Parts of a cluster that no walked region reaches after the cuts (the
@@ -53,6 +53,7 @@ mod door_line;
 mod join;
 pub mod lintels;
 mod min_cut;
+mod params;
 mod parts;
 mod regions;
 mod report;
@@ -70,4 +71,6 @@ pub use min_cut::min_vertex_cut;
 pub use regions::{Region, WalkRegions, walk_regions};
 /// What the leak cutting did.
 pub use report::LeakReport;
+/// Parameters of the leak cuts and lintels (`[walkable.leak]`, `[walkable.lintel]`).
+pub use params::{LeakParams, LintelParams};
 

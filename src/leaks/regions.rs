@@ -91,7 +91,7 @@ pub fn walk_regions(
                 let r = runs.len() - 1;
                 if let Some(b) = before_door.take() {
                     let exit = *runs[b].1.last().expect("a run has a position");
-                    if runs[b].0 == c && door_lines.iter().any(|d| d.crossed_by(exit, xy, p.leak_walk_radius)) {
+                    if runs[b].0 == c && door_lines.iter().any(|d| d.crossed_by(exit, xy, p.leak.walk_radius)) {
                         door_steps.insert((b, r));
                     }
                 }
@@ -102,7 +102,7 @@ pub fn walk_regions(
     }
     // 2. Runs of one cluster that meet over its floor are one region.
     let mut uf = UnionFind::new(runs.len());
-    let cell = p.leak_join.max(grid.size);
+    let cell = p.leak.join.max(grid.size);
     let mut hash: HashMap<(i32, i64, i64), Vec<(usize, [f64; 2])>> = HashMap::new();
     for (r, (c, pts)) in runs.iter().enumerate() {
         for q in pts {
@@ -117,7 +117,7 @@ pub fn walk_regions(
                 for dj in -1..=1 {
                     let Some(list) = hash.get(&(*c, ci + di, cj + dj)) else { continue };
                     for &(o, w) in list {
-                        if o == r || uf.find(o) == uf.find(r) || dist2(*q, w) > p.leak_join * p.leak_join {
+                        if o == r || uf.find(o) == uf.find(r) || dist2(*q, w) > p.leak.join * p.leak.join {
                             continue;
                         }
                         if segment_over_cluster(grid, graph, labels, *c, &k_of_cluster, *q, w) {

@@ -7,13 +7,13 @@
 pub struct LeakReport {
     /// Walked regions found over all clusters before cutting.
     pub regions: usize,
-    /// Gaps cut (each a minimum cut of at most `leak_max_gap`).
+    /// Gaps cut (each a minimum cut of at most `leak.max_gap`).
     pub cuts: usize,
     /// Voxels removed from their cluster by the cuts.
     pub cut_voxels: usize,
     /// Voxels removed because no walked region reaches them any more.
     pub unvisited_voxels: usize,
-    /// Pairs of regions found to be one open space (cut wider than `leak_max_gap`).
+    /// Pairs of regions found to be one open space (cut wider than `leak.max_gap`).
     pub joined: usize,
     /// Unwalked doorways cut under their lintels ([`super::lintels`]).
     #[serde(default)]

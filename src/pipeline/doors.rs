@@ -41,7 +41,7 @@ impl StageDef for DoorsStage {
             (ctx.art.wall.as_ref().expect("loaded"), ctx.art.occupancy.as_ref().expect("loaded"), ctx.art.surfaces.as_deref().expect("loaded"));
         let cand = crate::db::read::door_candidates(ctx.tx, id, dp).await?;
         let mut passages = doors::crossings(grid, &input.trajectory, &cand, dp);
-        if dp.fallback {
+        if dp.fallback.enabled {
             passages.extend(doors::fallback_crossings(grid, occ, &input.trajectory, dp, wp.seed_max));
         }
         // Doorways are walked on a floor: a flight passing under the storey above is not one.

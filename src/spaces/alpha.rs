@@ -8,8 +8,8 @@
 //!    into rings (region on the left), split rings at repeated vertices so every
 //!    ring is simple, and group them into parts (edge-connected components).
 //! 3. Choose α automatically unless fixed ([`SpaceParams::alpha`]): the
-//!    smallest α on the ladder `alpha_min_voxels · alpha_step^k` (in voxel
-//!    sizes, up to `alpha_max_voxels`) at which no hole smaller than
+//!    smallest α on the ladder `alpha.min_voxels · alpha.step^k` (in voxel
+//!    sizes, up to `alpha.max_voxels`) at which no hole smaller than
 //!    `min_hole_area` is left and there are no more significant parts than at
 //!    the top of the ladder. The dropouts inside a space measure the noise;
 //!    the α that closes them closes the notches of the same size on its edge,
@@ -134,7 +134,7 @@ pub fn alpha_shape(points: &[[f64; 2]], voxel_size: f64, params: &SpaceParams) -
     let offset = params.boundary_offset_voxels * voxel_size;
     let judge = Judge { offset, min_hole: params.min_hole_area, min_part: params.min_component_area };
 
-    let (alpha, shape, automatic, levels_tried) = match params.alpha {
+    let (alpha, shape, automatic, levels_tried) = match params.alpha.fixed {
         Some(a) => (a, tri.shape(a), false, 1),
         None => {
             let ladder = alpha_ladder(params, voxel_size);
@@ -172,16 +172,16 @@ pub fn alpha_shape(points: &[[f64; 2]], voxel_size: f64, params: &SpaceParams) -
     Ok(AlphaShape { polygon, alpha, automatic, levels_tried })
 }
 
-/// The automatic α values in metres, ascending: `alpha_min_voxels · alpha_step^k`
-/// voxels, ending exactly at `alpha_max_voxels`.
+/// The automatic α values in metres, ascending: `alpha.min_voxels · alpha.step^k`
+/// voxels, ending exactly at `alpha.max_voxels`.
 pub fn alpha_ladder(params: &SpaceParams, voxel_size: f64) -> Vec<f64> {
-    let top = params.alpha_max_voxels * voxel_size;
+    let top = params.alpha.max_voxels * voxel_size;
     let mut out = Vec::new();
-    let mut a = params.alpha_min_voxels * voxel_size;
+    let mut a = params.alpha.min_voxels * voxel_size;
     // 1e-9 relative: do not add a step that only differs from `top` by rounding
-    while a < top * (1.0 - 1e-9) && params.alpha_step > 1.0 {
+    while a < top * (1.0 - 1e-9) && params.alpha.step > 1.0 {
         out.push(a);
-        a *= params.alpha_step;
+        a *= params.alpha.step;
     }
     out.push(top);
     out
@@ -608,7 +608,7 @@ mod test {
     #[test]
     fn a_fixed_alpha_is_used_as_given() {
         let pts = grid(30, 30, |_, _| true);
-        let p = SpaceParams { alpha: Some(0.2), ..Default::default() };
+        let p = SpaceParams { alpha: crate::spaces::AlphaParams { fixed: Some(0.2), ..Default::default() }, ..Default::default() };
         let s = alpha_shape(&pts, H, &p).unwrap();
         assert!(!s.automatic);
         assert_eq!(s.alpha, 0.2);

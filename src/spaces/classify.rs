@@ -13,9 +13,9 @@
 //!   [`SpaceParams::door_reach`] of its polygon and
 //!   [`SpaceParams::door_height_tolerance`] of its floor.
 //! - [`clear_height`]: the median over a sample of the floor's columns
-//!   (every [`SpaceParams::ceiling_sample_every`]-th floor voxel in `(i, j, k)`
-//!   order) of the first occupied voxel between [`SpaceParams::ceiling_min`] and
-//!   [`SpaceParams::ceiling_max`] above the floor (the ceiling, unless a
+//!   (every [`CeilingParams::sample_every`](super::CeilingParams::sample_every)-th floor voxel in `(i, j, k)`
+//!   order) of the first occupied voxel between [`CeilingParams::min`](super::CeilingParams::min) and
+//!   [`CeilingParams::max`](super::CeilingParams::max) above the floor (the ceiling, unless a
 //!   lamp or a shelf is in the way, which the median ignores).
 
 use std::collections::HashSet;
@@ -88,20 +88,20 @@ pub fn doors_of(polygon: &MultiPolygon<f64>, floor_z: f64, doors: &[[f64; 3]], p
 /// # Parameters
 /// - `occ`: the occupied voxels.
 /// - `cells`: the space's floor voxels, in any order: the sample is every
-///   [`SpaceParams::ceiling_sample_every`]-th of them in `(i, j, k)` order
+///   [`CeilingParams::sample_every`](super::CeilingParams::sample_every)-th of them in `(i, j, k)` order
 ///   (the first, then every n-th), so the result does not depend on the
 ///   order they were read in.
 /// - `size`: the voxel edge, m.
-/// - `p`: [`SpaceParams::ceiling_min`], [`SpaceParams::ceiling_max`],
-///   [`SpaceParams::ceiling_sample_every`].
+/// - `p`: [`CeilingParams::min`](super::CeilingParams::min), [`CeilingParams::max`](super::CeilingParams::max),
+///   [`CeilingParams::sample_every`](super::CeilingParams::sample_every).
 pub fn clear_height(occ: &HashSet<VoxelKey>, cells: &[VoxelKey], size: f64, p: &SpaceParams) -> f64 {
-    let start = (p.ceiling_min / size).ceil() as i32;
-    let stop = (p.ceiling_max / size).ceil() as i32;
+    let start = (p.ceiling.min / size).ceil() as i32;
+    let stop = (p.ceiling.max / size).ceil() as i32;
     let mut sorted: Vec<&VoxelKey> = cells.iter().collect();
     sorted.sort_unstable();
     let mut h: Vec<f64> = sorted
         .into_iter()
-        .step_by(p.ceiling_sample_every)
+        .step_by(p.ceiling.sample_every)
         .filter_map(|c| (start..stop).find(|d| occ.contains(&(c.0, c.1, c.2 + d))).map(|d| d as f64 * size))
         .collect();
     median(&mut h).unwrap_or(0.0)
@@ -148,10 +148,10 @@ mod test {
     #[test]
     fn clear_height_is_the_median_ceiling() {
         let size = 0.1;
-        let p = SpaceParams { ceiling_sample_every: 1, ..SpaceParams::default() };
+        let p = SpaceParams { ceiling: crate::spaces::CeilingParams { sample_every: 1, ..Default::default() }, ..SpaceParams::default() };
         let cells: Vec<VoxelKey> = (0..5).map(|i| (i, 0, 0)).collect();
         let mut occ: HashSet<VoxelKey> = cells.iter().copied().collect();
-        // Ceiling 26 voxels up everywhere; a lamp 16 up over one column, a shelf 5 up (below ceiling_min) over another.
+        // Ceiling 26 voxels up everywhere; a lamp 16 up over one column, a shelf 5 up (below ceiling.min) over another.
         for i in 0..5 {
             occ.insert((i, 0, 26));
         }
@@ -160,7 +160,7 @@ mod test {
         assert!((clear_height(&occ, &cells, size, &p) - 2.6).abs() < 1e-9);
         // Nothing above: 0.
         assert_eq!(clear_height(&cells.iter().copied().collect(), &cells, size, &p), 0.0);
-        // A ceiling above ceiling_max is not found.
+        // A ceiling above ceiling.max is not found.
         let high: HashSet<VoxelKey> = cells.iter().map(|c| (c.0, 0, 90)).collect();
         assert_eq!(clear_height(&high, &cells, size, &p), 0.0);
     }
@@ -170,7 +170,7 @@ mod test {
         // 21 floor voxels in a row: the ceiling is 2.0 m up over i < 10, 3.0 m over i >= 10.
         let size = 0.1;
         let p = SpaceParams::default();
-        assert_eq!(p.ceiling_sample_every, 7);
+        assert_eq!(p.ceiling.sample_every, 7);
         let cells: Vec<VoxelKey> = (0..21).map(|i| (i, 0, 0)).collect();
         let occ: HashSet<VoxelKey> = cells.iter().map(|c| (c.0, 0, if c.0 < 10 { 20 } else { 30 })).collect();
         // The sample is i = 0, 7, 14: heights 2.0, 2.0, 3.0, median 2.0.

@@ -22,7 +22,7 @@
 //! let shape = alpha_shape(&pts, h, &params).unwrap();
 //! use geo::Area;
 //! assert!((shape.polygon.unsigned_area() - 6.0).abs() < 0.01);
-//! let pole = pole(&shape.polygon, params.pole_precision).unwrap();
+//! let pole = pole(&shape.polygon, 0.01).unwrap();
 //! // every point of the segment x in [1, 2], y = 1 is 1 m from the walls
 //! assert!((pole.point[1] - 1.0).abs() < 0.02 && (pole.distance - 1.0).abs() < 0.02);
 //! ```
@@ -30,7 +30,7 @@
 use serde::{Deserialize, Serialize};
 
 pub(crate) use crate::params::check_nonneg;
-use crate::params::{ParamError, check_count, check_range};
+use crate::params::{LegacyKeys, ParamError, check_count, check_range};
 
 pub mod alpha;
 pub mod classify;
@@ -81,23 +81,8 @@ pub fn floor_polygon(
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SpaceParams {
-    /// Fixed α in metres (circumradius limit). `None` (the default) chooses α
-    /// per space: the smallest value on a geometric ladder from
-    /// `alpha_min_voxels` to `alpha_max_voxels` that leaves no hole smaller
-    /// than `min_hole_area` and no more significant parts than at the top of
-    /// the ladder (the thesis could not find one α for all spaces, §7.1, §7.4).
-    pub alpha: Option<f64>,
-    /// Bottom of the automatic α ladder, in voxels. A full voxel grid has
-    /// Delaunay triangles of circumradius 1/√2 ≈ 0.707 voxel, so anything
-    /// above that covers a gap-free footprint; 0.75 leaves margin for rounding.
-    pub alpha_min_voxels: f64,
-    /// Top of the automatic α ladder, in voxels. The thesis' α = 5 (§5.2.5,
-    /// Figure 5.20: "very sharp around corners") bridges gaps up to 2α = 0.7 m,
-    /// less than a door's width, so two parts of a floor a doorway apart are
-    /// never glued; its α = 10 (chosen for one corridor) bridges 1.4 m.
-    pub alpha_max_voxels: f64,
-    /// Ratio between consecutive α values of the ladder (10 steps from 0.75 to 5).
-    pub alpha_step: f64,
+    /// The α of each space's α-shape (`[spaces.alpha]`).
+    pub alpha: AlphaParams,
     /// Holes (columns, furniture footprints) smaller than this many m² are
     /// filled, and α is raised while they exist. A 3 × 3 voxel dropout is
     /// 0.044 m²; 0.1 m² (a 0.32 m square column) is the smallest obstacle a
@@ -116,9 +101,6 @@ pub struct SpaceParams {
     /// footprint eroded by half a voxel; offsetting by 0.5 restores the
     /// footprint's outer edge (exact for axis-parallel walls).
     pub boundary_offset_voxels: f64,
-    /// Precision of the pole of inaccessibility search in metres (well below a
-    /// voxel).
-    pub pole_precision: f64,
     /// Door width in metres used when a door's width was not measured (a
     /// standard 0.93 m leaf gives about 0.85-0.9 m clear width).
     pub door_width: f64,
@@ -131,34 +113,10 @@ pub struct SpaceParams {
     /// furniture, along the walls), m ([`footprint`]; a cabinet or desk is up
     /// to 0.9 m deep).
     pub fill_distance: f64,
-    /// Farthest a space's footprint is pushed out to a wall it faces, m
-    /// ([`footprint::snap_to_walls`]: only where a wall closes the ray;
-    /// 0 turns it off).
-    pub snap_reach: f64,
-    /// Widest run of columns with no points that a ray of
-    /// [`footprint::snap_to_walls`] crosses, m (holes in a sparse scan; a
-    /// wall's hollow is behind its seen face, the outside is wider).
-    pub snap_gap: f64,
-    /// Passes of [`footprint::snap_to_walls`]: each casts its rays from the
-    /// columns the last one added, so a strip filled along one wall reaches
-    /// the corners beside it (default 3, set by hand: a room's corner needs 2).
-    pub snap_passes: u32,
-    /// Farthest outside a space's outline edge the points of the wall it
-    /// runs along are looked for, m ([`faces`]). Default 0.1: the face lies
-    /// in the column beyond the edge (a voxel of 7 cm) plus the points' noise.
-    /// 0 turns the step off.
-    pub face_reach: f64,
-    /// Farthest inside the edge they are looked for, m ([`faces`]). Default
-    /// 0.05: the wall's noise reaches back over the edge.
-    pub face_inside: f64,
-    /// Shortest edge moved onto its wall's face, m ([`faces`]). Default 0.3:
-    /// an edge shorter than the Douglas-Peucker tolerance and the two
-    /// `face_reach` trims at its ends is a corner's bevel.
-    pub face_min_length: f64,
-    /// Share of an edge's length the wall's points must cover for it to
-    /// move ([`faces`]). Default 0.5 (set by hand: a wall with a door in it
-    /// still moves, an edge across an opening with a jamb beside it does not).
-    pub face_min_cover: f64,
+    /// Footprints pushed out to the walls they face (`[spaces.snap]`).
+    pub snap: SnapParams,
+    /// Outline edges moved onto the wall faces (`[spaces.face]`).
+    pub face: FaceParams,
     /// Lowest height above the floor of the wall test, m (over desks and
     /// table tops, which are 0.7–0.8 m).
     pub wall_low: f64,
@@ -201,44 +159,23 @@ pub struct SpaceParams {
     /// … and its height within this of the space's floor, m ([`classify::doors_of`];
     /// the storey gap, `storeys.gap`).
     pub door_height_tolerance: f64,
-    /// Lowest height above the floor at which an occupied voxel is the
-    /// ceiling, m ([`classify::clear_height`]).
-    /// Default 1.5 (set by hand: under it are furniture and people, over it
-    /// lamps, which the median ignores).
-    pub ceiling_min: f64,
-    /// Highest height above the floor searched for the ceiling, m
-    /// ([`classify::clear_height`]).
-    /// Default 8.0 (set by hand, above the highest hall of the test buildings).
-    pub ceiling_max: f64,
-    /// Every how many-th floor voxel of a space, in `(i, j, k)` order, is a
-    /// column of the clear-height median ([`classify::clear_height`]).
-    /// Default 7 (set by hand, for speed: one floor voxel in seven is about
-    /// 29 columns a square metre at 7 cm voxels).
-    pub ceiling_sample_every: usize,
+    /// The clear height of each space (`[spaces.ceiling]`).
+    pub ceiling: CeilingParams,
 }
 
 impl Default for SpaceParams {
     fn default() -> Self {
         Self {
-            alpha: None,
-            alpha_min_voxels: 0.75,
-            alpha_max_voxels: 5.0,
-            alpha_step: 1.25,
+            alpha: AlphaParams::default(),
             min_hole_area: 0.1,
             min_component_area: 0.5,
             simplify_tolerance: 0.21,
             boundary_offset_voxels: 0.5,
-            pole_precision: 0.01,
             door_width: 0.9,
             door_max_gap: 0.6,
             fill_distance: 1.0,
-            snap_reach: 2.0,
-            snap_gap: 0.3,
-            snap_passes: 3,
-            face_reach: 0.1,
-            face_inside: 0.05,
-            face_min_length: 0.3,
-            face_min_cover: 0.5,
+            snap: SnapParams::default(),
+            face: FaceParams::default(),
             wall_low: 0.5,
             wall_high: 1.8,
             wall_fill: 0.5,
@@ -250,9 +187,7 @@ impl Default for SpaceParams {
             vestibule_max_area: 10.0,
             door_reach: 0.6,
             door_height_tolerance: 0.6,
-            ceiling_min: 1.5,
-            ceiling_max: 8.0,
-            ceiling_sample_every: 7,
+            ceiling: CeilingParams::default(),
         }
     }
 }
@@ -260,41 +195,40 @@ impl Default for SpaceParams {
 impl SpaceParams {
     /// Range and cross-field checks.
     pub fn validate(&self) -> Result<(), ParamError> {
-        if let Some(a) = self.alpha {
-            check_range("spaces.alpha", a, 0.0, 100.0)?;
+        if let Some(a) = self.alpha.fixed {
+            check_range("spaces.alpha.fixed", a, 0.0, 100.0)?;
         }
-        check_range("spaces.alpha_min_voxels", self.alpha_min_voxels, 0.0, 100.0)?;
-        if self.alpha_min_voxels <= std::f64::consts::FRAC_1_SQRT_2 {
+        check_range("spaces.alpha.min_voxels", self.alpha.min_voxels, 0.0, 100.0)?;
+        if self.alpha.min_voxels <= std::f64::consts::FRAC_1_SQRT_2 {
             return Err(ParamError::new(
-                "spaces.alpha_min_voxels",
-                self.alpha_min_voxels,
+                "spaces.alpha.min_voxels",
+                self.alpha.min_voxels,
                 "must exceed 1/sqrt(2) = 0.707, the circumradius of a grid square, or a full grid is not covered",
             ));
         }
-        check_range("spaces.alpha_max_voxels", self.alpha_max_voxels, 0.0, 100.0)?;
-        if self.alpha_max_voxels < self.alpha_min_voxels {
+        check_range("spaces.alpha.max_voxels", self.alpha.max_voxels, 0.0, 100.0)?;
+        if self.alpha.max_voxels < self.alpha.min_voxels {
             return Err(ParamError::new(
-                "spaces.alpha_max_voxels",
-                self.alpha_max_voxels,
-                "must be at least spaces.alpha_min_voxels",
+                "spaces.alpha.max_voxels",
+                self.alpha.max_voxels,
+                "must be at least spaces.alpha.min_voxels",
             ));
         }
-        check_range("spaces.alpha_step", self.alpha_step, 1.0, 10.0)?;
+        check_range("spaces.alpha.step", self.alpha.step, 1.0, 10.0)?;
         check_nonneg("spaces.min_hole_area", self.min_hole_area, 1e6)?;
         check_nonneg("spaces.min_component_area", self.min_component_area, 1e6)?;
         check_nonneg("spaces.simplify_tolerance", self.simplify_tolerance, 10.0)?;
         check_nonneg("spaces.boundary_offset_voxels", self.boundary_offset_voxels, 5.0)?;
-        check_range("spaces.pole_precision", self.pole_precision, 0.0, 10.0)?;
         check_range("spaces.door_width", self.door_width, 0.0, 20.0)?;
         check_nonneg("spaces.door_max_gap", self.door_max_gap, 10.0)?;
         check_nonneg("spaces.fill_distance", self.fill_distance, 10.0)?;
-        check_nonneg("spaces.snap_reach", self.snap_reach, 10.0)?;
-        check_nonneg("spaces.snap_gap", self.snap_gap, 2.0)?;
-        check_count("spaces.snap_passes", self.snap_passes as usize, 0, 100)?;
-        check_nonneg("spaces.face_reach", self.face_reach, 1.0)?;
-        check_nonneg("spaces.face_inside", self.face_inside, 1.0)?;
-        check_nonneg("spaces.face_min_length", self.face_min_length, 10.0)?;
-        check_range("spaces.face_min_cover", self.face_min_cover, 0.0, 1.0)?;
+        check_nonneg("spaces.snap.reach", self.snap.reach, 10.0)?;
+        check_nonneg("spaces.snap.gap", self.snap.gap, 2.0)?;
+        check_count("spaces.snap.passes", self.snap.passes as usize, 0, 100)?;
+        check_nonneg("spaces.face.reach", self.face.reach, 1.0)?;
+        check_nonneg("spaces.face.inside", self.face.inside, 1.0)?;
+        check_nonneg("spaces.face.min_length", self.face.min_length, 10.0)?;
+        check_range("spaces.face.min_cover", self.face.min_cover, 0.0, 1.0)?;
         check_nonneg("spaces.wall_low", self.wall_low, 5.0)?;
         check_range("spaces.wall_high", self.wall_high, self.wall_low, 5.0)?;
         check_range("spaces.wall_fill", self.wall_fill, 0.0, 1.0)?;
@@ -306,9 +240,9 @@ impl SpaceParams {
         check_nonneg("spaces.vestibule_max_area", self.vestibule_max_area, 1e6)?;
         check_nonneg("spaces.door_reach", self.door_reach, 10.0)?;
         check_nonneg("spaces.door_height_tolerance", self.door_height_tolerance, 10.0)?;
-        check_range("spaces.ceiling_min", self.ceiling_min, 0.0, 20.0)?;
-        check_range("spaces.ceiling_max", self.ceiling_max, self.ceiling_min, 50.0)?;
-        check_count("spaces.ceiling_sample_every", self.ceiling_sample_every, 1, 1000)
+        check_range("spaces.ceiling.min", self.ceiling.min, 0.0, 20.0)?;
+        check_range("spaces.ceiling.max", self.ceiling.max, self.ceiling.min, 50.0)?;
+        check_count("spaces.ceiling.sample_every", self.ceiling.sample_every, 1, 1000)
     }
 
     /// The footprint rule ([`footprint::FillRule`]) on a grid of `voxel` metres.
@@ -321,9 +255,9 @@ impl SpaceParams {
             inside_high: v(self.inside_high),
             max_steps: (self.fill_distance / voxel).round() as u32,
             level_gap: v(self.level_gap).max(1),
-            snap_steps: (self.snap_reach / voxel).round() as u32,
-            snap_gap: (self.snap_gap / voxel).round() as u32,
-            snap_passes: self.snap_passes,
+            snap_steps: (self.snap.reach / voxel).round() as u32,
+            snap_gap: (self.snap.gap / voxel).round() as u32,
+            snap_passes: self.snap.passes,
         }
     }
 
@@ -332,13 +266,161 @@ impl SpaceParams {
     /// (`wall_low` to `wall_high`: over desks, under door heads).
     pub fn face_rule(&self, bin: f64) -> faces::FaceRule {
         faces::FaceRule {
-            reach: self.face_reach,
-            inside: self.face_inside,
-            min_length: self.face_min_length,
-            min_cover: self.face_min_cover,
+            reach: self.face.reach,
+            inside: self.face.inside,
+            min_length: self.face.min_length,
+            min_cover: self.face.min_cover,
             low: self.wall_low,
             high: self.wall_high,
             bin,
+        }
+    }
+}
+
+impl LegacyKeys for SpaceParams {
+    /// `pole_precision` was validated but never used (the space node's pole
+    /// is searched to half a voxel, a subspace's to 1 cm); params stored
+    /// before it was removed still carry it, and it is read and ignored.
+    const IGNORED: &'static [&'static str] = &["pole_precision"];
+    const MOVED: &'static [(&'static str, &'static str)] = &[
+        ("alpha", "alpha.fixed"),
+        ("alpha_min_voxels", "alpha.min_voxels"),
+        ("alpha_max_voxels", "alpha.max_voxels"),
+        ("alpha_step", "alpha.step"),
+        ("snap_reach", "snap.reach"),
+        ("snap_gap", "snap.gap"),
+        ("snap_passes", "snap.passes"),
+        ("face_reach", "face.reach"),
+        ("face_inside", "face.inside"),
+        ("face_min_length", "face.min_length"),
+        ("face_min_cover", "face.min_cover"),
+        ("ceiling_min", "ceiling.min"),
+        ("ceiling_max", "ceiling.max"),
+        ("ceiling_sample_every", "ceiling.sample_every"),
+    ];
+}
+
+/// The α of each space's α-shape ([`alpha`](mod@alpha), `[spaces.alpha]`; thesis §2.3, §5.2.5).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct AlphaParams {
+    /// Fixed α in metres (circumradius limit). `None` (the default) chooses α
+    /// per space: the smallest value on a geometric ladder from
+    /// `min_voxels` to `max_voxels` that leaves no hole smaller
+    /// than `min_hole_area` and no more significant parts than at the top of
+    /// the ladder (the thesis could not find one α for all spaces, §7.1, §7.4).
+    pub fixed: Option<f64>,
+    /// Bottom of the automatic α ladder, in voxels. A full voxel grid has
+    /// Delaunay triangles of circumradius 1/√2 ≈ 0.707 voxel, so anything
+    /// above that covers a gap-free footprint; 0.75 leaves margin for rounding.
+    pub min_voxels: f64,
+    /// Top of the automatic α ladder, in voxels. The thesis' α = 5 (§5.2.5,
+    /// Figure 5.20: "very sharp around corners") bridges gaps up to 2α = 0.7 m,
+    /// less than a door's width, so two parts of a floor a doorway apart are
+    /// never glued; its α = 10 (chosen for one corridor) bridges 1.4 m.
+    pub max_voxels: f64,
+    /// Ratio between consecutive α values of the ladder (10 steps from 0.75 to 5).
+    pub step: f64,
+}
+
+impl Default for AlphaParams {
+    fn default() -> Self {
+        Self {
+            fixed: None,
+            min_voxels: 0.75,
+            max_voxels: 5.0,
+            step: 1.25,
+        }
+    }
+}
+
+/// Footprints pushed out to the walls they face ([`footprint::snap_to_walls`], `[spaces.snap]`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SnapParams {
+    /// Farthest a space's footprint is pushed out to a wall it faces, m
+    /// ([`footprint::snap_to_walls`]: only where a wall closes the ray;
+    /// 0 turns it off).
+    pub reach: f64,
+    /// Widest run of columns with no points that a ray of
+    /// [`footprint::snap_to_walls`] crosses, m (holes in a sparse scan; a
+    /// wall's hollow is behind its seen face, the outside is wider).
+    pub gap: f64,
+    /// Passes of [`footprint::snap_to_walls`]: each casts its rays from the
+    /// columns the last one added, so a strip filled along one wall reaches
+    /// the corners beside it (default 3, set by hand: a room's corner needs 2).
+    pub passes: u32,
+}
+
+impl Default for SnapParams {
+    fn default() -> Self {
+        Self {
+            reach: 2.0,
+            gap: 0.3,
+            passes: 3,
+        }
+    }
+}
+
+/// Outline edges moved onto the faces of their walls ([`faces`], `[spaces.face]`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct FaceParams {
+    /// Farthest outside a space's outline edge the points of the wall it
+    /// runs along are looked for, m ([`faces`]). Default 0.1: the face lies
+    /// in the column beyond the edge (a voxel of 7 cm) plus the points' noise.
+    /// 0 turns the step off.
+    pub reach: f64,
+    /// Farthest inside the edge they are looked for, m ([`faces`]). Default
+    /// 0.05: the wall's noise reaches back over the edge.
+    pub inside: f64,
+    /// Shortest edge moved onto its wall's face, m ([`faces`]). Default 0.3:
+    /// an edge shorter than the Douglas-Peucker tolerance and the two
+    /// `reach` trims at its ends is a corner's bevel.
+    pub min_length: f64,
+    /// Share of an edge's length the wall's points must cover for it to
+    /// move ([`faces`]). Default 0.5 (set by hand: a wall with a door in it
+    /// still moves, an edge across an opening with a jamb beside it does not).
+    pub min_cover: f64,
+}
+
+impl Default for FaceParams {
+    fn default() -> Self {
+        Self {
+            reach: 0.1,
+            inside: 0.05,
+            min_length: 0.3,
+            min_cover: 0.5,
+        }
+    }
+}
+
+/// The clear height of each space ([`classify::clear_height`], `[spaces.ceiling]`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct CeilingParams {
+    /// Lowest height above the floor at which an occupied voxel is the
+    /// ceiling, m ([`classify::clear_height`]).
+    /// Default 1.5 (set by hand: under it are furniture and people, over it
+    /// lamps, which the median ignores).
+    pub min: f64,
+    /// Highest height above the floor searched for the ceiling, m
+    /// ([`classify::clear_height`]).
+    /// Default 8.0 (set by hand, above the highest hall of the test buildings).
+    pub max: f64,
+    /// Every how many-th floor voxel of a space, in `(i, j, k)` order, is a
+    /// column of the clear-height median ([`classify::clear_height`]).
+    /// Default 7 (set by hand, for speed: one floor voxel in seven is about
+    /// 29 columns a square metre at 7 cm voxels).
+    pub sample_every: usize,
+}
+
+impl Default for CeilingParams {
+    fn default() -> Self {
+        Self {
+            min: 1.5,
+            max: 8.0,
+            sample_every: 7,
         }
     }
 }
@@ -350,20 +432,21 @@ mod test {
     #[test]
     fn defaults_validate_and_bad_values_are_named() {
         SpaceParams::default().validate().unwrap();
-        let p = SpaceParams { alpha_min_voxels: 0.7, ..Default::default() };
-        assert_eq!(p.validate().unwrap_err().param, "spaces.alpha_min_voxels");
-        let p = SpaceParams { alpha_max_voxels: 0.72, alpha_min_voxels: 0.8, ..Default::default() };
-        assert_eq!(p.validate().unwrap_err().param, "spaces.alpha_max_voxels");
-        let p = SpaceParams { alpha: Some(-1.0), ..Default::default() };
-        assert_eq!(p.validate().unwrap_err().param, "spaces.alpha");
+        let p = SpaceParams { alpha: AlphaParams { min_voxels: 0.7, ..Default::default() }, ..Default::default() };
+        assert_eq!(p.validate().unwrap_err().param, "spaces.alpha.min_voxels");
+        let p = SpaceParams { alpha: AlphaParams { max_voxels: 0.72, min_voxels: 0.8, ..Default::default() }, ..Default::default() };
+        assert_eq!(p.validate().unwrap_err().param, "spaces.alpha.max_voxels");
+        let p = SpaceParams { alpha: AlphaParams { fixed: Some(-1.0), ..Default::default() }, ..Default::default() };
+        assert_eq!(p.validate().unwrap_err().param, "spaces.alpha.fixed");
     }
 
     #[test]
     fn toml_overrides_and_rejects_unknown_keys() {
-        let p: SpaceParams = toml::from_str("alpha = 0.3\nmin_hole_area = 0.5\n").unwrap();
-        assert_eq!(p.alpha, Some(0.3));
+        let p: SpaceParams = toml::from_str("min_hole_area = 0.5\n[alpha]\nfixed = 0.3\n").unwrap();
+        assert_eq!(p.alpha.fixed, Some(0.3));
         assert_eq!(p.min_hole_area, 0.5);
         assert_eq!(p.simplify_tolerance, SpaceParams::default().simplify_tolerance);
         assert!(toml::from_str::<SpaceParams>("alfa = 0.3\n").is_err());
     }
 }
+

@@ -24,7 +24,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::params::{ParamError, check_count, check_nonneg, check_range};
+use crate::params::{LegacyKeys, ParamError, check_count, check_nonneg, check_range};
 
 pub mod graph;
 pub mod medial;
@@ -62,15 +62,8 @@ pub struct SubspaceParams {
     /// Douglas-Peucker tolerance applied to axis edge lines, metres (only
     /// where the result stays inside); 0 keeps every axis vertex.
     pub line_simplify: f64,
-    /// A straight segment between two nodes of a space's graph becomes a
-    /// shortcut edge when it is shorter than this share of the way along the
-    /// graph ([`shortcuts()`]; 0.9: at least 10 % shorter, so a walk across a
-    /// room is not forced round the axis, while near-straight axis runs get none).
-    pub shortcut_gain: f64,
-    /// Spaces whose graph has more nodes than this get no shortcuts
-    /// ([`shortcuts()`]: the all-pairs search is cubic; 80 nodes take about a
-    /// millisecond).
-    pub shortcut_max_nodes: usize,
+    /// Straight shortcut edges across a space (`[subspace.shortcut]`).
+    pub shortcut: ShortcutParams,
     /// How far inside its space, along its normal, a door node's graph
     /// starts, m ([`portal::anchor`]; so a door-to-door edge along a wall
     /// does not run on the wall; about a wall's thickness).
@@ -79,7 +72,15 @@ pub struct SubspaceParams {
 
 impl Default for SubspaceParams {
     fn default() -> Self {
-        Self { densify_step: 0.1, prune_length: 0.5, merge_distance: 0.5, door_to_door: true, line_simplify: 0.05, shortcut_gain: 0.9, shortcut_max_nodes: 80, door_approach: 0.3 }
+        Self {
+            densify_step: 0.1,
+            prune_length: 0.5,
+            merge_distance: 0.5,
+            door_to_door: true,
+            line_simplify: 0.05,
+            shortcut: ShortcutParams::default(),
+            door_approach: 0.3,
+        }
     }
 }
 
@@ -90,8 +91,8 @@ impl SubspaceParams {
         check_nonneg("subspace.prune_length", self.prune_length, 100.0)?;
         check_nonneg("subspace.merge_distance", self.merge_distance, 100.0)?;
         check_nonneg("subspace.line_simplify", self.line_simplify, 10.0)?;
-        check_range("subspace.shortcut_gain", self.shortcut_gain, 0.0, 1.0)?;
-        check_count("subspace.shortcut_max_nodes", self.shortcut_max_nodes, 0, 2000)?;
+        check_range("subspace.shortcut.gain", self.shortcut.gain, 0.0, 1.0)?;
+        check_count("subspace.shortcut.max_nodes", self.shortcut.max_nodes, 0, 2000)?;
         check_nonneg("subspace.door_approach", self.door_approach, 5.0)
     }
 }
@@ -144,6 +145,37 @@ pub struct SubspaceGraph {
     pub nodes: Vec<SubNode>,
     /// Edges.
     pub edges: Vec<SubEdge>,
+}
+
+impl LegacyKeys for SubspaceParams {
+    const MOVED: &'static [(&'static str, &'static str)] = &[
+        ("shortcut_gain", "shortcut.gain"),
+        ("shortcut_max_nodes", "shortcut.max_nodes"),
+    ];
+}
+
+/// Straight shortcut edges across a space ([`shortcuts()`], `[subspace.shortcut]`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ShortcutParams {
+    /// A straight segment between two nodes of a space's graph becomes a
+    /// shortcut edge when it is shorter than this share of the way along the
+    /// graph ([`shortcuts()`]; 0.9: at least 10 % shorter, so a walk across a
+    /// room is not forced round the axis, while near-straight axis runs get none).
+    pub gain: f64,
+    /// Spaces whose graph has more nodes than this get no shortcuts
+    /// ([`shortcuts()`]: the all-pairs search is cubic; 80 nodes take about a
+    /// millisecond).
+    pub max_nodes: usize,
+}
+
+impl Default for ShortcutParams {
+    fn default() -> Self {
+        Self {
+            gain: 0.9,
+            max_nodes: 80,
+        }
+    }
 }
 
 #[cfg(test)]
@@ -304,3 +336,4 @@ mod test {
         assert_eq!(bad.validate().unwrap_err().param, "subspace.densify_step");
     }
 }
+

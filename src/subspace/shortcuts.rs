@@ -3,9 +3,9 @@
 //!
 //! # Algorithm
 //! All-pairs shortest paths over the graph's edges (Floyd–Warshall, so only
-//! for graphs of at most [`SubspaceParams::shortcut_max_nodes`] nodes); a
+//! for graphs of at most [`ShortcutParams::max_nodes`](super::ShortcutParams::max_nodes) nodes); a
 //! straight segment between two nodes that stays inside the space's polygon
-//! and is shorter than [`SubspaceParams::shortcut_gain`] times the way along
+//! and is shorter than [`ShortcutParams::gain`](super::ShortcutParams::gain) times the way along
 //! the graph becomes an edge of its own, so a walk across a room is not
 //! forced round the medial axis.
 
@@ -42,10 +42,10 @@ pub fn all_pairs(g: &SubspaceGraph) -> Vec<Vec<f64>> {
 }
 
 /// The shortcut edges of `g` inside `poly` (see the module docs); none for
-/// fewer than 3 or more than `shortcut_max_nodes` nodes.
+/// fewer than 3 or more than `shortcut.max_nodes` nodes.
 pub fn shortcuts(g: &SubspaceGraph, poly: &MultiPolygon<f64>, p: &SubspaceParams) -> Vec<SubEdge> {
     let n = g.nodes.len();
-    if n < 3 || n > p.shortcut_max_nodes {
+    if n < 3 || n > p.shortcut.max_nodes {
         return Vec::new();
     }
     let d = all_pairs(g);
@@ -54,7 +54,7 @@ pub fn shortcuts(g: &SubspaceGraph, poly: &MultiPolygon<f64>, p: &SubspaceParams
         for j in i + 1..n {
             let (a, b) = (g.nodes[i].pos, g.nodes[j].pos);
             let straight = dist2d(a, b);
-            if straight < 1e-6 || !(straight < p.shortcut_gain * d[i][j]) {
+            if straight < 1e-6 || !(straight < p.shortcut.gain * d[i][j]) {
                 continue;
             }
             let seg = geo::LineString::from(vec![(a[0], a[1]), (b[0], b[1])]);
@@ -116,7 +116,7 @@ mod test {
         assert!(shortcuts(&g, &l, &SubspaceParams::default()).is_empty());
         let (g, room) = corner();
         // 3√2 = 4.24 is not shorter than 0.7 × 6 = 4.2.
-        assert!(shortcuts(&g, &room, &SubspaceParams { shortcut_gain: 0.7, ..SubspaceParams::default() }).is_empty());
-        assert!(shortcuts(&g, &room, &SubspaceParams { shortcut_max_nodes: 2, ..SubspaceParams::default() }).is_empty());
+        assert!(shortcuts(&g, &room, &SubspaceParams { shortcut: crate::subspace::ShortcutParams { gain: 0.7, ..Default::default() }, ..SubspaceParams::default() }).is_empty());
+        assert!(shortcuts(&g, &room, &SubspaceParams { shortcut: crate::subspace::ShortcutParams { max_nodes: 2, ..Default::default() }, ..SubspaceParams::default() }).is_empty());
     }
 }

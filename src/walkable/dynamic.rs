@@ -5,10 +5,10 @@
 //! The thesis compares two passes of a room: "it is checked whether all
 //! voxels generated from the first round are also generated again in the
 //! second round". Here a voxel is a *candidate* when all its points were
-//! taken within `dynamic_span` seconds. It held a moving object when
+//! taken within `dynamic.span` seconds. It held a moving object when
 //! another pass could have seen it again: from a position of the walk
-//! (taken every `dynamic_step` metres) more than `dynamic_gap` seconds
-//! before its first point or after its last, within `dynamic_range`
+//! (taken every `dynamic.step` metres) more than `dynamic.gap` seconds
+//! before its first point or after its last, within `dynamic.range`
 //! metres, the line to it is clear of static voxels (the occupied voxels
 //! that are not candidates; [`clear_line`]).
 //!
@@ -53,28 +53,28 @@ type PassCells = HashMap<(i64, i64), Vec<(f64, [f64; 3])>>;
 pub type Statics = HashSet<VoxelKey, BuildHasherDefault<KeyHasher>>;
 
 /// Voxels that held a moving object (module docs): seen for at most
-/// `dynamic_span` seconds, while from another pass, more than `dynamic_gap`
-/// seconds away and within `dynamic_range`, the scanner had a clear line of
+/// `dynamic.span` seconds, while from another pass, more than `dynamic.gap`
+/// seconds away and within `dynamic.range`, the scanner had a clear line of
 /// sight to them ([`clear_line`]). Voxels without times are never dynamic.
 pub fn dynamic_voxels(grid: &Grid, voxels: &[(VoxelKey, VoxelStat)], samples: &[Sample], p: &WalkableParams) -> HashSet<VoxelKey> {
-    let candidate = |st: &VoxelStat| st.t_first.is_finite() && st.t_last.is_finite() && st.t_last - st.t_first <= p.dynamic_span;
+    let candidate = |st: &VoxelStat| st.t_first.is_finite() && st.t_last.is_finite() && st.t_last - st.t_first <= p.dynamic.span;
     let statics: Statics = voxels.iter().filter(|(_, st)| !candidate(st)).map(|(k, _)| *k).collect();
-    // The walk's positions (local coordinates) every dynamic_step metres, per coarse xy cell.
-    let cell = p.dynamic_range.max(0.5);
+    // The walk's positions (local coordinates) every dynamic.step metres, per coarse xy cell.
+    let cell = p.dynamic.range.max(0.5);
     let cell_of = |l: [f64; 3]| ((l[0] / cell).floor() as i64, (l[1] / cell).floor() as i64);
     let mut cells: PassCells = HashMap::new();
-    for s in walk_positions(samples, p.dynamic_step) {
+    for s in walk_positions(samples, p.dynamic.step) {
         let l = grid.to_local(s.p);
         cells.entry(cell_of(l)).or_default().push((s.t, l));
     }
-    let range2 = p.dynamic_range * p.dynamic_range;
+    let range2 = p.dynamic.range * p.dynamic.range;
     let seen_again = |k: &VoxelKey, st: &VoxelStat| {
         let c = grid.to_local(grid.center(*k));
         let (ci, cj) = cell_of(c);
         (-1..=1).flat_map(|di| (-1..=1).map(move |dj| (ci + di, cj + dj))).any(|q| {
             cells.get(&q).is_some_and(|ps| {
                 ps.iter().any(|&(t, l)| {
-                    (t < st.t_first - p.dynamic_gap || t > st.t_last + p.dynamic_gap)
+                    (t < st.t_first - p.dynamic.gap || t > st.t_last + p.dynamic.gap)
                         && sq_dist3d(l, c) <= range2
                         && clear_line(grid, &statics, l, *k)
                 })
@@ -233,7 +233,7 @@ mod test {
         let mut voxels = open.clone();
         voxels.extend(wall_at(10));
         assert!(!dynamic_voxels(&g, &voxels, &walk(-2.0, 4.0, 0.05), &p).contains(&(10, 20, 10)));
-        // Without the wall between but 8 m away (beyond dynamic_range): not dynamic either.
+        // Without the wall between but 8 m away (beyond dynamic.range): not dynamic either.
         assert!(!dynamic_voxels(&g, &open, &walk(-2.0, 4.0, -6.0), &p).contains(&(10, 20, 10)));
         assert!(dynamic_voxels(&g, &open, &walk(-2.0, 4.0, 0.05), &p).contains(&(10, 20, 10)));
     }

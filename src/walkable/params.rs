@@ -3,7 +3,10 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::params::{ParamError, check_nonneg, check_range};
+use crate::params::{LegacyKeys, ParamError, check_nonneg, check_range};
+
+pub use crate::graph::StairEndParams;
+pub use crate::leaks::{LeakParams, LintelParams};
 
 /// Parameters of the walkable-space stage.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -59,71 +62,17 @@ pub struct WalkableParams {
     /// Shortest stretch of stair or slope kept, m of walk (shorter ones are noise).
     /// Default 0.6 (set by hand).
     pub min_run: f64,
-    /// Stair or slope ends of several passes closer than this are one end, m
-    /// ([`stair_ends()`](crate::graph::stair_ends()); a flight is at least 0.9 m wide, passes up and down
-    /// it end within a stride of each other).
-    /// Default 1.0.
-    pub stair_end_merge: f64,
-    /// How far beyond a stair or slope end, in m of horizontal walk, its
-    /// approach point lies on the floor ([`stair_ends()`](crate::graph::stair_ends()); about one stride).
-    /// Default 0.5.
-    pub stair_approach: f64,
-    /// Floor height under a stair end with no floor voxel found, m below the
-    /// scanner ([`stair_ends()`](crate::graph::stair_ends()); a hand-held scanner is carried 1.2–1.5 m up).
-    /// Default 1.3.
-    pub stair_floor_fallback: f64,
-    /// Longest time a voxel of a moving object is seen, s (§5.2.1).
-    /// Default 3.0 (§5.2.1).
-    pub dynamic_span: f64,
-    /// Time gap that makes two passes of the scanner "different", s (§5.2.1).
-    /// Default 10.0 (§5.2.1).
-    pub dynamic_gap: f64,
-    /// Distance within which a pass of the scanner sees a voxel, m.
-    /// Default 6.0 (set by hand: well inside the scanner's 30 m range, §5.1.2).
-    pub dynamic_range: f64,
-    /// Spacing of the walk's positions from which the line of sight to a
-    /// possibly moving object is tested, m ([`dynamic`](super::dynamic)).
-    /// Default 0.25 (a quarter stride: nearby positions see the same things).
-    pub dynamic_step: f64,
+    /// Where the navigation graph leaves a floor for a stair or slope (`[walkable.stair_ends]`).
+    pub stair_ends: StairEndParams,
+    /// Dynamic objects (`[walkable.dynamic]`, §5.2.1).
+    pub dynamic: DynamicParams,
     /// Smallest cluster kept as its own space, m².
     /// Default 0.6 (set by hand: under the smallest toilet).
     pub min_cluster_area: f64,
-    /// Half-width of the walked band that a leak cut may not cross, m (the
-    /// walker's path; [`leaks`](crate::leaks)).
-    /// Default 0.2 (a walker's half width).
-    pub leak_walk_radius: f64,
-    /// Runs of the walk in one cluster closer than this over its floor are
-    /// one walked region, m ([`leaks`](crate::leaks)).
-    /// Default 0.6 (a stride).
-    pub leak_join: f64,
-    /// Widest unwalked gap between two walked regions that is cut as a wall
-    /// gap, m: the widest glass pane or unwalked doorway (doors here are
-    /// 0.8–1.6 m, [`crate::doors::DoorParams::max_width`]); a wider cross-section is one open
-    /// space entered twice ([`leaks`](crate::leaks)).
-    /// Default 1.8 (`doors.max_width`).
-    pub leak_max_gap: f64,
-    /// Share of a leak cut's voxels that must lie under a wall sheet (a
-    /// lintel or head over the gap) for the cut to be made ([`leaks`](crate::leaks)).
-    /// Default 0.5 (set by hand).
-    pub leak_min_wall_share: f64,
-    /// How far in xy from a cut voxel that wall sheet may be, m (half the
-    /// thickest wall: the sheet is the wall's middle, the cut may run along a face).
-    /// Default 0.25 (half a 50 cm wall).
-    pub leak_wall_reach: f64,
-    /// Highest a ceiling or lintel is looked for above a floor, m
-    /// ([`lintels`](crate::leaks::lintels); above it a column has no ceiling).
-    /// Default 4.0 (a storey of the scenes and of office buildings is 2.6–3.6 m).
-    pub lintel_reach: f64,
-    /// How far at least a lintel's underside lies below its space's ceiling,
-    /// m ([`lintels`](crate::leaks::lintels)). Default 0.3 (doors here are 2.0–2.2 m high under
-    /// ceilings of 2.6 m and more; a ceiling's own noise is one or two voxels).
-    pub lintel_drop: f64,
-    /// Shortest head over an unwalked doorway, m ([`lintels`](crate::leaks::lintels); a lamp or a
-    /// sprinkler is shorter). Default 0.5 (the narrowest door, `doors.min_width`).
-    pub lintel_min_span: f64,
-    /// Deepest head over an unwalked doorway across the opening, m
-    /// ([`lintels`](crate::leaks::lintels); a lowered ceiling is deeper). Default 0.6 (a thick wall with its frames).
-    pub lintel_max_depth: f64,
+    /// Leak cuts between walked regions (`[walkable.leak]`, the `leaks` stage).
+    pub leak: LeakParams,
+    /// Lintels over unwalked doorways (`[walkable.lintel]`, the `leaks` stage).
+    pub lintel: LintelParams,
 }
 
 impl Default for WalkableParams {
@@ -143,23 +92,11 @@ impl Default for WalkableParams {
             angle_window: 0.8,
             ramp_tolerance: 0.035,
             min_run: 0.6,
-            stair_end_merge: 1.0,
-            stair_approach: 0.5,
-            stair_floor_fallback: 1.3,
-            dynamic_span: 3.0,
-            dynamic_gap: 10.0,
-            dynamic_range: 6.0,
-            dynamic_step: 0.25,
+            stair_ends: StairEndParams::default(),
+            dynamic: DynamicParams::default(),
             min_cluster_area: 0.6,
-            leak_walk_radius: 0.2,
-            leak_join: 0.6,
-            leak_max_gap: 1.8,
-            leak_min_wall_share: 0.5,
-            leak_wall_reach: 0.25,
-            lintel_reach: 4.0,
-            lintel_drop: 0.3,
-            lintel_min_span: 0.5,
-            lintel_max_depth: 0.6,
+            leak: LeakParams::default(),
+            lintel: LintelParams::default(),
         }
     }
 }
@@ -183,23 +120,74 @@ impl WalkableParams {
         check_range("walkable.angle_window", self.angle_window, 0.05, 10.0)?;
         check_nonneg("walkable.ramp_tolerance", self.ramp_tolerance, 1.0)?;
         check_range("walkable.min_run", self.min_run, 0.0, 100.0)?;
-        check_nonneg("walkable.stair_end_merge", self.stair_end_merge, 10.0)?;
-        check_nonneg("walkable.stair_approach", self.stair_approach, 10.0)?;
-        check_range("walkable.stair_floor_fallback", self.stair_floor_fallback, 0.0, 10.0)?;
-        check_range("walkable.dynamic_span", self.dynamic_span, 0.0, 1e6)?;
-        check_range("walkable.dynamic_gap", self.dynamic_gap, 0.0, 1e6)?;
-        check_range("walkable.dynamic_range", self.dynamic_range, 0.0, 100.0)?;
-        check_range("walkable.dynamic_step", self.dynamic_step, 0.01, 10.0)?;
+        check_nonneg("walkable.stair_ends.merge", self.stair_ends.merge, 10.0)?;
+        check_nonneg("walkable.stair_ends.approach", self.stair_ends.approach, 10.0)?;
+        check_range("walkable.stair_ends.floor_fallback", self.stair_ends.floor_fallback, 0.0, 10.0)?;
+        check_range("walkable.dynamic.span", self.dynamic.span, 0.0, 1e6)?;
+        check_range("walkable.dynamic.gap", self.dynamic.gap, 0.0, 1e6)?;
+        check_range("walkable.dynamic.range", self.dynamic.range, 0.0, 100.0)?;
+        check_range("walkable.dynamic.step", self.dynamic.step, 0.01, 10.0)?;
         check_range("walkable.min_cluster_area", self.min_cluster_area, 0.0, 1e6)?;
-        check_range("walkable.leak_walk_radius", self.leak_walk_radius, 0.0, 2.0)?;
-        check_range("walkable.leak_join", self.leak_join, 0.0, 10.0)?;
-        check_range("walkable.leak_max_gap", self.leak_max_gap, 0.0, 20.0)?;
-        check_range("walkable.leak_min_wall_share", self.leak_min_wall_share, 0.0, 1.0)?;
-        check_range("walkable.leak_wall_reach", self.leak_wall_reach, 0.0, 2.0)?;
-        check_range("walkable.lintel_reach", self.lintel_reach, self.headroom, 20.0)?;
-        check_range("walkable.lintel_drop", self.lintel_drop, 0.0, 5.0)?;
-        check_range("walkable.lintel_min_span", self.lintel_min_span, 0.0, self.leak_max_gap)?;
-        check_range("walkable.lintel_max_depth", self.lintel_max_depth, 0.0, 5.0)?;
+        check_range("walkable.leak.walk_radius", self.leak.walk_radius, 0.0, 2.0)?;
+        check_range("walkable.leak.join", self.leak.join, 0.0, 10.0)?;
+        check_range("walkable.leak.max_gap", self.leak.max_gap, 0.0, 20.0)?;
+        check_range("walkable.leak.min_wall_share", self.leak.min_wall_share, 0.0, 1.0)?;
+        check_range("walkable.leak.wall_reach", self.leak.wall_reach, 0.0, 2.0)?;
+        check_range("walkable.lintel.reach", self.lintel.reach, self.headroom, 20.0)?;
+        check_range("walkable.lintel.drop", self.lintel.drop, 0.0, 5.0)?;
+        check_range("walkable.lintel.min_span", self.lintel.min_span, 0.0, self.leak.max_gap)?;
+        check_range("walkable.lintel.max_depth", self.lintel.max_depth, 0.0, 5.0)?;
         Ok(())
+    }
+}
+
+impl LegacyKeys for WalkableParams {
+    const MOVED: &'static [(&'static str, &'static str)] = &[
+        ("stair_end_merge", "stair_ends.merge"),
+        ("stair_approach", "stair_ends.approach"),
+        ("stair_floor_fallback", "stair_ends.floor_fallback"),
+        ("dynamic_span", "dynamic.span"),
+        ("dynamic_gap", "dynamic.gap"),
+        ("dynamic_range", "dynamic.range"),
+        ("dynamic_step", "dynamic.step"),
+        ("leak_walk_radius", "leak.walk_radius"),
+        ("leak_join", "leak.join"),
+        ("leak_max_gap", "leak.max_gap"),
+        ("leak_min_wall_share", "leak.min_wall_share"),
+        ("leak_wall_reach", "leak.wall_reach"),
+        ("lintel_reach", "lintel.reach"),
+        ("lintel_drop", "lintel.drop"),
+        ("lintel_min_span", "lintel.min_span"),
+        ("lintel_max_depth", "lintel.max_depth"),
+    ];
+}
+
+/// Dynamic objects ([`dynamic`](super::dynamic), `[walkable.dynamic]`, thesis §5.2.1): voxels seen only briefly by passes that saw them empty are a moving object.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct DynamicParams {
+    /// Longest time a voxel of a moving object is seen, s (§5.2.1).
+    /// Default 3.0 (§5.2.1).
+    pub span: f64,
+    /// Time gap that makes two passes of the scanner "different", s (§5.2.1).
+    /// Default 10.0 (§5.2.1).
+    pub gap: f64,
+    /// Distance within which a pass of the scanner sees a voxel, m.
+    /// Default 6.0 (set by hand: well inside the scanner's 30 m range, §5.1.2).
+    pub range: f64,
+    /// Spacing of the walk's positions from which the line of sight to a
+    /// possibly moving object is tested, m ([`dynamic`](super::dynamic)).
+    /// Default 0.25 (a quarter stride: nearby positions see the same things).
+    pub step: f64,
+}
+
+impl Default for DynamicParams {
+    fn default() -> Self {
+        Self {
+            span: 3.0,
+            gap: 10.0,
+            range: 6.0,
+            step: 0.25,
+        }
     }
 }

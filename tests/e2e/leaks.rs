@@ -7,7 +7,7 @@
 //! |---|---|
 //! | 3 | an opening up to the ceiling (walked), a floor-to-door-height glass pane beside a door, a door in a 6 cm partition across the corridor with its leaf at 90° |
 //! | 14 | a 1.4 m door whose leaf stands flat against the corridor wall, a glass pane |
-//! | 2 | a door in a partition across a corridor narrower than `doors.fallback_max_width` (no wall sheet: found by the fallback, by its lintel), a glass pane whose head gave a false *above* door open to the ceiling |
+//! | 2 | a door in a partition across a corridor narrower than `doors.fallback.max_width` (no wall sheet: found by the fallback, by its lintel), a glass pane whose head gave a false *above* door open to the ceiling |
 //! | 24 | an unwalked door in a thin partition across the corridor (no wall sheet, nothing walked beyond it: cut under its lintel, `leaks::lintels`) |
 //! | 22 | a 1.6 m glass pane beside a walked door upstairs, whose room's floor reached through under the pane (its head bars the footprint) |
 //!

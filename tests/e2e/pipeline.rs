@@ -137,9 +137,9 @@ fn process_reruns_with_new_parameters_and_a_failed_rerun_keeps_the_old_result() 
     let first_walk = db.scalar("SELECT count(*) FROM indoor.voxel WHERE walkable");
     // Rerun from the doors with the fallback off and a smaller clearance: still a valid result.
     let cfg = dir.join("p.toml");
-    std::fs::write(&cfg, "[doors]\nfallback = false\n[walkable]\nclearance = 0.07\n").unwrap();
+    std::fs::write(&cfg, "[doors.fallback]\nenabled = false\n[walkable]\nclearance = 0.07\n").unwrap();
     ok(&run(&db.url, &["process", "--dataset", "t", "--from", "doors", "--config", cfg.to_str().unwrap()]));
-    assert_eq!(db.scalar("SELECT params->'doors'->>'fallback' FROM indoor.dataset WHERE name = 't'"), "false");
+    assert_eq!(db.scalar("SELECT params->'doors'->'fallback'->>'enabled' FROM indoor.dataset WHERE name = 't'"), "false");
     assert_ne!(db.scalar("SELECT count(*) FROM indoor.voxel WHERE walkable"), "0");
     // A full rerun with the defaults reproduces the first result.
     ok(&run(&db.url, &["process", "--dataset", "t"]));
