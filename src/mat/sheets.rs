@@ -294,12 +294,17 @@ pub fn sheet_stats(balls: &[MedialBall], members: &[u32], area_cell: f64) -> She
     }
 }
 
+/// The in-plane axes of a sheet's footprint are crossed from its normal and
+/// the x axis, or the y axis when the normal is within this |n_x| of x (the
+/// cross product would be too short to normalise well).
+const HELPER_AXIS_MAX_NX: f64 = 0.9;
+
 /// Area of the ball centres' footprint on their PCA plane (see the module docs).
 fn area(balls: &[MedialBall], members: &[u32], cell: f64) -> f64 {
     let c: Vec<[f64; 3]> = members.iter().map(|&i| balls[i as usize].centre).collect();
     let Some(fit) = fit_plane(&c) else { return 0.0 };
     let n = nalgebra::Vector3::from(fit.normal);
-    let helper = if n.x.abs() < 0.9 { nalgebra::Vector3::x() } else { nalgebra::Vector3::y() };
+    let helper = if n.x.abs() < HELPER_AXIS_MAX_NX { nalgebra::Vector3::x() } else { nalgebra::Vector3::y() };
     let u = n.cross(&helper).normalize();
     let v = n.cross(&u);
     let mut cells: Vec<(i64, i64)> = c

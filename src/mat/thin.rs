@@ -95,12 +95,16 @@ pub fn voxel_centroids(points: &[[f64; 3]], cell: f64) -> Thinned {
     Thinned { points: pts, counts }
 }
 
+/// Cube edge of the order key when every point is kept (`cell <= 0`), m: a
+/// centimetre, finer than the points' noise, so the order follows the cloud.
+const KEEP_ALL_ORDER_CELL: f64 = 0.01;
+
 /// The points' Morton keys of cubes of `cell` (1 cm when `cell <= 0`, coarser
 /// when the extent would overflow the key), with the points' indices, sorted;
 /// and the cube edge used.
 fn morton_keys(points: &[[f64; 3]], cell: f64) -> (Vec<(u64, u32)>, f64) {
     // Cubes of the order key: the thinning cube, or 1 cm when keeping all points.
-    let mut edge = if cell <= 0.0 { 0.01 } else { cell };
+    let mut edge = if cell <= 0.0 { KEEP_ALL_ORDER_CELL } else { cell };
     let (lo, hi) = bounds(points);
     // Coarsen the order key (not the thinning) if the extent would overflow it.
     let extent = (0..3).map(|a| hi[a] - lo[a]).fold(0.0, f64::max);

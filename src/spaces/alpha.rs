@@ -172,14 +172,18 @@ pub fn alpha_shape(points: &[[f64; 2]], voxel_size: f64, params: &SpaceParams) -
     Ok(AlphaShape { polygon, alpha, automatic, levels_tried })
 }
 
+/// Relative tolerance of the α ladder's top: a step within this share of
+/// `alpha.max_voxels` differs from it only by rounding and is not added.
+const LADDER_TOP_TOLERANCE: f64 = 1e-9;
+
 /// The automatic α values in metres, ascending: `alpha.min_voxels · alpha.step^k`
 /// voxels, ending exactly at `alpha.max_voxels`.
 pub fn alpha_ladder(params: &SpaceParams, voxel_size: f64) -> Vec<f64> {
     let top = params.alpha.max_voxels * voxel_size;
     let mut out = Vec::new();
     let mut a = params.alpha.min_voxels * voxel_size;
-    // 1e-9 relative: do not add a step that only differs from `top` by rounding
-    while a < top * (1.0 - 1e-9) && params.alpha.step > 1.0 {
+    // LADDER_TOP_TOLERANCE: do not add a step that only differs from `top` by rounding
+    while a < top * (1.0 - LADDER_TOP_TOLERANCE) && params.alpha.step > 1.0 {
         out.push(a);
         a *= params.alpha.step;
     }
@@ -453,6 +457,11 @@ impl Judge {
     }
 }
 
+/// How far into a hole its probe point lies, as a share of the hole
+/// ring's first edge (the probe is that edge's midpoint pushed along its
+/// right normal): a thousandth, inside any hole the ring encloses.
+const HOLE_PROBE_OFFSET: f64 = 1e-3;
+
 /// A point inside the region a clockwise hole ring encloses: the midpoint of
 /// its first edge, pushed a little to the right (into the hole).
 fn hole_probe(pts: &[[f64; 2]]) -> [f64; 2] {
@@ -460,7 +469,7 @@ fn hole_probe(pts: &[[f64; 2]]) -> [f64; 2] {
     let m = [(a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0];
     let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
     // right normal of a clockwise ring points into the hole
-    [m[0] + dy * 1e-3, m[1] - dx * 1e-3]
+    [m[0] + dy * HOLE_PROBE_OFFSET, m[1] - dx * HOLE_PROBE_OFFSET]
 }
 
 fn to_linestring(pts: &[[f64; 2]]) -> LineString<f64> {

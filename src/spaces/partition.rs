@@ -55,6 +55,10 @@ const DIRECTIONS: usize = 72;
 const BRIDGE_OVERLAP: f64 = 0.05;
 /// Parts smaller than this (m²) are dropped from the output (numerical slivers).
 const SLIVER_AREA: f64 = 1e-6;
+/// A sample of one polygon's boundary this close to another's lies on their
+/// shared boundary, m: a millimetre, far below a voxel, above the rounding
+/// of the polygon operations.
+const SHARED_BOUNDARY_TOLERANCE: f64 = 1e-3;
 
 /// [`partition_with`] using the default [`SpaceParams`] (door gap up to 0.6 m,
 /// width 0.9 m where a door's width is not a positive number).
@@ -276,7 +280,7 @@ fn shared_boundary(comp: &Polygon<f64>, other: &MultiPolygon<f64>) -> f64 {
             for i in 0..k {
                 let t = (i as f64 + 0.5) / k as f64;
                 let p = [s.start.x + t * (s.end.x - s.start.x), s.start.y + t * (s.end.y - s.start.y)];
-                if boundary_distance(other, p) < 1e-3 {
+                if boundary_distance(other, p) < SHARED_BOUNDARY_TOLERANCE {
                     len += l / k as f64;
                 }
             }

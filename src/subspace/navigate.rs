@@ -110,11 +110,20 @@ pub fn navigate_space_in(polygon: &MultiPolygon<f64>, sight: &MultiPolygon<f64>,
     g
 }
 
+/// Precision of the pole search for a space's single node, m: a centimetre,
+/// well below a voxel (the node only has to lie deep inside the space).
+const SPACE_NODE_POLE_PRECISION: f64 = 0.01;
+
+/// How far a point projected onto the polygon's boundary is pushed inward
+/// along the edge's normal, m, tried in turn until it lies inside: 1 mm,
+/// then 1 cm and 5 cm where a narrow or jagged outline needs more.
+const INSIDE_NUDGES: [f64; 3] = [1e-3, 1e-2, 5e-2];
+
 /// One space node at the pole, joined to each door.
 /// Lines of sight are tested against `sight`.
 fn single_node(poly: &MultiPolygon<f64>, sight: &MultiPolygon<f64>, doors: &[(i64, [f64; 2])], axis: &MedialAxis) -> SubspaceGraph {
     let mut nodes: Vec<SubNode> = doors.iter().map(|&(id, p)| SubNode { pos: p, kind: SubNodeKind::Door(id) }).collect();
-    let Some(pl) = pole(poly, 0.01) else { return SubspaceGraph { nodes, edges: vec![] } };
+    let Some(pl) = pole(poly, SPACE_NODE_POLE_PRECISION) else { return SubspaceGraph { nodes, edges: vec![] } };
     nodes.push(SubNode { pos: pl.point, kind: SubNodeKind::Space });
     let s = nodes.len() - 1;
     let mut edges = Vec::new();
@@ -474,7 +483,7 @@ fn snap_inside(poly: &MultiPolygon<f64>, p: [f64; 2]) -> [f64; 2] {
     let t = (((p[0] - a.x) * dx + (p[1] - a.y) * dy) / (l * l)).clamp(0.0, 1.0);
     let q = [a.x + t * dx, a.y + t * dy];
     let nrm = [-dy / l, dx / l];
-    for eps in [1e-3, 1e-2, 5e-2] {
+    for eps in INSIDE_NUDGES {
         let r = [q[0] + eps * nrm[0], q[1] + eps * nrm[1]];
         if poly.contains(&Point::new(r[0], r[1])) {
             return r;

@@ -52,6 +52,11 @@ type PassCells = HashMap<(i64, i64), Vec<(f64, [f64; 3])>>;
 /// The static voxels (not candidates) a line of sight may not cross.
 pub type Statics = HashSet<VoxelKey, BuildHasherDefault<KeyHasher>>;
 
+/// Smallest coarse xy cell the walk's positions are binned in, m: the cell
+/// is `dynamic.range`, but never finer than half a metre (a tiny range
+/// would otherwise make a cell per position).
+const MIN_PASS_CELL: f64 = 0.5;
+
 /// Voxels that held a moving object (module docs): seen for at most
 /// `dynamic.span` seconds, while from another pass, more than `dynamic.gap`
 /// seconds away and within `dynamic.range`, the scanner had a clear line of
@@ -60,7 +65,7 @@ pub fn dynamic_voxels(grid: &Grid, voxels: &[(VoxelKey, VoxelStat)], samples: &[
     let candidate = |st: &VoxelStat| st.t_first.is_finite() && st.t_last.is_finite() && st.t_last - st.t_first <= p.dynamic.span;
     let statics: Statics = voxels.iter().filter(|(_, st)| !candidate(st)).map(|(k, _)| *k).collect();
     // The walk's positions (local coordinates) every dynamic.step metres, per coarse xy cell.
-    let cell = p.dynamic.range.max(0.5);
+    let cell = p.dynamic.range.max(MIN_PASS_CELL);
     let cell_of = |l: [f64; 3]| ((l[0] / cell).floor() as i64, (l[1] / cell).floor() as i64);
     let mut cells: PassCells = HashMap::new();
     for s in walk_positions(samples, p.dynamic.step) {
