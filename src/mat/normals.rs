@@ -148,6 +148,10 @@ fn plane_distance(p: &[f64; 3], c: &[f64; 3], n: &[f64; 3]) -> f64 {
     (p[0] - c[0]) * n[0] + (p[1] - c[1]) * n[1] + (p[2] - c[2]) * n[2]
 }
 
+/// Fewest points of the seed plane of [`robust_fit`] (the nearest half of
+/// the neighbourhood, but not fewer): enough for a plane through noise.
+const MIN_SEED_POINTS: usize = 5;
+
 /// Robust plane fit of a neighbourhood sorted by distance from its point.
 ///
 /// The seed plane is fitted to the nearest half of `nb` (at least 5 points):
@@ -157,7 +161,7 @@ fn plane_distance(p: &[f64; 3], c: &[f64; 3], n: &[f64; 3]) -> f64 {
 /// refitted, twice (the second pass recovers own-face points the seed's
 /// small tilt dropped).
 pub fn robust_fit(nb: &[[f64; 3]], band: f64) -> Option<PlaneFit> {
-    let seed_n = (nb.len() / 2).max(5).min(nb.len());
+    let seed_n = (nb.len() / 2).max(MIN_SEED_POINTS).min(nb.len());
     let mut plane = fit_plane(&nb[..seed_n]).or_else(|| fit_plane(nb))?;
     let mut inliers: Vec<[f64; 3]> = Vec::with_capacity(nb.len());
     for _ in 0..2 {

@@ -52,13 +52,17 @@ pub fn pole_of_inaccessibility(polygon: &MultiPolygon<f64>, tolerance: f64) -> [
     pole(polygon, tolerance).map_or([f64::NAN, f64::NAN], |p| p.point)
 }
 
+/// Search precision used when the given one is not a positive number, m: a
+/// millimetre, far below a voxel.
+const FALLBACK_TOLERANCE: f64 = 1e-3;
+
 /// Pole of inaccessibility with its clearance; `None` when the polygon has no area.
 pub fn pole(polygon: &MultiPolygon<f64>, tolerance: f64) -> Option<Pole> {
     let parts: Vec<&Polygon<f64>> = polygon.0.iter().filter(|p| p.unsigned_area() > 0.0).collect();
     if parts.is_empty() {
         return None;
     }
-    let tol = if tolerance.is_finite() && tolerance > 0.0 { tolerance } else { 1e-3 };
+    let tol = if tolerance.is_finite() && tolerance > 0.0 { tolerance } else { FALLBACK_TOLERANCE };
     let sd = |p: Coord<f64>| signed_distance(polygon, p);
 
     // starting point: an interior point of the largest part (always inside),

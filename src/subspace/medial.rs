@@ -107,9 +107,13 @@ pub(crate) fn origin(polygon: &MultiPolygon<f64>) -> Option<[f64; 2]> {
     polygon.0.first().and_then(|p| p.exterior().0.first()).map(|c| [c.x, c.y])
 }
 
+/// Boundary step used when the given one is not a positive number, m: the
+/// default `subspace.densify_step` (about 1.5 voxels of 7 cm).
+const FALLBACK_DENSIFY_STEP: f64 = 0.1;
+
 /// [`medial_axis`] on a polygon already in a local frame.
 pub(crate) fn medial_axis_local(poly: &MultiPolygon<f64>, densify_step: f64, prune_length: f64) -> MedialAxis {
-    let step = if densify_step.is_finite() && densify_step > 0.0 { densify_step } else { 0.1 };
+    let step = if densify_step.is_finite() && densify_step > 0.0 { densify_step } else { FALLBACK_DENSIFY_STEP };
     // 1. densified boundary, duplicate-free, with its segments
     let mut pts: Vec<Point2<f64>> = Vec::new();
     let mut index: HashMap<(u64, u64), usize> = HashMap::new();

@@ -119,6 +119,11 @@ const SPACE_NODE_POLE_PRECISION: f64 = 0.01;
 /// then 1 cm and 5 cm where a narrow or jagged outline needs more.
 const INSIDE_NUDGES: [f64; 3] = [1e-3, 1e-2, 5e-2];
 
+/// Nearest axis edges tried when a point is attached to the axis: the
+/// nearest ones almost always see it, and the bound keeps a large space's
+/// attachment cheap.
+const ATTACH_CANDIDATES: usize = 64;
+
 /// One space node at the pole, joined to each door.
 /// Lines of sight are tested against `sight`.
 fn single_node(poly: &MultiPolygon<f64>, sight: &MultiPolygon<f64>, doors: &[(i64, [f64; 2])], axis: &MedialAxis) -> SubspaceGraph {
@@ -343,7 +348,7 @@ impl AxisGraph {
             })
             .collect();
         cands.sort_by(|x, y| x.0.total_cmp(&y.0));
-        for &(_, e) in cands.iter().take(64) {
+        for &(_, e) in cands.iter().take(ATTACH_CANDIDATES) {
             let [a, b] = self.edges[e];
             let (pa, pb) = (self.pts[a], self.pts[b]);
             let (dx, dy) = (pb[0] - pa[0], pb[1] - pa[1]);
