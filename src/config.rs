@@ -181,14 +181,14 @@ impl Config {
         let a = &self.access;
         let f = |function, parameter, value, from| SqlDefault { function, parameter, value, from };
         vec![
-            f("indoor.door_candidates", "above_min", d.above_min, "doors.above_min"),
-            f("indoor.door_candidates", "above_max", d.above_max, "doors.above_max"),
+            f("indoor.door_candidates", "above_min", d.above.min, "doors.above.min"),
+            f("indoor.door_candidates", "above_max", d.above.max, "doors.above.max"),
             f("indoor.door_candidates", "radius", d.around_radius, "doors.around_radius"),
             f("indoor.door_candidates", "sectors", f64::from(d.sectors), "doors.sectors"),
-            f("indoor.mark_door_voxels", "depth", d.frame_depth, "doors.frame_depth"),
-            f("indoor.mark_door_voxels", "margin", d.frame_margin, "doors.frame_margin"),
+            f("indoor.mark_door_voxels", "depth", d.frame.depth, "doors.frame.depth"),
+            f("indoor.mark_door_voxels", "margin", d.frame.margin, "doors.frame.margin"),
             // The pipeline reaches past the marked frame (crate::spaces::DOOR_SPACE_REACH_PAST_FRAME).
-            f("indoor.assign_door_spaces", "reach", d.frame_depth + crate::spaces::DOOR_SPACE_REACH_PAST_FRAME, "doors.frame_depth + 0.4"),
+            f("indoor.assign_door_spaces", "reach", d.frame.depth + crate::spaces::DOOR_SPACE_REACH_PAST_FRAME, "doors.frame.depth + 0.4"),
             f("indoor.build_connectivity", "min_width", a.min_door_width, "access.min_door_width"),
             f("indoor.build_connectivity", "min_height", a.min_door_height, "access.min_door_height"),
             f("indoor.build_connectivity", "max_gradient", a.max_ramp_gradient, "access.max_ramp_gradient"),
@@ -290,13 +290,13 @@ mod test {
     }
 
     /// The sections whose groups were nested, read from the nested and the old flat form.
-    const NESTED_TOML: &str = "[doors]\nmax_width = 1.7\n[doors.fallback]\nenabled = false\nmax_width = 1.5\nmax_run = 0.8\n\
-        [walkable]\nheadroom = 1.9\n[walkable.dynamic]\nspan = 2.0\n[walkable.leak]\nmax_gap = 1.6\n[walkable.lintel]\ndrop = 0.25\n\
+    const NESTED_TOML: &str = "[doors]\nmax_width = 1.7\n[doors.fallback]\nenabled = false\nmax_width = 1.5\nmax_run = 0.8\n[doors.frame]\ndepth = 0.3\n\
+        [walkable]\nheadroom = 1.9\n[walkable.seed]\nmax = 2.2\n[walkable.dynamic]\nspan = 2.0\n[walkable.leak]\nmax_gap = 1.6\n[walkable.lintel]\ndrop = 0.25\n\
         [walkable.stair_ends]\nmerge = 0.9\n[spaces]\nmin_hole_area = 0.2\n[spaces.alpha]\nfixed = 0.3\nstep = 1.5\n\
         [spaces.face]\nreach = 0.08\n[spaces.snap]\npasses = 2\n[spaces.ceiling]\nsample_every = 5\n\
         [subspace]\nprune_length = 0.4\n[subspace.shortcut]\ngain = 0.8\n";
-    const FLAT_TOML: &str = "[doors]\nmax_width = 1.7\nfallback = false\nfallback_max_width = 1.5\nmax_fallback_run = 0.8\n\
-        [walkable]\nheadroom = 1.9\ndynamic_span = 2.0\nleak_max_gap = 1.6\nlintel_drop = 0.25\nstair_end_merge = 0.9\n\
+    const FLAT_TOML: &str = "[doors]\nmax_width = 1.7\nfallback = false\nfallback_max_width = 1.5\nmax_fallback_run = 0.8\nframe_depth = 0.3\n\
+        [walkable]\nheadroom = 1.9\nseed_max = 2.2\ndynamic_span = 2.0\nleak_max_gap = 1.6\nlintel_drop = 0.25\nstair_end_merge = 0.9\n\
         [spaces]\nmin_hole_area = 0.2\nalpha = 0.3\nalpha_step = 1.5\nface_reach = 0.08\nsnap_passes = 2\nceiling_sample_every = 5\npole_precision = 0.02\n\
         [subspace]\nprune_length = 0.4\nshortcut_gain = 0.8\n";
 
@@ -311,8 +311,8 @@ mod test {
         assert_eq!(flat, nested);
         // The same in JSON, as `indoor.dataset.params` stored it.
         let flat_json: serde_json::Value = serde_json::from_str(
-            r#"{"doors": {"max_width": 1.7, "fallback": false, "fallback_max_width": 1.5, "max_fallback_run": 0.8},
-                "walkable": {"headroom": 1.9, "dynamic_span": 2.0, "leak_max_gap": 1.6, "lintel_drop": 0.25, "stair_end_merge": 0.9},
+            r#"{"doors": {"max_width": 1.7, "fallback": false, "fallback_max_width": 1.5, "max_fallback_run": 0.8, "frame_depth": 0.3},
+                "walkable": {"headroom": 1.9, "seed_max": 2.2, "dynamic_span": 2.0, "leak_max_gap": 1.6, "lintel_drop": 0.25, "stair_end_merge": 0.9},
                 "spaces": {"min_hole_area": 0.2, "alpha": 0.3, "alpha_step": 1.5, "face_reach": 0.08, "snap_passes": 2,
                            "ceiling_sample_every": 5, "pole_precision": 0.02},
                 "subspace": {"prune_length": 0.4, "shortcut_gain": 0.8}}"#,

@@ -275,9 +275,9 @@ mod test {
         let wp = WalkableParams::default();
         let occ = Occupancy::new(scene(&g, true), &g, &wp);
         let p = DoorParams::default();
-        let cs = fallback_crossings(&g, &occ, &walk(), &p, wp.seed_max);
+        let cs = fallback_crossings(&g, &occ, &walk(), &p, wp.seed.max);
         assert_eq!(cs.len(), 1, "{cs:?}");
-        let d = measure(&g, &occ, &HashSet::new(), &cs[0], &p, wp.seed_max).unwrap();
+        let d = measure(&g, &occ, &HashSet::new(), &cs[0], &p, wp.seed.max).unwrap();
         assert!((d.center[0] - 2.1).abs() < 0.2, "{d:?}");
         assert!((d.center[1] - 2.95).abs() < 0.08, "{d:?}");
         assert!((d.width - 0.9).abs() < 0.08, "{d:?}");
@@ -304,7 +304,7 @@ mod test {
         }
         let occ = Occupancy::new(s, &g, &wp);
         let w: Vec<Sample> = (0..500).map(|i| Sample { t: i as f64 * 0.01, p: [0.5 + i as f64 * 0.01, 0.8, 1.35] }).collect();
-        assert!(fallback_crossings(&g, &occ, &w, &DoorParams::default(), wp.seed_max).is_empty());
+        assert!(fallback_crossings(&g, &occ, &w, &DoorParams::default(), wp.seed.max).is_empty());
     }
 
     #[test]
@@ -315,15 +315,15 @@ mod test {
         assert!(1.25 < p.fallback.max_width && 1.25 - 0.85 < p.fallback.widening, "the case this test is about");
         let w: Vec<Sample> = (0..700).map(|i| Sample { t: i as f64 * 0.01, p: [0.5 + i as f64 * 0.01, 0.72, 1.35] }).collect();
         let occ = Occupancy::new(partition_in_narrow_corridor(true), &g, &wp);
-        let cs = fallback_crossings(&g, &occ, &w, &p, wp.seed_max);
+        let cs = fallback_crossings(&g, &occ, &w, &p, wp.seed.max);
         assert_eq!(cs.len(), 1, "{cs:?}");
         assert!((cs[0].at[0] - 4.0).abs() < 0.3 && cs[0].needs_lintel, "{cs:?}");
-        let d = measure(&g, &occ, &HashSet::new(), &cs[0], &p, wp.seed_max).expect("a door with a lintel");
+        let d = measure(&g, &occ, &HashSet::new(), &cs[0], &p, wp.seed.max).expect("a door with a lintel");
         assert!((d.width - 0.85).abs() < 0.08 && (d.height - 2.05).abs() < 0.1, "{d:?}");
         // Open up to the ceiling, the same stretch is the corridor between two openings as often: no door.
         let occ = Occupancy::new(partition_in_narrow_corridor(false), &g, &wp);
-        let cs = fallback_crossings(&g, &occ, &w, &p, wp.seed_max);
-        assert!(cs.iter().all(|c| measure(&g, &occ, &HashSet::new(), c, &p, wp.seed_max).is_none()), "{cs:?}");
+        let cs = fallback_crossings(&g, &occ, &w, &p, wp.seed.max);
+        assert!(cs.iter().all(|c| measure(&g, &occ, &HashSet::new(), c, &p, wp.seed.max).is_none()), "{cs:?}");
     }
 
     #[test]
@@ -345,6 +345,6 @@ mod test {
             }
         }
         let occ = Occupancy::new(s, &g, &wp);
-        assert!(fallback_crossings(&g, &occ, &walk(), &DoorParams::default(), wp.seed_max).is_empty());
+        assert!(fallback_crossings(&g, &occ, &walk(), &DoorParams::default(), wp.seed.max).is_empty());
     }
 }

@@ -1,6 +1,6 @@
 //! Step 4: measure a passage into a door (thesis §4.3.4, §5.2.3). The wall
 //! line through the passage ([`super::wall_line`], else across the walk),
-//! the clear width between the jambs in the `measure_low..measure_high`
+//! the clear width between the jambs in the `measure.low..measure.high`
 //! band, the clear height to the lintel, the floor level; then the tests
 //! that tell a doorway from a stretch of corridor: a lintel below the
 //! ceiling beside it, or a wall in the door line beyond both jambs and no
@@ -131,7 +131,7 @@ pub fn measure(grid: &Grid, occ: &Occupancy, wall: &HashSet<VoxelKey>, c: &Cross
     };
     let normal = [-u[1], u[0]];
     // Clear width: median over the band of the jamb-to-jamb distance, along u.
-    let (klo, khi) = (fk + grid.voxels(p.measure_low), fk + grid.voxels(p.measure_high));
+    let (klo, khi) = (fk + grid.voxels(p.measure.low), fk + grid.voxels(p.measure.high));
     let reach = p.max_width * JAMB_REACH;
     let mut widths = Vec::new();
     let mut mids = Vec::new();
@@ -365,13 +365,13 @@ mod test {
         let corridor = partition_in_narrow_corridor(false).into_iter().filter(|k| k.0 != 80).collect::<HashSet<_>>();
         let sheets: HashSet<VoxelKey> = (0..160).flat_map(|i| (6..40).flat_map(move |k| [(i, 1, k), (i, 27, k)])).collect();
         let occ = Occupancy::new(corridor, &g, &wp);
-        assert!(measure(&g, &occ, &sheets, &around([4.0, 0.72]), &p, wp.seed_max).is_none(), "a stretch of corridor");
+        assert!(measure(&g, &occ, &sheets, &around([4.0, 0.72]), &p, wp.seed.max).is_none(), "a stretch of corridor");
         // A full-height opening in a wall across the walk: the wall lies in its line.
         let occ = Occupancy::new(scene(&g, false), &g, &wp);
         let n = |m: f64| (m / g.size).floor() as i32;
         let wall: HashSet<VoxelKey> =
             (0..n(6.0)).filter(|&j| !(2.5..3.4).contains(&((j as f64 + 0.5) * g.size))).flat_map(|j| (6..40).map(move |k| (n(2.1), j, k))).collect();
-        let d = measure(&g, &occ, &wall, &around([2.1, 2.95]), &p, wp.seed_max).expect("a door open to the ceiling");
+        let d = measure(&g, &occ, &wall, &around([2.1, 2.95]), &p, wp.seed.max).expect("a door open to the ceiling");
         assert!((d.width - 0.9).abs() < 0.08, "{d:?}");
     }
 }

@@ -9,12 +9,8 @@ use crate::params::{LegacyKeys, ParamError, check_range};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct DoorParams {
-    /// Lowest a lintel may start above the scanner, m.
-    /// Default 0.3 (§4.2.2's *above* test: a lintel is over the scanner's head, which is carried about 1.3–1.6 m up; a wall sheet nearer the scanner is a wall beside it).
-    pub above_min: f64,
-    /// Highest the lintel search goes above the scanner, m.
-    /// Default 1.6 (the highest lintel of a 3 m storey over a scanner at 1.4 m).
-    pub above_max: f64,
+    /// The *above* test's height band over the scanner (`[doors.above]`).
+    pub above: AboveParams,
     /// Radius around the scanner searched for door jambs, m.
     /// Default 0.7 (§4.2.2's *around* test; half the widest single door plus the jamb).
     pub around_radius: f64,
@@ -38,12 +34,8 @@ pub struct DoorParams {
     /// Narrowest opening called a door, m.
     /// Default 0.5 (narrower is not walkable with a scanner).
     pub min_width: f64,
-    /// Height above the floor where widths are measured, m (low: under door handles, over skirting).
-    /// Default 0.4 (over skirting boards, under door handles at about 1 m).
-    pub measure_low: f64,
-    /// Upper end of the width measurement band, m.
-    /// Default 1.8 (under a 2.0 m lintel).
-    pub measure_high: f64,
+    /// The height band the widths are measured in (`[doors.measure]`).
+    pub measure: MeasureParams,
     /// A fallback door open to the ceiling with found doors this close in
     /// front of it and behind it is dropped, m: it is the corridor between
     /// two facing doors, at most half the widest corridor (2.8 m) from each.
@@ -52,19 +44,14 @@ pub struct DoorParams {
     /// Doors closer than this are one door crossed again, m.
     /// Default 0.6 (§4.3.2: one door crossed again; set by hand).
     pub merge_distance: f64,
-    /// Half depth of the door frame marked as barrier, m (SQL `mark_door_voxels`).
-    /// Default 0.25 (half the thickest wall plus a voxel).
-    pub frame_depth: f64,
-    /// Extra length at each end of the marked frame, m.
-    /// Default 0.15 (two voxels).
-    pub frame_margin: f64,
+    /// The door frame marked as barrier (`[doors.frame]`).
+    pub frame: FrameParams,
 }
 
 impl Default for DoorParams {
     fn default() -> Self {
         Self {
-            above_min: 0.3,
-            above_max: 1.6,
+            above: AboveParams::default(),
             around_radius: 0.7,
             sectors: 16,
             max_around_run: 0.9,
@@ -73,12 +60,10 @@ impl Default for DoorParams {
             fallback: FallbackParams::default(),
             max_width: 1.8,
             min_width: 0.5,
-            measure_low: 0.4,
-            measure_high: 1.8,
+            measure: MeasureParams::default(),
             facing_reach: 1.5,
             merge_distance: 0.6,
-            frame_depth: 0.25,
-            frame_margin: 0.15,
+            frame: FrameParams::default(),
         }
     }
 }
@@ -86,8 +71,8 @@ impl Default for DoorParams {
 impl DoorParams {
     /// Check ranges.
     pub fn validate(&self) -> Result<(), ParamError> {
-        check_range("doors.above_min", self.above_min, 0.0, 5.0)?;
-        check_range("doors.above_max", self.above_max, self.above_min, 10.0)?;
+        check_range("doors.above.min", self.above.min, 0.0, 5.0)?;
+        check_range("doors.above.max", self.above.max, self.above.min, 10.0)?;
         check_range("doors.around_radius", self.around_radius, 0.1, 3.0)?;
         if !(4..=64).contains(&self.sectors) || self.sectors % 2 != 0 {
             return Err(ParamError::new("doors.sectors", self.sectors, "must be an even number in 4..64"));
@@ -98,12 +83,12 @@ impl DoorParams {
         check_range("doors.fallback.max_run", self.fallback.max_run, 0.0, 10.0)?;
         check_range("doors.fallback.widening", self.fallback.widening, 0.0, 5.0)?;
         check_range("doors.fallback.side_widening", self.fallback.side_widening, 0.0, 5.0)?;
-        check_range("doors.measure_low", self.measure_low, 0.0, 5.0)?;
+        check_range("doors.measure.low", self.measure.low, 0.0, 5.0)?;
         check_range("doors.min_width", self.min_width, 0.1, 5.0)?;
         check_range("doors.max_width", self.max_width, self.min_width, 10.0)?;
         check_range("doors.fallback.lintel_widening", self.fallback.lintel_widening, 0.0, self.fallback.widening)?;
         check_range("doors.fallback.max_width", self.fallback.max_width, self.min_width, self.max_width)?;
-        check_range("doors.measure_high", self.measure_high, self.measure_low, 5.0)?;
+        check_range("doors.measure.high", self.measure.high, self.measure.low, 5.0)?;
         check_range("doors.merge_distance", self.merge_distance, 0.0, 5.0)?;
         check_range("doors.facing_reach", self.facing_reach, 0.0, 10.0)?;
         check_range("doors.fallback.lintel", self.fallback.lintel, 0.0, 2.0)?;
@@ -113,8 +98,8 @@ impl DoorParams {
         check_range("doors.fallback.wall_probe", self.fallback.wall_probe, 0.15, 5.0)?;
         check_range("doors.fallback.wall_share", self.fallback.wall_share, 0.0, 1.0)?;
         check_range("doors.fallback.plane_band", self.fallback.plane_band, 0.0, 2.0)?;
-        check_range("doors.frame_depth", self.frame_depth, 0.0, 2.0)?;
-        check_range("doors.frame_margin", self.frame_margin, 0.0, 2.0)?;
+        check_range("doors.frame.depth", self.frame.depth, 0.0, 2.0)?;
+        check_range("doors.frame.margin", self.frame.margin, 0.0, 2.0)?;
         Ok(())
     }
 }
@@ -166,7 +151,7 @@ pub struct FallbackParams {
     /// Default 0.1 (over a voxel of 7 cm).
     pub lintel: f64,
     /// How far on either side of a fallback door the ceiling is probed, m.
-    /// Default 0.8 (beyond the door frame, `doors.frame_depth` + a voxel, on both sides).
+    /// Default 0.8 (beyond the door frame, `doors.frame.depth` + a voxel, on both sides).
     pub lintel_probe: f64,
     /// A fallback door open to the ceiling must lie in a wall: along the door
     /// line beyond each jamb, up to this far, the wall is seen, m.
@@ -210,6 +195,12 @@ impl Default for FallbackParams {
 
 impl LegacyKeys for DoorParams {
     const MOVED: &'static [(&'static str, &'static str)] = &[
+        ("above_min", "above.min"),
+        ("above_max", "above.max"),
+        ("measure_low", "measure.low"),
+        ("measure_high", "measure.high"),
+        ("frame_depth", "frame.depth"),
+        ("frame_margin", "frame.margin"),
         ("fallback", "fallback.enabled"),
         ("fallback_max_width", "fallback.max_width"),
         ("max_fallback_run", "fallback.max_run"),
@@ -224,4 +215,67 @@ impl LegacyKeys for DoorParams {
         ("fallback_wall_share", "fallback.wall_share"),
         ("fallback_plane_band", "fallback.plane_band"),
     ];
+}
+
+/// The *above* test's height band over the scanner (`[doors.above]`, thesis §4.2.2).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct AboveParams {
+    /// Lowest a lintel may start above the scanner, m.
+    /// Default 0.3 (§4.2.2's *above* test: a lintel is over the scanner's head, which is carried about 1.3–1.6 m up; a wall sheet nearer the scanner is a wall beside it).
+    pub min: f64,
+    /// Highest the lintel search goes above the scanner, m.
+    /// Default 1.6 (the highest lintel of a 3 m storey over a scanner at 1.4 m).
+    pub max: f64,
+}
+
+impl Default for AboveParams {
+    fn default() -> Self {
+        Self {
+            min: 0.3,
+            max: 1.6,
+        }
+    }
+}
+
+/// The height band above the floor where a doorway's widths are measured (`[doors.measure]`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct MeasureParams {
+    /// Height above the floor where widths are measured, m (low: under door handles, over skirting).
+    /// Default 0.4 (over skirting boards, under door handles at about 1 m).
+    pub low: f64,
+    /// Upper end of the width measurement band, m.
+    /// Default 1.8 (under a 2.0 m lintel).
+    pub high: f64,
+}
+
+impl Default for MeasureParams {
+    fn default() -> Self {
+        Self {
+            low: 0.4,
+            high: 1.8,
+        }
+    }
+}
+
+/// The door frame marked as barrier (`[doors.frame]`, SQL `indoor.mark_door_voxels`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct FrameParams {
+    /// Half depth of the door frame marked as barrier, m (SQL `mark_door_voxels`).
+    /// Default 0.25 (half the thickest wall plus a voxel).
+    pub depth: f64,
+    /// Extra length at each end of the marked frame, m.
+    /// Default 0.15 (two voxels).
+    pub margin: f64,
+}
+
+impl Default for FrameParams {
+    fn default() -> Self {
+        Self {
+            depth: 0.25,
+            margin: 0.15,
+        }
+    }
 }

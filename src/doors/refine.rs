@@ -43,7 +43,7 @@ const FACE_DEPTH: f64 = 0.05;
 const REVEAL_ACROSS: f64 = 0.05;
 
 /// Height of the bands the jambs are measured in, m: enough points in
-/// each, seven bands over the default `measure_low..measure_high`.
+/// each, seven bands over the default `measure.low..measure.high`.
 const JAMB_BAND: f64 = 0.2;
 
 /// Fewest height bands with both jambs for the points' width.
@@ -80,7 +80,7 @@ const LINTEL_PERCENTILE_DIVISOR: usize = 10;
 /// across `n`): the floor is the median height of floor points in the
 /// opening, the lintel the 10th percentile of points over the opening's
 /// middle above [`LINTEL_FROM`], each jamb the nearest point along the wall at
-/// `measure_low..measure_high` (median over [`JAMB_BAND`] height bands). Falls back
+/// `measure.low..measure.high` (median over [`JAMB_BAND`] height bands). Falls back
 /// to the voxel measure where points are missing.
 pub fn refine(d: &DoorFound, pts: &PointIndex, p: &DoorParams) -> DoorFound {
     let (c, n) = ([d.center[0], d.center[1]], d.normal);
@@ -117,8 +117,8 @@ pub fn refine(d: &DoorFound, pts: &PointIndex, p: &DoorParams) -> DoorFound {
     };
     let mut lefts = Vec::new();
     let mut rights = Vec::new();
-    let mut h = p.measure_low;
-    while h < p.measure_high {
+    let mut h = p.measure.low;
+    while h < p.measure.high {
         let band: Vec<(f64, f64, f64)> =
             local.iter().copied().filter(|(_, x, z)| x.abs() < REVEAL_ACROSS && *z >= floor + h && *z < floor + h + JAMB_BAND).collect();
         let l = face(band.iter().filter(|t| t.0 > 0.0).map(|t| t.0).collect());

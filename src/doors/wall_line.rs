@@ -13,7 +13,7 @@ use crate::grid::{Grid, VoxelKey};
 const SHEET_BELOW: i32 = 5;
 
 /// Height above the scanner up to which wall sheet is counted, m: over the
-/// highest lintel of a storey (cf. `above_max`), under most ceilings.
+/// highest lintel of a storey (cf. `above.max`), under most ceilings.
 const SHEET_ABOVE: f64 = 2.0;
 
 /// Half the width of a sheet line's strip, in voxels: the strip is one

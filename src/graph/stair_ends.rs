@@ -6,7 +6,7 @@
 //!    has two ends, its first and its last sample; the lower one is the
 //!    bottom, the higher one the top.
 //! 2. An end's height is the top voxel under it within
-//!    [`WalkableParams::seed_max`] (the floor); without one it is
+//!    [`SeedParams::max`](crate::walkable::SeedParams::max) (the floor); without one it is
 //!    [`StairEndParams::floor_fallback`](crate::graph::StairEndParams::floor_fallback) under the scanner.
 //! 3. Its *approach* is where the walk is [`StairEndParams::approach`](crate::graph::StairEndParams::approach)
 //!    metres of horizontal walk beyond the end on the floor side (the graph
@@ -67,7 +67,7 @@ pub fn stair_ends(grid: &Grid, occ: &Occupancy, traj: &[Sample], surfaces: &[Sur
         let (lo, hi) = if a.0[2] <= b.0[2] { (a, b) } else { (b, a) };
         for ((at, q), top) in [(lo, false), (hi, true)] {
             let k = grid.key(at);
-            let fk = top_in_column(occ, k.0, k.1, k.2 - BELOW_SCANNER, k.2 - grid.voxels(p.seed_max));
+            let fk = top_in_column(occ, k.0, k.1, k.2 - BELOW_SCANNER, k.2 - grid.voxels(p.seed.max));
             let z = fk.map(|v| grid.center(v)[2]).unwrap_or(at[2] - p.stair_ends.floor_fallback);
             raw.push(StairEnd { at: [at[0], at[1], z], approach: [q[0], q[1], z], top, surface: s, n: 1 });
         }

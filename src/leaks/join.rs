@@ -72,7 +72,7 @@ pub(super) fn join_walked_across(
 
 /// Does the straight line between two samples pass over a door voxel?
 fn passes_door(grid: &Grid, doors: &HashSet<VoxelKey>, a: &Sample, b: &Sample, p: &WalkableParams) -> bool {
-    let (dmin, dmax) = (grid.voxels(p.seed_min), grid.voxels(p.seed_max));
+    let (dmin, dmax) = (grid.voxels(p.seed.min), grid.voxels(p.seed.max));
     let n = ((dist2([a.p[0], a.p[1]], [b.p[0], b.p[1]]).sqrt() / (grid.size / SAMPLES_PER_VOXEL)).ceil() as usize).max(1);
     (0..=n).any(|t| {
         let f = t as f64 / n as f64;

@@ -160,7 +160,7 @@ fn extents(grid: &Grid, group: &[VoxelKey]) -> (f64, f64) {
 }
 
 /// Floor voxels within `leak.walk_radius` (xy) of a trajectory sample standing
-/// `seed_min`..`seed_max` above them: where the walk went.
+/// `seed.min`..`seed.max` above them: where the walk went.
 struct Walked {
     by_col: HashMap<(i32, i32), Vec<i32>>,
     radius: i32,
@@ -174,7 +174,7 @@ impl Walked {
             let k = grid.key(s.p);
             by_col.entry((k.0, k.1)).or_default().push(k.2);
         }
-        Self { by_col, radius: grid.voxels(p.leak.walk_radius), band: (grid.voxels(p.seed_min), grid.voxels(p.seed_max)) }
+        Self { by_col, radius: grid.voxels(p.leak.walk_radius), band: (grid.voxels(p.seed.min), grid.voxels(p.seed.max)) }
     }
 
     fn contains(&self, v: VoxelKey) -> bool {

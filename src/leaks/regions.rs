@@ -155,10 +155,10 @@ pub(super) enum Footing {
     Unknown,
 }
 
-/// The floor under a sample (the highest walkable voxel `seed_min`..`seed_max`
+/// The floor under a sample (the highest walkable voxel `seed.min`..`seed.max`
 /// below it), or the door it stands in.
 pub(super) fn sample_floor(grid: &Grid, graph: &FloorGraph, doors: &HashSet<VoxelKey>, s: &Sample, p: &WalkableParams) -> Footing {
-    let (dmin, dmax) = (grid.voxels(p.seed_min), grid.voxels(p.seed_max));
+    let (dmin, dmax) = (grid.voxels(p.seed.min), grid.voxels(p.seed.max));
     let k = grid.key(s.p);
     if on_door(doors, k, dmin, dmax) {
         return Footing::Door;

@@ -42,11 +42,11 @@ impl StageDef for DoorsStage {
         let cand = crate::db::read::door_candidates(ctx.tx, id, dp).await?;
         let mut passages = doors::crossings(grid, &input.trajectory, &cand, dp);
         if dp.fallback.enabled {
-            passages.extend(doors::fallback_crossings(grid, occ, &input.trajectory, dp, wp.seed_max));
+            passages.extend(doors::fallback_crossings(grid, occ, &input.trajectory, dp, wp.seed.max));
         }
         // Doorways are walked on a floor: a flight passing under the storey above is not one.
         passages.retain(|c| surfaces[(c.seq.0 + c.seq.1) / 2] == Surface::Floor);
-        let found: Vec<DoorFound> = passages.iter().filter_map(|c| doors::measure(grid, occ, wall, c, dp, wp.seed_max)).collect();
+        let found: Vec<DoorFound> = passages.iter().filter_map(|c| doors::measure(grid, occ, wall, c, dp, wp.seed.max)).collect();
         // Measured again on the thinned points (world frame), finer than the voxels.
         let world: Vec<[f64; 3]> = input.thinned.iter().map(|q| grid.to_world(*q)).collect();
         let index = doors::PointIndex::new(&world, REFINE_INDEX_CELL);
@@ -55,7 +55,7 @@ impl StageDef for DoorsStage {
         let found = doors::merge(found, dp);
         crate::db::extraction::write_doors(ctx.tx, input, &found).await?;
         let marked: i32 = what(
-            ctx.tx.query_one("SELECT indoor.mark_door_voxels($1, $2, $3)", &[&id, &dp.frame_depth, &dp.frame_margin]).await,
+            ctx.tx.query_one("SELECT indoor.mark_door_voxels($1, $2, $3)", &[&id, &dp.frame.depth, &dp.frame.margin]).await,
             "indoor.mark_door_voxels",
         )?
         .get(0);

@@ -49,7 +49,7 @@ impl StageDef for SpacesStage {
     async fn run(ctx: &mut Ctx<'_, '_>) -> Result<Option<Counts>, ExtractError> {
         let (tx, id, config) = (ctx.tx, ctx.id(), ctx.config);
         let dp = &config.doors;
-        let reach = dp.frame_depth + DOOR_SPACE_REACH_PAST_FRAME;
+        let reach = dp.frame.depth + DOOR_SPACE_REACH_PAST_FRAME;
         what(tx.query_one("SELECT indoor.assign_door_spaces($1, $2)", &[&id, &reach]).await, "indoor.assign_door_spaces")?;
         ctx.door_voxels().await?;
         ctx.cuts().await?;

@@ -48,7 +48,7 @@ pub async fn build_navigation(tx: &Transaction<'_>, input: &Input, config: &Conf
         max_gradient: config.access.max_ramp_gradient,
     };
     // The frames indoor.mark_door_voxels marked (the doors stage).
-    let frame = DoorFrame { depth: config.doors.frame_depth, margin: config.doors.frame_margin };
+    let frame = DoorFrame { depth: config.doors.frame.depth, margin: config.doors.frame.margin };
     let g = navigation_graph(spaces, &doors, &ends, input.grid.origin, limits, frame, &config.subspace);
     extraction::write_navigation(tx, input, &g).await?;
     Ok((g.nodes.len(), g.edges.len()))

@@ -43,7 +43,7 @@ impl StageDef for WalkableStage {
                 stage: "walkable",
                 message: format!(
                     "no floor found {:.1}–{:.1} m under the trajectory; is the trajectory in the cloud's coordinates?",
-                    wp.seed_min, wp.seed_max
+                    wp.seed.min, wp.seed.max
                 ),
             });
         }

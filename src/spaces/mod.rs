@@ -43,7 +43,7 @@ pub use alpha::{AlphaError, AlphaShape, alpha_shape};
 pub use partition::{partition, partition_by_level, partition_with};
 pub use pole::{Pole, pole, pole_of_inaccessibility};
 
-/// How far past its marked frame (`doors.frame_depth`) a door looks for the
+/// How far past its marked frame (`doors.frame.depth`) a door looks for the
 /// walkable voxels of its two spaces (`indoor.assign_door_spaces`), m: the
 /// frame's own voxels carry no cluster, so the reach must pass it.
 pub const DOOR_SPACE_REACH_PAST_FRAME: f64 = 0.4;

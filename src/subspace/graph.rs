@@ -51,8 +51,8 @@ pub const EDGE_BASE: i32 = 1_000_000;
 
 /// The door frames the door-voxel marking keeps out of the cells
 /// (`indoor.mark_door_voxels`): free floor `depth` metres on each side of
-/// the door line, `margin` metres beyond each jamb (`doors.frame_depth`,
-/// `doors.frame_margin`).
+/// the door line, `margin` metres beyond each jamb (`doors.frame.depth`,
+/// `doors.frame.margin`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DoorFrame {
     /// m on each side of the door line.
@@ -404,7 +404,7 @@ mod test {
     #[test]
     fn the_test_frames_are_the_door_stage_defaults() {
         let d = crate::doors::DoorParams::default();
-        assert_eq!(FRAME, DoorFrame { depth: d.frame_depth, margin: d.frame_margin });
+        assert_eq!(FRAME, DoorFrame { depth: d.frame.depth, margin: d.frame.margin });
     }
 
     /// A 10 m × 4 m hall with two doors in its lower wall (y = 0): door 1 at

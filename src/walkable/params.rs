@@ -12,12 +12,8 @@ pub use crate::leaks::{LeakParams, LintelParams};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct WalkableParams {
-    /// Nearest the floor may be below the scanner, m (hand-held: 1.2–1.5 m).
-    /// Default 0.6 (set by hand, below any scanner height).
-    pub seed_min: f64,
-    /// Farthest the floor may be below the scanner, m.
-    /// Default 2.0 (above any scanner height).
-    pub seed_max: f64,
+    /// How far below the scanner the floor is looked for (`[walkable.seed]`).
+    pub seed: SeedParams,
     /// Largest height step between neighbouring walkable voxels, m (a stair riser is ≤ 0.2 m).
     /// Default 0.22 (a riser of up to 0.2 m and a voxel's noise).
     pub max_step: f64,
@@ -78,8 +74,7 @@ pub struct WalkableParams {
 impl Default for WalkableParams {
     fn default() -> Self {
         Self {
-            seed_min: 0.6,
-            seed_max: 2.0,
+            seed: SeedParams::default(),
             max_step: 0.22,
             clearance: 0.14,
             max_rise: 0.5,
@@ -104,8 +99,8 @@ impl Default for WalkableParams {
 impl WalkableParams {
     /// Check ranges and cross-field rules.
     pub fn validate(&self) -> Result<(), ParamError> {
-        check_range("walkable.seed_min", self.seed_min, 0.0, 5.0)?;
-        check_range("walkable.seed_max", self.seed_max, self.seed_min, 10.0)?;
+        check_range("walkable.seed.min", self.seed.min, 0.0, 5.0)?;
+        check_range("walkable.seed.max", self.seed.max, self.seed.min, 10.0)?;
         check_range("walkable.max_step", self.max_step, 0.0, 1.0)?;
         check_range("walkable.clearance", self.clearance, 0.0, 3.0)?;
         check_range("walkable.max_rise", self.max_rise, 0.0, 10.0)?;
@@ -143,6 +138,8 @@ impl WalkableParams {
 
 impl LegacyKeys for WalkableParams {
     const MOVED: &'static [(&'static str, &'static str)] = &[
+        ("seed_min", "seed.min"),
+        ("seed_max", "seed.max"),
         ("stair_end_merge", "stair_ends.merge"),
         ("stair_approach", "stair_ends.approach"),
         ("stair_floor_fallback", "stair_ends.floor_fallback"),
@@ -188,6 +185,27 @@ impl Default for DynamicParams {
             gap: 10.0,
             range: 6.0,
             step: 0.25,
+        }
+    }
+}
+
+/// How far below the scanner the floor seeds are looked for (`[walkable.seed]`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SeedParams {
+    /// Nearest the floor may be below the scanner, m (hand-held: 1.2–1.5 m).
+    /// Default 0.6 (set by hand, below any scanner height).
+    pub min: f64,
+    /// Farthest the floor may be below the scanner, m.
+    /// Default 2.0 (above any scanner height).
+    pub max: f64,
+}
+
+impl Default for SeedParams {
+    fn default() -> Self {
+        Self {
+            min: 0.6,
+            max: 2.0,
         }
     }
 }

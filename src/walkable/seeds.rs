@@ -1,5 +1,5 @@
 //! Seeds of the walkable floor (thesis §2.2.2): the top voxel under each
-//! trajectory sample, `seed_min`..`seed_max` below the scanner.
+//! trajectory sample, `seed.min`..`seed.max` below the scanner.
 
 use super::{Occupancy, Surface, WalkableParams, top_in_column};
 use crate::grid::{Grid, VoxelKey};
@@ -7,7 +7,7 @@ use crate::model::Sample;
 
 /// Seeds: the floor under each trajectory sample, with the sample's surface.
 pub fn seeds(grid: &Grid, occ: &Occupancy, samples: &[Sample], surfaces: &[Surface], p: &WalkableParams) -> Vec<(VoxelKey, Surface)> {
-    let (dmin, dmax) = (grid.voxels(p.seed_min), grid.voxels(p.seed_max));
+    let (dmin, dmax) = (grid.voxels(p.seed.min), grid.voxels(p.seed.max));
     let mut out = Vec::new();
     let mut last: Option<VoxelKey> = None;
     for (s, &surf) in samples.iter().zip(surfaces) {

@@ -147,7 +147,7 @@ fn process_reruns_with_new_parameters_and_a_failed_rerun_keeps_the_old_result() 
     assert_eq!(db.scalar("SELECT count(*) FROM indoor.node"), nodes);
     assert_eq!(db.scalar("SELECT count(*) FROM indoor.voxel WHERE walkable"), first_walk);
     // A rerun that fails (a door search band the walkable floor cannot satisfy) changes nothing.
-    std::fs::write(&cfg, "[walkable]\nseed_min = 4.0\nseed_max = 5.0\n").unwrap();
+    std::fs::write(&cfg, "[walkable.seed]\nmin = 4.0\nmax = 5.0\n").unwrap();
     let out = run(&db.url, &["process", "--dataset", "t", "--config", cfg.to_str().unwrap()]);
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);

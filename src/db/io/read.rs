@@ -339,7 +339,7 @@ pub async fn door_candidates<C: GenericClient>(
     let rows = c
         .query(
             "SELECT i, j, k, method FROM indoor.door_candidates($1, $2, $3, $4, $5)",
-            &[&id, &p.above_min, &p.above_max, &p.around_radius, &p.sectors],
+            &[&id, &p.above.min, &p.above.max, &p.around_radius, &p.sectors],
         )
         .await
         .what("indoor.door_candidates")?;
