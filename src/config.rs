@@ -293,11 +293,11 @@ mod test {
     const NESTED_TOML: &str = "[doors]\nmax_width = 1.7\n[doors.fallback]\nenabled = false\nmax_width = 1.5\nmax_run = 0.8\n[doors.frame]\ndepth = 0.3\n\
         [walkable]\nheadroom = 1.9\n[walkable.seed]\nmax = 2.2\n[walkable.dynamic]\nspan = 2.0\n[walkable.leak]\nmax_gap = 1.6\n[walkable.lintel]\ndrop = 0.25\n\
         [walkable.stair_ends]\nmerge = 0.9\n[spaces]\nmin_hole_area = 0.2\n[spaces.alpha]\nfixed = 0.3\nstep = 1.5\n\
-        [spaces.face]\nreach = 0.08\n[spaces.snap]\npasses = 2\n[spaces.ceiling]\nsample_every = 5\n\
+        [spaces.face]\nreach = 0.08\n[spaces.snap]\npasses = 2\n[spaces.ceiling]\nsample_every = 5\n[spaces.wall]\nfill = 0.6\n\
         [subspace]\nprune_length = 0.4\n[subspace.shortcut]\ngain = 0.8\n";
     const FLAT_TOML: &str = "[doors]\nmax_width = 1.7\nfallback = false\nfallback_max_width = 1.5\nmax_fallback_run = 0.8\nframe_depth = 0.3\n\
         [walkable]\nheadroom = 1.9\nseed_max = 2.2\ndynamic_span = 2.0\nleak_max_gap = 1.6\nlintel_drop = 0.25\nstair_end_merge = 0.9\n\
-        [spaces]\nmin_hole_area = 0.2\nalpha = 0.3\nalpha_step = 1.5\nface_reach = 0.08\nsnap_passes = 2\nceiling_sample_every = 5\npole_precision = 0.02\n\
+        [spaces]\nmin_hole_area = 0.2\nalpha = 0.3\nalpha_step = 1.5\nface_reach = 0.08\nsnap_passes = 2\nceiling_sample_every = 5\npole_precision = 0.02\nwall_fill = 0.6\n\
         [subspace]\nprune_length = 0.4\nshortcut_gain = 0.8\n";
 
     #[test]
@@ -314,7 +314,7 @@ mod test {
             r#"{"doors": {"max_width": 1.7, "fallback": false, "fallback_max_width": 1.5, "max_fallback_run": 0.8, "frame_depth": 0.3},
                 "walkable": {"headroom": 1.9, "seed_max": 2.2, "dynamic_span": 2.0, "leak_max_gap": 1.6, "lintel_drop": 0.25, "stair_end_merge": 0.9},
                 "spaces": {"min_hole_area": 0.2, "alpha": 0.3, "alpha_step": 1.5, "face_reach": 0.08, "snap_passes": 2,
-                           "ceiling_sample_every": 5, "pole_precision": 0.02},
+                           "ceiling_sample_every": 5, "pole_precision": 0.02, "wall_fill": 0.6},
                 "subspace": {"prune_length": 0.4, "shortcut_gain": 0.8}}"#,
         )
         .unwrap();

@@ -7,7 +7,7 @@
 //!    & Seidel 1983, as in thesis §2.3.1); trace the boundary of the kept set
 //!    into rings (region on the left), split rings at repeated vertices so every
 //!    ring is simple, and group them into parts (edge-connected components).
-//! 3. Choose α automatically unless fixed ([`SpaceParams::alpha`]): the
+//! 3. Choose α automatically unless fixed ([`AlphaParams::fixed`](super::AlphaParams::fixed)): the
 //!    smallest α on the ladder `alpha.min_voxels · alpha.step^k` (in voxel
 //!    sizes, up to `alpha.max_voxels`) at which no hole smaller than
 //!    `min_hole_area` is left and there are no more significant parts than at
@@ -65,7 +65,7 @@ pub struct AlphaShape {
     pub polygon: MultiPolygon<f64>,
     /// The α used, in metres (circumradius limit).
     pub alpha: f64,
-    /// True when α was chosen automatically, false when fixed by [`SpaceParams::alpha`].
+    /// True when α was chosen automatically, false when fixed by [`AlphaParams::fixed`](super::AlphaParams::fixed).
     pub automatic: bool,
     /// How many α values were evaluated.
     pub levels_tried: usize,
@@ -117,7 +117,7 @@ pub enum AlphaError {
 }
 
 /// α-shape of a space's floor voxel centres, simplified and offset to the voxel
-/// footprint, with α chosen per space unless [`SpaceParams::alpha`] fixes it.
+/// footprint, with α chosen per space unless [`AlphaParams::fixed`](super::AlphaParams::fixed) fixes it.
 ///
 /// # Parameters
 /// - `points`: floor voxel centres (x, y) in world coordinates.

@@ -5,13 +5,13 @@
 //! - [`surface_kind`]: a cluster most of whose voxels are stair (slope)
 //!   voxels is a stair (slope).
 //! - [`kind_of`]: a floor space at least
-//!   [`SpaceParams::corridor_min_elongation`] times as long as wide (its
+//!   [`CorridorParams::min_elongation`](super::CorridorParams::min_elongation) times as long as wide (its
 //!   minimum rotated rectangle) with at least
-//!   [`SpaceParams::corridor_min_doors`] doors is a corridor; one larger than
+//!   [`CorridorParams::min_doors`](super::CorridorParams::min_doors) doors is a corridor; one larger than
 //!   [`SpaceParams::hall_min_area`] a hall; any other a room.
 //! - [`doors_of`]: the doors a space's kind counts are those within
-//!   [`SpaceParams::door_reach`] of its polygon and
-//!   [`SpaceParams::door_height_tolerance`] of its floor.
+//!   [`DoorSpaceParams::reach`](super::DoorSpaceParams::reach) of its polygon and
+//!   [`DoorSpaceParams::height_tolerance`](super::DoorSpaceParams::height_tolerance) of its floor.
 //! - [`clear_height`]: the median over a sample of the floor's columns
 //!   (every [`CeilingParams::sample_every`](super::CeilingParams::sample_every)-th floor voxel in `(i, j, k)`
 //!   order) of the first occupied voxel between [`CeilingParams::min`](super::CeilingParams::min) and
@@ -61,7 +61,7 @@ pub fn kind_of(polygon: &MultiPolygon<f64>, n_doors: usize, p: &SpaceParams) -> 
             a.max(b) / a.min(b).max(1e-9)
         })
         .unwrap_or(1.0);
-    if elong >= p.corridor_min_elongation && n_doors >= p.corridor_min_doors {
+    if elong >= p.corridor.min_elongation && n_doors >= p.corridor.min_doors {
         SpaceKind::Corridor
     } else if area > p.hall_min_area {
         SpaceKind::Hall
@@ -76,8 +76,8 @@ pub fn doors_of(polygon: &MultiPolygon<f64>, floor_z: f64, doors: &[[f64; 3]], p
     doors
         .iter()
         .filter(|d| {
-            (d[2] - floor_z).abs() < p.door_height_tolerance
-                && geo::Distance::distance(&geo::Euclidean, &geo::Point::new(d[0], d[1]), polygon) < p.door_reach
+            (d[2] - floor_z).abs() < p.door.height_tolerance
+                && geo::Distance::distance(&geo::Euclidean, &geo::Point::new(d[0], d[1]), polygon) < p.door.reach
         })
         .count()
 }

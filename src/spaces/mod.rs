@@ -101,31 +101,18 @@ pub struct SpaceParams {
     /// footprint eroded by half a voxel; offsetting by 0.5 restores the
     /// footprint's outer edge (exact for axis-parallel walls).
     pub boundary_offset_voxels: f64,
-    /// Door width in metres used when a door's width was not measured (a
-    /// standard 0.93 m leaf gives about 0.85-0.9 m clear width).
-    pub door_width: f64,
-    /// Largest gap in metres between a door line and a space's polygon that
-    /// [`partition()`] closes by extending the polygon (the wall thickness plus
-    /// the door voxels removed around the opening; interior walls are
-    /// 0.1-0.3 m).
-    pub door_max_gap: f64,
+    /// How the doors meet and count for their spaces (`[spaces.door]`).
+    pub door: DoorSpaceParams,
     /// Farthest the footprint grows beyond a space's walkable voxels (under
     /// furniture, along the walls), m ([`footprint`]; a cabinet or desk is up
     /// to 0.9 m deep).
     pub fill_distance: f64,
+    /// The wall test of a column (`[spaces.wall]`).
+    pub wall: WallTestParams,
     /// Footprints pushed out to the walls they face (`[spaces.snap]`).
     pub snap: SnapParams,
     /// Outline edges moved onto the wall faces (`[spaces.face]`).
     pub face: FaceParams,
-    /// Lowest height above the floor of the wall test, m (over desks and
-    /// table tops, which are 0.7–0.8 m).
-    pub wall_low: f64,
-    /// Highest height of the wall test, m (under door heads and lamps).
-    pub wall_high: f64,
-    /// Share of the voxels from `wall_low` to `wall_high` that makes a
-    /// column a wall (a wall or door leaf fills all of them, a chair or a
-    /// table none).
-    pub wall_fill: f64,
     /// Highest point above the floor that makes a column *inside*, m: the
     /// floor, furniture or the ceiling seen over a column says it is in the
     /// room even where the floor itself was hidden or too sparse to be
@@ -136,15 +123,8 @@ pub struct SpaceParams {
     /// share walls and are made non-overlapping together (a floor is level
     /// to a voxel; a raised stage is 0.3 m up).
     pub level_gap: f64,
-    /// A floor space at least this many times as long as wide (its minimum
-    /// rotated rectangle) is a corridor when it also has
-    /// `corridor_min_doors` doors ([`classify::kind_of`]; §4.3.3 calls a
-    /// corridor long, narrow and joining several rooms without a figure; 3
-    /// separates 1.5–2 m wide corridors from rooms of the test buildings).
-    pub corridor_min_elongation: f64,
-    /// Doors a long, narrow space needs to be a corridor ([`classify::kind_of`]; a
-    /// dead-end alcove with one door is a room).
-    pub corridor_min_doors: usize,
+    /// What makes a floor space a corridor (`[spaces.corridor]`).
+    pub corridor: CorridorParams,
     /// A floor space larger than this is a hall, m² ([`classify::kind_of`];
     /// the largest room of an office floor, 80 m²).
     pub hall_min_area: f64,
@@ -152,13 +132,6 @@ pub struct SpaceParams {
     /// stair's vestibule, an IndoorGML TransitionSpace, m²
     /// (`indoor.mark_transition_spaces`; a stair lobby of 2.5 × 4 m).
     pub vestibule_max_area: f64,
-    /// A door counts for a space's kind when it is within this distance of
-    /// the space's polygon, m ([`classify::doors_of`]; a wall's thickness
-    /// plus the door voxels cut away around the opening).
-    pub door_reach: f64,
-    /// … and its height within this of the space's floor, m ([`classify::doors_of`];
-    /// the storey gap, `storeys.gap`).
-    pub door_height_tolerance: f64,
     /// The clear height of each space (`[spaces.ceiling]`).
     pub ceiling: CeilingParams,
 }
@@ -171,22 +144,16 @@ impl Default for SpaceParams {
             min_component_area: 0.5,
             simplify_tolerance: 0.21,
             boundary_offset_voxels: 0.5,
-            door_width: 0.9,
-            door_max_gap: 0.6,
+            door: DoorSpaceParams::default(),
             fill_distance: 1.0,
+            wall: WallTestParams::default(),
             snap: SnapParams::default(),
             face: FaceParams::default(),
-            wall_low: 0.5,
-            wall_high: 1.8,
-            wall_fill: 0.5,
             inside_high: 3.5,
             level_gap: 0.6,
-            corridor_min_elongation: 3.0,
-            corridor_min_doors: 2,
+            corridor: CorridorParams::default(),
             hall_min_area: 80.0,
             vestibule_max_area: 10.0,
-            door_reach: 0.6,
-            door_height_tolerance: 0.6,
             ceiling: CeilingParams::default(),
         }
     }
@@ -219,8 +186,8 @@ impl SpaceParams {
         check_nonneg("spaces.min_component_area", self.min_component_area, 1e6)?;
         check_nonneg("spaces.simplify_tolerance", self.simplify_tolerance, 10.0)?;
         check_nonneg("spaces.boundary_offset_voxels", self.boundary_offset_voxels, 5.0)?;
-        check_range("spaces.door_width", self.door_width, 0.0, 20.0)?;
-        check_nonneg("spaces.door_max_gap", self.door_max_gap, 10.0)?;
+        check_range("spaces.door.width", self.door.width, 0.0, 20.0)?;
+        check_nonneg("spaces.door.max_gap", self.door.max_gap, 10.0)?;
         check_nonneg("spaces.fill_distance", self.fill_distance, 10.0)?;
         check_nonneg("spaces.snap.reach", self.snap.reach, 10.0)?;
         check_nonneg("spaces.snap.gap", self.snap.gap, 2.0)?;
@@ -229,17 +196,17 @@ impl SpaceParams {
         check_nonneg("spaces.face.inside", self.face.inside, 1.0)?;
         check_nonneg("spaces.face.min_length", self.face.min_length, 10.0)?;
         check_range("spaces.face.min_cover", self.face.min_cover, 0.0, 1.0)?;
-        check_nonneg("spaces.wall_low", self.wall_low, 5.0)?;
-        check_range("spaces.wall_high", self.wall_high, self.wall_low, 5.0)?;
-        check_range("spaces.wall_fill", self.wall_fill, 0.0, 1.0)?;
-        check_range("spaces.inside_high", self.inside_high, self.wall_high, 20.0)?;
+        check_nonneg("spaces.wall.low", self.wall.low, 5.0)?;
+        check_range("spaces.wall.high", self.wall.high, self.wall.low, 5.0)?;
+        check_range("spaces.wall.fill", self.wall.fill, 0.0, 1.0)?;
+        check_range("spaces.inside_high", self.inside_high, self.wall.high, 20.0)?;
         check_nonneg("spaces.level_gap", self.level_gap, 10.0)?;
-        check_range("spaces.corridor_min_elongation", self.corridor_min_elongation, 0.0, 1000.0)?;
-        check_count("spaces.corridor_min_doors", self.corridor_min_doors, 0, 1000)?;
+        check_range("spaces.corridor.min_elongation", self.corridor.min_elongation, 0.0, 1000.0)?;
+        check_count("spaces.corridor.min_doors", self.corridor.min_doors, 0, 1000)?;
         check_nonneg("spaces.hall_min_area", self.hall_min_area, 1e6)?;
         check_nonneg("spaces.vestibule_max_area", self.vestibule_max_area, 1e6)?;
-        check_nonneg("spaces.door_reach", self.door_reach, 10.0)?;
-        check_nonneg("spaces.door_height_tolerance", self.door_height_tolerance, 10.0)?;
+        check_nonneg("spaces.door.reach", self.door.reach, 10.0)?;
+        check_nonneg("spaces.door.height_tolerance", self.door.height_tolerance, 10.0)?;
         check_range("spaces.ceiling.min", self.ceiling.min, 0.0, 20.0)?;
         check_range("spaces.ceiling.max", self.ceiling.max, self.ceiling.min, 50.0)?;
         check_count("spaces.ceiling.sample_every", self.ceiling.sample_every, 1, 1000)
@@ -249,9 +216,9 @@ impl SpaceParams {
     pub fn fill_rule(&self, voxel: f64) -> footprint::FillRule {
         let v = |m: f64| (m / voxel).round() as i32;
         footprint::FillRule {
-            wall_low: v(self.wall_low),
-            wall_high: v(self.wall_high),
-            wall_fill: self.wall_fill,
+            wall_low: v(self.wall.low),
+            wall_high: v(self.wall.high),
+            wall_fill: self.wall.fill,
             inside_high: v(self.inside_high),
             max_steps: (self.fill_distance / voxel).round() as u32,
             level_gap: v(self.level_gap).max(1),
@@ -263,15 +230,15 @@ impl SpaceParams {
 
     /// The wall-face rule ([`faces::FaceRule`]); `bin` is the thinned
     /// cloud's cell. The wall points are those of the wall test's heights
-    /// (`wall_low` to `wall_high`: over desks, under door heads).
+    /// (`wall.low` to `wall.high`: over desks, under door heads).
     pub fn face_rule(&self, bin: f64) -> faces::FaceRule {
         faces::FaceRule {
             reach: self.face.reach,
             inside: self.face.inside,
             min_length: self.face.min_length,
             min_cover: self.face.min_cover,
-            low: self.wall_low,
-            high: self.wall_high,
+            low: self.wall.low,
+            high: self.wall.high,
             bin,
         }
     }
@@ -283,6 +250,15 @@ impl LegacyKeys for SpaceParams {
     /// before it was removed still carry it, and it is read and ignored.
     const IGNORED: &'static [&'static str] = &["pole_precision"];
     const MOVED: &'static [(&'static str, &'static str)] = &[
+        ("door_width", "door.width"),
+        ("door_max_gap", "door.max_gap"),
+        ("door_reach", "door.reach"),
+        ("door_height_tolerance", "door.height_tolerance"),
+        ("wall_low", "wall.low"),
+        ("wall_high", "wall.high"),
+        ("wall_fill", "wall.fill"),
+        ("corridor_min_elongation", "corridor.min_elongation"),
+        ("corridor_min_doors", "corridor.min_doors"),
         ("alpha", "alpha.fixed"),
         ("alpha_min_voxels", "alpha.min_voxels"),
         ("alpha_max_voxels", "alpha.max_voxels"),
@@ -425,6 +401,87 @@ impl Default for CeilingParams {
     }
 }
 
+/// How the doors meet their spaces' polygons and count for their kinds (`[spaces.door]`; [`partition()`], [`classify::doors_of`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct DoorSpaceParams {
+    /// Door width in metres used when a door's width was not measured (a
+    /// standard 0.93 m leaf gives about 0.85-0.9 m clear width).
+    pub width: f64,
+    /// Largest gap in metres between a door line and a space's polygon that
+    /// [`partition()`] closes by extending the polygon (the wall thickness plus
+    /// the door voxels removed around the opening; interior walls are
+    /// 0.1-0.3 m).
+    pub max_gap: f64,
+    /// A door counts for a space's kind when it is within this distance of
+    /// the space's polygon, m ([`classify::doors_of`]; a wall's thickness
+    /// plus the door voxels cut away around the opening).
+    pub reach: f64,
+    /// … and its height within this of the space's floor, m ([`classify::doors_of`];
+    /// the storey gap, `storeys.gap`).
+    pub height_tolerance: f64,
+}
+
+impl Default for DoorSpaceParams {
+    fn default() -> Self {
+        Self {
+            width: 0.9,
+            max_gap: 0.6,
+            reach: 0.6,
+            height_tolerance: 0.6,
+        }
+    }
+}
+
+/// The wall test of a column ([`footprint`], [`faces`]; `[spaces.wall]`): the share of its voxels filled over the desks and under the door heads.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct WallTestParams {
+    /// Lowest height above the floor of the wall test, m (over desks and
+    /// table tops, which are 0.7–0.8 m).
+    pub low: f64,
+    /// Highest height of the wall test, m (under door heads and lamps).
+    pub high: f64,
+    /// Share of the voxels from `low` to `high` that makes a
+    /// column a wall (a wall or door leaf fills all of them, a chair or a
+    /// table none).
+    pub fill: f64,
+}
+
+impl Default for WallTestParams {
+    fn default() -> Self {
+        Self {
+            low: 0.5,
+            high: 1.8,
+            fill: 0.5,
+        }
+    }
+}
+
+/// What makes a floor space a corridor ([`classify::kind_of`], `[spaces.corridor]`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct CorridorParams {
+    /// A floor space at least this many times as long as wide (its minimum
+    /// rotated rectangle) is a corridor when it also has
+    /// `min_doors` doors ([`classify::kind_of`]; §4.3.3 calls a
+    /// corridor long, narrow and joining several rooms without a figure; 3
+    /// separates 1.5–2 m wide corridors from rooms of the test buildings).
+    pub min_elongation: f64,
+    /// Doors a long, narrow space needs to be a corridor ([`classify::kind_of`]; a
+    /// dead-end alcove with one door is a room).
+    pub min_doors: usize,
+}
+
+impl Default for CorridorParams {
+    fn default() -> Self {
+        Self {
+            min_elongation: 3.0,
+            min_doors: 2,
+        }
+    }
+}
+
 #[cfg(test)]
 mod test {
     use super::*;
@@ -449,4 +506,3 @@ mod test {
         assert!(toml::from_str::<SpaceParams>("alfa = 0.3\n").is_err());
     }
 }
-

@@ -16,13 +16,13 @@
 //!    along `+n` into `b`'s. Across a wall of thickness `t` that is the
 //!    normal (`t`; oblique rays travel `t / cos φ`).
 //! 2. **Door bridge.** When both distances are at most
-//!    [`SpaceParams::door_max_gap`], extend `a` by the rectangle of width `w`
+//!    [`DoorSpaceParams::max_gap`](super::DoorSpaceParams::max_gap), extend `a` by the rectangle of width `w`
 //!    from `c` back to `c − (d_a + ε) n` and `b` by the one from `c` to
 //!    `c + (d_b + ε) n`: the two polygons then share the door line, the
 //!    segment of width `w` through `c` across `n`.
 //! 3. **Contested area.** For every pair of spaces, every connected part `C`
 //!    of their intersection is split: by the line of a door between the two
-//!    spaces when one is within `w/2 + door_max_gap` of `C` (each side goes to
+//!    spaces when one is within `w/2 + door.max_gap` of `C` (each side goes to
 //!    the space on that side), otherwise `C` goes whole to the space whose own
 //!    part borders more of `C`'s boundary (the space its voxels continue). Each
 //!    space only loses area in this step, so resolving pairs one by one never
@@ -114,7 +114,7 @@ pub fn partition_by_level(
 /// - `spaces`: `(space id, polygon)`; order is kept in the output.
 /// - `doors`: `(centre [x, y], clear width m, space a, space b)`; doors naming
 ///   a space not in `spaces` are ignored.
-/// - `params`: `door_max_gap`, `door_width` (used when a width is not positive).
+/// - `params`: `door.max_gap`, `door.width` (used when a width is not positive).
 ///
 /// # Returns
 /// The same ids, in the same order, with their new polygons (exteriors
@@ -134,10 +134,10 @@ pub fn partition_with(
         if ia == ib || !(c[0].is_finite() && c[1].is_finite()) {
             continue;
         }
-        let width = if w.is_finite() && w > 0.0 { w } else { params.door_width };
+        let width = if w.is_finite() && w > 0.0 { w } else { params.door.width };
         let own_a = spaces[ia].1.difference(&spaces[ib].1);
         let own_b = spaces[ib].1.difference(&spaces[ia].1);
-        let Some((n, da, db)) = door_direction(c, &own_a, &own_b, params.door_max_gap) else { continue };
+        let Some((n, da, db)) = door_direction(c, &own_a, &own_b, params.door.max_gap) else { continue };
         let line = DoorLine { c, n, half_width: width / 2.0, a: ia, b: ib };
         if da > 0.0 {
             polys[ia] = polys[ia].union(&line.rect(-(da + BRIDGE_OVERLAP), 0.0));
@@ -159,7 +159,7 @@ pub fn partition_with(
                 let cm = MultiPolygon(vec![comp.clone()]);
                 let door = lines.iter().find(|l| {
                     ((l.a == i && l.b == j) || (l.a == j && l.b == i))
-                        && boundary_distance(&cm, l.c) <= l.half_width + params.door_max_gap
+                        && boundary_distance(&cm, l.c) <= l.half_width + params.door.max_gap
                 });
                 if let Some(l) = door {
                     // the half plane on the door's `a` side, clipped to the component's box
