@@ -56,7 +56,7 @@ pub use merge::merge;
 /// The types passed between the steps.
 pub use model::{Crossing, DoorFound, Method};
 /// Parameters of door detection.
-pub use params::DoorParams;
+pub use params::{AboveParams, DoorParams, FallbackParams, FrameParams, MeasureParams};
 /// Re-measure a door on the thinned points (step 4, refined).
 pub use refine::refine;
 /// The point index [`refine()`] takes (from [`crate::geom`]).

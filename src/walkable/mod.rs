@@ -45,7 +45,7 @@ pub use growth::{Walkable, grow};
 /// Occupied voxels, top voxels, ceilings seen from below.
 pub use occupancy::{Occupancy, seen_from_below, top_in_column};
 /// Parameters of the walkable-space stage.
-pub use params::WalkableParams;
+pub use params::{DynamicParams, SeedParams, WalkableParams};
 /// The floor under each trajectory sample.
 pub use seeds::seeds;
 /// What a walker stands on, and the surface of each trajectory sample.
