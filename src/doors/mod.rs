@@ -13,7 +13,7 @@
 //!    thin partition had no medial sheet (§6.1–6.2). Without any wall sheet,
 //!    a doorway is also a short narrow passage of the walk: at 1 m above the
 //!    floor the free width across the walk drops below `max_width` over at
-//!    most `max_fallback_run` metres, with wider space before and after, and
+//!    most `fallback.max_run` metres, with wider space before and after, and
 //!    the opening has a top (a lintel or the ceiling) over it. Furniture and
 //!    lamps are too low or too short to pass both tests.
 //! 4. [`measure()`]: the wall line through the passage (from wall-sheet voxels
@@ -56,7 +56,7 @@ pub use merge::merge;
 /// The types passed between the steps.
 pub use model::{Crossing, DoorFound, Method};
 /// Parameters of door detection.
-pub use params::DoorParams;
+pub use params::{AboveParams, DoorParams, FallbackParams, FrameParams, MeasureParams};
 /// Re-measure a door on the thinned points (step 4, refined).
 pub use refine::refine;
 /// The point index [`refine()`] takes (from [`crate::geom`]).

@@ -7,9 +7,9 @@
 //!    & Seidel 1983, as in thesis §2.3.1); trace the boundary of the kept set
 //!    into rings (region on the left), split rings at repeated vertices so every
 //!    ring is simple, and group them into parts (edge-connected components).
-//! 3. Choose α automatically unless fixed ([`SpaceParams::alpha`]): the
-//!    smallest α on the ladder `alpha_min_voxels · alpha_step^k` (in voxel
-//!    sizes, up to `alpha_max_voxels`) at which no hole smaller than
+//! 3. Choose α automatically unless fixed ([`AlphaParams::fixed`](super::AlphaParams::fixed)): the
+//!    smallest α on the ladder `alpha.min_voxels · alpha.step^k` (in voxel
+//!    sizes, up to `alpha.max_voxels`) at which no hole smaller than
 //!    `min_hole_area` is left and there are no more significant parts than at
 //!    the top of the ladder. The dropouts inside a space measure the noise;
 //!    the α that closes them closes the notches of the same size on its edge,
@@ -65,7 +65,7 @@ pub struct AlphaShape {
     pub polygon: MultiPolygon<f64>,
     /// The α used, in metres (circumradius limit).
     pub alpha: f64,
-    /// True when α was chosen automatically, false when fixed by [`SpaceParams::alpha`].
+    /// True when α was chosen automatically, false when fixed by [`AlphaParams::fixed`](super::AlphaParams::fixed).
     pub automatic: bool,
     /// How many α values were evaluated.
     pub levels_tried: usize,
@@ -117,7 +117,7 @@ pub enum AlphaError {
 }
 
 /// α-shape of a space's floor voxel centres, simplified and offset to the voxel
-/// footprint, with α chosen per space unless [`SpaceParams::alpha`] fixes it.
+/// footprint, with α chosen per space unless [`AlphaParams::fixed`](super::AlphaParams::fixed) fixes it.
 ///
 /// # Parameters
 /// - `points`: floor voxel centres (x, y) in world coordinates.
@@ -134,7 +134,7 @@ pub fn alpha_shape(points: &[[f64; 2]], voxel_size: f64, params: &SpaceParams) -
     let offset = params.boundary_offset_voxels * voxel_size;
     let judge = Judge { offset, min_hole: params.min_hole_area, min_part: params.min_component_area };
 
-    let (alpha, shape, automatic, levels_tried) = match params.alpha {
+    let (alpha, shape, automatic, levels_tried) = match params.alpha.fixed {
         Some(a) => (a, tri.shape(a), false, 1),
         None => {
             let ladder = alpha_ladder(params, voxel_size);
@@ -172,16 +172,20 @@ pub fn alpha_shape(points: &[[f64; 2]], voxel_size: f64, params: &SpaceParams) -
     Ok(AlphaShape { polygon, alpha, automatic, levels_tried })
 }
 
-/// The automatic α values in metres, ascending: `alpha_min_voxels · alpha_step^k`
-/// voxels, ending exactly at `alpha_max_voxels`.
+/// Relative tolerance of the α ladder's top: a step within this share of
+/// `alpha.max_voxels` differs from it only by rounding and is not added.
+const LADDER_TOP_TOLERANCE: f64 = 1e-9;
+
+/// The automatic α values in metres, ascending: `alpha.min_voxels · alpha.step^k`
+/// voxels, ending exactly at `alpha.max_voxels`.
 pub fn alpha_ladder(params: &SpaceParams, voxel_size: f64) -> Vec<f64> {
-    let top = params.alpha_max_voxels * voxel_size;
+    let top = params.alpha.max_voxels * voxel_size;
     let mut out = Vec::new();
-    let mut a = params.alpha_min_voxels * voxel_size;
-    // 1e-9 relative: do not add a step that only differs from `top` by rounding
-    while a < top * (1.0 - 1e-9) && params.alpha_step > 1.0 {
+    let mut a = params.alpha.min_voxels * voxel_size;
+    // LADDER_TOP_TOLERANCE: do not add a step that only differs from `top` by rounding
+    while a < top * (1.0 - LADDER_TOP_TOLERANCE) && params.alpha.step > 1.0 {
         out.push(a);
-        a *= params.alpha_step;
+        a *= params.alpha.step;
     }
     out.push(top);
     out
@@ -453,6 +457,11 @@ impl Judge {
     }
 }
 
+/// How far into a hole its probe point lies, as a share of the hole
+/// ring's first edge (the probe is that edge's midpoint pushed along its
+/// right normal): a thousandth, inside any hole the ring encloses.
+const HOLE_PROBE_OFFSET: f64 = 1e-3;
+
 /// A point inside the region a clockwise hole ring encloses: the midpoint of
 /// its first edge, pushed a little to the right (into the hole).
 fn hole_probe(pts: &[[f64; 2]]) -> [f64; 2] {
@@ -460,7 +469,7 @@ fn hole_probe(pts: &[[f64; 2]]) -> [f64; 2] {
     let m = [(a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0];
     let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
     // right normal of a clockwise ring points into the hole
-    [m[0] + dy * 1e-3, m[1] - dx * 1e-3]
+    [m[0] + dy * HOLE_PROBE_OFFSET, m[1] - dx * HOLE_PROBE_OFFSET]
 }
 
 fn to_linestring(pts: &[[f64; 2]]) -> LineString<f64> {
@@ -608,7 +617,7 @@ mod test {
     #[test]
     fn a_fixed_alpha_is_used_as_given() {
         let pts = grid(30, 30, |_, _| true);
-        let p = SpaceParams { alpha: Some(0.2), ..Default::default() };
+        let p = SpaceParams { alpha: crate::spaces::AlphaParams { fixed: Some(0.2), ..Default::default() }, ..Default::default() };
         let s = alpha_shape(&pts, H, &p).unwrap();
         assert!(!s.automatic);
         assert_eq!(s.alpha, 0.2);
