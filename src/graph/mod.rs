@@ -2,10 +2,10 @@
 //! slope ends, where the navigation graph leaves a floor space for a stair
 //! or slope space.
 
-mod params;
+
 mod stair_ends;
 
 /// Parameters of the stair and slope ends (`[walkable.stair_ends]`).
-pub use params::StairEndParams;
+pub use crate::walkable::StairEndParams;
 /// The ends of every stair or slope run of the walk.
 pub use stair_ends::{StairEnd, stair_ends};

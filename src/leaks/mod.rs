@@ -52,7 +52,7 @@ mod cut;
 mod join;
 pub mod lintels;
 mod min_cut;
-mod params;
+
 mod parts;
 mod regions;
 mod report;
@@ -69,5 +69,5 @@ pub use regions::{Region, WalkRegions, walk_regions};
 /// What the leak cutting did.
 pub use report::LeakReport;
 /// Parameters of the leak cuts and lintels (`[walkable.leak]`, `[walkable.lintel]`).
-pub use params::{LeakParams, LintelParams};
+pub use crate::walkable::{LeakParams, LintelParams};
 

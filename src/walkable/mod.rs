@@ -28,7 +28,9 @@ pub mod dynamic;
 mod floor_graph;
 mod growth;
 mod occupancy;
+mod leak_params;
 mod params;
+mod stair_end_params;
 pub mod ramps;
 mod seeds;
 mod surface;
@@ -45,7 +47,7 @@ pub use growth::{Walkable, grow};
 /// Occupied voxels, top voxels, ceilings seen from below.
 pub use occupancy::{Occupancy, seen_from_below, top_in_column};
 /// Parameters of the walkable-space stage.
-pub use params::{DynamicParams, SeedParams, WalkableParams};
+pub use params::{DynamicParams, LeakParams, LintelParams, SeedParams, StairEndParams, WalkableParams};
 /// The floor under each trajectory sample.
 pub use seeds::seeds;
 /// What a walker stands on, and the surface of each trajectory sample.

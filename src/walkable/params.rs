@@ -5,8 +5,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::params::{LegacyKeys, ParamError, check_nonneg, check_range};
 
-pub use crate::graph::StairEndParams;
-pub use crate::leaks::{LeakParams, LintelParams};
+pub use super::leak_params::{LeakParams, LintelParams};
+pub use super::stair_end_params::StairEndParams;
 
 /// Parameters of the walkable-space stage.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

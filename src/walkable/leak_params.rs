@@ -1,6 +1,7 @@
-//! Parameters of the leak cuts and lintels ([`super`]), read from
+//! Parameters of the leak cuts and lintels ([`crate::leaks`]), read from
 //! `[walkable.leak]` and `[walkable.lintel]` (the walkable stage's section,
-//! where they have always been).
+//! where they have always been; defined here so that the walkable
+//! parameters need no later stage's module).
 
 use serde::{Deserialize, Serialize};
 

@@ -1,4 +1,4 @@
-//! Parameters of the stair and slope ends ([`super::stair_ends()`]), read
+//! Parameters of the stair and slope ends ([`crate::graph::stair_ends()`]), read
 //! from `[walkable.stair_ends]` (the walk's stair and slope runs are found by
 //! the walkable stage).
 
