@@ -105,7 +105,7 @@ impl<'a, 't> Ctx<'a, 't> {
     /// The voxels that held a moving object (stage `walkable`).
     pub async fn dynamic(&mut self) -> Result<&HashSet<VoxelKey>, ExtractError> {
         if self.art.dynamic.is_none() {
-            self.art.dynamic = Some(store::read_flagged_voxels(self.tx, self.id(), "dynamic").await?.into_iter().collect());
+            self.art.dynamic = Some(crate::db::read::flagged_voxel_keys(self.tx, self.id(), "dynamic").await?.into_iter().collect());
         }
         Ok(self.art.dynamic.as_ref().expect("loaded"))
     }
@@ -151,7 +151,7 @@ impl<'a, 't> Ctx<'a, 't> {
     /// The voxels in door frames (stage `doors`, `indoor.mark_door_voxels`).
     pub async fn door_voxels(&mut self) -> Result<&HashSet<VoxelKey>, ExtractError> {
         if self.art.door_voxels.is_none() {
-            let keys = crate::db::read::door_voxel_keys(self.tx, self.id()).await?;
+            let keys = crate::db::read::flagged_voxel_keys(self.tx, self.id(), "in_door").await?;
             self.art.door_voxels = Some(keys.into_iter().collect());
         }
         Ok(self.art.door_voxels.as_ref().expect("loaded"))

@@ -31,15 +31,6 @@ fn surface_of(s: &str) -> Option<Surface> {
     }
 }
 
-/// Keys of the voxels of dataset `id` whose boolean column `flag` is set.
-pub async fn read_flagged_voxels(tx: &Transaction<'_>, id: i32, flag: &str) -> Result<Vec<VoxelKey>, DbError> {
-    let rows = tx
-        .query(&format!("SELECT i, j, k FROM indoor.voxel WHERE dataset_id = $1 AND {flag}"), &[&id])
-        .await
-        .what(&format!("reading {flag} voxels"))?;
-    Ok(rows.iter().map(|r| (r.get(0), r.get(1), r.get(2))).collect())
-}
-
 /// The walkable floor of dataset `id` (voxel and surface).
 pub async fn read_walkable(tx: &Transaction<'_>, id: i32) -> Result<Walkable, DbError> {
     let rows = tx

@@ -306,9 +306,15 @@ pub async fn wall_voxel_keys<C: GenericClient>(c: &C, id: i32) -> Result<Vec<Vox
     Ok(rows.iter().map(|r| (r.get(0), r.get(1), r.get(2))).collect())
 }
 
-/// The door voxels of dataset `id` (`voxel.in_door`, marked by `indoor.mark_door_voxels`).
-pub async fn door_voxel_keys<C: GenericClient>(c: &C, id: i32) -> Result<Vec<VoxelKey>, DbError> {
-    let rows = c.query("SELECT i, j, k FROM indoor.voxel WHERE dataset_id = $1 AND in_door", &[&id]).await.what("reading door voxels")?;
+/// Keys of the voxels of dataset `id` whose boolean column `flag` of
+/// `indoor.voxel` is set: `in_door` (marked by `indoor.mark_door_voxels`),
+/// `dynamic` (the walkable stage's moving objects). `flag` is one of those
+/// column names, never user input.
+pub async fn flagged_voxel_keys<C: GenericClient>(c: &C, id: i32, flag: &'static str) -> Result<Vec<VoxelKey>, DbError> {
+    let rows = c
+        .query(&format!("SELECT i, j, k FROM indoor.voxel WHERE dataset_id = $1 AND {flag}"), &[&id])
+        .await
+        .what(&format!("reading {flag} voxels"))?;
     Ok(rows.iter().map(|r| (r.get(0), r.get(1), r.get(2))).collect())
 }
 
