@@ -9,6 +9,10 @@
 #   bash scripts/score-random.sh [N]           # N defaults to 20
 #   SEEDS="3 7 11" bash scripts/score-random.sh  # an explicit seed list
 #
+# Also the generated plan families of `indoorload simulate plan:<family>:<seed>`
+# (PLANS, default "corridors halls", each over PLAN_SEEDS, default 1..12).
+# JOBS (default 2) buildings are scanned and scored at once.
+#
 # Environment: DATABASE_URL (default: database indoorload_random on the local
 # server), INDOORLOAD_SIM_DIR (where the scans are cached, default
 # out/random; a seed already simulated there is reused), SCENES (built-in
@@ -30,33 +34,50 @@ BIN="${INDOORLOAD_BIN:-./target/release/indoorload}"
 mkdir -p "$OUT"
 rm -f "$OUT"/*.json
 
-score() { # name dir cloud
-  local name=$1 dir=$2 cloud=$3
+PLANS="${PLANS-corridors halls}"
+PLAN_SEEDS="${PLAN_SEEDS:-$(seq 1 12)}"
+export BIN SIM OUT PY BENCH DATABASE_URL
+
+# one building: simulate it unless cached, ingest it, score it
+one() {
+  local name=$1 dir cloud
+  case "$name" in
+    r[0-9]*)
+      dir="$SIM/$name"
+      [ -f "$dir/truth.json" ] || $PY "$BENCH/simscan.py" --scene R --seed "${name#r}" -o "$dir" --quiet >/dev/null ;;
+    *_[0-9]*)
+      dir="$SIM/plans/$name"
+      [ -f "$dir/truth.json" ] || $BIN -q simulate "plan:${name%_*}:${name##*_}" -o "$dir" >/dev/null ;;
+    *)
+      dir="$SIM/own/$name"
+      [ -f "$dir/truth.json" ] || $BIN -q simulate "$name" -o "$dir" >/dev/null ;;
+  esac
+  cloud="$(ls "$dir"/cloud.la? | head -n 1)"
   if ! $BIN -q ingest "$cloud" --trajectory "$dir/trajectory.txt" --dataset "$name" > "$OUT/$name.log" 2>&1; then
     echo "score-random: ingest of $name failed: $(tail -n 1 "$OUT/$name.log")" >&2
     return 0
   fi
   $PY "$BENCH/score.py" --truth "$dir/truth.json" --dataset "$name" > "$OUT/$name.json"
-  printf '%-11s %s\n' "$name" "$(tail -n 1 "$OUT/$name.json")"
+  printf '%-13s %s\n' "$name" "$(tail -n 1 "$OUT/$name.json")"
 }
+export -f one
 
-for s in $SEEDS; do
-  dir="$SIM/r$s"
-  if [ ! -f "$dir/truth.json" ]; then
-    $PY "$BENCH/simscan.py" --scene R --seed "$s" -o "$dir" --quiet >/dev/null
-  fi
-  score "r$s" "$dir" "$(ls "$dir"/cloud.la? | head -n 1)"
-done
-for sc in $SCENES; do
-  dir="$SIM/own/$sc"
-  [ -f "$dir/truth.json" ] || $BIN -q simulate "$sc" -o "$dir" >/dev/null
-  score "$sc" "$dir" "$dir/cloud.laz"
-done
+names=()
+for s in $SEEDS; do names+=("r$s"); done
+for f in $PLANS; do for s in $PLAN_SEEDS; do names+=("${f}_$s"); done; done
+for sc in $SCENES; do names+=("$sc"); done
+printf '%s\n' "${names[@]}" | xargs -P "${JOBS:-2}" -I{} bash -c 'one "$@"' _ {}
 
 shopt -s nullglob
-random=("$OUT"/r*.json)
+agg() { # label files...
+  local label=$1
+  shift
+  [ $# -gt 0 ] && printf '%-9s %s\n' "$label" "$($PY "$BENCH/aggregate.py" "$@")"
+}
+random=("$OUT"/r[0-9]*.json)
 own=()
 for sc in $SCENES; do [ -f "$OUT/$sc.json" ] && own+=("$OUT/$sc.json"); done
-[ ${#random[@]} -gt 0 ] && echo "random   $($PY "$BENCH/aggregate.py" "${random[@]}")"
-[ ${#own[@]} -gt 0 ] && echo "built-in $($PY "$BENCH/aggregate.py" "${own[@]}")"
-echo "all      $($PY "$BENCH/aggregate.py" "${random[@]}" "${own[@]}")"
+agg random "${random[@]}"
+for f in $PLANS; do agg "$f" "$OUT/${f}"_[0-9]*.json; done
+agg built-in "${own[@]}"
+agg all "$OUT"/*.json

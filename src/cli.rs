@@ -200,7 +200,8 @@ pub enum SimTrajectoryFormat {
 /// `indoorload simulate`.
 #[derive(Debug, Args)]
 pub struct SimulateArgs {
-    /// Scene description (TOML; see docs/scenes.md) or the name of a built-in scene (tiny, office, two_storey).
+    /// Scene description (TOML; see docs/scenes.md), the name of a built-in scene (tiny, office, two_storey),
+    /// or a generated plan `plan:<family>:<seed>` (families: corridors, halls; its scene.toml is written to the output).
     pub scene: String,
     /// Output directory.
     #[arg(short, long)]

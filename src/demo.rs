@@ -16,7 +16,9 @@ use indoorload_sim::{self as simulate, CloudFormat, SimOptions, SimReport, Traje
 
 /// Run the simulator on a scene file or a built-in scene name.
 pub fn simulate_to(scene: &str, out: &Path, opts: &SimOptions) -> Result<SimReport> {
-    let r = if simulate::builtin_scene(scene).is_some() && !Path::new(scene).exists() {
+    let r = if simulate::plans::parse(scene).is_some() {
+        simulate::simulate_plan(scene, out, opts)
+    } else if simulate::builtin_scene(scene).is_some() && !Path::new(scene).exists() {
         simulate::simulate_builtin(scene, out, opts)
     } else {
         simulate::simulate_file(Path::new(scene), out, opts)

@@ -329,6 +329,23 @@ fn leaf_box(b: &mut Builder, w: &WallSpec, z_base: f64, span: (f64, f64), bottom
     );
 }
 
+/// The leaves of an opening over `span` along its wall: the one leaf, or a
+/// double door's two leaves on the two halves, the second hung on the other
+/// end and swinging to the same side by `pair` degrees.
+fn leaves(leaf: &LeafSpec, span: (f64, f64)) -> Vec<(LeafSpec, (f64, f64))> {
+    let Some(second) = leaf.pair else {
+        return vec![(leaf.clone(), span)];
+    };
+    let mid = (span.0 + span.1) / 2.0;
+    let (own, other) = match leaf.hinge {
+        Hinge::Start => ((span.0, mid), (mid, span.1)),
+        Hinge::End => ((mid, span.1), (span.0, mid)),
+    };
+    let other_hinge = if leaf.hinge == Hinge::Start { Hinge::End } else { Hinge::Start };
+    let single = LeafSpec { pair: None, ..leaf.clone() };
+    vec![(single.clone(), own), (LeafSpec { angle: second, hinge: other_hinge, ..single }, other)]
+}
+
 /// Build the geometry of a validated scene.
 pub fn build_world(scene: &SceneFile) -> World {
     let mut b = Builder::default();
@@ -383,13 +400,16 @@ pub fn build_world(scene: &SceneFile) -> World {
         for (j, o) in w.openings.iter().enumerate() {
             let leaf = match (&o.leaf, o.kind) {
                 (Some(l), _) => Some(l.clone()),
-                (None, OpeningKind::Closed) => Some(LeafSpec { angle: 0.0, hinge: Hinge::Start, side: Side::Left, thickness: 0.04 }),
+                (None, OpeningKind::Closed) => Some(LeafSpec { angle: 0.0, hinge: Hinge::Start, side: Side::Left, thickness: 0.04, pair: None }),
                 _ => None,
             };
             if let Some(l) = leaf {
                 let le = b.elem(format!("{}.opening[{}] leaf", w.label(i), j));
                 let top = opening_top(scene, w, o);
-                leaf_box(&mut b, w, z0, (o.at - o.width / 2.0, o.at + o.width / 2.0), o.sill, top, &l, le);
+                let span = (o.at - o.width / 2.0, o.at + o.width / 2.0);
+                for (leaf, span) in leaves(&l, span) {
+                    leaf_box(&mut b, w, z0, span, o.sill, top, &leaf, le);
+                }
             }
         }
     }
@@ -535,5 +555,17 @@ mod test {
         let d = v3(0.0, -1.0, 0.0);
         assert!((m.intersect(o, d, 7.0, 30.0).unwrap() - 2.75).abs() < 1e-9);
         assert!(m.intersect(o, d, 0.0, 30.0).is_none());
+    }
+
+    #[test]
+    fn a_double_door_hangs_two_half_leaves_on_opposite_ends() {
+        let one = LeafSpec { angle: 90.0, hinge: Hinge::End, side: Side::Right, thickness: 0.04, pair: None };
+        assert_eq!(leaves(&one, (1.0, 2.0)).len(), 1);
+        let two = LeafSpec { pair: Some(0.0), ..one };
+        let l = leaves(&two, (1.0, 2.8));
+        assert_eq!(l.len(), 2);
+        assert_eq!((l[0].0.hinge, l[0].1, l[0].0.angle), (Hinge::End, (1.9, 2.8), 90.0));
+        assert_eq!((l[1].0.hinge, l[1].1, l[1].0.angle), (Hinge::Start, (1.0, 1.9), 0.0));
+        assert!(l.iter().all(|(x, _)| x.side == Side::Right && x.pair.is_none()));
     }
 }

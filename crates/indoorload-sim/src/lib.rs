@@ -45,6 +45,7 @@ pub mod build;
 pub mod bvh;
 pub mod geom;
 pub mod output;
+pub mod plans;
 pub mod rng;
 pub mod scan;
 pub mod scene;
@@ -105,6 +106,9 @@ pub enum SimError {
     /// No such built-in scene.
     #[error("unknown built-in scene {0:?} (known: {known})", known = BUILTIN.iter().map(|b| b.0).collect::<Vec<_>>().join(", "))]
     UnknownScene(String),
+    /// A generated plan that cannot be drawn or walked.
+    #[error("{0}")]
+    Plan(String),
 }
 
 /// Point cloud file format.
@@ -274,6 +278,17 @@ pub fn simulate_file(scene: &Path, out: &Path, opts: &SimOptions) -> Result<SimR
 pub fn simulate_builtin(name: &str, out: &Path, opts: &SimOptions) -> Result<SimReport, SimError> {
     let b = BUILTIN.iter().find(|b| b.0 == name).ok_or_else(|| SimError::UnknownScene(name.to_string()))?;
     simulate_str(b.2, b.1, out, opts)
+}
+
+/// Simulate the generated plan `plan:<family>:<seed>` ([`plans`]); its
+/// scene file is written beside the scan as `scene.toml`.
+pub fn simulate_plan(name: &str, out: &Path, opts: &SimOptions) -> Result<SimReport, SimError> {
+    let (family, seed) = plans::parse(name).ok_or_else(|| SimError::UnknownScene(name.to_string()))?;
+    let text = plans::scene_toml(family, seed).map_err(SimError::Plan)?;
+    std::fs::create_dir_all(out).map_err(|e| SimError::Io { path: out.to_path_buf(), source: e })?;
+    let scene = out.join("scene.toml");
+    std::fs::write(&scene, &text).map_err(|e| SimError::Io { path: scene, source: e })?;
+    simulate_str(&text, name, out, opts)
 }
 
 /// Simulate scene text (`file` names it in messages).

@@ -270,6 +270,11 @@ pub struct LeafSpec {
     /// Leaf thickness (0.04).
     #[serde(default = "d_leaf")]
     pub thickness: f64,
+    /// A double door: the opening holds two leaves of half its width, this
+    /// one on `hinge` and a second on the other end, swinging to the same
+    /// side and opened by this angle (0 = that leaf shut). None: one leaf.
+    #[serde(default)]
+    pub pair: Option<f64>,
 }
 fn d_angle() -> f64 {
     90.0

@@ -154,6 +154,9 @@ impl SceneFile {
                     if o.kind == OpeningKind::Glass {
                         return Err(invalid(file, oel, "a glass pane has no leaf"));
                     }
+                    if l.pair.is_some_and(|a| !(0.0..=180.0).contains(&a)) {
+                        return Err(invalid(file, oel, "the second leaf's angle (pair) must be in 0..=180"));
+                    }
                     if !(0.0..=180.0).contains(&l.angle) || !pos(l.thickness) {
                         return Err(invalid(file, oel, "leaf angle must be in 0..=180 and thickness > 0"));
                     }
