@@ -374,9 +374,12 @@ mod test {
     #[test]
     fn params_stored_before_the_groups_still_read() {
         // `Config::default().to_json()` of the flat layout (every key of the
-        // old structs, `spaces.pole_precision` included): the defaults, unchanged.
+        // old structs, `spaces.pole_precision` included): the values it
+        // stored, the defaults of today for the keys it did not have.
         let old: Config = serde_json::from_str(include_str!("../tests/fixtures/params-c7a378c.json")).unwrap();
-        assert_eq!(old, Config::default());
+        let mut then = Config::default();
+        then.doors.max_width = 1.8;
+        assert_eq!(old, then);
         // Params a dataset of an older release stored (tests/fixtures/upgrade-3bfa16b).
         let text = include_str!("../tests/fixtures/params-3bfa16b.json");
         let stored: serde_json::Value = serde_json::from_str(text).unwrap();

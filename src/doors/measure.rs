@@ -17,9 +17,9 @@ use crate::grid::{Grid, VoxelKey};
 use crate::walkable::Occupancy;
 
 /// Radius around the passage searched for its wall's sheet voxels, m: over
-/// half the widest door (`max_width` 1.8 m), so the line reaches the wall
+/// half the widest door (`max_width` 2.1 m), so the line reaches the wall
 /// beside both jambs.
-const WALL_SHEET_RADIUS: f64 = 1.0;
+const WALL_SHEET_RADIUS: f64 = 1.2;
 
 /// Largest |cos| between the sheet's wall line and the walk for the line
 /// to be used (about 45.6°, a little under the wall line's own 45° test);
@@ -113,6 +113,34 @@ const BEYOND_FROM: f64 = 0.1;
 /// voxels of 7 cm).
 const FREE_SIDE_MARGIN: f64 = 0.2;
 
+/// Where beside a jamb its wall's end is probed, m beyond the jamb along
+/// the door line: past a leaf standing at the jamb (4 cm and a voxel), inside
+/// the end of any wall 0.1 m thick or more.
+const JAMB_END_AT: [f64; 2] = [0.1, 0.2];
+
+/// How far in front of and behind the door line the space beside a wall's
+/// end is probed, m: past half the thickest wall (0.3 m) and a voxel.
+const JAMB_FREE_AT: f64 = 0.4;
+
+/// Is the jamb at `half` metres from `centre` along `dir` the end of a wall
+/// in the door line? Then just beyond it, in front of and behind the line
+/// (`JAMB_FREE_AT` along `normal`), the floor is free 1.0–1.8 m up, as
+/// the walk's space on one side and the room's on the other are. A
+/// "jamb" that is a corridor's side wall running along the walk (a false
+/// door across a corridor, ending on its walls) has that wall on at least
+/// one side.
+fn jamb_is_wall_end(grid: &Grid, occ: &Occupancy, centre: [f64; 2], dir: [f64; 2], normal: [f64; 2], half: f64, fk: i32) -> bool {
+    let (klo, khi) = (fk + grid.voxels(BEYOND_LOW), fk + grid.voxels(BEYOND_HIGH));
+    let free = |q: [f64; 2]| {
+        let key = grid.key([q[0], q[1], 0.0]);
+        !(klo..=khi).any(|k| occ.occupied((key.0, key.1, k)))
+    };
+    JAMB_END_AT.iter().any(|&s| {
+        let j = [centre[0] + dir[0] * (half + s), centre[1] + dir[1] * (half + s)];
+        [1.0, -1.0].iter().all(|&side| free([j[0] + normal[0] * side * JAMB_FREE_AT, j[1] + normal[1] * side * JAMB_FREE_AT]))
+    })
+}
+
 /// Measure a passage (step 4). `None` when the opening is not door-sized.
 pub fn measure(grid: &Grid, occ: &Occupancy, wall: &HashSet<VoxelKey>, c: &Crossing, p: &DoorParams, seed_max: f64) -> Option<DoorFound> {
     let ks = grid.key([c.at[0], c.at[1], c.scanner_z]).2;
@@ -204,6 +232,12 @@ pub fn measure(grid: &Grid, occ: &Occupancy, wall: &HashSet<VoxelKey>, c: &Cross
         }
         // A stretch that stands out only weakly from the walk's passage needs its lintel.
         if !lintel && c.needs_lintel {
+            return None;
+        }
+        // Found without a wall sheet over it, or open to the ceiling: both
+        // jambs must be ends of a wall (no false door across a corridor).
+        if (c.method == Method::Fallback || !lintel) && ![1.0, -1.0].iter().all(|&sign| jamb_is_wall_end(grid, occ, centre, [u[0] * sign, u[1] * sign], normal, width / 2.0, fk)) {
+            tracing::debug!("{} door at {centre:?}: a jamb is no wall's end", c.method.as_str());
             return None;
         }
         open_fallback = c.method == Method::Fallback && !lintel;
@@ -349,6 +383,44 @@ mod test {
         let occ = Occupancy::new(end, &g, &wp);
         let share = wall_beyond(&g, &occ, [0.0, 0.0], [0.0, 1.0], 0.5, 0, &p);
         assert!(share < p.fallback.wall_share, "a side wall's end at an opening: {share}");
+    }
+
+    #[test]
+    fn a_jamb_is_a_walls_end_not_a_corridor_wall_along_the_walk() {
+        // The door line along y through (0, 0), the walk along x; jambs at y = ±0.8.
+        let g = Grid::new([-5.0, -5.0, 0.0], 0.05);
+        let wp = WalkableParams::default();
+        let column = |s: &mut HashSet<VoxelKey>, x: f64, y: f64| {
+            let k = g.key([x, y, 0.0]);
+            for kk in 1..40 {
+                s.insert((k.0, k.1, kk));
+            }
+        };
+        let fill = |s: &mut HashSet<VoxelKey>, x: (f64, f64), y: (f64, f64)| {
+            let mut a = x.0;
+            while a < x.1 {
+                let mut b = y.0;
+                while b < y.1 {
+                    column(s, a, b);
+                    b += 0.05;
+                }
+                a += 0.05;
+            }
+        };
+        // (a) a 15 cm wall in the door line from the jamb on: its end
+        let mut end = HashSet::new();
+        fill(&mut end, (-0.075, 0.075), (0.8, 2.0));
+        let occ = Occupancy::new(end, &g, &wp);
+        assert!(jamb_is_wall_end(&g, &occ, [0.0, 0.0], [0.0, 1.0], [1.0, 0.0], 0.8, 0));
+        // (b) a corridor's side wall along the walk (x -1..1), with an opening
+        // in it on one side of the line (x 0.05..1.0: a door across the corridor)
+        let mut side = HashSet::new();
+        fill(&mut side, (-1.0, 0.05), (-0.95, -0.8));
+        let occ = Occupancy::new(side, &g, &wp);
+        assert!(!jamb_is_wall_end(&g, &occ, [0.0, 0.0], [0.0, -1.0], [1.0, 0.0], 0.8, 0));
+        // (c) only the space beside the jamb is tested (wall_beyond tests the wall): nothing there passes
+        let occ = Occupancy::new(HashSet::new(), &g, &wp);
+        assert!(jamb_is_wall_end(&g, &occ, [0.0, 0.0], [0.0, 1.0], [1.0, 0.0], 0.8, 0));
     }
 
     #[test]

@@ -28,8 +28,8 @@ pub struct DoorParams {
     pub run_gap: f64,
     /// The fallback test (no wall sheet needed), `[doors.fallback]`.
     pub fallback: FallbackParams,
-    /// Widest opening called a door, m (a double door of two 0.9 m leaves is 1.8 m).
-    /// Default 1.8.
+    /// Widest opening called a door, m: a double door of two 1.0 m leaves
+    /// (2.0 m clear) and the measuring's few centimetres. Default 2.1.
     pub max_width: f64,
     /// Narrowest opening called a door, m.
     /// Default 0.5 (narrower is not walkable with a scanner).
@@ -58,7 +58,7 @@ impl Default for DoorParams {
             max_run: 2.0,
             run_gap: 0.3,
             fallback: FallbackParams::default(),
-            max_width: 1.8,
+            max_width: 2.1,
             min_width: 0.5,
             measure: MeasureParams::default(),
             facing_reach: 1.5,

@@ -315,6 +315,7 @@ pub fn navigation_graph(
         }
         let extra = shortcuts(&g, &sight, p);
         g.edges.extend(extra);
+        super::corners::add_corner_nodes(&mut g, &s.polygon, &sight, &p.corner);
         let mut ids = Vec::with_capacity(g.nodes.len());
         // The portal's own position where its graph starts at an approach point.
         let mut lead: HashMap<i32, [f64; 3]> = HashMap::new();

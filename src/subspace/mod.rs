@@ -30,6 +30,7 @@ pub mod graph;
 pub mod medial;
 pub mod navigate;
 pub mod portal;
+pub mod corners;
 pub mod shortcuts;
 
 pub use medial::{MedialAxis, medial_axis};
@@ -64,6 +65,8 @@ pub struct SubspaceParams {
     pub line_simplify: f64,
     /// Straight shortcut edges across a space (`[subspace.shortcut]`).
     pub shortcut: ShortcutParams,
+    /// Nodes at a space's inner corners, so routes cut them (`[subspace.corner]`).
+    pub corner: corners::CornerParams,
     /// How far inside its space, along its normal, a door node's graph
     /// starts, m ([`portal::anchor`]; so a door-to-door edge along a wall
     /// does not run on the wall; about a wall's thickness).
@@ -79,6 +82,7 @@ impl Default for SubspaceParams {
             door_to_door: true,
             line_simplify: 0.05,
             shortcut: ShortcutParams::default(),
+            corner: corners::CornerParams::default(),
             door_approach: 0.3,
         }
     }
@@ -93,6 +97,11 @@ impl SubspaceParams {
         check_nonneg("subspace.line_simplify", self.line_simplify, 10.0)?;
         check_range("subspace.shortcut.gain", self.shortcut.gain, 0.0, 1.0)?;
         check_count("subspace.shortcut.max_nodes", self.shortcut.max_nodes, 0, 2000)?;
+        check_range("subspace.corner.clearance", self.corner.clearance, 0.05, 2.0)?;
+        check_range("subspace.corner.min_turn_deg", self.corner.min_turn_deg, 1.0, 179.0)?;
+        check_nonneg("subspace.corner.min_edge", self.corner.min_edge, 10.0)?;
+        check_nonneg("subspace.corner.simplify", self.corner.simplify, 2.0)?;
+        check_count("subspace.corner.max_nodes", self.corner.max_nodes, 0, 1000)?;
         check_nonneg("subspace.door_approach", self.door_approach, 5.0)
     }
 }
