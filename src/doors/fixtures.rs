@@ -7,6 +7,12 @@ use crate::model::Sample;
 
 /// A wall at x ∈ [2.0, 2.2) from y = 0 to 6 (floor to 2.6 m) with a 0.9 m door at y ∈ [2.5, 3.4) up to 2.1 m; floor at z = 0.
 pub(super) fn scene(g: &Grid, with_lintel: bool) -> HashSet<VoxelKey> {
+    scene_with_door(g, with_lintel, (2.5, 3.4))
+}
+
+/// [`scene`] with its door at `door` (y from, to).
+pub(super) fn scene_with_door(g: &Grid, with_lintel: bool, door: (f64, f64)) -> HashSet<VoxelKey> {
+    let (d0, d1) = door;
     let mut s = HashSet::new();
     let n = |m: f64| (m / g.size).floor() as i32;
     for i in 0..n(4.0) {
@@ -17,7 +23,7 @@ pub(super) fn scene(g: &Grid, with_lintel: bool) -> HashSet<VoxelKey> {
     }
     for j in 0..n(6.0) {
         let y = (j as f64 + 0.5) * g.size;
-        let in_door = (2.5..3.4).contains(&y);
+        let in_door = (d0..d1).contains(&y);
         for k in 1..n(2.6) {
             let z = (k as f64 + 0.5) * g.size;
             if in_door && (z < 2.1 || !with_lintel) {
@@ -28,7 +34,7 @@ pub(super) fn scene(g: &Grid, with_lintel: bool) -> HashSet<VoxelKey> {
                 s.insert((i, j, k));
             }
             let soffit = in_door && z >= 2.1 && z < 2.1 + g.size;
-            if soffit || y < 2.5 + g.size || (y > 3.4 - g.size && y < 3.4 + g.size) {
+            if soffit || y < d0 + g.size || (y > d1 - g.size && y < d1 + g.size) {
                 for i in n(2.0)..n(2.2) {
                     s.insert((i, j, k));
                 }

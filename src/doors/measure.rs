@@ -323,7 +323,7 @@ fn ceiling_beside(grid: &Grid, occ: &Occupancy, centre: [f64; 2], normal: [f64; 
 mod test {
     use super::*;
 
-    use crate::doors::fixtures::{partition_in_narrow_corridor, scene};
+    use crate::doors::fixtures::{partition_in_narrow_corridor, scene, scene_with_door};
     use crate::walkable::WalkableParams;
 
     #[test]
@@ -421,6 +421,22 @@ mod test {
         // (c) only the space beside the jamb is tested (wall_beyond tests the wall): nothing there passes
         let occ = Occupancy::new(HashSet::new(), &g, &wp);
         assert!(jamb_is_wall_end(&g, &occ, [0.0, 0.0], [0.0, 1.0], [1.0, 0.0], 0.8, 0));
+    }
+
+    #[test]
+    fn a_double_door_of_two_metres_is_a_door() {
+        // The wall of `scene` with a 1.95 m opening (y 2.0..3.95) under a lintel, walked through at y = 2.95.
+        let g = Grid::new([0.0; 3], 0.05);
+        let wp = WalkableParams::default();
+        let p = DoorParams::default();
+        let occ = Occupancy::new(scene_with_door(&g, true, (2.0, 3.95)), &g, &wp);
+        let n = |m: f64| (m / g.size).floor() as i32;
+        let wall: HashSet<VoxelKey> =
+            (0..n(6.0)).filter(|&j| !(2.0..3.95).contains(&((j as f64 + 0.5) * g.size))).flat_map(|j| (6..50).map(move |k| (n(2.1), j, k))).collect();
+        let c = Crossing { seq: (0, 1), at: [2.1, 2.95], scanner_z: 1.35, dir: [1.0, 0.0], method: Method::Both, needs_lintel: false };
+        let d = measure(&g, &occ, &wall, &c, &p, wp.seed.max).expect("a double door");
+        assert!((d.width - 1.95).abs() < 0.08, "{d:?}");
+        assert!((d.height - 2.1).abs() < 0.08, "{d:?}");
     }
 
     #[test]

@@ -20,6 +20,7 @@ mod interrupt;
 mod leaks;
 mod names;
 mod pipeline;
+mod plans;
 mod points;
 mod publish;
 mod qgis;
