@@ -17,9 +17,9 @@ use crate::grid::{Grid, VoxelKey};
 use crate::walkable::Occupancy;
 
 /// Radius around the passage searched for its wall's sheet voxels, m: over
-/// half the widest door (`max_width` 2.1 m), so the line reaches the wall
-/// beside both jambs.
-const WALL_SHEET_RADIUS: f64 = 1.2;
+/// half a double door of 2.0 m, so the line reaches the wall beside both
+/// jambs; wider, it takes in the walls beside a stair's vestibule and turns.
+const WALL_SHEET_RADIUS: f64 = 1.0;
 
 /// Largest |cos| between the sheet's wall line and the walk for the line
 /// to be used (about 45.6°, a little under the wall line's own 45° test);
@@ -234,13 +234,19 @@ pub fn measure(grid: &Grid, occ: &Occupancy, wall: &HashSet<VoxelKey>, c: &Cross
         if !lintel && c.needs_lintel {
             return None;
         }
-        // Found without a wall sheet over it, or open to the ceiling: both
-        // jambs must be ends of a wall (no false door across a corridor).
-        if (c.method == Method::Fallback || !lintel) && ![1.0, -1.0].iter().all(|&sign| jamb_is_wall_end(grid, occ, centre, [u[0] * sign, u[1] * sign], normal, width / 2.0, fk)) {
+        // Open to the ceiling: both jambs must be ends of a wall (no false
+        // door across a corridor, ending on its side walls).
+        if !lintel && ![1.0, -1.0].iter().all(|&sign| jamb_is_wall_end(grid, occ, centre, [u[0] * sign, u[1] * sign], normal, width / 2.0, fk)) {
             tracing::debug!("{} door at {centre:?}: a jamb is no wall's end", c.method.as_str());
             return None;
         }
         open_fallback = c.method == Method::Fallback && !lintel;
+        // Found by the fallback as a narrow stretch of the walk, open to the
+        // ceiling, it is no wider than the fallback's narrow: a wider opening
+        // measured there is a room the walk crossed, not a doorway.
+        if open_fallback && width > p.fallback.max_width {
+            return None;
+        }
     }
     Some(DoorFound { center: [centre[0], centre[1], floor_z], normal, width, height, method: c.method, crossings: 1, open_fallback })
 }
@@ -437,6 +443,24 @@ mod test {
         let d = measure(&g, &occ, &wall, &c, &p, wp.seed.max).expect("a double door");
         assert!((d.width - 1.95).abs() < 0.08, "{d:?}");
         assert!((d.height - 2.1).abs() < 0.08, "{d:?}");
+    }
+
+    #[test]
+    fn a_fallback_opening_to_the_ceiling_wider_than_the_fallbacks_narrow_is_no_door() {
+        // A 1.9 m opening (y 2.0..3.9) in the wall of `scene`, found by the fallback.
+        let g = Grid::new([0.0; 3], 0.05);
+        let wp = WalkableParams::default();
+        let p = DoorParams::default();
+        let c = Crossing { seq: (0, 1), at: [2.1, 2.95], scanner_z: 1.35, dir: [1.0, 0.0], method: Method::Fallback, needs_lintel: false };
+        let open = Occupancy::new(scene_with_door(&g, false, (2.0, 3.9)), &g, &wp);
+        assert!(measure(&g, &open, &HashSet::new(), &c, &p, wp.seed.max).is_none(), "open to the ceiling, wider than fallback.max_width");
+        // under a lintel it is a (double) door
+        let lintel = Occupancy::new(scene_with_door(&g, true, (2.0, 3.9)), &g, &wp);
+        let d = measure(&g, &lintel, &HashSet::new(), &c, &p, wp.seed.max).expect("a door under a lintel");
+        assert!((d.width - 1.9).abs() < 0.08, "{d:?}");
+        // as wide as the fallback's narrow and open to the ceiling, it stays a door
+        let narrow = Occupancy::new(scene_with_door(&g, false, (2.4, 3.5)), &g, &wp);
+        assert!(measure(&g, &narrow, &HashSet::new(), &c, &p, wp.seed.max).is_some_and(|d| d.open_fallback));
     }
 
     #[test]
