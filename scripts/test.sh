@@ -11,6 +11,11 @@ bash scripts/setup-qgis.sh || echo "test: QGIS unavailable: $(cat /tmp/indoorloa
 export INDOORLOAD_TEST_PG="${INDOORLOAD_TEST_PG:-postgres://postgres@127.0.0.1:5432}"
 psql "$INDOORLOAD_TEST_PG/postgres" -qAt -c "DROP DATABASE IF EXISTS indoorload_test WITH (FORCE)" -c "CREATE DATABASE indoorload_test"
 export DATABASE_URL="$INDOORLOAD_TEST_PG/indoorload_test"
+# The simscan buildings of tests/e2e, scanned ahead at the lowest priority on
+# the CPU the build and the fast tier leave idle (common::simscan_once).
+setsid bash scripts/prefetch-scans.sh &
+prefetch=$!
+trap 'kill -- -$prefetch 2>/dev/null || true' EXIT
 # One build of every target with the release's code (profile `ci`: the release
 # without debuginfo, which made linking the test binaries slow): the library,
 # the binary, the two test binaries, the examples.

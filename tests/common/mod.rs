@@ -174,6 +174,33 @@ pub fn simulate_scene(scene: &str, tag: &str) -> PathBuf {
     dir
 }
 
+/// The scan of `../shared/bench/simscan.py --scene R --seed <seed>`: the
+/// one scripts/prefetch-scans.sh made ahead (waiting for it while it is under
+/// way), else scanned here into a temp directory. Callers only read it.
+pub fn simscan_once(seed: u32) -> PathBuf {
+    let ready = root().join(format!("target/test-scans/r{seed}"));
+    let partial = root().join(format!("target/test-scans/r{seed}.partial"));
+    let started = std::time::Instant::now();
+    while partial.exists() && !ready.exists() && started.elapsed() < std::time::Duration::from_secs(600) {
+        std::thread::sleep(std::time::Duration::from_millis(200));
+    }
+    if ready.join("truth.json").is_file() {
+        return ready;
+    }
+    let dir = temp_dir(&format!("simscan{seed}"));
+    ok(&Command::new(scorer_python())
+        .arg(shared().join("bench/simscan.py"))
+        .args(["--scene", "R", "--seed", &seed.to_string(), "-o", dir.to_str().unwrap(), "--quiet"])
+        .output()
+        .expect("simscan.py runs"));
+    dir
+}
+
+/// The cloud simscan wrote to `dir` (LAS or LAZ).
+pub fn simscan_cloud(dir: &Path) -> PathBuf {
+    ["cloud.las", "cloud.laz"].iter().map(|f| dir.join(f)).find(|p| p.exists()).expect("simscan wrote a cloud")
+}
+
 /// `ingest` (full extraction) what `simulate` wrote to `dir` into `db` as dataset `name`; returns stdout.
 pub fn ingest_scene(db: &ScratchDb, dir: &Path, name: &str, quiet: bool) -> String {
     let (cloud, trajectory) = (dir.join("cloud.laz"), dir.join("trajectory.txt"));

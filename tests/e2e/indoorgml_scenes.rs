@@ -130,16 +130,11 @@ fn two_storey_scene_exports_a_clean_partition_and_graph() {
 /// TransitionSpaces, and the stair is walked flight by flight.
 #[test]
 fn a_dog_leg_stairwell_exports_landing_and_vestibules_as_transition_spaces() {
-    let dir = temp_dir("gml_simscan4");
-    ok(&Command::new(scorer_python())
-        .arg(shared().join("bench/simscan.py"))
-        .args(["--scene", "R", "--seed", "4", "-o", dir.to_str().unwrap(), "--quiet"])
-        .output()
-        .expect("simscan.py runs"));
-    let cloud = ["cloud.las", "cloud.laz"].iter().map(|f| dir.join(f)).find(|p| p.exists()).expect("simscan wrote a cloud");
+    let dir = simscan_once(4);
+    let cloud = simscan_cloud(&dir);
     let db = ScratchDb::new("gml_simscan4");
     ok(&run(&db.url, &["-q", "ingest", cloud.to_str().unwrap(), "--trajectory", dir.join("trajectory.txt").to_str().unwrap(), "--dataset", "r4"]));
-    let gml = dir.join("r4.gml");
+    let gml = temp_dir("gml_simscan4").join("r4.gml");
     let (_, log) = ok_output(&run(&db.url, &["export", "--dataset", "r4", "--format", "indoorgml", "-o", gml.to_str().unwrap()]));
     // every Transition has its line: the stair ends' lines run onto the floors they lead to, and
     // the corridor's axis lines through the door cells their nodes stand in (5 had none before)

@@ -20,16 +20,10 @@ use crate::common;
 
 use common::*;
 use std::collections::HashMap;
-use std::process::Command;
 
 fn scan_and_score(seed: u32) -> (ScratchDb, HashMap<String, f64>) {
-    let dir = temp_dir(&format!("simscan{seed}"));
-    ok(&Command::new(scorer_python())
-        .arg(shared().join("bench/simscan.py"))
-        .args(["--scene", "R", "--seed", &seed.to_string(), "-o", dir.to_str().unwrap(), "--quiet"])
-        .output()
-        .expect("simscan.py runs"));
-    let cloud = ["cloud.las", "cloud.laz"].iter().map(|f| dir.join(f)).find(|p| p.exists()).expect("simscan wrote a cloud");
+    let dir = simscan_once(seed);
+    let cloud = simscan_cloud(&dir);
     let db = ScratchDb::new(&format!("leak{seed}"));
     let name = format!("r{seed}");
     ok(&run(&db.url, &["ingest", cloud.to_str().unwrap(), "--trajectory", dir.join("trajectory.txt").to_str().unwrap(), "--dataset", &name]));
