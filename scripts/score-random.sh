@@ -7,7 +7,7 @@
 # buildings, one for the built-in scenes and one for all of them.
 #
 #   bash scripts/score-random.sh [N]           # N defaults to 20
-#   SEEDS="3 7 11" bash scripts/score-random.sh  # an explicit seed list
+#   SEEDS="3 7 11" bash scripts/score-random.sh  # an explicit seed list (SEEDS= for none)
 #
 # Also the generated plan families of `indoorload simulate plan:<family>:<seed>`
 # (PLANS, default "corridors halls", each over PLAN_SEEDS, default 1..12).
@@ -21,7 +21,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 N="${1:-20}"
-SEEDS="${SEEDS:-$(seq 1 "$N")}"
+SEEDS="${SEEDS-$(seq 1 "$N")}"
 SCENES="${SCENES-tiny office two_storey}"
 SIM="${INDOORLOAD_SIM_DIR:-out/random}"
 OUT="${SCORES_DIR:-out/random/scores}"
