@@ -20,9 +20,8 @@
 
 use geo::{Contains, MultiPolygon, Simplify};
 
-use super::navigate::inside;
 use super::{SubEdge, SubNode, SubNodeKind, SubspaceGraph};
-use crate::geom::{dist2d, signed_area2};
+use crate::geom::dist2d;
 use serde::{Deserialize, Serialize};
 
 /// Inner-corner nodes (`[subspace.corner]`).
@@ -95,10 +94,18 @@ fn ccw_points(ring: &geo::LineString<f64>) -> Vec<[f64; 2]> {
     if pts.len() > 1 && pts.first() == pts.last() {
         pts.pop();
     }
-    if signed_area2(&pts) < 0.0 {
+    let area2: f64 = (0..pts.len()).map(|i| {
+        let (a, b) = (pts[i], pts[(i + 1) % pts.len()]);
+        a[0] * b[1] - b[0] * a[1]
+    }).sum();
+    if area2 < 0.0 {
         pts.reverse();
     }
     pts
+}
+
+fn sees(sight: &MultiPolygon<f64>, a: [f64; 2], b: [f64; 2]) -> bool {
+    sight.contains(&geo::LineString::from(vec![(a[0], a[1]), (b[0], b[1])]))
 }
 
 /// Add the inner-corner nodes of `poly` and their edges to `g` (see the
@@ -119,7 +126,7 @@ pub fn add_corner_nodes(g: &mut SubspaceGraph, poly: &MultiPolygon<f64>, sight: 
     }
     for q in corners {
         let k = g.nodes.len();
-        let seen: Vec<usize> = (0..k).filter(|&i| inside(sight, &[q, g.nodes[i].pos])).collect();
+        let seen: Vec<usize> = (0..k).filter(|&i| sees(sight, q, g.nodes[i].pos)).collect();
         if seen.is_empty() {
             continue;
         }

@@ -9,9 +9,8 @@
 //! the graph becomes an edge of its own, so a walk across a room is not
 //! forced round the medial axis.
 
-use geo::MultiPolygon;
+use geo::{Contains, MultiPolygon};
 
-use super::navigate::inside;
 use super::{SubEdge, SubspaceGraph, SubspaceParams};
 use crate::geom::dist2d;
 
@@ -58,7 +57,8 @@ pub fn shortcuts(g: &SubspaceGraph, poly: &MultiPolygon<f64>, p: &SubspaceParams
             if straight < 1e-6 || !(straight < p.shortcut.gain * d[i][j]) {
                 continue;
             }
-            if inside(poly, &[a, b]) {
+            let seg = geo::LineString::from(vec![(a[0], a[1]), (b[0], b[1])]);
+            if poly.contains(&seg) {
                 out.push(SubEdge { a: i, b: j, line: vec![a, b] });
             }
         }

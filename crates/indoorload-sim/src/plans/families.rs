@@ -89,10 +89,9 @@ impl Gen {
         }
     }
 
-    /// A door between `a` and `b` on the `shared` metres of wall they have
-    /// in common, of a random kind: bare, one leaf at some angle (into `b`,
-    /// or flat against `a`'s wall), or a leaf hung at the corner and lying
-    /// along the side wall.
+    /// A door of `width` between `a` and `b` (`into` is the side its leaf
+    /// opens to), of a random kind: bare, one leaf at some angle, or a leaf
+    /// hung at the corner and lying along the side wall.
     fn single_door(&mut self, a: usize, b: usize, shared: f64) {
         let width = self.r(DOOR_WIDTH).min(shared - 0.7);
         let height = self.door_height();

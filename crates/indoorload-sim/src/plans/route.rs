@@ -7,7 +7,6 @@
 
 use super::layout::{Kind, Plan, Rect};
 use super::walls::Wall;
-use indoorload_geom::sq_dist_point_segment;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
@@ -50,6 +49,14 @@ impl Grid {
     fn at(&self, p: [f64; 2]) -> f64 {
         self.cell(p).map_or(0.0, |c| self.clear[c] as f64)
     }
+}
+
+/// Distance from `p` to the segment `a`–`b`.
+fn seg_dist(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
+    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+    let l2 = dx * dx + dy * dy;
+    let t = if l2 > 0.0 { (((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / l2).clamp(0.0, 1.0) } else { 0.0 };
+    (p[0] - a[0] - t * dx).hypot(p[1] - a[1] - t * dy)
 }
 
 /// The segments (with half widths) and boxes a walker cannot cross.
@@ -116,7 +123,7 @@ fn grid(plan: &Plan, walls: &[Wall]) -> Grid {
     for c in 0..nx * ny {
         let p = g.centre(c);
         let blocked = !all.iter().any(|r| r.holds(p, -0.2))
-            || obs.segs.iter().any(|(a, b, h)| sq_dist_point_segment(p, *a, *b) <= h * h)
+            || obs.segs.iter().any(|(a, b, h)| seg_dist(p, *a, *b) <= *h)
             || obs.boxes.iter().any(|r| r.holds(p, -RES / 2.0));
         if blocked {
             g.clear[c] = 0.0;
