@@ -153,6 +153,7 @@ fn phase(which: &str, file: &Path) {
                     thin_to: None,
                     transform: None,
                     max_memory: None,
+                    sources: None,
                 };
                 let l = ingest::load(&url, &mut c, &req).await.unwrap();
                 ingest::publish_loaded(&mut c, &l).await.unwrap();

@@ -81,8 +81,21 @@ pub enum Command {
 /// `indoorload ingest`.
 #[derive(Debug, Args)]
 pub struct IngestArgs {
-    /// The point cloud (.las or .laz, LAS 1.0–1.4, any point format).
-    pub cloud: PathBuf,
+    /// The point cloud (.las or .laz, LAS 1.0–1.4, any point format); or a
+    /// scan made from stations: an .e57 file (one scan per station, with its
+    /// pose), a folder of registered .pcd files with VIEWPOINT, or one LAS/LAZ
+    /// file per station with --stations. From stations, the loader plans the
+    /// walk itself (no --trajectory).
+    #[arg(required = true, num_args = 1..)]
+    pub clouds: Vec<PathBuf>,
+    /// Stations CSV for LAS/LAZ station clouds: `station,x,y,z` (scanner
+    /// origin in the cloud's frame) and `qw,qx,qy,qz` for clouds in the
+    /// scanner's own frame.
+    #[arg(long)]
+    pub stations: Option<PathBuf>,
+    /// Walk the stations as the shortest tour from the first one, not in their order.
+    #[arg(long)]
+    pub tour: bool,
     /// The scanner trajectory (text: GeoSLAM, TUM, NavVis, CSV; see README).
     #[arg(long)]
     pub trajectory: Option<PathBuf>,

@@ -41,19 +41,36 @@ pub struct IngestOutcome {
 /// `indoorload ingest`: load, then (unless `--load-only`) extract, and
 /// publish in one brief transaction.
 pub async fn ingest_cmd(url: &str, a: IngestArgs) -> Result<IngestOutcome> {
-    let config = resolve_config(a.config.as_deref(), a.voxel_size, a.min_points_per_voxel)?;
+    let mut config = resolve_config(a.config.as_deref(), a.voxel_size, a.min_points_per_voxel)?;
+    if a.tour {
+        config.stations.tour = true;
+    }
+    let from_stations = indoorload::stations::StationSource::detect(&a.clouds, a.stations.as_deref());
+    if from_stations.is_some() && a.trajectory.is_some() {
+        anyhow::bail!("ingest: a scan made from stations takes no --trajectory: the loader plans the walk between the stations itself");
+    }
+    if from_stations.is_none() && a.clouds.len() > 1 {
+        anyhow::bail!("ingest: {} clouds given; more than one cloud is a scan made from stations and needs --stations STATIONS.csv", a.clouds.len());
+    }
+    let stem = from_stations.as_ref().map_or_else(|| a.clouds[0].clone(), |s| s.stem());
     let name = match &a.dataset {
         Some(n) => {
             db::check_name(n)?;
             n.clone()
         }
-        None => ingest::default_name(&a.cloud),
+        None => ingest::default_name(&stem),
+    };
+    // Station scans: plan the walk, write the points with times and the walk
+    // as the ordinary ingest's inputs (removed when `prepared` is dropped).
+    let prepared = match &from_stations {
+        Some(src) => Some(prepare_stations(src, &config)?),
+        None => None,
     };
     // The cloud is thinned once, while it streams in (the MAT does not thin it again).
     let thin_to = (!a.load_only).then(|| config.mat.thin_cell(config.voxel.size));
     let req = IngestRequest {
-        cloud: a.cloud.clone(),
-        trajectory: a.trajectory.clone(),
+        cloud: prepared.as_ref().map_or_else(|| a.clouds[0].clone(), |p| p.cloud.clone()),
+        trajectory: prepared.as_ref().map(|p| p.trajectory.clone()).or_else(|| a.trajectory.clone()),
         dataset: name.clone(),
         srid: a.srid,
         load_only: a.load_only,
@@ -62,6 +79,9 @@ pub async fn ingest_cmd(url: &str, a: IngestArgs) -> Result<IngestOutcome> {
         thin_to,
         transform: a.transform.as_deref().map(str::parse::<indoorload::ingest::georef::Georef>).transpose()?,
         max_memory: a.max_memory.as_deref().map(indoorload::ingest::memory::parse_size).transpose().map_err(|e| anyhow::anyhow!("--max-memory {e}"))?,
+        sources: from_stations.as_ref().zip(prepared.as_ref()).map(|(s, p)| {
+            (s.label(), format!("walk planned between {} stations (order {})", p.report.stations.len(), order_text(&p.report)))
+        }),
     };
     // Check the files before touching the database.
     ingest::read_inputs(&req).context("ingest")?;
@@ -107,6 +127,29 @@ pub async fn ingest_cmd(url: &str, a: IngestArgs) -> Result<IngestOutcome> {
             Err(e)
         }
     }
+}
+
+/// Plan the walk of a scan made from stations and say how it goes.
+fn prepare_stations(src: &indoorload::stations::StationSource, config: &Config) -> Result<indoorload::stations::Prepared> {
+    let p = indoorload::stations::prepare(src, &config.stations, &std::env::temp_dir()).context("ingest")?;
+    let r = &p.report;
+    let points: u64 = r.stations.iter().map(|s| s.n_points).sum();
+    say!("stations: {} scans, {points} points, walked in the order {}", r.stations.len(), order_text(r))?;
+    for s in &r.stations {
+        say!(
+            "  station {}: origin ({:.2}, {:.2}, {:.2}), floor {:.2} m below, {} points, {:.0} % of its cells seen by another station",
+            s.name, s.origin[0], s.origin[1], s.origin[2], s.origin[2] - s.floor_z, s.n_points, 100.0 * s.overlap
+        )?;
+    }
+    let total: f64 = r.legs.iter().map(|l| l.length_m).sum();
+    let unseen: f64 = r.legs.iter().map(|l| l.unseen_m).sum();
+    // (+ 0.0: an empty sum is -0.0)
+    say!("  walk: {:.1} m on a {:.2} m grid, {:.1} m of it over floor no station saw", total + 0.0, r.cell, unseen + 0.0)?;
+    Ok(p)
+}
+
+fn order_text(r: &indoorload::stations::prepare::WalkReport) -> String {
+    r.order.iter().map(|&i| r.stations[i].name.as_str()).collect::<Vec<_>>().join(" → ")
 }
 
 /// The extraction of the new (nameless, attached) dataset in its own

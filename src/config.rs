@@ -154,6 +154,8 @@ pub struct Config {
     pub access: AccessParams,
     /// How the raw points are stored (pgpointcloud patches).
     pub points: PointParams,
+    /// Scans made from stations: registration check and the planned walk.
+    pub stations: crate::stations::StationParams,
 }
 
 /// One SQL function parameter whose `DEFAULT` (`sql/12_doors.sql`, `sql/15_spaces.sql`,
@@ -219,6 +221,7 @@ impl Config {
         self.subspace.validate()?;
         self.points.validate()?;
         self.storeys.validate()?;
+        self.stations.validate()?;
         self.access.validate()
     }
 

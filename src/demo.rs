@@ -72,7 +72,9 @@ pub async fn demo_cmd(url: &str, a: DemoArgs) -> Result<ExitCode> {
     let outcome = crate::commands::ingest_cmd(
         url,
         IngestArgs {
-            cloud: sim.cloud.clone(),
+            clouds: vec![sim.cloud.clone()],
+            stations: None,
+            tour: false,
             trajectory: Some(sim.trajectory.clone()),
             dataset: Some(a.dataset.clone()),
             srid,

@@ -59,6 +59,7 @@ pub mod progress;
 pub mod project;
 pub mod route;
 pub mod stage;
+pub mod stations;
 pub mod spaces;
 pub mod storeys;
 pub mod subspace;

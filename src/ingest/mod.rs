@@ -76,6 +76,9 @@ pub struct IngestRequest {
     /// Refuse before loading when the peak memory estimate ([`memory`]) is
     /// above this many bytes (None: the machine's available memory, when known).
     pub max_memory: Option<u64>,
+    /// What the dataset records as its sources, when `cloud` and
+    /// `trajectory` were made from them (a scan made from stations): cloud, trajectory.
+    pub sources: Option<(String, String)>,
 }
 
 /// An ingest that cannot proceed.
@@ -548,8 +551,8 @@ pub async fn load(url: &str, client: &mut Client, req: &IngestRequest) -> Result
         srid,
         grid,
         params: req.config.to_json(),
-        source_cloud: Some(req.cloud.display().to_string()),
-        source_trajectory: req.trajectory.as_ref().map(|p| p.display().to_string()),
+        source_cloud: Some(req.sources.as_ref().map_or_else(|| req.cloud.display().to_string(), |s| s.0.clone())),
+        source_trajectory: req.sources.as_ref().map(|s| s.1.clone()).or_else(|| req.trajectory.as_ref().map(|p| p.display().to_string())),
     };
     let id = dataset::begin(client, &nd).await?;
     crate::interrupt::set_loading(id);
