@@ -231,6 +231,13 @@ pub struct SimulateArgs {
     /// Random seed.
     #[arg(long)]
     pub seed: Option<u64>,
+    /// Scan from stations instead of walking: a terrestrial scanner on a tripod at every waypoint of the
+    /// walk writes `scan.e57` (one scan per station, in its own frame, with its pose) beside `truth.json`.
+    #[arg(long)]
+    pub stations: bool,
+    /// Degrees between neighbouring rays of a station scan, across and up (with --stations).
+    #[arg(long, default_value_t = 0.5, requires = "stations")]
+    pub station_step: f64,
 }
 
 /// `indoorload demo`.

@@ -41,6 +41,9 @@ pub fn simulate_cmd(a: SimulateArgs) -> Result<ExitCode> {
         },
         ..SimOptions::default()
     };
+    if a.stations {
+        return simulate_stations_cmd(&a, &opts);
+    }
     let r = simulate_to(&a.scene, &a.output, &opts)?;
     say!(
         "{}: {} points, {} poses ({:.0} s of walk), doors walked: {}; {:.1} s ({:.2} M rays/s)",
@@ -51,6 +54,37 @@ pub fn simulate_cmd(a: SimulateArgs) -> Result<ExitCode> {
         r.walked_doors.join(" "),
         r.elapsed,
         r.rays_per_second / 1e6
+    )?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `indoorload simulate --stations`: station scans written as one E57 file.
+fn simulate_stations_cmd(a: &SimulateArgs, opts: &SimOptions) -> Result<ExitCode> {
+    anyhow::ensure!(a.station_step > 0.0 && a.station_step <= 10.0, "--station-step {} is outside (0, 10] degrees", a.station_step);
+    let grid = simulate::stations::StationGrid { az_step: a.station_step, el_step: a.station_step, ..Default::default() };
+    let r = simulate::simulate_stations(&a.scene, &a.output, opts, &grid).with_context(|| format!("simulate {} --stations", a.scene))?;
+    let path = a.output.join("scan.e57");
+    let scans: Vec<indoorload::stations::e57::ScanToWrite> = r
+        .scans
+        .iter()
+        .map(|s| {
+            let (sy, cy) = s.yaw.sin_cos();
+            indoorload::stations::e57::ScanToWrite {
+                name: s.name.clone(),
+                pose: indoorload::stations::Pose { rotation: [[cy, -sy, 0.0], [sy, cy, 0.0], [0.0, 0.0, 1.0]], translation: s.origin },
+                points: s.points.clone(),
+            }
+        })
+        .collect();
+    indoorload::stations::e57::write(&path, &scans)?;
+    let points: usize = r.scans.iter().map(|s| s.points.len()).sum();
+    say!(
+        "{}: {} stations, {points} points ({} rays), doors walked between them: {}; {:.1} s",
+        path.display(),
+        r.scans.len(),
+        r.rays,
+        r.walked_doors.join(" "),
+        r.elapsed
     )?;
     Ok(ExitCode::SUCCESS)
 }

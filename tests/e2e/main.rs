@@ -26,5 +26,6 @@ mod publish;
 mod qgis;
 mod sql_api;
 mod sql_defaults;
+mod stations;
 mod tls;
 mod upgrade;

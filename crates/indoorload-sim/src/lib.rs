@@ -49,6 +49,7 @@ pub mod plans;
 pub mod rng;
 pub mod scan;
 pub mod scene;
+pub mod stations;
 pub mod testscene;
 pub mod truth;
 pub mod walk;
@@ -289,6 +290,51 @@ pub fn simulate_plan(name: &str, out: &Path, opts: &SimOptions) -> Result<SimRep
     let scene = out.join("scene.toml");
     std::fs::write(&scene, &text).map_err(|e| SimError::Io { path: scene, source: e })?;
     simulate_str(&text, name, out, opts)
+}
+
+/// What a station scan ([`simulate_stations`]) produced.
+pub struct StationsReport {
+    /// One scan per waypoint of the walk.
+    pub scans: Vec<stations::StationScan>,
+    /// Rays cast over all stations.
+    pub rays: u64,
+    /// Wall-clock seconds of the scan.
+    pub elapsed: f64,
+    /// Ids of the doors the walk goes through.
+    pub walked_doors: Vec<String>,
+    /// truth.json.
+    pub truth: PathBuf,
+}
+
+/// Scan `scene` (a scene file, a built-in name or `plan:<family>:<seed>`)
+/// from stations at its walk's waypoints ([`stations`]); writes truth.json
+/// into `out` and returns the scans in memory for the caller to write.
+pub fn simulate_stations(scene: &str, out: &Path, opts: &SimOptions, grid: &stations::StationGrid) -> Result<StationsReport, SimError> {
+    let start = Instant::now();
+    std::fs::create_dir_all(out).map_err(|e| SimError::Io { path: out.to_path_buf(), source: e })?;
+    let (text, file) = if let Some((family, seed)) = plans::parse(scene) {
+        let text = plans::scene_toml(family, seed).map_err(SimError::Plan)?;
+        let path = out.join("scene.toml");
+        std::fs::write(&path, &text).map_err(|e| SimError::Io { path, source: e })?;
+        (text, scene.to_string())
+    } else if let (Some(t), false) = (builtin_scene(scene), Path::new(scene).exists()) {
+        (t.to_string(), BUILTIN.iter().find(|b| b.0 == scene).map_or(scene, |b| b.1).to_string())
+    } else {
+        let text = std::fs::read_to_string(scene).map_err(|e| SimError::Io { path: PathBuf::from(scene), source: e })?;
+        (text, scene.to_string())
+    };
+    let prep = Prepared::new(&text, &file)?;
+    let scanner = prep.scanner(opts)?;
+    let (json, walked) = prep.truth(&scanner)?;
+    let truth = out.join("truth.json");
+    std::fs::write(&truth, json).map_err(|e| SimError::Io { path: truth.clone(), source: e })?;
+    let scan = || stations::scan_stations(&prep, &scanner, grid);
+    let scans = match opts.threads {
+        Some(n) => rayon::ThreadPoolBuilder::new().num_threads(n).build().expect("thread pool").install(scan),
+        None => scan(),
+    };
+    let rays = (scans.len() * stations::rays_per_station(grid)) as u64;
+    Ok(StationsReport { scans, rays, elapsed: start.elapsed().as_secs_f64(), walked_doors: walked, truth })
 }
 
 /// Simulate scene text (`file` names it in messages).
