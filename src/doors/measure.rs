@@ -222,8 +222,9 @@ pub fn measure(grid: &Grid, occ: &Occupancy, wall: &HashSet<VoxelKey>, c: &Cross
         let in_wall = beyond.iter().all(|&share| share >= p.fallback.wall_share);
         let any_alongside = alongside(1.0) || alongside(-1.0);
         tracing::debug!(
-            "{} door at {centre:?}: width {width:.2}, lintel {lintel}, in wall {in_wall} ({:.2}, {:.2}), sheet alongside {any_alongside}",
+            "{} door at {centre:?}: width {width:.2}, height {height:.2} (ceiling beside {:?}), lintel {lintel}, in wall {in_wall} ({:.2}, {:.2}), sheet alongside {any_alongside}",
             c.method.as_str(),
+            ceiling,
             beyond[0],
             beyond[1]
         );
