@@ -231,6 +231,10 @@ pub struct SimulateArgs {
     /// Random seed.
     #[arg(long)]
     pub seed: Option<u64>,
+    /// Artefacts of real scans to add, comma-separated: sparse-floor, mixed-pixels, misregistration,
+    /// ghosts, or all (docs/scenes.md, "Artefacts").
+    #[arg(long, value_delimiter = ',', value_name = "NAME")]
+    pub artefact: Vec<String>,
     /// Scan from stations instead of walking: a terrestrial scanner on a tripod at every waypoint of the
     /// walk writes `scan.e57` (one scan per station, in its own frame, with its pose) beside `truth.json`.
     #[arg(long)]

@@ -39,6 +39,7 @@ pub fn simulate_cmd(a: SimulateArgs) -> Result<ExitCode> {
             SimTrajectoryFormat::Geoslam => TrajectoryFormat::Geoslam,
             SimTrajectoryFormat::Csv => TrajectoryFormat::Csv,
         },
+        artefacts: simulate::Artefacts::parse(&a.artefact).map_err(|e| anyhow::anyhow!("--artefact: {e}"))?,
         ..SimOptions::default()
     };
     if a.stations {

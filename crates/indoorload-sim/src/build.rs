@@ -126,6 +126,9 @@ impl Mover {
 pub struct World {
     /// Everything static the laser can hit (glass is not in it).
     pub bvh: Bvh,
+    /// Glass panes, in their walls' middle planes: what the `ghosts`
+    /// artefact reflects off ([`World::cast_glass`]); the laser passes them otherwise.
+    pub glass: Bvh,
     /// Walkable surfaces only (slab tops, treads, landings, ramps, platforms).
     pub walk: Bvh,
     /// Element labels, indexed by [`Tri::elem`].
@@ -193,6 +196,12 @@ impl World {
         best
     }
 
+    /// Nearest glass pane on the unit ray `o + t d` before `tmax`: its
+    /// distance and unit normal.
+    pub fn cast_glass(&self, o: V3, d: V3, tmax: f64) -> Option<(f64, V3)> {
+        self.glass.intersect(o, d, 1e-6, tmax).map(|h| (h.t, self.glass.tris[h.tri as usize].normal()))
+    }
+
     /// z of the highest walkable surface below `(x, y, z_from)`, at most `depth` below.
     pub fn floor_below(&self, x: f64, y: f64, z_from: f64, depth: f64) -> Option<f64> {
         self.walk.intersect(v3(x, y, z_from), v3(0.0, 0.0, -1.0), 0.0, depth).map(|h| z_from - h.t)
@@ -209,6 +218,7 @@ impl World {
 struct Builder {
     tris: Vec<Tri>,
     walk: Vec<Tri>,
+    glass: Vec<Tri>,
     labels: Vec<String>,
 }
 
@@ -397,6 +407,14 @@ pub fn build_world(scene: &SceneFile) -> World {
             cur = c;
         }
         piece(&mut b, cur, len + ext, 0.0, h);
+        for o in w.openings.iter().filter(|o| o.kind == OpeningKind::Glass) {
+            let top = opening_top(scene, w, o);
+            let at = |s0: f64, zz: f64| v3(w.from[0] + s0 * u[0], w.from[1] + s0 * u[1], z0 + zz);
+            let (a, c) = (o.at - o.width / 2.0, o.at + o.width / 2.0);
+            let q = [at(a, o.sill), at(c, o.sill), at(c, top), at(a, top)];
+            b.glass.push(Tri::new(q[0], q[1], q[2], Surface::Other as u8, e));
+            b.glass.push(Tri::new(q[0], q[2], q[3], Surface::Other as u8, e));
+        }
         for (j, o) in w.openings.iter().enumerate() {
             let leaf = match (&o.leaf, o.kind) {
                 (Some(l), _) => Some(l.clone()),
@@ -527,7 +545,7 @@ pub fn build_world(scene: &SceneFile) -> World {
         }
         people.push(Mover { path: p.path.clone(), cum, speed: p.speed, start: p.start, mode: p.mode, size: p.size, z0: st.floor_z, elem: e });
     }
-    World { bvh: Bvh::build(b.tris), walk: Bvh::build(b.walk), labels: b.labels, people }
+    World { bvh: Bvh::build(b.tris), walk: Bvh::build(b.walk), glass: Bvh::build(b.glass), labels: b.labels, people }
 }
 
 #[cfg(test)]

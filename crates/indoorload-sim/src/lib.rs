@@ -60,7 +60,7 @@ use std::time::Instant;
 use rayon::prelude::*;
 
 pub use build::{Surface, World, build_world};
-pub use scan::{Return, Scanner};
+pub use scan::{Artefacts, Return, Scanner};
 pub use scene::SceneFile;
 pub use walk::Pose;
 
@@ -149,11 +149,21 @@ pub struct SimOptions {
     pub trajectory_format: TrajectoryFormat,
     /// Threads (default: rayon's global pool).
     pub threads: Option<usize>,
+    /// Artefacts of real scans to add (none by default).
+    pub artefacts: scan::Artefacts,
 }
 
 impl Default for SimOptions {
     fn default() -> Self {
-        SimOptions { seed: 1, points_per_second: None, noise: None, format: CloudFormat::Laz, trajectory_format: TrajectoryFormat::Geoslam, threads: None }
+        SimOptions {
+            seed: 1,
+            points_per_second: None,
+            noise: None,
+            format: CloudFormat::Laz,
+            trajectory_format: TrajectoryFormat::Geoslam,
+            threads: None,
+            artefacts: scan::Artefacts::default(),
+        }
     }
 }
 
@@ -250,7 +260,9 @@ impl Prepared {
     /// The scanner of a run: its spec, seed and the scan duration.
     pub fn scanner(&self, opts: &SimOptions) -> Result<Scanner, SimError> {
         let spec = self.scanner_spec(opts)?;
-        Ok(Scanner::new(&spec, opts.seed, self.duration()))
+        let mut s = Scanner::new(&spec, opts.seed, self.duration());
+        s.artefacts = opts.artefacts;
+        Ok(s)
     }
 
     /// Scan duration in seconds.
@@ -528,6 +540,136 @@ mod test {
     fn all_returns(p: &Prepared, opts: &SimOptions) -> Vec<Return> {
         let sc = p.scanner(opts).unwrap();
         p.returns(&sc, 0..p.total_rays(&sc))
+    }
+
+    fn with_artefacts(list: &str) -> SimOptions {
+        SimOptions { artefacts: Artefacts::parse(&[list.to_string()]).unwrap(), ..SimOptions::default() }
+    }
+
+    /// Returns whose range differs by more than `gap` from the surface the
+    /// ray really meets (recast from the scanner's position without noise):
+    /// points floating in free space or behind a surface.
+    fn off_surface(p: &Prepared, opts: &SimOptions, gap: f64) -> (usize, usize) {
+        let sc = p.scanner(opts).unwrap();
+        let rets = p.returns(&sc, 0..p.total_rays(&sc));
+        let off = rets
+            .iter()
+            .filter(|r| {
+                // the world is not drifted: take the drift off the point
+                let o = sc.origin_at(&p.poses, r.t);
+                let d = r.pos - sc.drift(r.t) - o;
+                let hit = p.world.cast(o, d.unit(), r.t, sc.spec.range).map_or(f64::INFINITY, |h| h.t);
+                (d.norm() - hit).abs() > gap
+            })
+            .count();
+        (off, rets.len())
+    }
+
+    /// tiny with its partition at x = 3 (the rooms are no mirror images of
+    /// each other) and a glass pane in it.
+    fn glass_scene() -> Prepared {
+        tiny_with(|t| {
+            t.replace("[4.0, ", "[3.0, ").replace(
+                "leaf = { angle = 90.0, hinge = \"start\", side = \"left\" }\n",
+                "leaf = { angle = 90.0, hinge = \"start\", side = \"left\" }\n\n[[wall.opening]]\nid = \"glass\"\nkind = \"glass\"\nat = 3.2\nwidth = 0.8\nsill = 0.9\nheight = 1.0\n",
+            )
+        })
+    }
+
+    #[test]
+    fn artefact_names_parse_and_unknown_ones_are_refused() {
+        let a = Artefacts::parse(&["sparse-floor,ghosts".into()]).unwrap();
+        assert!(a.sparse_floor && a.ghosts && !a.mixed_pixels && !a.misregistration);
+        assert_eq!(Artefacts::parse(&["all".into()]).unwrap(), Artefacts { sparse_floor: true, mixed_pixels: true, misregistration: true, ghosts: true });
+        let e = Artefacts::parse(&["mirror".into()]).unwrap_err();
+        assert!(e.contains("mirror") && e.contains("ghosts"), "{e}");
+    }
+
+    /// `sparse-floor` thins the floor seen at grazing angles (far from the
+    /// scanner) and leaves the floor below it and the walls alone.
+    #[test]
+    fn sparse_floor_thins_the_grazing_floor_only() {
+        let p = prepared("tiny");
+        let count = |opts: &SimOptions| {
+            let sc = p.scanner(opts).unwrap();
+            let rets = p.returns(&sc, 0..p.total_rays(&sc));
+            let far = |r: &Return| {
+                let o = sc.origin_at(&p.poses, r.t);
+                r.surface == Surface::Floor && (r.pos.x - o.x).hypot(r.pos.y - o.y) > 3.0
+            };
+            let near = |r: &Return| {
+                let o = sc.origin_at(&p.poses, r.t);
+                r.surface == Surface::Floor && (r.pos.x - o.x).hypot(r.pos.y - o.y) < 0.5
+            };
+            let walls = rets.iter().filter(|r| r.surface == Surface::Wall).count();
+            (rets.iter().filter(|r| far(r)).count(), rets.iter().filter(|r| near(r)).count(), walls)
+        };
+        let (far0, near0, w0) = count(&SimOptions::default());
+        let (far1, near1, w1) = count(&with_artefacts("sparse-floor"));
+        // beyond 3 m the incidence is below 24°: kept at most (0.41 / 0.5)² = 0.67, less further out
+        assert!(far0 > 500 && (far1 as f64) < 0.6 * far0 as f64, "far floor {far0} → {far1}");
+        assert_eq!(near1, near0, "the floor under the scanner is seen steeply");
+        assert_eq!(w1, w0, "walls are not thinned");
+    }
+
+    /// `mixed-pixels` puts returns in free space at depth edges (door frames, wall ends); without it only the noise moves them.
+    #[test]
+    fn mixed_pixels_float_between_edges() {
+        let p = prepared("tiny");
+        let (off0, n0) = off_surface(&p, &SimOptions::default(), 0.15);
+        let (off1, _) = off_surface(&p, &with_artefacts("mixed-pixels"), 0.15);
+        // without it, a few returns at grazing incidence (0.3 %)
+        assert!(off0 * 200 < n0, "{off0} of {n0} off their surface without the artefact");
+        assert!(off1 > 5 * off0 && off1 * 20 < n0, "{off1} of {n0} mixed (without: {off0})");
+    }
+
+    /// `misregistration` shifts the second half of the scan (points and
+    /// trajectory alike) by 3 cm horizontally, and nothing before it.
+    #[test]
+    fn misregistration_steps_the_second_half() {
+        let p = prepared("tiny");
+        let a = p.scanner(&SimOptions::default()).unwrap();
+        let b = p.scanner(&with_artefacts("misregistration")).unwrap();
+        let half = p.duration() / 2.0;
+        for t in [0.0, half * 0.5, half - 0.01] {
+            assert_eq!(a.drift(t), b.drift(t));
+        }
+        for t in [half, half * 1.5, p.duration()] {
+            let d = b.drift(t) - a.drift(t);
+            assert!((d.x.hypot(d.y) - scan::MISREGISTRATION).abs() < 1e-12 && d.z == 0.0, "{d:?}");
+        }
+    }
+
+    /// `ghosts`: a ray square onto the glass pane is reflected about a
+    /// third of the time and then lies behind the pane at the mirror image
+    /// of the wall behind the scanner; the others go through to the next
+    /// room's wall. Without the artefact every one goes through.
+    #[test]
+    fn ghosts_lie_behind_glass() {
+        let p = glass_scene();
+        // in room a (x 0..3), level with the pane (x = 3, y 2.8..3.6, z 0.9..1.9), looking at it
+        let (o, d) = (v3(1.5, 3.2, 1.4), v3(1.0, 0.0, 0.0));
+        // mirror image of room a's end wall face (x = 0.15): 3 + (3 - 0.15); room b's end wall face: 7.85
+        let (ghost_x, through_x) = (5.85, 7.85);
+        let count = |opts: &SimOptions| {
+            let sc = p.scanner(opts).unwrap();
+            let xs: Vec<f64> = (0..2000u64).filter_map(|k| sc.measure(&p.world, o, d, 0.0, k)).map(|(q, _, _)| q.x).collect();
+            let near = |x0: f64| xs.iter().filter(|x| (*x - x0).abs() < 0.1).count();
+            (near(ghost_x), near(through_x), xs.len())
+        };
+        let (g0, t0, n0) = count(&SimOptions::default());
+        assert_eq!((g0, t0), (0, n0), "without ghosts every ray goes through");
+        let (g1, t1, n1) = count(&with_artefacts("ghosts"));
+        assert_eq!(g1 + t1, n1);
+        let share = g1 as f64 / n1 as f64;
+        assert!((share - scan::GHOST_SHARE).abs() < 0.05, "{g1} ghosts of {n1}");
+        // the plain scene has no glass: no ghosts, the same cloud
+        let plain = prepared("tiny");
+        let (a, b) = (plain.scanner(&SimOptions::default()).unwrap(), plain.scanner(&with_artefacts("ghosts")).unwrap());
+        let n = plain.total_rays(&a).min(200_000);
+        let pa: Vec<V3> = plain.returns(&a, 0..n).iter().map(|r| r.pos).collect();
+        let pb: Vec<V3> = plain.returns(&b, 0..n).iter().map(|r| r.pos).collect();
+        assert_eq!(pa, pb);
     }
 
     /// A glass pane in the partition returns nothing, though the rooms on both sides are scanned.

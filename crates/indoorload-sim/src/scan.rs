@@ -40,6 +40,61 @@ pub struct Return {
     pub angle: f32,
 }
 
+/// Artefacts of real scans, each off unless named (`simulate --artefact NAME,…`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Artefacts {
+    /// `sparse-floor`: the floor seen at grazing range thins out (static
+    /// scans far from a station, a hand-held scanner's fan low over the
+    /// floor): a floor return at an incidence below [`SPARSE_FLOOR_COS`] from
+    /// the surface is kept with probability `(cos / SPARSE_FLOOR_COS)²`.
+    pub sparse_floor: bool,
+    /// `mixed-pixels`: the beam straddles a depth edge (a door frame and the
+    /// room behind it): a second ray [`MIXED_OFFSET_DEG`] off; where its range
+    /// differs by more than [`MIXED_EDGE`], half the returns lie anywhere
+    /// between the two ranges, floating in free space.
+    pub mixed_pixels: bool,
+    /// `misregistration`: a loop closure that left the second half of the
+    /// scan [`MISREGISTRATION`] off the first, horizontally (points and
+    /// trajectory alike): two passes along one wall see it twice, a few cm apart.
+    pub misregistration: bool,
+    /// `ghosts`: glass panes (and mirrors) reflect [`GHOST_SHARE`] of the
+    /// rays that meet them; the return lies behind the pane, as far beyond it
+    /// as the reflected ray went (the mirror image of the room).
+    pub ghosts: bool,
+}
+
+/// Incidence (cosine to the surface normal) below which `sparse-floor` thins the floor.
+pub const SPARSE_FLOOR_COS: f64 = 0.5;
+/// Angle of the second ray of `mixed-pixels`, degrees (a beam's footprint).
+pub const MIXED_OFFSET_DEG: f64 = 0.25;
+/// Range difference that makes a depth edge for `mixed-pixels`, m.
+pub const MIXED_EDGE: f64 = 0.2;
+/// Offset of the second half of the scan under `misregistration`, m (2–5 cm in real loop closures).
+pub const MISREGISTRATION: f64 = 0.03;
+/// Share of the rays meeting glass that `ghosts` reflects.
+pub const GHOST_SHARE: f64 = 0.3;
+
+impl Artefacts {
+    /// The names `simulate --artefact` takes.
+    pub const NAMES: [&'static str; 4] = ["sparse-floor", "mixed-pixels", "misregistration", "ghosts"];
+
+    /// Parse a list of names (`sparse-floor,ghosts`); `all` turns on every one.
+    pub fn parse(list: &[String]) -> Result<Self, String> {
+        let mut a = Artefacts::default();
+        for n in list.iter().flat_map(|s| s.split(',')).map(str::trim).filter(|s| !s.is_empty()) {
+            match n {
+                "sparse-floor" => a.sparse_floor = true,
+                "mixed-pixels" => a.mixed_pixels = true,
+                "misregistration" => a.misregistration = true,
+                "ghosts" => a.ghosts = true,
+                "all" => a = Artefacts { sparse_floor: true, mixed_pixels: true, misregistration: true, ghosts: true },
+                other => return Err(format!("unknown artefact {other:?}; known: {}, all", Self::NAMES.join(", "))),
+            }
+        }
+        Ok(a)
+    }
+}
+
 /// The resolved scanner.
 #[derive(Debug, Clone)]
 pub struct Scanner {
@@ -49,6 +104,10 @@ pub struct Scanner {
     pub per_line: usize,
     /// Random seed.
     pub seed: u64,
+    /// Artefacts of real scans switched on.
+    pub artefacts: Artefacts,
+    /// Scan duration, s (the misregistration's step lies at half of it).
+    duration: f64,
     drift: [[(f64, f64, f64); 3]; 3],
 }
 
@@ -79,7 +138,7 @@ impl Scanner {
                 *c = (r.normal(), std::f64::consts::TAU / periods[k], r.uniform() * std::f64::consts::TAU);
             }
         }
-        let mut s = Scanner { spec: spec.clone(), per_line, seed, drift };
+        let mut s = Scanner { spec: spec.clone(), per_line, seed, artefacts: Artefacts::default(), duration, drift };
         // scale so that the largest horizontal offset over the scan is `drift`, vertical a third of it
         let mut mx = [0.0f64; 3];
         let steps = (duration.max(1.0)).ceil() as usize;
@@ -104,9 +163,16 @@ impl Scanner {
         v3(f(&self.drift[0]), f(&self.drift[1]), f(&self.drift[2]))
     }
 
-    /// The drift offset at `t` seconds (zero at the start).
+    /// The drift offset at `t` seconds (zero at the start), with the
+    /// misregistration's step when that artefact is on.
     pub fn drift(&self, t: f64) -> V3 {
-        self.raw_drift(t)
+        let d = self.raw_drift(t);
+        if self.artefacts.misregistration && t >= self.duration / 2.0 {
+            let h = MISREGISTRATION / std::f64::consts::SQRT_2;
+            d + v3(h, h, 0.0)
+        } else {
+            d
+        }
     }
 
     /// Rays per second.
@@ -133,13 +199,21 @@ impl Scanner {
     /// nearest hit, dropout, noise, intensity. `stream` picks the random stream.
     #[inline]
     pub fn measure(&self, world: &World, o: V3, d: V3, time: f64, stream: u64) -> Option<(V3, Surface, u16)> {
-        let hit = world.cast(o, d, time, self.spec.range)?;
+        let mut hit = world.cast(o, d, time, self.spec.range)?;
         if hit.t < self.spec.min_range {
             return None;
         }
         let mut r = super::rng::stream(self.seed, stream);
+        if self.artefacts.ghosts {
+            if let Some(g) = self.ghost(world, o, d, time, hit.t, &mut r) {
+                hit = g;
+            }
+        }
         let cosi = d.dot(hit.normal).abs();
         let mut keep = (cosi / 0.087).min(1.0);
+        if self.artefacts.sparse_floor && hit.surface == Surface::Floor && cosi < SPARSE_FLOOR_COS {
+            keep *= (cosi / SPARSE_FLOOR_COS).powi(2);
+        }
         let far = 0.8 * self.spec.range;
         if hit.t > far {
             keep *= 1.0 - 0.5 * (hit.t - far) / (self.spec.range - far);
@@ -147,10 +221,51 @@ impl Scanner {
         if keep < 1.0 && r.uniform() > keep {
             return None;
         }
-        let range = hit.t + self.spec.noise * r.normal();
+        let mut range = hit.t + self.spec.noise * r.normal();
+        if self.artefacts.mixed_pixels {
+            if let Some(t2) = self.neighbour_range(world, o, d, time, &mut r) {
+                if (t2 - hit.t).abs() > MIXED_EDGE && r.uniform() < 0.5 {
+                    range = hit.t + (t2 - hit.t) * r.uniform();
+                }
+            }
+        }
         let refl = reflectance(hit.surface);
         let i = refl * (0.25 + 0.75 * cosi) / (1.0 + (hit.t / 12.0).powi(2)) * 60000.0 * (1.0 + 0.05 * r.normal());
         Some((o + d * range, hit.surface, i.clamp(0.0, 65535.0) as u16))
+    }
+
+    /// `ghosts`: the ray meets a glass pane before `t_hit` and is reflected
+    /// there ([`GHOST_SHARE`] of the time): the hit of the reflected ray, put
+    /// on the incoming ray at the whole path's length (behind the pane).
+    fn ghost(&self, world: &World, o: V3, d: V3, time: f64, t_hit: f64, r: &mut super::rng::Rng) -> Option<super::build::WorldHit> {
+        let (tg, n) = world.cast_glass(o, d, t_hit)?;
+        if r.uniform() >= GHOST_SHARE {
+            return None;
+        }
+        let dr = d - n * (2.0 * d.dot(n));
+        let at = o + d * tg;
+        let back = world.cast(at + dr * 1e-4, dr, time, self.spec.range - tg)?;
+        Some(super::build::WorldHit { t: tg + back.t, ..back })
+    }
+
+    /// `mixed-pixels`: the range of a ray [`MIXED_OFFSET_DEG`] off `d`, in a
+    /// random direction across it.
+    fn neighbour_range(&self, world: &World, o: V3, d: V3, time: f64, r: &mut super::rng::Rng) -> Option<f64> {
+        let a = if d.z.abs() < 0.9 { v3(0.0, 0.0, 1.0) } else { v3(1.0, 0.0, 0.0) };
+        let e1 = d.cross(a).unit();
+        let e2 = d.cross(e1);
+        let phi = std::f64::consts::TAU * r.uniform();
+        let off = MIXED_OFFSET_DEG.to_radians();
+        let d2 = (d + (e1 * phi.cos() + e2 * phi.sin()) * off).unit();
+        world.cast(o, d2, time, self.spec.range).map(|h| h.t)
+    }
+
+    /// Scanner position at `t` from the poses (linear between samples).
+    pub fn origin_at(&self, poses: &[Pose], t: f64) -> V3 {
+        let rate = self.spec.pose_rate;
+        let k = ((t * rate) as usize).min(poses.len() - 2);
+        let f = (t * rate - k as f64).clamp(0.0, 1.0);
+        poses[k].pos + (poses[k + 1].pos - poses[k].pos) * f
     }
 
     /// Simulate ray `i` from the poses (100 Hz, scene-local).
