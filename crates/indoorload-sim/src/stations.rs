@@ -10,7 +10,8 @@
 //! as the hand-held scanner measures ([`Scanner::measure`]: range noise,
 //! grazing and far dropout, intensity), at the time the walker passes the
 //! station, so people stand where the walk meets them. Stations carry no
-//! drift: registration places them exactly.
+//! drift: registration places them exactly (but for the `misregistration`
+//! artefact, which registers the second half of them 3 cm off).
 //!
 //! Each station's points are given in its own frame, turned by a yaw that
 //! differs per station, with the pose that places them: what an E57 file
@@ -21,7 +22,7 @@ use rayon::prelude::*;
 use super::Prepared;
 use super::geom::{V3, v3};
 use super::rng::mix;
-use super::scan::Scanner;
+use super::scan::{MISREGISTRATION, Scanner};
 
 /// The angular grid of a station scan.
 #[derive(Debug, Clone, Copy)]
@@ -111,7 +112,9 @@ pub fn rays_per_station(grid: &StationGrid) -> usize {
 pub fn scan_stations(prep: &Prepared, scanner: &Scanner, grid: &StationGrid) -> Vec<StationScan> {
     let (cols, rows) = extent(grid);
     let origin = prep.scene.origin;
-    station_poses(prep)
+    let poses = station_poses(prep);
+    let n = poses.len();
+    poses
         .into_iter()
         .enumerate()
         .map(|(k, (o, t))| {
@@ -130,7 +133,9 @@ pub fn scan_stations(prep: &Prepared, scanner: &Scanner, grid: &StationGrid) -> 
                     Some([cy * r.x + sy * r.y, -sy * r.x + cy * r.y, r.z])
                 })
                 .collect();
-            StationScan { name: format!("s{}", k + 1), origin: [o.x + origin[0], o.y + origin[1], o.z + origin[2]], yaw, points }
+            // `misregistration`: the second half of the stations registered 3 cm off the first
+            let off = if scanner.artefacts.misregistration && 2 * k >= n { MISREGISTRATION / std::f64::consts::SQRT_2 } else { 0.0 };
+            StationScan { name: format!("s{}", k + 1), origin: [o.x + origin[0] + off, o.y + origin[1] + off, o.z + origin[2]], yaw, points }
         })
         .collect()
 }
@@ -153,6 +158,23 @@ mod test {
         for ((o, _), w) in st.iter().zip(&p.scene.walk.waypoints) {
             assert!((o.x - w[0]).hypot(o.y - w[1]) < 0.3, "{o:?} vs {w:?}");
             assert!(o.z > 1.0 && o.z < 2.0, "{o:?}");
+        }
+    }
+
+    /// `misregistration` moves the poses of the second half of the stations
+    /// 3 cm and nothing else: same points in the scanner frames.
+    #[test]
+    fn misregistration_moves_the_second_half_of_the_poses() {
+        let p = tiny();
+        let grid = StationGrid { az_step: 5.0, el_step: 5.0, el_min: -60.0 };
+        let a = scan_stations(&p, &p.scanner(&SimOptions::default()).unwrap(), &grid);
+        let opts = SimOptions { artefacts: crate::Artefacts { misregistration: true, ..Default::default() }, ..SimOptions::default() };
+        let b = scan_stations(&p, &p.scanner(&opts).unwrap(), &grid);
+        for (k, (x, y)) in a.iter().zip(&b).enumerate() {
+            assert_eq!(x.points, y.points);
+            let d = (y.origin[0] - x.origin[0]).hypot(y.origin[1] - x.origin[1]);
+            let want = if 2 * k >= a.len() { MISREGISTRATION } else { 0.0 };
+            assert!((d - want).abs() < 1e-9 && y.origin[2] == x.origin[2], "{}: {d}", x.name);
         }
     }
 
