@@ -3,7 +3,7 @@
 //! apartment scanned from 16 stations (a folder of PCD files) against its
 //! hand-drawn truth, and the refusals (scans not registered).
 
-use crate::common::{ScratchDb, ingested_once, ok, root, run, score, shared, simulated_once, temp_dir};
+use crate::common::{ScratchDb, ingested_once, ok, root, run, score, shared, simulated_once, temp_dir, write_las};
 
 /// `simulate tiny --stations` (one station per waypoint, 5) written as an
 /// E57 file and ingested: the same doors and spaces as the hand-held scan
@@ -66,4 +66,59 @@ fn unregistered_pcd_pair_is_refused() {
     if db.scalar("SELECT to_regclass('indoor.dataset') IS NOT NULL") == "t" {
         assert_eq!(db.scalar("SELECT count(*) FROM indoor.dataset WHERE name = 'pair'"), "0");
     }
+}
+
+/// The same station scans as LAS files, each in its scanner's own frame,
+/// with a stations CSV of origins and rotations: the same doors, spaces and
+/// polygons as the E57 they came from. A CSV row too few is refused, naming
+/// the count and the files.
+#[test]
+fn las_per_station_with_a_stations_csv_matches_the_e57() {
+    let dir = temp_dir("stations_las_csv");
+    ok(&run("", &["simulate", "tiny", "--stations", "-o", dir.to_str().unwrap()]));
+    let scans = indoorload::stations::e57::scans(&dir.join("scan.e57")).unwrap();
+    let mut csv = String::from("station,x,y,z,qw,qx,qy,qz\n");
+    let mut clouds = Vec::new();
+    for sc in &scans {
+        let (r, t) = (sc.pose.rotation, sc.pose.translation);
+        let mut pts = Vec::new();
+        sc.visit(65536, &mut |batch| {
+            for p in batch {
+                // back into the scanner's frame: Rᵀ (p − t)
+                let d = [p[0] - t[0], p[1] - t[1], p[2] - t[2]];
+                let l = [0, 1, 2].map(|j| r[0][j] * d[0] + r[1][j] * d[1] + r[2][j] * d[2]);
+                pts.push([l[0], l[1], l[2], 0.0]);
+            }
+            Ok(())
+        })
+        .unwrap();
+        let path = dir.join(format!("{}.las", sc.name));
+        write_las(&path, &pts);
+        clouds.push(path);
+        let m = nalgebra::Matrix3::from_fn(|i, j| r[i][j]);
+        let q = nalgebra::UnitQuaternion::from_rotation_matrix(&nalgebra::Rotation3::from_matrix_unchecked(m));
+        csv += &format!("{},{},{},{},{},{},{},{}\n", sc.name, t[0], t[1], t[2], q.w, q.i, q.j, q.k);
+    }
+    let table = dir.join("stations.csv");
+    std::fs::write(&table, &csv).unwrap();
+    let db = ScratchDb::new("stations_las_csv");
+    let mut args: Vec<&str> = vec!["ingest"];
+    args.extend(clouds.iter().map(|c| c.to_str().unwrap()));
+    args.extend(["--stations", table.to_str().unwrap(), "--dataset", "las"]);
+    ok(&run(&db.url, &args));
+    ok(&run(&db.url, &["ingest", dir.join("scan.e57").to_str().unwrap(), "--dataset", "e57"]));
+    let (a, b) = (score(&db, &dir.join("truth.json"), "las"), score(&db, &dir.join("truth.json"), "e57"));
+    for k in ["door_recall", "door_precision", "space_recall", "conn_edge_recall"] {
+        assert_eq!(a[k], b[k], "{k}: LAS+CSV {a:?} vs E57 {b:?}");
+    }
+    assert_eq!(a["door_recall"], 1.0, "{a:?}");
+    assert!((a["space_iou_mean"] - b["space_iou_mean"]).abs() <= 0.01, "LAS+CSV {a:?} vs E57 {b:?}");
+
+    // one station missing from the CSV, the files not named after the rows
+    let short: String = csv.lines().take(scans.len()).map(|l| format!("{l}\n")).collect();
+    std::fs::write(&table, short.replace("s1,", "a1,")).unwrap();
+    let out = run(&db.url, &args);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success());
+    assert!(err.contains("stations.csv") && err.contains(&format!("{} stations but {} clouds", scans.len() - 1, scans.len())), "{err}");
 }
