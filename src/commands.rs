@@ -66,6 +66,11 @@ pub async fn ingest_cmd(url: &str, a: IngestArgs) -> Result<IngestOutcome> {
         Some(src) => Some(prepare_stations(src, &config)?),
         None => None,
     };
+    // Stations see each place from one position: no moving-object test
+    // (walkable.dynamic.enabled).
+    if prepared.is_some() {
+        config.walkable.dynamic.enabled = false;
+    }
     // The cloud is thinned once, while it streams in (the MAT does not thin it again).
     let thin_to = (!a.load_only).then(|| config.mat.thin_cell(config.voxel.size));
     let req = IngestRequest {
@@ -221,6 +226,14 @@ async fn process_locked(client: &mut tokio_postgres::Client, url: &str, a: &Proc
         anyhow::bail!("dataset {} (status {status}) has no trajectory; load it again with --trajectory to extract", a.dataset);
     }
     db::dataset::ensure_derived(client, d.id).await.context("process")?;
+    // A scan made from stations keeps its moving-object test off (set at its load).
+    let mut config = config.clone();
+    let row = client
+        .query_one("SELECT coalesce((params #>> '{walkable,dynamic,enabled}')::boolean, true) FROM indoor.dataset WHERE id = $1", &[&d.id])
+        .await
+        .what("reading the dataset's parameters")?;
+    config.walkable.dynamic.enabled &= row.get::<_, bool>(0);
+    let config = &config;
     // The thinned cloud: for the MAT, and for measuring doors on the points.
     let thin = Some(config.mat.thin_cell(config.voxel.size));
     let input = indoorload::db::read::extraction_input(&*client, d, thin).await.context("reading the dataset")?;

@@ -114,7 +114,7 @@ pub fn prepare(source: &StationSource, prm: &StationParams, workdir: &Path) -> R
         stands: tl.stands.clone(),
         dir,
     };
-    write_cloud(&prepared.cloud, &stations, &surveys, &tl)?;
+    write_cloud(&prepared.cloud, &stations, &surveys, &floors, &tl, prm)?;
     write_walk(&prepared.trajectory, &tl)?;
     Ok(prepared)
 }
@@ -184,8 +184,45 @@ fn dump_pgm(map: &CostMap, path: &Path) {
     let _ = std::fs::write(path, out);
 }
 
-/// Every station's points with times inside its stand, as LAS 1.2 format 1.
-fn write_cloud(path: &Path, stations: &[Station], surveys: &[Survey], tl: &Timeline) -> Result<(), StationError> {
+/// The tripods: each station's origin and floor, found by 1 m cells.
+pub struct Tripods {
+    cells: std::collections::HashMap<(i64, i64), Vec<([f64; 3], f64)>>,
+}
+
+impl Tripods {
+    /// The tripods of `stations` standing on `floors`.
+    pub fn new(stations: &[Station], floors: &[f64]) -> Self {
+        let mut cells: std::collections::HashMap<(i64, i64), Vec<([f64; 3], f64)>> = std::collections::HashMap::new();
+        for (s, &f) in stations.iter().zip(floors) {
+            cells.entry((s.origin[0].floor() as i64, s.origin[1].floor() as i64)).or_default().push((s.origin, f));
+        }
+        Tripods { cells }
+    }
+
+    /// Is `p` a tripod's (or its operator's): within
+    /// [`StationParams::tripod_radius`] of a station, above the floor band
+    /// and below [`StationParams::tripod_height`] over its floor? Tripods
+    /// stand where stations were set up and, in a traverse, where the next
+    /// ones will be, so the other stations see them; they stand in the way
+    /// of a station set up in a doorway.
+    pub fn holds(&self, p: [f64; 3], prm: &StationParams) -> bool {
+        let (ci, cj) = (p[0].floor() as i64, p[1].floor() as i64);
+        (ci - 1..=ci + 1).any(|i| {
+            (cj - 1..=cj + 1).any(|j| {
+                self.cells.get(&(i, j)).is_some_and(|v| {
+                    v.iter().any(|(o, f)| {
+                        let h = p[2] - f;
+                        h > prm.floor_band && h < prm.tripod_height && (p[0] - o[0]).hypot(p[1] - o[1]) < prm.tripod_radius
+                    })
+                })
+            })
+        })
+    }
+}
+
+/// Every station's points with times inside its stand, as LAS 1.2 format 1;
+/// the tripods ([`Tripods::holds`]) are left out.
+fn write_cloud(path: &Path, stations: &[Station], surveys: &[Survey], floors: &[f64], tl: &Timeline, prm: &StationParams) -> Result<(), StationError> {
     let mut min = [f64::INFINITY; 3];
     for sv in surveys {
         for a in 0..3 {
@@ -199,14 +236,21 @@ fn write_cloud(path: &Path, stations: &[Station], surveys: &[Survey], tl: &Timel
     b.generating_software = "indoorload stations".to_string();
     let header = b.into_header().map_err(|e| io(path, "LAS header", e))?;
     let mut w = las::Writer::from_path(path, header).map_err(|e| io(path, "cannot create", e))?;
+    let tripods = Tripods::new(stations, floors);
     for (i, (s, sv)) in stations.iter().zip(surveys).enumerate() {
         if crate::interrupt::cancelled() {
             return Err(StationError::Interrupted);
         }
         let stand = tl.stands[i];
         let mut k = 0u64;
+        let mut tripod = 0u64;
         s.visit(&mut |batch| {
             for &p in batch {
+                if tripods.holds(p, prm) {
+                    tripod += 1;
+                    k += 1;
+                    continue;
+                }
                 let pt = Point {
                     x: p[0],
                     y: p[1],
@@ -222,6 +266,7 @@ fn write_cloud(path: &Path, stations: &[Station], surveys: &[Survey], tl: &Timel
             }
             Ok(())
         })?;
+        tracing::debug!("stations: {} left out {tripod} points of tripods", s.name);
     }
     w.close().map_err(|e| io(path, "closing", e))?;
     Ok(())
@@ -239,4 +284,26 @@ fn write_walk(path: &Path, tl: &Timeline) -> Result<(), StationError> {
         w.flush()
     };
     out().map_err(|e| io(path, "writing", e))
+}
+
+#[cfg(test)]
+mod test {
+    use super::*;
+    use crate::stations::sources::Scan;
+
+    /// Legs 0.55 m round either station, from the floor band up to the
+    /// tripod's height, are left out; the floor under them, the wall beyond
+    /// the radius and what stands higher are kept.
+    #[test]
+    fn tripod_legs_round_any_station_are_left_out() {
+        let prm = StationParams::default();
+        let st = |x: f64| Station { name: format!("{x}"), origin: [x, 0.0, 1.7], scan: Scan::Memory(vec![]) };
+        let t = Tripods::new(&[st(0.0), st(3.2)], &[0.0, 0.0]);
+        assert!(t.holds([0.55, 0.0, 0.5], &prm), "a leg of the first");
+        assert!(t.holds([3.2, -0.55, 0.9], &prm), "a leg of the second, in the next cell");
+        assert!(!t.holds([0.55, 0.0, 0.03], &prm), "the floor under it");
+        assert!(!t.holds([0.55, 0.0, 1.5], &prm), "above the tripod's height");
+        assert!(!t.holds([1.0, 0.0, 0.5], &prm), "beyond the radius");
+        assert!(!t.holds([1.6, 0.0, 0.5], &prm), "between the stations");
+    }
 }

@@ -60,8 +60,12 @@ const MIN_PASS_CELL: f64 = 0.5;
 /// Voxels that held a moving object (module docs): seen for at most
 /// `dynamic.span` seconds, while from another pass, more than `dynamic.gap`
 /// seconds away and within `dynamic.range`, the scanner had a clear line of
-/// sight to them ([`clear_line`]). Voxels without times are never dynamic.
+/// sight to them ([`clear_line`]). Voxels without times are never dynamic;
+/// none is when the test is off (`dynamic.enabled`).
 pub fn dynamic_voxels(grid: &Grid, voxels: &[(VoxelKey, VoxelStat)], samples: &[Sample], p: &WalkableParams) -> HashSet<VoxelKey> {
+    if !p.dynamic.enabled {
+        return HashSet::new();
+    }
     let candidate = |st: &VoxelStat| st.t_first.is_finite() && st.t_last.is_finite() && st.t_last - st.t_first <= p.dynamic.span;
     let statics: Statics = voxels.iter().filter(|(_, st)| !candidate(st)).map(|(k, _)| *k).collect();
     // The walk's positions (local coordinates) every dynamic.step metres, per coarse xy cell.
@@ -227,6 +231,14 @@ mod test {
         // Seen on the only pass: not dynamic.
         let short: Vec<Sample> = (0..20).map(|i| Sample { t: 50.0 + i as f64 * 0.1, p: [1.0, 0.05, 1.3] }).collect();
         assert!(dynamic_voxels(&g, &voxels, &short, &p).is_empty());
+    }
+
+    #[test]
+    fn with_the_test_off_nothing_is_dynamic() {
+        let g = grid();
+        let mut p = WalkableParams::default();
+        p.dynamic.enabled = false;
+        assert!(dynamic_voxels(&g, &person_before_wall(), &walk(-2.0, 4.0, 0.05), &p).is_empty());
     }
 
     #[test]

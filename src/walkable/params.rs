@@ -176,6 +176,14 @@ pub struct DynamicParams {
     /// possibly moving object is tested, m ([`dynamic`](super::dynamic)).
     /// Default 0.25 (a quarter stride: nearby positions see the same things).
     pub step: f64,
+    /// Whether the test runs. Default true. A scan made from stations
+    /// turns it off ([`crate::stations`]): a station sees each place from
+    /// one position, sparsely far from it, so another station that returned
+    /// no point from a voxel one station saw did not see it empty (measured on
+    /// the real apartment of 16 stations: with the test, 839 of its 7,662
+    /// floor voxels were taken for moving objects; without, 5 of its 6 rooms
+    /// are spaces instead of 3, IoU 0.677 instead of 0.528).
+    pub enabled: bool,
 }
 
 impl Default for DynamicParams {
@@ -185,6 +193,7 @@ impl Default for DynamicParams {
             gap: 10.0,
             range: 6.0,
             step: 0.25,
+            enabled: true,
         }
     }
 }
