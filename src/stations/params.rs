@@ -53,10 +53,10 @@ pub struct StationParams {
     /// was not there for the others (mixed pixels floating between a door
     /// frame and the room behind it, a person walking by). Default 4.
     pub see_through: f64,
-    /// Around a station's origin, only obstacles reaching above `tripod_height`
-    /// count, m: what stands lower within this radius is the scanner's tripod
-    /// and its operator, seen by the other stations too. Default 0.7 (a
-    /// tripod's legs spread 0.5–0.6 m).
+    /// Around a station's origin, what stands lower than `tripod_height` is
+    /// a tripod and its operator, m: no obstacle for the walk, and left out
+    /// of the cloud (a traverse's tripods are seen by the other stations too).
+    /// Default 0.7 (a tripod's legs spread 0.5–0.6 m).
     pub tripod_radius: f64,
     /// Height above the floor an obstacle near a station must reach, m. Default 1.2.
     pub tripod_height: f64,
