@@ -11,7 +11,10 @@
 #
 # Also the generated plan families of `indoorload simulate plan:<family>:<seed>`
 # (PLANS, default "corridors halls", each over PLAN_SEEDS, default 1..12).
-# JOBS (default 2) buildings are scanned and scored at once.
+# JOBS (default 2) buildings are scanned and scored at once. ARTEFACTS (e.g.
+# "all" or "mixed-pixels,ghosts") adds the simulator's artefacts of real scans
+# to the buildings `indoorload simulate` scans (not to simscan.py's), cached
+# apart in out/random-ARTEFACTS.
 #
 # Environment: DATABASE_URL (default: database indoorload_random on the local
 # server), INDOORLOAD_SIM_DIR (where the scans are cached, default
@@ -23,7 +26,8 @@ cd "$(dirname "$0")/.."
 N="${1:-20}"
 SEEDS="${SEEDS-$(seq 1 "$N")}"
 SCENES="${SCENES-tiny office two_storey}"
-SIM="${INDOORLOAD_SIM_DIR:-out/random}"
+ARTEFACTS="${ARTEFACTS:-}"
+SIM="${INDOORLOAD_SIM_DIR:-out/random${ARTEFACTS:+-$ARTEFACTS}}"
 OUT="${SCORES_DIR:-out/random/scores}"
 export DATABASE_URL="${DATABASE_URL:-postgres://postgres@127.0.0.1:5432/indoorload_random}"
 PY=.venv-score/bin/python
@@ -36,7 +40,7 @@ rm -f "$OUT"/*.json
 
 PLANS="${PLANS-corridors halls}"
 PLAN_SEEDS="${PLAN_SEEDS:-$(seq 1 12)}"
-export BIN SIM OUT PY BENCH DATABASE_URL
+export BIN SIM OUT PY BENCH DATABASE_URL ARTEFACTS
 
 # one building: simulate it unless cached, ingest it, score it
 one() {
@@ -47,10 +51,10 @@ one() {
       [ -f "$dir/truth.json" ] || $PY "$BENCH/simscan.py" --scene R --seed "${name#r}" -o "$dir" --quiet >/dev/null ;;
     *_[0-9]*)
       dir="$SIM/plans/$name"
-      [ -f "$dir/truth.json" ] || $BIN -q simulate "plan:${name%_*}:${name##*_}" -o "$dir" >/dev/null ;;
+      [ -f "$dir/truth.json" ] || $BIN -q simulate "plan:${name%_*}:${name##*_}" -o "$dir" ${ARTEFACTS:+--artefact "$ARTEFACTS"} >/dev/null ;;
     *)
       dir="$SIM/own/$name"
-      [ -f "$dir/truth.json" ] || $BIN -q simulate "$name" -o "$dir" >/dev/null ;;
+      [ -f "$dir/truth.json" ] || $BIN -q simulate "$name" -o "$dir" ${ARTEFACTS:+--artefact "$ARTEFACTS"} >/dev/null ;;
   esac
   cloud="$(ls "$dir"/cloud.la? | head -n 1)"
   if ! $BIN -q ingest "$cloud" --trajectory "$dir/trajectory.txt" --dataset "$name" > "$OUT/$name.log" 2>&1; then
@@ -72,7 +76,7 @@ shopt -s nullglob
 agg() { # label files...
   local label=$1
   shift
-  [ $# -gt 0 ] && printf '%-9s %s\n' "$label" "$($PY "$BENCH/aggregate.py" "$@")"
+  if [ $# -gt 0 ]; then printf '%-9s %s\n' "$label" "$($PY "$BENCH/aggregate.py" "$@")"; fi
 }
 random=("$OUT"/r[0-9]*.json)
 own=()
