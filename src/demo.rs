@@ -16,14 +16,7 @@ use indoorload_sim::{self as simulate, CloudFormat, SimOptions, SimReport, Traje
 
 /// Run the simulator on a scene file or a built-in scene name.
 pub fn simulate_to(scene: &str, out: &Path, opts: &SimOptions) -> Result<SimReport> {
-    let r = if simulate::plans::parse(scene).is_some() {
-        simulate::simulate_plan(scene, out, opts)
-    } else if simulate::builtin_scene(scene).is_some() && !Path::new(scene).exists() {
-        simulate::simulate_builtin(scene, out, opts)
-    } else {
-        simulate::simulate_file(Path::new(scene), out, opts)
-    };
-    r.with_context(|| format!("simulate {scene}"))
+    simulate::simulate_named(scene, out, opts).with_context(|| format!("simulate {scene}"))
 }
 
 /// `indoorload simulate`.
@@ -65,24 +58,24 @@ fn simulate_stations_cmd(a: &SimulateArgs, opts: &SimOptions) -> Result<ExitCode
     let grid = simulate::stations::StationGrid { az_step: a.station_step, el_step: a.station_step, ..Default::default() };
     let r = simulate::simulate_stations(&a.scene, &a.output, opts, &grid).with_context(|| format!("simulate {} --stations", a.scene))?;
     let path = a.output.join("scan.e57");
+    let (stations, points): (usize, usize) = (r.scans.len(), r.scans.iter().map(|s| s.points.len()).sum());
+    // The points move into the scans to write (a station scan holds millions).
     let scans: Vec<indoorload::stations::e57::ScanToWrite> = r
         .scans
-        .iter()
+        .into_iter()
         .map(|s| {
             let (sy, cy) = s.yaw.sin_cos();
             indoorload::stations::e57::ScanToWrite {
-                name: s.name.clone(),
+                name: s.name,
                 pose: indoorload::stations::Pose { rotation: [[cy, -sy, 0.0], [sy, cy, 0.0], [0.0, 0.0, 1.0]], translation: s.origin },
-                points: s.points.clone(),
+                points: s.points,
             }
         })
         .collect();
     indoorload::stations::e57::write(&path, &scans)?;
-    let points: usize = r.scans.iter().map(|s| s.points.len()).sum();
     say!(
-        "{}: {} stations, {points} points ({} rays), doors walked between them: {}; {:.1} s",
+        "{}: {stations} stations, {points} points ({} rays), doors walked between them: {}; {:.1} s",
         path.display(),
-        r.scans.len(),
         r.rays,
         r.walked_doors.join(" "),
         r.elapsed

@@ -296,12 +296,8 @@ pub fn simulate_builtin(name: &str, out: &Path, opts: &SimOptions) -> Result<Sim
 /// Simulate the generated plan `plan:<family>:<seed>` ([`plans`]); its
 /// scene file is written beside the scan as `scene.toml`.
 pub fn simulate_plan(name: &str, out: &Path, opts: &SimOptions) -> Result<SimReport, SimError> {
-    let (family, seed) = plans::parse(name).ok_or_else(|| SimError::UnknownScene(name.to_string()))?;
-    let text = plans::scene_toml(family, seed).map_err(SimError::Plan)?;
-    std::fs::create_dir_all(out).map_err(|e| SimError::Io { path: out.to_path_buf(), source: e })?;
-    let scene = out.join("scene.toml");
-    std::fs::write(&scene, &text).map_err(|e| SimError::Io { path: scene, source: e })?;
-    simulate_str(&text, name, out, opts)
+    plans::parse(name).ok_or_else(|| SimError::UnknownScene(name.to_string()))?;
+    simulate_named(name, out, opts)
 }
 
 /// What a station scan ([`simulate_stations`]) produced.
@@ -318,26 +314,41 @@ pub struct StationsReport {
     pub truth: PathBuf,
 }
 
+/// The text of `scene` and the name it goes by in messages: a generated
+/// plan `plan:<family>:<seed>` (its scene file is written into `out` as
+/// `scene.toml`), a built-in scene's name (unless a file of that name
+/// exists), or a scene file.
+fn scene_source(scene: &str, out: &Path) -> Result<(String, String), SimError> {
+    if let Some((family, seed)) = plans::parse(scene) {
+        let text = plans::scene_toml(family, seed).map_err(SimError::Plan)?;
+        std::fs::create_dir_all(out).map_err(|e| SimError::Io { path: out.to_path_buf(), source: e })?;
+        let path = out.join("scene.toml");
+        std::fs::write(&path, &text).map_err(|e| SimError::Io { path, source: e })?;
+        Ok((text, scene.to_string()))
+    } else if let (Some(b), false) = (BUILTIN.iter().find(|b| b.0 == scene), Path::new(scene).exists()) {
+        Ok((b.2.to_string(), b.1.to_string()))
+    } else {
+        let text = std::fs::read_to_string(scene).map_err(|e| SimError::Io { path: PathBuf::from(scene), source: e })?;
+        Ok((text, scene.to_string()))
+    }
+}
+
+/// Simulate `scene` ([`scene_source`]: a generated plan, a built-in scene or a scene file).
+pub fn simulate_named(scene: &str, out: &Path, opts: &SimOptions) -> Result<SimReport, SimError> {
+    let (text, file) = scene_source(scene, out)?;
+    simulate_str(&text, &file, out, opts)
+}
+
 /// Scan `scene` (a scene file, a built-in name or `plan:<family>:<seed>`)
 /// from stations at its walk's waypoints ([`stations`]); writes truth.json
 /// into `out` and returns the scans in memory for the caller to write.
 pub fn simulate_stations(scene: &str, out: &Path, opts: &SimOptions, grid: &stations::StationGrid) -> Result<StationsReport, SimError> {
     let start = Instant::now();
-    std::fs::create_dir_all(out).map_err(|e| SimError::Io { path: out.to_path_buf(), source: e })?;
-    let (text, file) = if let Some((family, seed)) = plans::parse(scene) {
-        let text = plans::scene_toml(family, seed).map_err(SimError::Plan)?;
-        let path = out.join("scene.toml");
-        std::fs::write(&path, &text).map_err(|e| SimError::Io { path, source: e })?;
-        (text, scene.to_string())
-    } else if let (Some(t), false) = (builtin_scene(scene), Path::new(scene).exists()) {
-        (t.to_string(), BUILTIN.iter().find(|b| b.0 == scene).map_or(scene, |b| b.1).to_string())
-    } else {
-        let text = std::fs::read_to_string(scene).map_err(|e| SimError::Io { path: PathBuf::from(scene), source: e })?;
-        (text, scene.to_string())
-    };
+    let (text, file) = scene_source(scene, out)?;
     let prep = Prepared::new(&text, &file)?;
     let scanner = prep.scanner(opts)?;
     let (json, walked) = prep.truth(&scanner)?;
+    std::fs::create_dir_all(out).map_err(|e| SimError::Io { path: out.to_path_buf(), source: e })?;
     let truth = out.join("truth.json");
     std::fs::write(&truth, json).map_err(|e| SimError::Io { path: truth.clone(), source: e })?;
     let scan = || stations::scan_stations(&prep, &scanner, grid);

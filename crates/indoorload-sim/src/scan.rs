@@ -260,11 +260,17 @@ impl Scanner {
         world.cast(o, d2, time, self.spec.range).map(|h| h.t)
     }
 
-    /// Scanner position at `t` from the poses (linear between samples).
-    pub fn origin_at(&self, poses: &[Pose], t: f64) -> V3 {
+    /// The pose samples around `t` and how far between them (linear).
+    #[inline]
+    fn between(&self, poses: &[Pose], t: f64) -> (usize, f64) {
         let rate = self.spec.pose_rate;
         let k = ((t * rate) as usize).min(poses.len() - 2);
-        let f = (t * rate - k as f64).clamp(0.0, 1.0);
+        (k, (t * rate - k as f64).clamp(0.0, 1.0))
+    }
+
+    /// Scanner position at `t` from the poses (linear between samples).
+    pub fn origin_at(&self, poses: &[Pose], t: f64) -> V3 {
+        let (k, f) = self.between(poses, t);
         poses[k].pos + (poses[k + 1].pos - poses[k].pos) * f
     }
 
@@ -272,9 +278,7 @@ impl Scanner {
     #[inline]
     pub fn shoot(&self, world: &World, poses: &[Pose], i: u64) -> Option<Return> {
         let (t, dir, angle) = self.ray(i);
-        let rate = self.spec.pose_rate;
-        let k = ((t * rate) as usize).min(poses.len() - 2);
-        let f = (t * rate - k as f64).clamp(0.0, 1.0);
+        let (k, f) = self.between(poses, t);
         let (a, b) = (&poses[k], &poses[k + 1]);
         let o = a.pos + (b.pos - a.pos) * f;
         let r = |c: usize| a.rot[c] + (b.rot[c] - a.rot[c]) * f;
