@@ -56,6 +56,14 @@ pub struct PlanGrid {
     pub through: Vec<u16>,
 }
 
+/// The row-major cell of `(x, y)` in a grid of `nx` × `ny` cells of `cell` m
+/// from `origin`, if inside (the plan grid and the walk's cost map share it).
+pub fn cell_index(origin: [f64; 2], cell: f64, nx: usize, ny: usize, x: f64, y: f64) -> Option<usize> {
+    let i = ((x - origin[0]) / cell).floor();
+    let j = ((y - origin[1]) / cell).floor();
+    (i >= 0.0 && j >= 0.0 && (i as usize) < nx && (j as usize) < ny).then(|| j as usize * nx + i as usize)
+}
+
 impl PlanGrid {
     /// An empty grid over `min`..`max`, with cells of `cell` m or coarser (at most `max_cells`).
     pub fn new(min: [f64; 2], max: [f64; 2], cell: f64, max_cells: usize) -> Self {
@@ -73,9 +81,7 @@ impl PlanGrid {
 
     /// The cell of a point, if inside.
     pub fn index(&self, x: f64, y: f64) -> Option<usize> {
-        let i = ((x - self.origin[0]) / self.cell).floor();
-        let j = ((y - self.origin[1]) / self.cell).floor();
-        (i >= 0.0 && j >= 0.0 && (i as usize) < self.nx && (j as usize) < self.ny).then(|| j as usize * self.nx + i as usize)
+        cell_index(self.origin, self.cell, self.nx, self.ny, x, y)
     }
 
     /// Centre of cell `k`.

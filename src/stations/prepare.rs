@@ -184,19 +184,30 @@ fn dump_pgm(map: &CostMap, path: &Path) {
     let _ = std::fs::write(path, out);
 }
 
-/// The tripods: each station's origin and floor, found by 1 m cells.
+/// The tripods: each station's origin and floor, found by square cells at
+/// least [`StationParams::tripod_radius`] wide (a point's tripod stands in its
+/// cell or a neighbouring one).
 pub struct Tripods {
+    cell: f64,
     cells: std::collections::HashMap<(i64, i64), Vec<([f64; 3], f64)>>,
 }
 
 impl Tripods {
+    /// Smallest cell, m.
+    const MIN_CELL: f64 = 1.0;
+
     /// The tripods of `stations` standing on `floors`.
-    pub fn new(stations: &[Station], floors: &[f64]) -> Self {
+    pub fn new(stations: &[Station], floors: &[f64], prm: &StationParams) -> Self {
+        let cell = prm.tripod_radius.max(Self::MIN_CELL);
         let mut cells: std::collections::HashMap<(i64, i64), Vec<([f64; 3], f64)>> = std::collections::HashMap::new();
         for (s, &f) in stations.iter().zip(floors) {
-            cells.entry((s.origin[0].floor() as i64, s.origin[1].floor() as i64)).or_default().push((s.origin, f));
+            cells.entry(Self::key(s.origin, cell)).or_default().push((s.origin, f));
         }
-        Tripods { cells }
+        Tripods { cell, cells }
+    }
+
+    fn key(p: [f64; 3], cell: f64) -> (i64, i64) {
+        ((p[0] / cell).floor() as i64, (p[1] / cell).floor() as i64)
     }
 
     /// Is `p` a tripod's (or its operator's): within
@@ -206,7 +217,7 @@ impl Tripods {
     /// ones will be, so the other stations see them; they stand in the way
     /// of a station set up in a doorway.
     pub fn holds(&self, p: [f64; 3], prm: &StationParams) -> bool {
-        let (ci, cj) = (p[0].floor() as i64, p[1].floor() as i64);
+        let (ci, cj) = Self::key(p, self.cell);
         (ci - 1..=ci + 1).any(|i| {
             (cj - 1..=cj + 1).any(|j| {
                 self.cells.get(&(i, j)).is_some_and(|v| {
@@ -236,7 +247,7 @@ fn write_cloud(path: &Path, stations: &[Station], surveys: &[Survey], floors: &[
     b.generating_software = "indoorload stations".to_string();
     let header = b.into_header().map_err(|e| io(path, "LAS header", e))?;
     let mut w = las::Writer::from_path(path, header).map_err(|e| io(path, "cannot create", e))?;
-    let tripods = Tripods::new(stations, floors);
+    let tripods = Tripods::new(stations, floors, prm);
     for (i, (s, sv)) in stations.iter().zip(surveys).enumerate() {
         if crate::interrupt::cancelled() {
             return Err(StationError::Interrupted);
@@ -298,12 +309,16 @@ mod test {
     fn tripod_legs_round_any_station_are_left_out() {
         let prm = StationParams::default();
         let st = |x: f64| Station { name: format!("{x}"), origin: [x, 0.0, 1.7], scan: Scan::Memory(vec![]) };
-        let t = Tripods::new(&[st(0.0), st(3.2)], &[0.0, 0.0]);
+        let t = Tripods::new(&[st(0.0), st(3.2)], &[0.0, 0.0], &prm);
         assert!(t.holds([0.55, 0.0, 0.5], &prm), "a leg of the first");
         assert!(t.holds([3.2, -0.55, 0.9], &prm), "a leg of the second, in the next cell");
         assert!(!t.holds([0.55, 0.0, 0.03], &prm), "the floor under it");
         assert!(!t.holds([0.55, 0.0, 1.5], &prm), "above the tripod's height");
         assert!(!t.holds([1.0, 0.0, 0.5], &prm), "beyond the radius");
         assert!(!t.holds([1.6, 0.0, 0.5], &prm), "between the stations");
+        // a radius wider than a metre still finds its tripod two metres of cells away
+        let wide = StationParams { tripod_radius: 2.5, ..StationParams::default() };
+        let t = Tripods::new(&[st(0.0)], &[0.0], &wide);
+        assert!(t.holds([2.3, 0.0, 0.5], &wide));
     }
 }

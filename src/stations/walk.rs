@@ -129,9 +129,7 @@ impl CostMap {
 
     /// The cell of a point, if inside.
     pub fn index(&self, x: f64, y: f64) -> Option<usize> {
-        let i = ((x - self.origin[0]) / self.cell).floor();
-        let j = ((y - self.origin[1]) / self.cell).floor();
-        (i >= 0.0 && j >= 0.0 && (i as usize) < self.nx && (j as usize) < self.ny).then(|| j as usize * self.nx + i as usize)
+        super::floor::cell_index(self.origin, self.cell, self.nx, self.ny, x, y)
     }
 
     /// Centre of cell `k`.
