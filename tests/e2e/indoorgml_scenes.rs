@@ -13,13 +13,6 @@ use crate::gml_checks;
 use common::*;
 use std::process::Command;
 
-/// A fresh database with the built-in scene `name` ingested as dataset `name`.
-fn ingested(name: &str) -> ScratchDb {
-    let db = ScratchDb::new(&format!("gml_{name}"));
-    ingest_scene(&db, &simulated_once(name, &[]), name, true);
-    db
-}
-
 /// The solids checked exactly by PostGIS SFCGAL ([`gml_checks::sfcgal_sql`]):
 /// each a valid, closed solid with a positive volume, and one per cell at
 /// least.
@@ -81,7 +74,8 @@ thread_local! {
 
 #[test]
 fn tiny_scene_exports_a_clean_partition_and_graph() {
-    scene_with("tiny", &ingested("tiny"), Some("coordinates = \"pos\"\nsrs_name = \"urn:ogc:def:crs,crs:EPSG::28992,crs:EPSG::5709\"\n"));
+    // shared with the other tests that only read the ingested tiny scene
+    scene_with("tiny", ingested_once("tiny"), Some("coordinates = \"pos\"\nsrs_name = \"urn:ogc:def:crs,crs:EPSG::28992,crs:EPSG::5709\"\n"));
     let text = OPTIONS_DOC.with(|c| c.borrow().clone());
     assert!(!text.contains("gml:posList") && text.contains("<gml:pos>"), "--gml-options coordinates = pos");
     assert!(text.contains(r#"srsName="urn:ogc:def:crs,crs:EPSG::28992,crs:EPSG::5709""#));
@@ -103,7 +97,7 @@ fn office_scene_exports_a_clean_partition_and_graph() {
 
 #[test]
 fn two_storey_scene_exports_a_clean_partition_and_graph() {
-    let (d, text) = scene_with("two_storey", &ingested("two_storey"), None);
+    let (d, text) = scene_with("two_storey", ingested_once("two_storey"), None);
     assert!(d.transfer_boundaries > 0, "the stairs meet their floors without doors: {}", d.summary());
     // the ramp's cell follows its slope (0.3 m up onto the stage): its floor face rises
     let doc = roxmltree::Document::parse(&text).unwrap();
