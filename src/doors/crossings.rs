@@ -53,6 +53,8 @@ pub fn crossings(grid: &Grid, samples: &[Sample], candidates: &HashMap<VoxelKey,
             dir: walk_dir(samples, mid, CROSSING_DIR_REACH),
             method,
             needs_lintel: false,
+            // Measured where the floor was seen under the wall sheets' passage.
+            floor_k: None,
         });
     }
     out

@@ -9,7 +9,7 @@
 use super::crossings::runs;
 use super::model::{Crossing, Method};
 use super::params::DoorParams;
-use super::probe::{floor_k, free_run};
+use super::probe::{free_run, walk_floor_k};
 use super::walk::{CROSSING_DIR_REACH, norm2, path_len, walk_dir};
 use crate::geom::hdist;
 use crate::grid::Grid;
@@ -126,8 +126,7 @@ pub fn fallback_crossings(grid: &Grid, occ: &Occupancy, samples: &[Sample], p: &
         .iter()
         .map(|&i| {
             let s = samples[i];
-            let ks = grid.key(s.p).2;
-            let fk = floor_k(grid, occ, [s.p[0], s.p[1]], ks - 1, grid.voxels(seed_max))?;
+            let fk = walk_floor_k(grid, occ, samples, i, seed_max)?;
             let k = fk + grid.voxels(WIDTH_HEIGHT);
             let dir = walk_dir(samples, i, FALLBACK_DIR_REACH);
             let (l, r) = across(grid, occ, [s.p[0], s.p[1]], dir, k, probe);
@@ -223,6 +222,7 @@ pub fn fallback_crossings(grid: &Grid, occ: &Occupancy, samples: &[Sample], p: &
             dir: walk_dir(samples, idx[mid], CROSSING_DIR_REACH),
             method: Method::Fallback,
             needs_lintel: widening < p.fallback.widening || in_narrow_corridor(&sub, &widths, a, b, p),
+            floor_k: Some(fk),
         });
     }
     out
@@ -283,6 +283,26 @@ mod test {
         assert!((d.width - 0.9).abs() < 0.08, "{d:?}");
         assert!((d.height - 2.1).abs() < 0.1, "{d:?}");
         assert!(d.center[2].abs() < 0.05);
+    }
+
+    #[test]
+    fn a_door_whose_floor_the_scan_missed_is_found_on_the_walks_floor() {
+        let g = Grid::new([0.0; 3], 0.05);
+        let wp = WalkableParams::default();
+        // No floor seen from 0.45 m before the wall to 0.45 m behind it (a leaf, a grazing view).
+        let hidden = |k: &crate::grid::VoxelKey| k.2 == 0 && (31..53).contains(&k.0);
+        let voxels: HashSet<crate::grid::VoxelKey> = scene(&g, true).into_iter().filter(|k| !hidden(k)).collect();
+        let occ = Occupancy::new(voxels, &g, &wp);
+        let at_door = crate::doors::probe::floor_k(&g, &occ, [2.1, 2.95], g.key([2.1, 2.95, 1.35]).2 - 1, g.voxels(wp.seed.max));
+        assert_eq!(at_door, None, "the doorway's floor is hidden");
+        let p = DoorParams::default();
+        let cs = fallback_crossings(&g, &occ, &walk(), &p, wp.seed.max);
+        assert_eq!(cs.len(), 1, "{cs:?}");
+        assert_eq!(cs[0].floor_k, Some(0));
+        let d = measure(&g, &occ, &HashSet::new(), &cs[0], &p, wp.seed.max).unwrap();
+        assert!((d.center[0] - 2.1).abs() < 0.2 && (d.center[1] - 2.95).abs() < 0.08, "{d:?}");
+        assert!((d.width - 0.9).abs() < 0.08 && (d.height - 2.1).abs() < 0.1, "{d:?}");
+        assert!(d.center[2].abs() < 0.05, "on the walk's floor: {d:?}");
     }
 
     #[test]

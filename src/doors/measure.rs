@@ -119,8 +119,10 @@ const FREE_SIDE_MARGIN: f64 = 0.2;
 const JAMB_END_AT: [f64; 2] = [0.1, 0.2];
 
 /// How far in front of and behind the door line the space beside a wall's
-/// end is probed, m: past half the thickest wall (0.3 m) and a voxel.
-const JAMB_FREE_AT: f64 = 0.4;
+/// end is probed, m: past half the thickest wall (0.3 m) and a voxel, and
+/// past half a door frame as deep as a short passage (the real apartment's
+/// room 10: 0.75 m from the corridor to the room, which 0.4 m left inside).
+const JAMB_FREE_AT: f64 = 0.5;
 
 /// Is the jamb at `half` metres from `centre` along `dir` the end of a wall
 /// in the door line? Then just beyond it, in front of and behind the line
@@ -144,7 +146,7 @@ fn jamb_is_wall_end(grid: &Grid, occ: &Occupancy, centre: [f64; 2], dir: [f64; 2
 /// Measure a passage (step 4). `None` when the opening is not door-sized.
 pub fn measure(grid: &Grid, occ: &Occupancy, wall: &HashSet<VoxelKey>, c: &Crossing, p: &DoorParams, seed_max: f64) -> Option<DoorFound> {
     let ks = grid.key([c.at[0], c.at[1], c.scanner_z]).2;
-    let fk = floor_k(grid, occ, c.at, ks - 1, grid.voxels(seed_max))?;
+    let fk = floor_k(grid, occ, c.at, ks - 1, grid.voxels(seed_max)).or(c.floor_k)?;
     let floor_z = grid.center((0, 0, fk))[2];
     // The wall line: from the wall sheet when it is there and crosses the walk, else across the walk.
     let across_walk = [-c.dir[1], c.dir[0]];
@@ -440,7 +442,7 @@ mod test {
         let n = |m: f64| (m / g.size).floor() as i32;
         let wall: HashSet<VoxelKey> =
             (0..n(6.0)).filter(|&j| !(2.0..3.95).contains(&((j as f64 + 0.5) * g.size))).flat_map(|j| (6..50).map(move |k| (n(2.1), j, k))).collect();
-        let c = Crossing { seq: (0, 1), at: [2.1, 2.95], scanner_z: 1.35, dir: [1.0, 0.0], method: Method::Both, needs_lintel: false };
+        let c = Crossing { seq: (0, 1), at: [2.1, 2.95], scanner_z: 1.35, dir: [1.0, 0.0], method: Method::Both, needs_lintel: false, floor_k: None };
         let d = measure(&g, &occ, &wall, &c, &p, wp.seed.max).expect("a double door");
         assert!((d.width - 1.95).abs() < 0.08, "{d:?}");
         assert!((d.height - 2.1).abs() < 0.08, "{d:?}");
@@ -452,7 +454,7 @@ mod test {
         let g = Grid::new([0.0; 3], 0.05);
         let wp = WalkableParams::default();
         let p = DoorParams::default();
-        let c = Crossing { seq: (0, 1), at: [2.1, 2.95], scanner_z: 1.35, dir: [1.0, 0.0], method: Method::Fallback, needs_lintel: false };
+        let c = Crossing { seq: (0, 1), at: [2.1, 2.95], scanner_z: 1.35, dir: [1.0, 0.0], method: Method::Fallback, needs_lintel: false, floor_k: None };
         let open = Occupancy::new(scene_with_door(&g, false, (2.0, 3.9)), &g, &wp);
         assert!(measure(&g, &open, &HashSet::new(), &c, &p, wp.seed.max).is_none(), "open to the ceiling, wider than fallback.max_width");
         // under a lintel it is a (double) door
@@ -469,7 +471,7 @@ mod test {
         let g = Grid::new([0.0; 3], 0.05);
         let wp = WalkableParams::default();
         let p = DoorParams::default();
-        let around = |at: [f64; 2]| Crossing { seq: (0, 1), at, scanner_z: 1.35, dir: [1.0, 0.0], method: Method::Around, needs_lintel: false };
+        let around = |at: [f64; 2]| Crossing { seq: (0, 1), at, scanner_z: 1.35, dir: [1.0, 0.0], method: Method::Around, needs_lintel: false, floor_k: None };
         // A 1.25 m corridor open to its 2.6 m ceiling, wall sheets in both side walls.
         let corridor = partition_in_narrow_corridor(false).into_iter().filter(|k| k.0 != 80).collect::<HashSet<_>>();
         let sheets: HashSet<VoxelKey> = (0..160).flat_map(|i| (6..40).flat_map(move |k| [(i, 1, k), (i, 27, k)])).collect();

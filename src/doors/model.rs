@@ -71,6 +71,11 @@ pub struct Crossing {
     /// it a door (a partition's door across a narrow corridor has one; the
     /// corridor between two openings in its side walls does not).
     pub needs_lintel: bool,
+    /// Fallback only: the floor voxel height under the walk there
+    /// ([`super::probe::walk_floor_k`]: from the walk either side where the
+    /// scan saw no floor under it), for [`super::measure()`] where it finds
+    /// no floor under `at`; `None`: none within reach.
+    pub floor_k: Option<i32>,
 }
 
 /// A measured doorway.

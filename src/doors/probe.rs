@@ -1,9 +1,18 @@
 //! Voxel probes shared by the fallback ([`super::fallback_crossings`]) and
 //! the measure ([`super::measure()`]): the free run along a direction at one
-//! voxel layer, and the floor layer under a point.
+//! voxel layer, the floor layer under a point, and the floor under the walk.
 
+use crate::geom::hdist;
 use crate::grid::Grid;
+use crate::model::Sample;
 use crate::walkable::{Occupancy, top_in_column};
+
+/// Walk, m, before and after a sample over which [`walk_floor_k`] looks for
+/// the floor when none was seen under the sample: a doorway's floor is
+/// often hidden (by its leaf, its jambs, a grazing view from a station),
+/// and a metre of walk either side reaches the floor in front of it and
+/// behind it (a door frame is at most a wall deep).
+const WALK_FLOOR_REACH: f64 = 1.0;
 
 /// Steps per voxel of [`free_run`]: its run ends within a third of a voxel
 /// of the first occupied voxel, and a run slanted across the grid seldom
@@ -41,4 +50,47 @@ pub(super) fn floor_k(grid: &Grid, occ: &Occupancy, xy: [f64; 2], k_from: i32, d
         }
     }
     best
+}
+
+/// The floor voxel height under trajectory sample `i` ([`floor_k`] from
+/// its scanner, `seed_max` m down at most); where no floor was seen under
+/// it, the floor of the nearest sample along the walk (within
+/// [`WALK_FLOOR_REACH`] before or after) that has one, moved by the
+/// scanner's change of height between the two: the walker's floor does
+/// not end in a doorway because the scan missed it there.
+pub(super) fn walk_floor_k(grid: &Grid, occ: &Occupancy, samples: &[Sample], i: usize, seed_max: f64) -> Option<i32> {
+    let under = |j: usize| {
+        let s = samples[j].p;
+        floor_k(grid, occ, [s[0], s[1]], grid.key(s).2 - 1, grid.voxels(seed_max)).map(|k| (k, grid.key(s).2))
+    };
+    if let Some((k, _)) = under(i) {
+        return Some(k);
+    }
+    let ki = grid.key(samples[i].p).2;
+    // Nearest first: step outwards along the walk on both sides at once.
+    let (mut lo, mut hi) = (i, i);
+    let (mut open_lo, mut open_hi) = (true, true);
+    while open_lo || open_hi {
+        if open_lo {
+            if lo == 0 || hdist(samples[lo - 1].p, samples[i].p) > WALK_FLOOR_REACH {
+                open_lo = false;
+            } else {
+                lo -= 1;
+                if let Some((k, kj)) = under(lo) {
+                    return Some(k + ki - kj);
+                }
+            }
+        }
+        if open_hi {
+            if hi + 1 >= samples.len() || hdist(samples[hi + 1].p, samples[i].p) > WALK_FLOOR_REACH {
+                open_hi = false;
+            } else {
+                hi += 1;
+                if let Some((k, kj)) = under(hi) {
+                    return Some(k + ki - kj);
+                }
+            }
+        }
+    }
+    None
 }

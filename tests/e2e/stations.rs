@@ -44,9 +44,9 @@ fn apartment16_from_its_folder_of_stations() {
     let log = ok(&run(&db.url, &["ingest", scans.to_str().unwrap(), "--dataset", "apt"]));
     assert!(log.contains("16 stations") || log.matches("scan").count() >= 16, "{log}");
     let s = score(&db, &root().join("tests/fixtures/apartment16/truth.json"), "apt");
-    // measured: doors 3 of 5 (no false one), 5 of 6 rooms a space, none split, IoU 0.677
+    // measured: doors 4 of 5 (no false one), 5 of 6 rooms a space, none split, IoU 0.675
     assert_eq!(s["door_precision"], 1.0, "{s:?}");
-    assert!(s["door_recall"] >= 0.6, "{s:?}");
+    assert!(s["door_recall"] >= 0.8, "{s:?}");
     assert!(s["space_recall"] >= 0.83, "{s:?}");
     assert_eq!(s["oversegmented"], 0.0, "{s:?}");
     assert!(s["space_iou_mean"] >= 0.65, "{s:?}");
