@@ -55,6 +55,7 @@ pub fn crossings(grid: &Grid, samples: &[Sample], candidates: &HashMap<VoxelKey,
             needs_lintel: false,
             // Measured where the floor was seen under the wall sheets' passage.
             floor_k: None,
+            face: None,
         });
     }
     out

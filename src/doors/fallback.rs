@@ -10,7 +10,7 @@ use super::crossings::runs;
 use super::model::{Crossing, Method};
 use super::params::DoorParams;
 use super::probe::{free_run, walk_floor_k};
-use super::walk::{CROSSING_DIR_REACH, norm2, path_len, walk_dir};
+use super::walk::{CROSSING_DIR_REACH, norm2, path_len, subsample, walk_dir};
 use crate::geom::hdist;
 use crate::grid::Grid;
 use crate::model::Sample;
@@ -19,11 +19,6 @@ use crate::walkable::Occupancy;
 /// Fewest trajectory samples the fallback looks at: a walk direction needs
 /// a sample before and after the one it is taken at.
 const MIN_SAMPLES: usize = 3;
-
-/// Spacing of the walk's subsample the widths are taken on, in voxels
-/// (every few centimetres of walk): half a voxel, so no voxel of the walk
-/// is skipped, while a scanner standing still adds no samples.
-const SUBSAMPLE_STEP: f64 = 0.5;
 
 /// Height above the floor where the free width across the walk is taken,
 /// m: over furniture's low parts and skirting, under most lintels, where a
@@ -116,12 +111,7 @@ pub fn fallback_crossings(grid: &Grid, occ: &Occupancy, samples: &[Sample], p: &
     }
     let probe = p.max_width;
     // Width across the walk at ~1 m above the floor, every few centimetres of walk.
-    let mut idx = vec![0usize];
-    for i in 1..samples.len() {
-        if hdist(samples[i].p, samples[*idx.last().unwrap()].p) >= grid.size * SUBSAMPLE_STEP {
-            idx.push(i);
-        }
-    }
+    let idx = subsample(grid, samples);
     let info: Vec<Option<(f64, i32, f64, f64)>> = idx
         .iter()
         .map(|&i| {
@@ -223,6 +213,7 @@ pub fn fallback_crossings(grid: &Grid, occ: &Occupancy, samples: &[Sample], p: &
             method: Method::Fallback,
             needs_lintel: widening < p.fallback.widening || in_narrow_corridor(&sub, &widths, a, b, p),
             floor_k: Some(fk),
+            face: None,
         });
     }
     out

@@ -10,7 +10,7 @@ use std::collections::HashSet;
 
 use super::model::{Crossing, DoorFound, Method};
 use super::params::DoorParams;
-use super::probe::{floor_k, free_run};
+use super::probe::{TOP_FROM, ceiling_at, floor_k, free_run};
 use super::wall_line::wall_direction;
 use crate::geom::median;
 use crate::grid::{Grid, VoxelKey};
@@ -19,7 +19,7 @@ use crate::walkable::Occupancy;
 /// Radius around the passage searched for its wall's sheet voxels, m: over
 /// half a double door of 2.0 m, so the line reaches the wall beside both
 /// jambs; wider, it takes in the walls beside a stair's vestibule and turns.
-const WALL_SHEET_RADIUS: f64 = 1.0;
+pub(super) const WALL_SHEET_RADIUS: f64 = 1.0;
 
 /// Largest |cos| between the sheet's wall line and the walk for the line
 /// to be used (about 45.6°, a little under the wall line's own 45° test);
@@ -51,22 +51,10 @@ const WIDTH_VOXEL_CORRECTION: f64 = 0.5;
 /// reveals and of a leaf's edge.
 const HEIGHT_PROBES: [f64; 3] = [-0.25, 0.0, 0.25];
 
-/// Lowest an opening's top (lintel or ceiling) is sought above the floor,
-/// m: under any door's lintel, over the low things (a table, a handle, a
-/// leaf's lower edge) a column in a doorway may hold.
-const TOP_FROM: f64 = 1.2;
 
 /// Highest an opening's top is sought above the floor, m: over a tall
 /// storey's ceiling; a column open higher has no top.
 const LINTEL_TO: f64 = 4.0;
-
-/// Highest the ceiling beside a door is sought above the floor, m: over a
-/// hall's ceiling too.
-const CEILING_TO: f64 = 6.0;
-
-/// Columns around each ceiling probe point, in voxels each way: the 3 × 3
-/// columns, whose median is robust to a lamp or a hole.
-const CEILING_NEIGHBOURS: i32 = 1;
 
 /// Height band above the floor where wall sheet alongside the walk is
 /// sought, m: over skirting and the floor's sheet noise, up to a door's
@@ -150,7 +138,8 @@ pub fn measure(grid: &Grid, occ: &Occupancy, wall: &HashSet<VoxelKey>, c: &Cross
     let floor_z = grid.center((0, 0, fk))[2];
     // The wall line: from the wall sheet when it is there and crosses the walk, else across the walk.
     let across_walk = [-c.dir[1], c.dir[0]];
-    let (u, origin) = match wall_direction(grid, wall, c.at, c.scanner_z, WALL_SHEET_RADIUS, c.dir) {
+    let line = c.face.map(|f| (f.dir, f.point)).or_else(|| wall_direction(grid, wall, c.at, c.scanner_z, WALL_SHEET_RADIUS, c.dir));
+    let (u, origin) = match line {
         Some((u, m)) if (u[0] * c.dir[0] + u[1] * c.dir[1]).abs() < WALL_ACROSS_COS => {
             // Where the walk meets that line.
             let n = [-u[1], u[0]];
@@ -166,9 +155,20 @@ pub fn measure(grid: &Grid, occ: &Occupancy, wall: &HashSet<VoxelKey>, c: &Cross
     let reach = p.max_width * JAMB_REACH;
     let mut widths = Vec::new();
     let mut mids = Vec::new();
+    // Under a ceiling step the door line is the head's face, and the jambs
+    // are the sides of the passage under the lower ceiling behind it: the
+    // runs are taken up to `fallback.lintel_probe` behind the face too (where
+    // the lower ceiling is probed), the nearest jamb counting.
+    let behind: Vec<[f64; 2]> = match c.face {
+        Some(f) => (0..=grid.voxels(p.fallback.lintel_probe))
+            .map(|i| [origin[0] + f.low_side[0] * i as f64 * grid.size, origin[1] + f.low_side[1] * i as f64 * grid.size])
+            .collect(),
+        None => vec![origin],
+    };
+    let run = |d: [f64; 2], k: i32| behind.iter().map(|&o| free_run(grid, occ, o, d, k, reach)).fold(f64::INFINITY, f64::min);
     for k in klo..=khi {
-        let l = free_run(grid, occ, origin, u, k, reach);
-        let r = free_run(grid, occ, origin, [-u[0], -u[1]], k, reach);
+        let l = run(u, k);
+        let r = run([-u[0], -u[1]], k);
         if l < reach && r < reach {
             widths.push(l + r);
             mids.push((l - r) / 2.0);
@@ -184,9 +184,11 @@ pub fn measure(grid: &Grid, occ: &Occupancy, wall: &HashSet<VoxelKey>, c: &Cross
     }
     let centre = [origin[0] + u[0] * shift, origin[1] + u[1] * shift];
     // Clear height: lowest occupied voxel over the middle of the opening, from `TOP_FROM` up.
+    // Under a ceiling step, a voxel behind the face: the head's underside.
+    let under = c.face.map_or([0.0; 2], |f| [f.low_side[0] * grid.size, f.low_side[1] * grid.size]);
     let mut heights = Vec::new();
     for f in HEIGHT_PROBES {
-        let q = [centre[0] + u[0] * f * width, centre[1] + u[1] * f * width];
+        let q = [centre[0] + u[0] * f * width + under[0], centre[1] + u[1] * f * width + under[1]];
         let key = grid.key([q[0], q[1], 0.0]);
         if let Some(k) = (fk + grid.voxels(TOP_FROM)..=fk + grid.voxels(LINTEL_TO)).find(|&k| occ.occupied((key.0, key.1, k))) {
             heights.push(grid.z_bottom(k) - floor_z);
@@ -215,13 +217,17 @@ pub fn measure(grid: &Grid, occ: &Occupancy, wall: &HashSet<VoxelKey>, c: &Cross
     if checked {
         // The opening's top is a lintel when it is at least `fallback.lintel`
         // below the ceiling beside it (or no ceiling is seen there).
-        let ceiling = ceiling_beside(grid, occ, centre, normal, fk, p.fallback.lintel_probe);
+        let (ceiling, higher) = ceiling_beside(grid, occ, centre, normal, fk, p.fallback.lintel_probe);
         if ceiling.is_none() && c.method == Method::Fallback {
             return None;
         }
-        let lintel = ceiling.is_none_or(|ceiling| height <= ceiling - p.fallback.lintel);
         let beyond = [1.0, -1.0].map(|sign| wall_beyond(grid, occ, centre, [u[0] * sign, u[1] * sign], width / 2.0, fk, p));
         let in_wall = beyond.iter().all(|&share| share >= p.fallback.wall_share);
+        // Under a ceiling step, the head is the lower ceiling's edge,
+        // `fallback.step_rise` below the higher ceiling: a lintel on one side,
+        // over a passage no wider than the fallback's narrow one.
+        let step_head = c.face.is_some() && width <= p.fallback.max_width && higher.is_some_and(|h| height <= h - p.fallback.step_rise);
+        let lintel = step_head || ceiling.is_none_or(|ceiling| height <= ceiling - p.fallback.lintel);
         let any_alongside = alongside(1.0) || alongside(-1.0);
         tracing::debug!(
             "{} door at {centre:?}: width {width:.2}, height {height:.2} (ceiling beside {:?}), lintel {lintel}, in wall {in_wall} ({:.2}, {:.2}), sheet alongside {any_alongside}",
@@ -306,25 +312,14 @@ fn wall_beyond(grid: &Grid, occ: &Occupancy, centre: [f64; 2], dir: [f64; 2], ha
     hit as f64 / steps as f64
 }
 
-/// The lower of the two ceiling heights (above floor layer `fk`) at
-/// `probe` metres on either side of a door centre along its normal: the
-/// lowest occupied voxel from 1.2 m up, the median of the columns within a
-/// voxel of each probe point.
-fn ceiling_beside(grid: &Grid, occ: &Occupancy, centre: [f64; 2], normal: [f64; 2], fk: i32, probe: f64) -> Option<f64> {
-    let floor_z = grid.center((0, 0, fk))[2];
-    let side = |sign: f64| -> Option<f64> {
-        let q = [centre[0] + normal[0] * sign * probe, centre[1] + normal[1] * sign * probe];
-        let key = grid.key([q[0], q[1], 0.0]);
-        let mut hs: Vec<f64> = (-CEILING_NEIGHBOURS..=CEILING_NEIGHBOURS)
-            .flat_map(|di| (-CEILING_NEIGHBOURS..=CEILING_NEIGHBOURS).map(move |dj| (key.0 + di, key.1 + dj)))
-            .filter_map(|(i, j)| (fk + grid.voxels(TOP_FROM)..=fk + grid.voxels(CEILING_TO)).find(|&k| occ.occupied((i, j, k))))
-            .map(|k| grid.z_bottom(k) - floor_z)
-            .collect();
-        median(&mut hs)
-    };
+/// The lower and the higher of the two ceiling heights (above floor layer
+/// `fk`) at `probe` metres on either side of a door centre along its normal
+/// ([`ceiling_at`]); the one seen when only one is.
+fn ceiling_beside(grid: &Grid, occ: &Occupancy, centre: [f64; 2], normal: [f64; 2], fk: i32, probe: f64) -> (Option<f64>, Option<f64>) {
+    let side = |sign: f64| ceiling_at(grid, occ, [centre[0] + normal[0] * sign * probe, centre[1] + normal[1] * sign * probe], fk);
     match (side(1.0), side(-1.0)) {
-        (Some(a), Some(b)) => Some(a.min(b)),
-        (a, b) => a.or(b),
+        (Some(a), Some(b)) => (Some(a.min(b)), Some(a.max(b))),
+        (a, b) => (a.or(b), a.or(b)),
     }
 }
 
@@ -442,7 +437,7 @@ mod test {
         let n = |m: f64| (m / g.size).floor() as i32;
         let wall: HashSet<VoxelKey> =
             (0..n(6.0)).filter(|&j| !(2.0..3.95).contains(&((j as f64 + 0.5) * g.size))).flat_map(|j| (6..50).map(move |k| (n(2.1), j, k))).collect();
-        let c = Crossing { seq: (0, 1), at: [2.1, 2.95], scanner_z: 1.35, dir: [1.0, 0.0], method: Method::Both, needs_lintel: false, floor_k: None };
+        let c = Crossing { seq: (0, 1), at: [2.1, 2.95], scanner_z: 1.35, dir: [1.0, 0.0], method: Method::Both, needs_lintel: false, floor_k: None, face: None };
         let d = measure(&g, &occ, &wall, &c, &p, wp.seed.max).expect("a double door");
         assert!((d.width - 1.95).abs() < 0.08, "{d:?}");
         assert!((d.height - 2.1).abs() < 0.08, "{d:?}");
@@ -454,7 +449,7 @@ mod test {
         let g = Grid::new([0.0; 3], 0.05);
         let wp = WalkableParams::default();
         let p = DoorParams::default();
-        let c = Crossing { seq: (0, 1), at: [2.1, 2.95], scanner_z: 1.35, dir: [1.0, 0.0], method: Method::Fallback, needs_lintel: false, floor_k: None };
+        let c = Crossing { seq: (0, 1), at: [2.1, 2.95], scanner_z: 1.35, dir: [1.0, 0.0], method: Method::Fallback, needs_lintel: false, floor_k: None, face: None };
         let open = Occupancy::new(scene_with_door(&g, false, (2.0, 3.9)), &g, &wp);
         assert!(measure(&g, &open, &HashSet::new(), &c, &p, wp.seed.max).is_none(), "open to the ceiling, wider than fallback.max_width");
         // under a lintel it is a (double) door
@@ -471,7 +466,7 @@ mod test {
         let g = Grid::new([0.0; 3], 0.05);
         let wp = WalkableParams::default();
         let p = DoorParams::default();
-        let around = |at: [f64; 2]| Crossing { seq: (0, 1), at, scanner_z: 1.35, dir: [1.0, 0.0], method: Method::Around, needs_lintel: false, floor_k: None };
+        let around = |at: [f64; 2]| Crossing { seq: (0, 1), at, scanner_z: 1.35, dir: [1.0, 0.0], method: Method::Around, needs_lintel: false, floor_k: None, face: None };
         // A 1.25 m corridor open to its 2.6 m ceiling, wall sheets in both side walls.
         let corridor = partition_in_narrow_corridor(false).into_iter().filter(|k| k.0 != 80).collect::<HashSet<_>>();
         let sheets: HashSet<VoxelKey> = (0..160).flat_map(|i| (6..40).flat_map(move |k| [(i, 1, k), (i, 27, k)])).collect();

@@ -15,7 +15,9 @@
 //!    floor the free width across the walk drops below `max_width` over at
 //!    most `fallback.max_run` metres, with wider space before and after, and
 //!    the opening has a top (a lintel or the ceiling) over it. Furniture and
-//!    lamps are too low or too short to pass both tests.
+//!    lamps are too low or too short to pass both tests. A doorway whose
+//!    head is the edge of a lower ceiling ([`step_crossings`]) is where the
+//!    ceiling over the walk rises by `fallback.step_rise` and stays risen.
 //! 4. [`measure()`]: the wall line through the passage (from wall-sheet voxels
 //!    when there are, else across the walk), clear width between the jambs
 //!    at 0.4–1.8 m above the floor, clear height to the lintel, floor level;
@@ -28,7 +30,7 @@
 //! # Files
 //! One file per step: `params.rs` ([`DoorParams`]), `model.rs` (the types
 //! passed between the steps), `crossings.rs` (step 2), `fallback.rs`
-//! (step 3), `wall_line.rs` and `measure.rs` (step 4), `refine.rs`
+//! and `step.rs` (step 3), `wall_line.rs` and `measure.rs` (step 4), `refine.rs`
 //! (step 4, on points), `merge.rs` (step 5); `walk.rs` and `probe.rs` hold
 //! the trajectory and voxel helpers the steps share.
 
@@ -42,6 +44,7 @@ mod model;
 mod params;
 mod probe;
 mod refine;
+mod step;
 mod walk;
 mod wall_line;
 
@@ -49,12 +52,14 @@ mod wall_line;
 pub use crossings::crossings;
 /// Fallback passages without wall sheets (step 3).
 pub use fallback::fallback_crossings;
+/// Passages under a ceiling step, the fallback's second part (step 3).
+pub use step::step_crossings;
 /// Measure a passage into a door (step 4).
 pub use measure::measure;
 /// Merge doors crossed several times (step 5).
 pub use merge::merge;
 /// The types passed between the steps.
-pub use model::{Crossing, DoorFound, Method};
+pub use model::{Crossing, DoorFound, Method, StepFace};
 /// Parameters of door detection.
 pub use params::{AboveParams, DoorParams, FallbackParams, FrameParams, MeasureParams};
 /// Re-measure a door on the thinned points (step 4, refined).

@@ -76,6 +76,22 @@ pub struct Crossing {
     /// scan saw no floor under it), for [`super::measure()`] where it finds
     /// no floor under `at`; `None`: none within reach.
     pub floor_k: Option<i32>,
+    /// Ceiling step only ([`super::step_crossings`]): the step's face, the
+    /// door's head.
+    pub face: Option<StepFace>,
+}
+
+/// The face of a ceiling step over the walk: the door line where no wall
+/// sheet gives one.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepFace {
+    /// Unit direction along the face.
+    pub dir: [f64; 2],
+    /// A point on it (world xy).
+    pub point: [f64; 2],
+    /// Unit normal towards the lower ceiling: the side the head's wall, and
+    /// the jambs under it, lie on.
+    pub low_side: [f64; 2],
 }
 
 /// A measured doorway.

@@ -98,6 +98,7 @@ impl DoorParams {
         check_range("doors.fallback.wall_probe", self.fallback.wall_probe, 0.15, 5.0)?;
         check_range("doors.fallback.wall_share", self.fallback.wall_share, 0.0, 1.0)?;
         check_range("doors.fallback.plane_band", self.fallback.plane_band, 0.0, 2.0)?;
+        check_range("doors.fallback.step_rise", self.fallback.step_rise, 0.05, 3.0)?;
         check_range("doors.frame.depth", self.frame.depth, 0.0, 2.0)?;
         check_range("doors.frame.margin", self.frame.margin, 0.0, 2.0)?;
         Ok(())
@@ -171,6 +172,12 @@ pub struct FallbackParams {
     /// corridor's side wall running across it).
     /// Default 0.2 (half of a 40 cm wall).
     pub plane_band: f64,
+    /// Least rise of the ceiling over the walk at a doorway whose head is
+    /// the edge of a lower ceiling, m: much more than a lintel's
+    /// `lintel` below the ceiling, so a ceiling's unevenness, a lamp or a
+    /// sparse patch of it are not steps.
+    /// Default 0.3 (set by hand: over four voxels of 7 cm).
+    pub step_rise: f64,
 }
 
 impl Default for FallbackParams {
@@ -189,6 +196,7 @@ impl Default for FallbackParams {
             wall_probe: 0.8,
             wall_share: 0.6,
             plane_band: 0.2,
+            step_rise: 0.3,
         }
     }
 }

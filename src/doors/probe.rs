@@ -2,7 +2,7 @@
 //! the measure ([`super::measure()`]): the free run along a direction at one
 //! voxel layer, the floor layer under a point, and the floor under the walk.
 
-use crate::geom::hdist;
+use crate::geom::{hdist, median};
 use crate::grid::Grid;
 use crate::model::Sample;
 use crate::walkable::{Occupancy, top_in_column};
@@ -24,6 +24,19 @@ const FREE_RUN_STEPS_PER_VOXEL: f64 = 3.0;
 /// still finds the floor beside it.
 const FLOOR_NEIGHBOURS: i32 = 1;
 
+/// Lowest an opening's top (lintel or ceiling) is sought above the floor,
+/// m: under any door's lintel, over the low things (a table, a handle, a
+/// leaf's lower edge) a column in a doorway may hold.
+pub(super) const TOP_FROM: f64 = 1.2;
+
+/// Highest the ceiling over a point is sought above the floor, m: over a
+/// hall's ceiling too.
+const CEILING_TO: f64 = 6.0;
+
+/// Columns around each ceiling probe point, in voxels each way: the 3 × 3
+/// columns, whose median is robust to a lamp or a hole.
+const CEILING_NEIGHBOURS: i32 = 1;
+
 /// Distance from `o` along `d` (xy, at voxel height `k`) to the first occupied voxel, up to `max`.
 pub(super) fn free_run(grid: &Grid, occ: &Occupancy, o: [f64; 2], d: [f64; 2], k: i32, max: f64) -> f64 {
     let step = grid.size / FREE_RUN_STEPS_PER_VOXEL;
@@ -36,6 +49,21 @@ pub(super) fn free_run(grid: &Grid, occ: &Occupancy, o: [f64; 2], d: [f64; 2], k
         s += step;
     }
     max
+}
+
+/// The ceiling's height over world xy `q` above floor layer `fk`: the
+/// lowest occupied voxel from [`TOP_FROM`] up to [`CEILING_TO`], the median
+/// over the columns within [`CEILING_NEIGHBOURS`] of `q`; `None` when none
+/// of them has one.
+pub(super) fn ceiling_at(grid: &Grid, occ: &Occupancy, q: [f64; 2], fk: i32) -> Option<f64> {
+    let floor_z = grid.center((0, 0, fk))[2];
+    let key = grid.key([q[0], q[1], 0.0]);
+    let mut hs: Vec<f64> = (-CEILING_NEIGHBOURS..=CEILING_NEIGHBOURS)
+        .flat_map(|di| (-CEILING_NEIGHBOURS..=CEILING_NEIGHBOURS).map(move |dj| (key.0 + di, key.1 + dj)))
+        .filter_map(|(i, j)| (fk + grid.voxels(TOP_FROM)..=fk + grid.voxels(CEILING_TO)).find(|&k| occ.occupied((i, j, k))))
+        .map(|k| grid.z_bottom(k) - floor_z)
+        .collect();
+    median(&mut hs)
 }
 
 /// The floor voxel height (k) under a world xy, searching `dk` voxels down from `k_from`.

@@ -3,7 +3,13 @@
 //! length of walk between two samples.
 
 use crate::geom::hdist;
+use crate::grid::Grid;
 use crate::model::Sample;
+
+/// Spacing of the walk's subsample the fallback's probes are taken on, in
+/// voxels (every few centimetres of walk): half a voxel, so no voxel of the
+/// walk is skipped, while a scanner standing still adds no samples.
+const SUBSAMPLE_STEP: f64 = 0.5;
 
 /// Shortest vector [`norm2`] normalises; a shorter one (the walk standing
 /// still) is given the direction +x instead of dividing by nearly zero.
@@ -38,4 +44,16 @@ pub(super) fn walk_dir(samples: &[Sample], i: usize, half: f64) -> [f64; 2] {
 /// Length of walk (xy) from sample `a` to sample `b`, m.
 pub(super) fn path_len(samples: &[Sample], a: usize, b: usize) -> f64 {
     (a..b).map(|i| hdist(samples[i].p, samples[i + 1].p)).sum()
+}
+
+/// Indices of the samples at least [`SUBSAMPLE_STEP`] voxels (xy) from the
+/// previous one kept, the first sample first.
+pub(super) fn subsample(grid: &Grid, samples: &[Sample]) -> Vec<usize> {
+    let mut idx: Vec<usize> = Vec::new();
+    for i in 0..samples.len() {
+        if idx.last().is_none_or(|&j| hdist(samples[i].p, samples[j].p) >= grid.size * SUBSAMPLE_STEP) {
+            idx.push(i);
+        }
+    }
+    idx
 }

@@ -84,6 +84,17 @@ pub(super) fn wall_direction(grid: &Grid, wall: &HashSet<VoxelKey>, at: [f64; 2]
     Some(principal_axis(&inliers))
 }
 
+/// The line (unit direction, a point on it) best supported by the columns
+/// `cols` (xy, voxel count) near `at`: [`best_sheet_line`], refitted as the
+/// principal axis of its own columns. For voxels that are not a medial
+/// sheet but one face seen from one side (a ceiling step's face).
+pub(super) fn line_of_columns(cols: &[([f64; 2], f64)], at: [f64; 2], band_voxels: f64, size: f64) -> Option<([f64; 2], [f64; 2])> {
+    let band = size * band_voxels + EPS;
+    let line = best_sheet_line(cols, at, band)?;
+    let inliers: Vec<([f64; 2], f64)> = cols.iter().copied().filter(|q| (offset(line.0, at, q.0) - line.1).abs() <= band).collect();
+    Some(principal_axis(&inliers))
+}
+
 /// Signed distance of `p` from the line through `at` along `u` (unit).
 fn offset(u: [f64; 2], at: [f64; 2], p: [f64; 2]) -> f64 {
     (p[0] - at[0]) * u[1] - (p[1] - at[1]) * u[0]

@@ -42,6 +42,7 @@ impl StageDef for DoorsStage {
         let mut passages = doors::crossings(grid, &input.trajectory, &cand, dp);
         if dp.fallback.enabled {
             passages.extend(doors::fallback_crossings(grid, occ, &input.trajectory, dp, wp.seed.max));
+            passages.extend(doors::step_crossings(grid, occ, &input.trajectory, dp, wp.seed.max));
         }
         // Doorways are walked on a floor: a flight passing under the storey above is not one.
         passages.retain(|c| surfaces[(c.seq.0 + c.seq.1) / 2] == Surface::Floor);
