@@ -191,6 +191,7 @@ impl Config {
             f("indoor.mark_door_voxels", "margin", d.frame.margin, "doors.frame.margin"),
             // The pipeline reaches past the marked frame (crate::spaces::DOOR_SPACE_REACH_PAST_FRAME).
             f("indoor.assign_door_spaces", "reach", d.frame.depth + crate::spaces::DOOR_SPACE_REACH_PAST_FRAME, "doors.frame.depth + 0.4"),
+            f("indoor.assign_door_spaces", "far_reach", d.frame.depth + crate::spaces::DOOR_SPACE_FAR_REACH_PAST_FRAME, "doors.frame.depth + 1.2"),
             f("indoor.build_connectivity", "min_width", a.min_door_width, "access.min_door_width"),
             f("indoor.build_connectivity", "min_height", a.min_door_height, "access.min_door_height"),
             f("indoor.build_connectivity", "max_gradient", a.max_ramp_gradient, "access.max_ramp_gradient"),

@@ -14,7 +14,7 @@ use tokio_postgres::Transaction;
 use super::{Counts, Ctx, ExtractError, Input, SpaceOut, StageDef, what};
 use crate::config::Config;
 use crate::params::ParamError;
-use crate::spaces::{DOOR_SPACE_REACH_PAST_FRAME, SpaceParams};
+use crate::spaces::{DOOR_SPACE_FAR_REACH_PAST_FRAME, DOOR_SPACE_REACH_PAST_FRAME, SpaceParams};
 use crate::stage::Stage;
 use crate::db::extraction::{self, SpaceRow};
 use crate::db::read;
@@ -49,8 +49,8 @@ impl StageDef for SpacesStage {
     async fn run(ctx: &mut Ctx<'_, '_>) -> Result<Option<Counts>, ExtractError> {
         let (tx, id, config) = (ctx.tx, ctx.id(), ctx.config);
         let dp = &config.doors;
-        let reach = dp.frame.depth + DOOR_SPACE_REACH_PAST_FRAME;
-        what(tx.query_one("SELECT indoor.assign_door_spaces($1, $2)", &[&id, &reach]).await, "indoor.assign_door_spaces")?;
+        let (reach, far_reach) = (dp.frame.depth + DOOR_SPACE_REACH_PAST_FRAME, dp.frame.depth + DOOR_SPACE_FAR_REACH_PAST_FRAME);
+        what(tx.query_one("SELECT indoor.assign_door_spaces($1, $2, $3)", &[&id, &reach, &far_reach]).await, "indoor.assign_door_spaces")?;
         ctx.door_voxels().await?;
         ctx.cuts().await?;
         ctx.occupancy().await?;

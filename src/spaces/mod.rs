@@ -48,6 +48,13 @@ pub use pole::{Pole, pole, pole_of_inaccessibility};
 /// frame's own voxels carry no cluster, so the reach must pass it.
 pub const DOOR_SPACE_REACH_PAST_FRAME: f64 = 0.4;
 
+/// How far past its marked frame a door looks for a side's space when
+/// nothing walkable lies within [`DOOR_SPACE_REACH_PAST_FRAME`] on that side
+/// (`indoor.assign_door_spaces`'s `far_reach`), m: a doorway as deep as a
+/// short passage (the real apartment's room 10: 0.75 m) whose floor no
+/// station saw, and the floor beyond it.
+pub const DOOR_SPACE_FAR_REACH_PAST_FRAME: f64 = 1.2;
+
 /// Floor polygon of one space: [`alpha_shape`] of its floor-voxel centres with
 /// α chosen automatically from the voxel size (unless fixed), holes above
 /// `min_hole_area` kept, Douglas-Peucker simplified and offset to the voxel

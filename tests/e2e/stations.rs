@@ -44,13 +44,16 @@ fn apartment16_from_its_folder_of_stations() {
     let log = ok(&run(&db.url, &["ingest", scans.to_str().unwrap(), "--dataset", "apt"]));
     assert!(log.contains("16 stations") || log.matches("scan").count() >= 16, "{log}");
     let s = score(&db, &root().join("tests/fixtures/apartment16/truth.json"), "apt");
-    // measured: doors 4 of 5 (no false one), 5 of 6 rooms a space, none split, IoU 0.675
+    // measured: doors 5 of 5 (no false one), every room its own space with
+    // its doors joined, IoU 0.815, no edge through a wall
     assert_eq!(s["door_precision"], 1.0, "{s:?}");
-    assert!(s["door_recall"] >= 0.8, "{s:?}");
-    assert!(s["space_recall"] >= 0.83, "{s:?}");
+    assert_eq!(s["door_recall"], 1.0, "{s:?}");
+    assert_eq!(s["space_recall"], 1.0, "{s:?}");
     assert_eq!(s["oversegmented"], 0.0, "{s:?}");
-    assert!(s["space_iou_mean"] >= 0.65, "{s:?}");
-    assert!(s["wall_crossing_edges"] <= 1.0, "{s:?}");
+    assert_eq!(s["undersegmented"], 0.0, "the living room and the corridor are two spaces: {s:?}");
+    assert_eq!(s["conn_edge_recall"], 1.0, "{s:?}");
+    assert!(s["space_iou_mean"] >= 0.78, "{s:?}");
+    assert_eq!(s["wall_crossing_edges"], 0.0, "{s:?}");
 }
 
 /// Two PCD scans each in its own frame (both at the origin) are refused as
