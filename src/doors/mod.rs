@@ -53,7 +53,7 @@ pub use crossings::crossings;
 /// Fallback passages without wall sheets (step 3).
 pub use fallback::fallback_crossings;
 /// Passages under a ceiling step, the fallback's second part (step 3).
-pub use step::step_crossings;
+pub use step::{step_crossings, with_step_doors};
 /// Measure a passage into a door (step 4).
 pub use measure::measure;
 /// Merge doors crossed several times (step 5).

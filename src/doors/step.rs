@@ -11,7 +11,7 @@
 //! as for a fallback door open to the ceiling.
 
 use super::crossings::runs;
-use super::model::{Crossing, Method, StepFace};
+use super::model::{Crossing, DoorFound, Method, StepFace};
 use super::params::DoorParams;
 use super::probe::{ceiling_at, walk_floor_k};
 use super::measure::WALL_SHEET_RADIUS;
@@ -134,6 +134,17 @@ pub fn step_crossings(grid: &Grid, occ: &Occupancy, samples: &[Sample], p: &Door
     out
 }
 
+/// The doors found under ceiling steps (`steps`) added to those found
+/// otherwise (`found`) where none of those lies within `merge_distance`:
+/// beside a door found by its wall sheets or its narrowing, a step's face
+/// (a lintel's far side where the ceiling beyond is higher) would only
+/// measure it again, against the ceiling's edge instead of its lintel.
+pub fn with_step_doors(mut found: Vec<DoorFound>, steps: Vec<DoorFound>, p: &DoorParams) -> Vec<DoorFound> {
+    let new: Vec<DoorFound> = steps.into_iter().filter(|s| found.iter().all(|d| hdist(d.center, s.center) >= p.merge_distance)).collect();
+    found.extend(new);
+    found
+}
+
 #[cfg(test)]
 mod test {
     use super::*;
@@ -186,5 +197,15 @@ mod test {
         let (cs, found) = doors_of(corridor_into_taller_room(2.5, false, false, 0.0));
         assert_eq!(cs.len(), 1, "{cs:?}");
         assert!(found.is_empty(), "{found:?}");
+    }
+
+    #[test]
+    fn a_step_door_beside_a_door_found_otherwise_is_left_out() {
+        let p = DoorParams::default();
+        let d = |x: f64, h: f64| crate::doors::DoorFound { center: [x, 0.0, 0.0], normal: [1.0, 0.0], width: 0.9, height: h, method: Method::Fallback, crossings: 1, open_fallback: false };
+        let out = with_step_doors(vec![d(0.0, 2.1)], vec![d(0.2, 2.6), d(3.0, 2.5)], &p);
+        assert_eq!(out.len(), 2, "{out:?}");
+        assert_eq!(out[0].height, 2.1, "the found door as it was measured: {out:?}");
+        assert_eq!(out[1].center[0], 3.0, "the step door nothing else found: {out:?}");
     }
 }

@@ -40,13 +40,17 @@ impl StageDef for DoorsStage {
             (ctx.art.wall.as_ref().expect("loaded"), ctx.art.occupancy.as_ref().expect("loaded"), ctx.art.surfaces.as_deref().expect("loaded"));
         let cand = crate::db::read::door_candidates(ctx.tx, id, dp).await?;
         let mut passages = doors::crossings(grid, &input.trajectory, &cand, dp);
+        let mut steps = Vec::new();
         if dp.fallback.enabled {
             passages.extend(doors::fallback_crossings(grid, occ, &input.trajectory, dp, wp.seed.max));
-            passages.extend(doors::step_crossings(grid, occ, &input.trajectory, dp, wp.seed.max));
+            steps = doors::step_crossings(grid, occ, &input.trajectory, dp, wp.seed.max);
         }
         // Doorways are walked on a floor: a flight passing under the storey above is not one.
-        passages.retain(|c| surfaces[(c.seq.0 + c.seq.1) / 2] == Surface::Floor);
-        let found: Vec<DoorFound> = passages.iter().filter_map(|c| doors::measure(grid, occ, wall, c, dp, wp.seed.max)).collect();
+        let on_floor = |c: &doors::Crossing| surfaces[(c.seq.0 + c.seq.1) / 2] == Surface::Floor;
+        passages.retain(on_floor);
+        steps.retain(on_floor);
+        let measured = |cs: &[doors::Crossing]| -> Vec<DoorFound> { cs.iter().filter_map(|c| doors::measure(grid, occ, wall, c, dp, wp.seed.max)).collect() };
+        let found = doors::with_step_doors(measured(&passages), measured(&steps), dp);
         // Measured again on the thinned points (world frame), finer than the voxels.
         let world: Vec<[f64; 3]> = input.thinned.iter().map(|q| grid.to_world(*q)).collect();
         let index = doors::PointIndex::new(&world, REFINE_INDEX_CELL);
