@@ -14,7 +14,7 @@ use super::walk::{CROSSING_DIR_REACH, norm2, path_len, subsample, walk_dir};
 use crate::geom::hdist;
 use crate::grid::Grid;
 use crate::model::Sample;
-use crate::walkable::Occupancy;
+use crate::walkable::{Occupancy, SeedParams};
 
 /// Fewest trajectory samples the fallback looks at: a walk direction needs
 /// a sample before and after the one it is taken at.
@@ -105,7 +105,7 @@ fn sides_are_walls(grid: &Grid, occ: &Occupancy, at: [f64; 2], dir: [f64; 2], fk
 }
 
 /// Fallback passages (step 3): short narrow stretches of the walk with a top over them.
-pub fn fallback_crossings(grid: &Grid, occ: &Occupancy, samples: &[Sample], p: &DoorParams, seed_max: f64) -> Vec<Crossing> {
+pub fn fallback_crossings(grid: &Grid, occ: &Occupancy, samples: &[Sample], p: &DoorParams, seed: &SeedParams) -> Vec<Crossing> {
     if samples.len() < MIN_SAMPLES {
         return Vec::new();
     }
@@ -116,7 +116,7 @@ pub fn fallback_crossings(grid: &Grid, occ: &Occupancy, samples: &[Sample], p: &
         .iter()
         .map(|&i| {
             let s = samples[i];
-            let fk = walk_floor_k(grid, occ, samples, i, seed_max)?;
+            let fk = walk_floor_k(grid, occ, samples, i, seed)?;
             let k = fk + grid.voxels(WIDTH_HEIGHT);
             let dir = walk_dir(samples, i, FALLBACK_DIR_REACH);
             let (l, r) = across(grid, occ, [s.p[0], s.p[1]], dir, k, probe);
@@ -266,9 +266,9 @@ mod test {
         let wp = WalkableParams::default();
         let occ = Occupancy::new(scene(&g, true), &g, &wp);
         let p = DoorParams::default();
-        let cs = fallback_crossings(&g, &occ, &walk(), &p, wp.seed.max);
+        let cs = fallback_crossings(&g, &occ, &walk(), &p, &wp.seed);
         assert_eq!(cs.len(), 1, "{cs:?}");
-        let d = measure(&g, &occ, &HashSet::new(), &cs[0], &p, wp.seed.max).unwrap();
+        let d = measure(&g, &occ, &HashSet::new(), &cs[0], &p, &wp.seed).unwrap();
         assert!((d.center[0] - 2.1).abs() < 0.2, "{d:?}");
         assert!((d.center[1] - 2.95).abs() < 0.08, "{d:?}");
         assert!((d.width - 0.9).abs() < 0.08, "{d:?}");
@@ -284,13 +284,13 @@ mod test {
         let hidden = |k: &crate::grid::VoxelKey| k.2 == 0 && (31..53).contains(&k.0);
         let voxels: HashSet<crate::grid::VoxelKey> = scene(&g, true).into_iter().filter(|k| !hidden(k)).collect();
         let occ = Occupancy::new(voxels, &g, &wp);
-        let at_door = crate::doors::probe::floor_k(&g, &occ, [2.1, 2.95], g.key([2.1, 2.95, 1.35]).2 - 1, g.voxels(wp.seed.max));
+        let at_door = crate::doors::probe::floor_under(&g, &occ, [2.1, 2.95], 1.35, &wp.seed);
         assert_eq!(at_door, None, "the doorway's floor is hidden");
         let p = DoorParams::default();
-        let cs = fallback_crossings(&g, &occ, &walk(), &p, wp.seed.max);
+        let cs = fallback_crossings(&g, &occ, &walk(), &p, &wp.seed);
         assert_eq!(cs.len(), 1, "{cs:?}");
         assert_eq!(cs[0].floor_k, Some(0));
-        let d = measure(&g, &occ, &HashSet::new(), &cs[0], &p, wp.seed.max).unwrap();
+        let d = measure(&g, &occ, &HashSet::new(), &cs[0], &p, &wp.seed).unwrap();
         assert!((d.center[0] - 2.1).abs() < 0.2 && (d.center[1] - 2.95).abs() < 0.08, "{d:?}");
         assert!((d.width - 0.9).abs() < 0.08 && (d.height - 2.1).abs() < 0.1, "{d:?}");
         assert!(d.center[2].abs() < 0.05, "on the walk's floor: {d:?}");
@@ -315,7 +315,7 @@ mod test {
         }
         let occ = Occupancy::new(s, &g, &wp);
         let w: Vec<Sample> = (0..500).map(|i| Sample { t: i as f64 * 0.01, p: [0.5 + i as f64 * 0.01, 0.8, 1.35] }).collect();
-        assert!(fallback_crossings(&g, &occ, &w, &DoorParams::default(), wp.seed.max).is_empty());
+        assert!(fallback_crossings(&g, &occ, &w, &DoorParams::default(), &wp.seed).is_empty());
     }
 
     #[test]
@@ -326,15 +326,15 @@ mod test {
         assert!(1.25 < p.fallback.max_width && 1.25 - 0.85 < p.fallback.widening, "the case this test is about");
         let w: Vec<Sample> = (0..700).map(|i| Sample { t: i as f64 * 0.01, p: [0.5 + i as f64 * 0.01, 0.72, 1.35] }).collect();
         let occ = Occupancy::new(partition_in_narrow_corridor(true), &g, &wp);
-        let cs = fallback_crossings(&g, &occ, &w, &p, wp.seed.max);
+        let cs = fallback_crossings(&g, &occ, &w, &p, &wp.seed);
         assert_eq!(cs.len(), 1, "{cs:?}");
         assert!((cs[0].at[0] - 4.0).abs() < 0.3 && cs[0].needs_lintel, "{cs:?}");
-        let d = measure(&g, &occ, &HashSet::new(), &cs[0], &p, wp.seed.max).expect("a door with a lintel");
+        let d = measure(&g, &occ, &HashSet::new(), &cs[0], &p, &wp.seed).expect("a door with a lintel");
         assert!((d.width - 0.85).abs() < 0.08 && (d.height - 2.05).abs() < 0.1, "{d:?}");
         // Open up to the ceiling, the same stretch is the corridor between two openings as often: no door.
         let occ = Occupancy::new(partition_in_narrow_corridor(false), &g, &wp);
-        let cs = fallback_crossings(&g, &occ, &w, &p, wp.seed.max);
-        assert!(cs.iter().all(|c| measure(&g, &occ, &HashSet::new(), c, &p, wp.seed.max).is_none()), "{cs:?}");
+        let cs = fallback_crossings(&g, &occ, &w, &p, &wp.seed);
+        assert!(cs.iter().all(|c| measure(&g, &occ, &HashSet::new(), c, &p, &wp.seed).is_none()), "{cs:?}");
     }
 
     #[test]
@@ -356,6 +356,6 @@ mod test {
             }
         }
         let occ = Occupancy::new(s, &g, &wp);
-        assert!(fallback_crossings(&g, &occ, &walk(), &DoorParams::default(), wp.seed.max).is_empty());
+        assert!(fallback_crossings(&g, &occ, &walk(), &DoorParams::default(), &wp.seed).is_empty());
     }
 }

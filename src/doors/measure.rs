@@ -10,11 +10,11 @@ use std::collections::HashSet;
 
 use super::model::{Crossing, DoorFound, Method};
 use super::params::DoorParams;
-use super::probe::{TOP_FROM, ceiling_at, floor_k, free_run};
+use super::probe::{TOP_FROM, ceiling_at, floor_under, free_run};
 use super::wall_line::wall_direction;
 use crate::geom::median;
 use crate::grid::{Grid, VoxelKey};
-use crate::walkable::Occupancy;
+use crate::walkable::{Occupancy, SeedParams};
 
 /// Radius around the passage searched for its wall's sheet voxels, m: over
 /// half a double door of 2.0 m, so the line reaches the wall beside both
@@ -132,9 +132,8 @@ fn jamb_is_wall_end(grid: &Grid, occ: &Occupancy, centre: [f64; 2], dir: [f64; 2
 }
 
 /// Measure a passage (step 4). `None` when the opening is not door-sized.
-pub fn measure(grid: &Grid, occ: &Occupancy, wall: &HashSet<VoxelKey>, c: &Crossing, p: &DoorParams, seed_max: f64) -> Option<DoorFound> {
-    let ks = grid.key([c.at[0], c.at[1], c.scanner_z]).2;
-    let fk = floor_k(grid, occ, c.at, ks - 1, grid.voxels(seed_max)).or(c.floor_k)?;
+pub fn measure(grid: &Grid, occ: &Occupancy, wall: &HashSet<VoxelKey>, c: &Crossing, p: &DoorParams, seed: &SeedParams) -> Option<DoorFound> {
+    let fk = floor_under(grid, occ, c.at, c.scanner_z, seed).or(c.floor_k)?;
     let floor_z = grid.center((0, 0, fk))[2];
     // The wall line: from the wall sheet when it is there and crosses the walk, else across the walk.
     let across_walk = [-c.dir[1], c.dir[0]];
@@ -428,6 +427,25 @@ mod test {
     }
 
     #[test]
+    fn a_point_floating_in_a_doorway_is_not_its_floor() {
+        // The door of `scene` with a mixed pixel (a return between the frame and
+        // the room behind) floating 1.0 m up where the walk passes, 0.35 m under
+        // the scanner: the floor is still the floor, 1.35 m under it.
+        let g = Grid::new([0.0; 3], 0.05);
+        let wp = WalkableParams::default();
+        let p = DoorParams::default();
+        let mut voxels = scene(&g, true);
+        let floater = g.key([2.1, 2.95, 1.0]);
+        voxels.insert(floater);
+        let occ = Occupancy::new(voxels, &g, &wp);
+        assert!(occ.is_top(floater), "the floater is the top of its column below the scanner");
+        let c = Crossing { seq: (0, 1), at: [2.1, 2.95], scanner_z: 1.35, dir: [1.0, 0.0], method: Method::Fallback, needs_lintel: false, floor_k: None, face: None };
+        let d = measure(&g, &occ, &HashSet::new(), &c, &p, &wp.seed).expect("the door");
+        assert!(d.center[2].abs() < 0.05, "on the floor, not on the floater: {d:?}");
+        assert!((d.height - 2.1).abs() < 0.1, "{d:?}");
+    }
+
+    #[test]
     fn a_double_door_of_two_metres_is_a_door() {
         // The wall of `scene` with a 1.95 m opening (y 2.0..3.95) under a lintel, walked through at y = 2.95.
         let g = Grid::new([0.0; 3], 0.05);
@@ -438,7 +456,7 @@ mod test {
         let wall: HashSet<VoxelKey> =
             (0..n(6.0)).filter(|&j| !(2.0..3.95).contains(&((j as f64 + 0.5) * g.size))).flat_map(|j| (6..50).map(move |k| (n(2.1), j, k))).collect();
         let c = Crossing { seq: (0, 1), at: [2.1, 2.95], scanner_z: 1.35, dir: [1.0, 0.0], method: Method::Both, needs_lintel: false, floor_k: None, face: None };
-        let d = measure(&g, &occ, &wall, &c, &p, wp.seed.max).expect("a double door");
+        let d = measure(&g, &occ, &wall, &c, &p, &wp.seed).expect("a double door");
         assert!((d.width - 1.95).abs() < 0.08, "{d:?}");
         assert!((d.height - 2.1).abs() < 0.08, "{d:?}");
     }
@@ -451,14 +469,14 @@ mod test {
         let p = DoorParams::default();
         let c = Crossing { seq: (0, 1), at: [2.1, 2.95], scanner_z: 1.35, dir: [1.0, 0.0], method: Method::Fallback, needs_lintel: false, floor_k: None, face: None };
         let open = Occupancy::new(scene_with_door(&g, false, (2.0, 3.9)), &g, &wp);
-        assert!(measure(&g, &open, &HashSet::new(), &c, &p, wp.seed.max).is_none(), "open to the ceiling, wider than fallback.max_width");
+        assert!(measure(&g, &open, &HashSet::new(), &c, &p, &wp.seed).is_none(), "open to the ceiling, wider than fallback.max_width");
         // under a lintel it is a (double) door
         let lintel = Occupancy::new(scene_with_door(&g, true, (2.0, 3.9)), &g, &wp);
-        let d = measure(&g, &lintel, &HashSet::new(), &c, &p, wp.seed.max).expect("a door under a lintel");
+        let d = measure(&g, &lintel, &HashSet::new(), &c, &p, &wp.seed).expect("a door under a lintel");
         assert!((d.width - 1.9).abs() < 0.08, "{d:?}");
         // as wide as the fallback's narrow and open to the ceiling, it stays a door
         let narrow = Occupancy::new(scene_with_door(&g, false, (2.4, 3.5)), &g, &wp);
-        assert!(measure(&g, &narrow, &HashSet::new(), &c, &p, wp.seed.max).is_some_and(|d| d.open_fallback));
+        assert!(measure(&g, &narrow, &HashSet::new(), &c, &p, &wp.seed).is_some_and(|d| d.open_fallback));
     }
 
     #[test]
@@ -471,13 +489,13 @@ mod test {
         let corridor = partition_in_narrow_corridor(false).into_iter().filter(|k| k.0 != 80).collect::<HashSet<_>>();
         let sheets: HashSet<VoxelKey> = (0..160).flat_map(|i| (6..40).flat_map(move |k| [(i, 1, k), (i, 27, k)])).collect();
         let occ = Occupancy::new(corridor, &g, &wp);
-        assert!(measure(&g, &occ, &sheets, &around([4.0, 0.72]), &p, wp.seed.max).is_none(), "a stretch of corridor");
+        assert!(measure(&g, &occ, &sheets, &around([4.0, 0.72]), &p, &wp.seed).is_none(), "a stretch of corridor");
         // A full-height opening in a wall across the walk: the wall lies in its line.
         let occ = Occupancy::new(scene(&g, false), &g, &wp);
         let n = |m: f64| (m / g.size).floor() as i32;
         let wall: HashSet<VoxelKey> =
             (0..n(6.0)).filter(|&j| !(2.5..3.4).contains(&((j as f64 + 0.5) * g.size))).flat_map(|j| (6..40).map(move |k| (n(2.1), j, k))).collect();
-        let d = measure(&g, &occ, &wall, &around([2.1, 2.95]), &p, wp.seed.max).expect("a door open to the ceiling");
+        let d = measure(&g, &occ, &wall, &around([2.1, 2.95]), &p, &wp.seed).expect("a door open to the ceiling");
         assert!((d.width - 0.9).abs() < 0.08, "{d:?}");
     }
 }

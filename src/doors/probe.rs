@@ -5,7 +5,7 @@
 use crate::geom::{hdist, median};
 use crate::grid::Grid;
 use crate::model::Sample;
-use crate::walkable::{Occupancy, top_in_column};
+use crate::walkable::{Occupancy, SeedParams, top_in_column};
 
 /// Walk, m, before and after a sample over which [`walk_floor_k`] looks for
 /// the floor when none was seen under the sample: a doorway's floor is
@@ -80,16 +80,27 @@ pub(super) fn floor_k(grid: &Grid, occ: &Occupancy, xy: [f64; 2], k_from: i32, d
     best
 }
 
+/// The floor voxel height (k) under world xy `xy` for a scanner at height
+/// `scanner_z`: [`floor_k`] from `seed.min` to `seed.max` below it, where the
+/// walkable floor's seeds are looked for. Nearer the scanner than `seed.min`
+/// is no floor it was carried over: a point floating in a doorway (a mixed
+/// pixel between a frame and the room behind), a table.
+pub(super) fn floor_under(grid: &Grid, occ: &Occupancy, xy: [f64; 2], scanner_z: f64, seed: &SeedParams) -> Option<i32> {
+    let k_from = grid.key([xy[0], xy[1], scanner_z - seed.min]).2;
+    let k_lo = grid.key([xy[0], xy[1], scanner_z - seed.max]).2;
+    floor_k(grid, occ, xy, k_from, k_from - k_lo)
+}
+
 /// The floor voxel height under trajectory sample `i` ([`floor_k`] from
-/// its scanner, `seed_max` m down at most); where no floor was seen under
+/// its scanner, `seed.max` m down at most); where no floor was seen under
 /// it, the floor of the nearest sample along the walk (within
 /// [`WALK_FLOOR_REACH`] before or after) that has one, moved by the
 /// scanner's change of height between the two: the walker's floor does
 /// not end in a doorway because the scan missed it there.
-pub(super) fn walk_floor_k(grid: &Grid, occ: &Occupancy, samples: &[Sample], i: usize, seed_max: f64) -> Option<i32> {
+pub(super) fn walk_floor_k(grid: &Grid, occ: &Occupancy, samples: &[Sample], i: usize, seed: &SeedParams) -> Option<i32> {
     let under = |j: usize| {
         let s = samples[j].p;
-        floor_k(grid, occ, [s[0], s[1]], grid.key(s).2 - 1, grid.voxels(seed_max)).map(|k| (k, grid.key(s).2))
+        floor_k(grid, occ, [s[0], s[1]], grid.key(s).2 - 1, grid.voxels(seed.max)).map(|k| (k, grid.key(s).2))
     };
     if let Some((k, _)) = under(i) {
         return Some(k);

@@ -20,7 +20,7 @@ use super::wall_line::line_of_columns;
 use crate::geom::hdist;
 use crate::grid::Grid;
 use crate::model::Sample;
-use crate::walkable::Occupancy;
+use crate::walkable::{Occupancy, SeedParams};
 
 /// Walk before and after a sample over which the ceiling must rise by
 /// `fallback.step_rise`, m: a step's face is vertical, so the rise happens
@@ -81,10 +81,10 @@ fn ceiling_along(grid: &Grid, occ: &Occupancy, sub: &[Sample], i: usize, step: i
 /// (or falls) by `fallback.step_rise` over [`FACE_REACH`] before and after,
 /// and is still that much apart `fallback.lintel_probe` before and after
 /// (a beam or a lintel across the walk has the same ceiling on both sides).
-pub fn step_crossings(grid: &Grid, occ: &Occupancy, samples: &[Sample], p: &DoorParams, seed_max: f64) -> Vec<Crossing> {
+pub fn step_crossings(grid: &Grid, occ: &Occupancy, samples: &[Sample], p: &DoorParams, seed: &SeedParams) -> Vec<Crossing> {
     let idx = subsample(grid, samples);
     let sub: Vec<Sample> = idx.iter().map(|&i| samples[i]).collect();
-    let floors: Vec<Option<i32>> = idx.iter().map(|&i| walk_floor_k(grid, occ, samples, i, seed_max)).collect();
+    let floors: Vec<Option<i32>> = idx.iter().map(|&i| walk_floor_k(grid, occ, samples, i, seed)).collect();
     // The ceilings (before, after) `reach` metres of walk either side.
     let ceilings = |i: usize, reach: f64| -> Option<(f64, f64)> {
         let fk = floors[i]?;
@@ -159,8 +159,8 @@ mod test {
         let wp = WalkableParams::default();
         let occ = Occupancy::new(voxels, &g, &wp);
         let p = DoorParams::default();
-        let cs = step_crossings(&g, &occ, &walk_into_room(), &p, wp.seed.max);
-        let found = cs.iter().filter_map(|c| measure(&g, &occ, &HashSet::new(), c, &p, wp.seed.max)).collect();
+        let cs = step_crossings(&g, &occ, &walk_into_room(), &p, &wp.seed);
+        let found = cs.iter().filter_map(|c| measure(&g, &occ, &HashSet::new(), c, &p, &wp.seed)).collect();
         (cs, found)
     }
 

@@ -42,14 +42,14 @@ impl StageDef for DoorsStage {
         let mut passages = doors::crossings(grid, &input.trajectory, &cand, dp);
         let mut steps = Vec::new();
         if dp.fallback.enabled {
-            passages.extend(doors::fallback_crossings(grid, occ, &input.trajectory, dp, wp.seed.max));
-            steps = doors::step_crossings(grid, occ, &input.trajectory, dp, wp.seed.max);
+            passages.extend(doors::fallback_crossings(grid, occ, &input.trajectory, dp, &wp.seed));
+            steps = doors::step_crossings(grid, occ, &input.trajectory, dp, &wp.seed);
         }
         // Doorways are walked on a floor: a flight passing under the storey above is not one.
         let on_floor = |c: &doors::Crossing| surfaces[(c.seq.0 + c.seq.1) / 2] == Surface::Floor;
         passages.retain(on_floor);
         steps.retain(on_floor);
-        let measured = |cs: &[doors::Crossing]| -> Vec<DoorFound> { cs.iter().filter_map(|c| doors::measure(grid, occ, wall, c, dp, wp.seed.max)).collect() };
+        let measured = |cs: &[doors::Crossing]| -> Vec<DoorFound> { cs.iter().filter_map(|c| doors::measure(grid, occ, wall, c, dp, &wp.seed)).collect() };
         let found = doors::with_step_doors(measured(&passages), measured(&steps), dp);
         // Measured again on the thinned points (world frame), finer than the voxels.
         let world: Vec<[f64; 3]> = input.thinned.iter().map(|q| grid.to_world(*q)).collect();
