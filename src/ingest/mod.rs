@@ -97,6 +97,44 @@ pub enum IngestError {
     /// A run with extraction needs a trajectory.
     #[error("--trajectory is required unless --load-only is given (doors and walkable space are found from the walk)")]
     NoTrajectory,
+    /// The trajectory has no sample for longer than [`MAX_TRAJECTORY_GAP_S`] while the scanner recorded.
+    #[error("trajectory {traj:?} has no sample from {from:.3} to {to:.3} s ({gap:.1} s, more than {max} s) inside the points' GPS times {cloud_min:.3}..{cloud_max:.3} s: the scanner's pose over that time is unknown; export the trajectory without the gap (or use --ignore-time to load anyway)")]
+    TrajectoryGap {
+        /// Trajectory file.
+        traj: PathBuf,
+        /// Time of the sample before the gap.
+        from: f64,
+        /// Time of the sample after it.
+        to: f64,
+        /// Its length, s.
+        gap: f64,
+        /// The longest gap allowed, s.
+        max: f64,
+        /// Earliest point time.
+        cloud_min: f64,
+        /// Latest point time.
+        cloud_max: f64,
+    },
+    /// The trajectory begins well after the first point or ends well before the last one.
+    #[error("trajectory {traj:?} spans {traj_min:.3}..{traj_max:.3} s but the points' GPS times span {cloud_min:.3}..{cloud_max:.3} s: {uncovered:.1} s ({share:.0} %) of the scan has no trajectory (more than {max} s at its start or end); give the whole trajectory (or use --ignore-time to load anyway)")]
+    PartialCoverage {
+        /// Trajectory file.
+        traj: PathBuf,
+        /// First trajectory time.
+        traj_min: f64,
+        /// Last trajectory time.
+        traj_max: f64,
+        /// Earliest point time.
+        cloud_min: f64,
+        /// Latest point time.
+        cloud_max: f64,
+        /// Seconds of the points' time span outside the trajectory's.
+        uncovered: f64,
+        /// The same as a percentage of the points' time span.
+        share: f64,
+        /// The most allowed at either end, s.
+        max: f64,
+    },
     /// Point and trajectory times do not overlap.
     #[error("no time overlap: the points' GPS times span {cloud_min:.3}..{cloud_max:.3} s but the trajectory {traj:?} spans {traj_min:.3}..{traj_max:.3} s; they must share one clock (use --ignore-time to load anyway)")]
     NoTimeOverlap {
@@ -463,6 +501,7 @@ pub fn read_inputs(req: &IngestRequest) -> Result<(CloudInfo, Vec<Sample>), Inge
         // The points' clock against the trajectory's, on a sample (the whole range is checked again after the COPY).
         let sample = reader.sample_time_range(TIME_SAMPLE_RUNS, TIME_SAMPLE_RUN_POINTS)?;
         check_time_overlap(req, sample, &traj)?;
+        check_time_cover(req, sample, &traj)?;
     }
     Ok((info, traj))
 }
@@ -527,6 +566,46 @@ fn check_time_overlap(req: &IngestRequest, range: Option<(f64, f64)>, traj: &[Sa
         traj_min: first.t,
         traj_max: last.t,
     })
+}
+
+/// Longest time without a trajectory sample while the scanner recorded, s:
+/// hand-held and trolley scanners log their pose at 10–2000 Hz, so a longer
+/// gap is lost data (a dropped export chunk, a clipped file), and the pose of
+/// every point in it would be a straight line guessed across the building.
+/// At walking speed it is 5 m.
+pub const MAX_TRAJECTORY_GAP_S: f64 = 5.0;
+
+/// The trajectory covers the points' times `range`: it begins no more than
+/// [`MAX_TRAJECTORY_GAP_S`] after the first point and ends no more than that
+/// before the last, with no gap longer than that between samples inside
+/// `range` (not checked with `--ignore-time`, or without point times).
+fn check_time_cover(req: &IngestRequest, range: Option<(f64, f64)>, traj: &[Sample]) -> Result<(), IngestError> {
+    let (Some((a, b)), Some(first), Some(last)) = (range, traj.first(), traj.last()) else {
+        return Ok(());
+    };
+    if req.ignore_time {
+        return Ok(());
+    }
+    let path = || req.trajectory.clone().unwrap_or_default();
+    let max = MAX_TRAJECTORY_GAP_S;
+    let (before, after) = ((first.t - a).max(0.0), (b - last.t).max(0.0));
+    if before > max || after > max {
+        let uncovered = before + after;
+        return Err(IngestError::PartialCoverage {
+            traj: path(),
+            traj_min: first.t,
+            traj_max: last.t,
+            cloud_min: a,
+            cloud_max: b,
+            uncovered,
+            share: 100.0 * uncovered / (b - a).max(f64::MIN_POSITIVE),
+            max,
+        });
+    }
+    match traj.windows(2).find(|w| w[1].t - w[0].t > max && w[1].t > a && w[0].t < b) {
+        Some(w) => Err(IngestError::TrajectoryGap { traj: path(), from: w[0].t, to: w[1].t, gap: w[1].t - w[0].t, max, cloud_min: a, cloud_max: b }),
+        None => Ok(()),
+    }
 }
 
 /// Stream the cloud and trajectory into new partitions of a new dataset and
@@ -631,6 +710,7 @@ async fn load_into(
         (Err(e), _) => return Err(e),
     };
     check_time_overlap(req, streamed.time_range, &traj)?;
+    check_time_cover(req, streamed.time_range, &traj)?;
     let n_points = streamed.n_points;
     let read_s = t0.elapsed().as_secs_f64();
     stats.record("ingest", read_s, n_points, streamed.n_patches);

@@ -81,6 +81,28 @@ pub enum TrajectoryError {
         /// The previous sample's time.
         prev: f64,
     },
+    /// Two samples at one time in two places.
+    #[error("trajectory {path}:{line}: time {t} repeats the previous sample's at another place ({x}, {y}, {z} after {px}, {py}, {pz}): one time has one pose")]
+    Repeated {
+        /// The file.
+        path: String,
+        /// 1-based line number.
+        line: usize,
+        /// The repeated time.
+        t: f64,
+        /// This sample's position.
+        x: f64,
+        /// See `x`.
+        y: f64,
+        /// See `x`.
+        z: f64,
+        /// The previous sample's position.
+        px: f64,
+        /// See `px`.
+        py: f64,
+        /// See `px`.
+        pz: f64,
+    },
     /// Fewer than two samples.
     #[error("trajectory {path}: has {n} sample(s); at least 2 are needed")]
     TooFew {
@@ -101,6 +123,10 @@ struct Columns {
     /// Multiply time by this to get seconds (1e-9 for NavVis `nsecs`).
     t_scale: f64,
 }
+
+/// A row at the previous row's time within this many metres of it is the same
+/// sample written twice and is dropped; farther, two poses at one time are refused.
+pub const REPEAT_TOLERANCE_M: f64 = 0.001;
 
 const HEADERLESS: Columns = Columns { t: 0, x: 1, y: 2, z: 3, t_scale: 1.0 };
 
@@ -208,10 +234,19 @@ pub fn read(input: impl BufRead, name: &str) -> Result<Vec<Sample>, TrajectoryEr
         };
         let t = get(c.t, "time")? * c.t_scale;
         let p = [get(c.x, "x")?, get(c.y, "y")?, get(c.z, "z")?];
-        if let Some(prev) = out.last()
-            && t < prev.t
-        {
-            return Err(TrajectoryError::Unsorted { path: name.into(), line: lineno, t, prev: prev.t });
+        if let Some(prev) = out.last() {
+            if t < prev.t {
+                return Err(TrajectoryError::Unsorted { path: name.into(), line: lineno, t, prev: prev.t });
+            }
+            if t == prev.t {
+                let moved = (0..3).map(|a| (p[a] - prev.p[a]).powi(2)).sum::<f64>().sqrt();
+                if moved > REPEAT_TOLERANCE_M {
+                    let [px, py, pz] = prev.p;
+                    return Err(TrajectoryError::Repeated { path: name.into(), line: lineno, t, x: p[0], y: p[1], z: p[2], px, py, pz });
+                }
+                // The same sample written twice (a logger's flush): kept once.
+                continue;
+            }
         }
         out.push(Sample { t, p });
     }
@@ -259,6 +294,14 @@ mod test {
         assert_eq!(s[1].p, [1.0, 1.0, 1.0]);
         let s = parse("time x y z\n1 0 0 0 9 9 9\n2 1 0 0 9 9 9\n").unwrap();
         assert_eq!(s[1].p, [1.0, 0.0, 0.0]);
+    }
+
+    #[test]
+    fn a_repeated_row_is_kept_once_and_a_repeated_time_elsewhere_is_refused() {
+        let t = parse("0 0 0 1.5\n0.1 0.1 0 1.5\n0.1 0.1 0 1.5\n0.2 0.2 0 1.5\n").unwrap();
+        assert_eq!(t.iter().map(|s| s.t).collect::<Vec<_>>(), vec![0.0, 0.1, 0.2]);
+        let e = parse("0 0 0 1.5\n0.1 0.1 0 1.5\n0.1 0.4 0 1.5\n").unwrap_err().to_string();
+        assert!(e.contains("t.txt:3") && e.contains("repeats") && e.contains("0.4"), "{e}");
     }
 
     #[test]

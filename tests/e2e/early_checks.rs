@@ -216,3 +216,74 @@ fn a_peak_memory_estimate_above_max_memory_is_refused() {
     let out = run(&db.url, &["ingest", c, "--trajectory", t, "--dataset", "default", "--load-only"]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
 }
+
+/// `small_scan`'s room recorded over 55 s (1000..1055), and a trajectory file of
+/// samples every 0.1 s over the spans `parts` (walking along the room).
+fn slow_scan(dir: &std::path::Path) -> std::path::PathBuf {
+    let mut pts = Vec::new();
+    let mut t = 1000.0;
+    for i in 0..200 {
+        for j in 0..150 {
+            pts.push([i as f64 * 0.02, j as f64 * 0.02, 0.0, t]);
+            t += 55.0 / 55_000.0;
+        }
+    }
+    for i in 0..200 {
+        for k in 0..125 {
+            pts.push([i as f64 * 0.02, 0.0, k as f64 * 0.02, t]);
+            pts.push([i as f64 * 0.02, 3.0, k as f64 * 0.02, t]);
+            t += 55.0 / 55_000.0;
+        }
+    }
+    let cloud = dir.join("slow.las");
+    write_las(&cloud, &pts);
+    cloud
+}
+
+fn walk_over(dir: &std::path::Path, name: &str, parts: &[(f64, f64)]) -> std::path::PathBuf {
+    let p = dir.join(name);
+    let mut s = Vec::new();
+    for &(a, b) in parts {
+        let n = ((b - a) / 0.1).round() as usize;
+        s.extend((0..=n).map(|i| {
+            let t = a + i as f64 * 0.1;
+            [t, 0.5 + (t - 1000.0) * 0.05, 1.5, 1.3]
+        }));
+    }
+    write_trajectory(&p, &s);
+    p
+}
+
+#[test]
+fn a_trajectory_with_a_gap_covering_half_the_scan_or_two_poses_at_one_time_is_refused_before_the_stream() {
+    let db = ScratchDb::new("trajcover");
+    let dir = temp_dir("trajcover");
+    let cloud = slow_scan(&dir);
+    let c = cloud.to_str().unwrap();
+    let ingest = |traj: &std::path::Path, name: &str, more: &[&str]| {
+        let mut args = vec!["ingest", c, "--trajectory", traj.to_str().unwrap(), "--dataset", name, "--load-only"];
+        args.extend_from_slice(more);
+        run(&db.url, &args)
+    };
+    // The second half of the walk only.
+    let half = walk_over(&dir, "half.txt", &[(1027.5, 1055.0)]);
+    let e = refused(&ingest(&half, "half", &[]), &["half.txt", "spans 1027.500..1055.000 s", "of the scan has no trajectory", "--ignore-time"]);
+    before_the_stream(&e);
+    // Ten seconds with no sample in the middle of the scan.
+    let gap = walk_over(&dir, "gap.txt", &[(1000.0, 1020.0), (1030.0, 1055.0)]);
+    let e = refused(&ingest(&gap, "gap", &[]), &["gap.txt", "no sample from 1020.000 to 1030.000 s", "more than 5 s"]);
+    before_the_stream(&e);
+    // One time, two places.
+    let rep = dir.join("rep.txt");
+    write_trajectory(&rep, &[[1000.0, 0.5, 1.5, 1.3], [1000.1, 0.55, 1.5, 1.3], [1000.1, 1.5, 1.5, 1.3], [1055.0, 3.0, 1.5, 1.3]]);
+    // (line 1 is the header.)
+    refused(&ingest(&rep, "rep", &[]), &["rep.txt:4", "repeats the previous sample's at another place"]);
+    nothing_left(&db);
+    // The whole walk loads, and so does the gap with the time checks off.
+    let whole = walk_over(&dir, "whole.txt", &[(1000.0, 1055.0)]);
+    let out = ingest(&whole, "whole", &[]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = ingest(&gap, "gapped", &["--ignore-time"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(db.scalar("SELECT count(*) FROM indoor.dataset"), "2");
+}
