@@ -76,6 +76,7 @@ fn main() -> ExitCode {
             Err(e) if is_broken_pipe(&e) => ExitCode::SUCCESS,
             Err(e) => {
                 eprintln!("error: {e:#}");
+                tracing::debug!("peak memory: {} MiB", indoorload::stage::peak_rss_bytes() >> 20);
                 ExitCode::FAILURE
             }
         }

@@ -206,7 +206,7 @@ pub enum IngestError {
         max: [f64; 3],
     },
     /// A trajectory sample lies far outside the cloud (another frame or CRS, or a stray sample).
-    #[error("{traj}: trajectory sample {seq} (t = {t:.3} s) at ({x:.3}, {y:.3}, {z:.3}) lies {distance:.1} m outside the cloud's bounds {min:?}..{max:?} (at most {margin} m allowed): is the trajectory in another frame or CRS than the cloud (see --transform), or is that sample broken?")]
+    #[error("{traj}: trajectory sample {seq} (t = {t:.3} s) at ({x:.3}, {y:.3}, {z:.3}) lies {distance:.1} m outside the cloud's bounds {min:?}..{max:?} (at most {margin} m allowed): {why}")]
     TrajectoryOutside {
         /// Trajectory file.
         traj: PathBuf,
@@ -228,6 +228,8 @@ pub enum IngestError {
         max: [f64; 3],
         /// The allowed margin, m.
         margin: f64,
+        /// What it looks like ([`outside_why`]).
+        why: String,
     },
     /// The configuration is invalid.
     #[error(transparent)]
@@ -525,12 +527,9 @@ pub const TRAJECTORY_MARGIN_M: f64 = 5.0;
 /// Every trajectory sample within [`TRAJECTORY_MARGIN_M`] of the cloud's
 /// header bounds (checked before anything is written).
 fn check_trajectory_inside(req: &IngestRequest, info: &CloudInfo, traj: &[Sample]) -> Result<(), IngestError> {
+    let outside = |p: [f64; 3]| -> f64 { (0..3).map(|a| (info.min[a] - p[a]).max(p[a] - info.max[a]).max(0.0)).map(|v| v * v).sum::<f64>().sqrt() };
     for (seq, s) in traj.iter().enumerate() {
-        let d: f64 = (0..3)
-            .map(|a| (info.min[a] - s.p[a]).max(s.p[a] - info.max[a]).max(0.0))
-            .map(|v| v * v)
-            .sum::<f64>()
-            .sqrt();
+        let d = outside(s.p);
         if !(d <= TRAJECTORY_MARGIN_M) {
             return Err(IngestError::TrajectoryOutside {
                 traj: req.trajectory.clone().unwrap_or_default(),
@@ -543,10 +542,26 @@ fn check_trajectory_inside(req: &IngestRequest, info: &CloudInfo, traj: &[Sample
                 min: info.min,
                 max: info.max,
                 margin: TRAJECTORY_MARGIN_M,
+                why: outside_why(traj, |p| outside(p) <= TRAJECTORY_MARGIN_M).to_string(),
             });
         }
     }
     Ok(())
+}
+
+/// Why a trajectory lies outside its cloud, as far as its samples tell:
+/// `inside` says whether a position lies within the cloud's margin. All of
+/// them fit when divided by 1000 (a trajectory in millimetres) or with x and
+/// y swapped (columns in the order y, x), or else another frame or one
+/// broken sample.
+fn outside_why(traj: &[Sample], inside: impl Fn([f64; 3]) -> bool) -> &'static str {
+    if traj.iter().all(|s| inside(s.p.map(|v| v / 1000.0))) {
+        "the whole trajectory fits the cloud when divided by 1000: is it in millimetres? (convert it to metres)"
+    } else if traj.iter().all(|s| inside([s.p[1], s.p[0], s.p[2]])) {
+        "the whole trajectory fits the cloud with x and y swapped: are its columns in the order y, x? (name them in a header line: time x y z)"
+    } else {
+        "is the trajectory in another frame or CRS than the cloud (see --transform), or is that sample broken?"
+    }
 }
 
 fn check_time_overlap(req: &IngestRequest, range: Option<(f64, f64)>, traj: &[Sample]) -> Result<(), IngestError> {

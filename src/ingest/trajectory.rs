@@ -81,6 +81,24 @@ pub enum TrajectoryError {
         /// The previous sample's time.
         prev: f64,
     },
+    /// A line longer than [`MAX_LINE_BYTES`]: not a trajectory text file.
+    #[error("trajectory {path}:{line}: line longer than {max} bytes: this is not a trajectory text file")]
+    LineTooLong {
+        /// The file.
+        path: String,
+        /// 1-based line number.
+        line: usize,
+        /// The longest line read, bytes.
+        max: usize,
+    },
+    /// A line that is not UTF-8 text.
+    #[error("trajectory {path}:{line}: not text (invalid UTF-8): this is not a trajectory text file")]
+    NotText {
+        /// The file.
+        path: String,
+        /// 1-based line number.
+        line: usize,
+    },
     /// Two samples at one time in two places.
     #[error("trajectory {path}:{line}: time {t} repeats the previous sample's at another place ({x}, {y}, {z} after {px}, {py}, {pz}): one time has one pose")]
     Repeated {
@@ -124,11 +142,37 @@ struct Columns {
     t_scale: f64,
 }
 
+/// The longest line read, bytes: a trajectory row is under 200 bytes, and a
+/// header with every column of a GeoSLAM or NavVis export under 1 KiB. A
+/// longer line (a binary file given by mistake) is refused once this much of
+/// it is read, so a file of gigabytes without a newline never fills memory.
+pub const MAX_LINE_BYTES: usize = 64 * 1024;
+
 /// A row at the previous row's time within this many metres of it is the same
 /// sample written twice and is dropped; farther, two poses at one time are refused.
 pub const REPEAT_TOLERANCE_M: f64 = 0.001;
 
 const HEADERLESS: Columns = Columns { t: 0, x: 1, y: 2, z: 3, t_scale: 1.0 };
+
+/// The next line of `input` without its line end, read into `buf`; `None` at
+/// the end. At most [`MAX_LINE_BYTES`] are read of a line.
+fn next_line<'b>(input: &mut impl BufRead, buf: &'b mut Vec<u8>, name: &str, lineno: usize) -> Result<Option<&'b str>, TrajectoryError> {
+    use std::io::Read;
+    buf.clear();
+    let n = input
+        .by_ref()
+        .take(MAX_LINE_BYTES as u64 + 1)
+        .read_until(b'\n', buf)
+        .map_err(|e| TrajectoryError::Io { path: name.to_string(), source: e })?;
+    if n == 0 {
+        return Ok(None);
+    }
+    if buf.len() > MAX_LINE_BYTES {
+        return Err(TrajectoryError::LineTooLong { path: name.into(), line: lineno, max: MAX_LINE_BYTES });
+    }
+    let text = std::str::from_utf8(buf).map_err(|_| TrajectoryError::NotText { path: name.into(), line: lineno })?;
+    Ok(Some(text.trim_end_matches(['\n', '\r'])))
+}
 
 fn split(line: &str) -> impl Iterator<Item = &str> {
     line.split(|c: char| c == ',' || c == ';' || c.is_whitespace()).filter(|s| !s.is_empty())
@@ -183,15 +227,16 @@ pub fn read_path(path: &Path) -> Result<Vec<Sample>, TrajectoryError> {
 }
 
 /// Read a trajectory from any reader; `name` is used in error messages.
-pub fn read(input: impl BufRead, name: &str) -> Result<Vec<Sample>, TrajectoryError> {
+pub fn read(mut input: impl BufRead, name: &str) -> Result<Vec<Sample>, TrajectoryError> {
     let mut cols: Option<Columns> = None;
     let mut in_preamble = true;
     let mut out: Vec<Sample> = Vec::new();
-    for (ln, line) in input.lines().enumerate() {
-        let line = line.map_err(|e| TrajectoryError::Io { path: name.to_string(), source: e })?;
+    let mut buf: Vec<u8> = Vec::new();
+    for ln in 0.. {
         let lineno = ln + 1;
+        let Some(line) = next_line(&mut input, &mut buf, name, lineno)? else { break };
         // A UTF-8 byte-order mark (Windows editors) is not part of the header.
-        let trimmed = if ln == 0 { line.trim_start_matches('\u{feff}') } else { line.as_str() }.trim();
+        let trimmed = if ln == 0 { line.trim_start_matches('\u{feff}') } else { line }.trim();
         if trimmed.is_empty() {
             continue;
         }
@@ -259,6 +304,7 @@ pub fn read(input: impl BufRead, name: &str) -> Result<Vec<Sample>, TrajectoryEr
 #[cfg(test)]
 mod test {
     use super::*;
+    use std::io::Read;
 
     fn parse(s: &str) -> Result<Vec<Sample>, TrajectoryError> {
         read(s.as_bytes(), "t.txt")
@@ -294,6 +340,18 @@ mod test {
         assert_eq!(s[1].p, [1.0, 1.0, 1.0]);
         let s = parse("time x y z\n1 0 0 0 9 9 9\n2 1 0 0 9 9 9\n").unwrap();
         assert_eq!(s[1].p, [1.0, 0.0, 0.0]);
+    }
+
+    #[test]
+    fn binary_bytes_and_a_line_without_end_are_refused_naming_the_line() {
+        let e = read(&b"time x y z\n0 0 0 1\n\xff\xfe\x00 1\n"[..], "t.txt").unwrap_err().to_string();
+        assert!(e.contains("t.txt:3") && e.contains("not text"), "{e}");
+        // A gigabyte without a newline is refused after MAX_LINE_BYTES, not read whole.
+        let zeros = std::io::repeat(0).take(1 << 30);
+        let e = read(std::io::BufReader::new(zeros), "z.bin").unwrap_err().to_string();
+        assert!(e.contains("z.bin:1") && e.contains("longer than 65536 bytes"), "{e}");
+        // A last line without a line end is read.
+        assert_eq!(parse("0 0 0 1\n1 1 0 1").unwrap().len(), 2);
     }
 
     #[test]

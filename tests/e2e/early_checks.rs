@@ -5,6 +5,7 @@
 use crate::common;
 use common::*;
 use std::io::{Seek, SeekFrom, Write};
+use std::process::Command;
 
 /// No dataset row and no partition table of any dataset.
 fn nothing_left(db: &ScratchDb) {
@@ -286,4 +287,61 @@ fn a_trajectory_with_a_gap_covering_half_the_scan_or_two_poses_at_one_time_is_re
     let out = ingest(&gap, "gapped", &["--ignore-time"]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     assert_eq!(db.scalar("SELECT count(*) FROM indoor.dataset"), "2");
+}
+
+#[test]
+fn a_trajectory_in_millimetres_or_with_x_and_y_swapped_is_refused_saying_so() {
+    let db = ScratchDb::new("trajunits");
+    let dir = temp_dir("trajunits");
+    let (cloud, _, _) = small_scan(&dir, [0.0, 0.0]);
+    // small_scan's own walk (x 0.5..3.5, y 1.5, z 1.3 m) written in millimetres.
+    let mm = dir.join("mm.txt");
+    write_trajectory(&mm, &(0..=100).map(|i| [1000.0 + i as f64 * 0.1, 500.0 + i as f64 * 30.0, 1500.0, 1300.0]).collect::<Vec<_>>());
+    let out = run(&db.url, &["ingest", cloud.to_str().unwrap(), "--trajectory", mm.to_str().unwrap(), "--dataset", "mm"]);
+    refused(&out, &["mm.txt", "outside the cloud's bounds", "divided by 1000", "millimetres"]);
+    // In a projected CRS the same walk with its x and y columns swapped.
+    let (cloud, _, _) = small_scan(&dir, [85000.0, 446000.0]);
+    let yx = dir.join("yx.txt");
+    write_trajectory(&yx, &(0..=100).map(|i| [1000.0 + i as f64 * 0.1, 446001.5, 85000.5 + i as f64 * 0.03, 1.3]).collect::<Vec<_>>());
+    let out = run(&db.url, &["ingest", cloud.to_str().unwrap(), "--trajectory", yx.to_str().unwrap(), "--dataset", "yx", "--srid", "28992"]);
+    refused(&out, &["yx.txt", "x and y swapped"]);
+    nothing_left(&db);
+}
+
+#[test]
+fn a_two_gigabyte_file_of_random_bytes_as_trajectory_is_refused_in_little_memory() {
+    let db = ScratchDb::new("trajbinary");
+    let dir = temp_dir("trajbinary");
+    let (cloud, _, _) = small_scan(&dir, [0.0, 0.0]);
+    // 4 MiB of random bytes, then a sparse tail to 2 GiB (no disk used for it).
+    let junk = dir.join("junk.bin");
+    let mut f = std::fs::File::create(&junk).unwrap();
+    let mut x: u64 = 0x9e37_79b9_7f4a_7c15;
+    let mut block = vec![0u8; 4 << 20];
+    for b in block.chunks_mut(8) {
+        x = x.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = x;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        b.copy_from_slice(&(z ^ (z >> 31)).to_le_bytes()[..b.len()]);
+    }
+    f.write_all(&block).unwrap();
+    f.set_len(2 << 30).unwrap();
+    drop(f);
+    let out = Command::new(bin())
+        .env("DATABASE_URL", &db.url)
+        .env("NO_COLOR", "1")
+        .env("INDOORLOAD_LOG", "indoorload=debug")
+        .args(["ingest", cloud.to_str().unwrap(), "--trajectory", junk.to_str().unwrap(), "--dataset", "junk"])
+        .output()
+        .expect("binary runs");
+    let e = refused(&out, &["junk.bin:1", "not a trajectory text file"]);
+    before_the_stream(&e);
+    let peak: u64 = e
+        .lines()
+        .find_map(|l| l.split("peak memory: ").nth(1))
+        .and_then(|v| v.trim_end_matches(" MiB").trim().parse().ok())
+        .unwrap_or_else(|| panic!("no peak memory in the debug log: {e}"));
+    assert!(peak < 200, "peak memory {peak} MiB while refusing a 2 GiB file");
+    nothing_left(&db);
 }
