@@ -18,7 +18,7 @@ use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 pub use crate::params::{ParamError, check_range};
-use crate::params::read_section;
+use crate::params::{check_count, read_section};
 
 use crate::doors::DoorParams;
 use crate::mat::MatParams;
@@ -50,10 +50,7 @@ impl VoxelParams {
     /// Cross-field checks.
     pub fn validate(&self) -> Result<(), ParamError> {
         check_range("voxel.size", self.size, 0.005, 1.0)?;
-        if self.min_points == 0 {
-            return Err(ParamError::new("voxel.min_points", 0, "must be at least 1"));
-        }
-        Ok(())
+        check_count("voxel.min_points", self.min_points as usize, 1, 1_000_000)
     }
 }
 
@@ -373,6 +370,55 @@ mod test {
         let mut c = Config::default();
         c.walkable.lintel.min_span = 3.0;
         assert_eq!(c.validate().unwrap_err().param, "walkable.lintel.min_span");
+    }
+
+    /// Every leaf of the defaults' JSON: (dotted key, value).
+    fn leaves(v: &serde_json::Value, at: &str, out: &mut Vec<(String, serde_json::Value)>) {
+        match v {
+            serde_json::Value::Object(m) => {
+                for (k, v) in m {
+                    leaves(v, &if at.is_empty() { k.clone() } else { format!("{at}.{k}") }, out);
+                }
+            }
+            v => out.push((at.to_string(), v.clone())),
+        }
+    }
+
+    /// `key = value` in the TOML table the dotted key names.
+    fn toml_setting(key: &str, value: &str) -> String {
+        let (table, name) = key.rsplit_once('.').expect("every key is in a table");
+        format!("[{table}]\n{name} = {value}\n")
+    }
+
+    #[test]
+    fn every_parameter_refuses_a_wrong_type_and_every_number_a_value_out_of_range_naming_its_key() {
+        let mut all = Vec::new();
+        leaves(&Config::default().to_json(), "", &mut all);
+        assert!(all.len() > 100, "{} parameters", all.len());
+        let mut unchecked = Vec::new();
+        for (key, value) in &all {
+            let name = key.rsplit('.').next().unwrap();
+            // A wrong type: a string for a number or a flag, a number for a string.
+            let wrong = if value.is_string() { "1.5" } else { "\"many\"" };
+            if !value.is_null() {
+                let e = Config::from_toml_str(&toml_setting(key, wrong)).unwrap_err();
+                assert!(e.contains(name), "{key} = {wrong}: {e}");
+            }
+            // Out of range, below and above: refused by validate, naming the key.
+            if value.is_number() {
+                let refused = |v: f64| {
+                    let text = if value.is_f64() { format!("{v:.1}") } else { format!("{}", v as i64) };
+                    match Config::from_toml_str(&toml_setting(key, &text)) {
+                        Err(e) => e.contains(name),
+                        Ok(c) => c.validate().is_err_and(|e| e.param == *key),
+                    }
+                };
+                if !(refused(-1.0e10) && refused(1.0e10)) {
+                    unchecked.push(key.clone());
+                }
+            }
+        }
+        assert!(unchecked.is_empty(), "parameters with no range check: {unchecked:?}");
     }
 
     #[test]

@@ -124,5 +124,6 @@ where
     if let Some(section) = v.as_object_mut() {
         nest_legacy(section, T::MOVED, T::IGNORED).map_err(D::Error::custom)?;
     }
-    serde_json::from_value(v).map_err(D::Error::custom)
+    // The key inside the section that is wrong: serde_json's own error does not say.
+    serde_path_to_error::deserialize(v).map_err(|e| D::Error::custom(format!("{}: {}", e.path(), e.inner())))
 }

@@ -86,9 +86,8 @@ impl Default for FilterParams {
 impl FilterParams {
     /// Check the values.
     pub fn validate(&self) -> Result<(), ParamError> {
-        if !(self.min_area.is_finite() && self.min_area >= 0.0) {
-            return Err(ParamError::new("mat.filter.min_area", self.min_area, "must be >= 0"));
-        }
+        // A wall's sheet is at most a storey high and a building long.
+        check_range("mat.filter.min_area", self.min_area, 0.0, 10_000.0)?;
         check_range("mat.filter.max_median_radius", self.max_median_radius, 0.0, 100.0)?;
         if !(self.min_median_radius >= 0.0 && self.min_median_radius < self.max_median_radius) {
             return Err(ParamError::new(

@@ -45,7 +45,7 @@ use super::KdTree3;
 use super::normals::fit_plane;
 use super::shrink::{MedialBall, angle};
 use crate::geom::{UnionFind, dist3d, median};
-use crate::params::{ParamError, check_range};
+use crate::params::{ParamError, check_count, check_range};
 use kiddo::SquaredEuclidean;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -116,9 +116,7 @@ impl SheetParams {
         check_range("mat.sheets.max_axis_diff_deg", self.max_axis_diff_deg, 0.0, 90.0)?;
         check_range("mat.sheets.flat_theta_diff_deg", self.flat_theta_diff_deg, 0.0, 180.0)?;
         check_range("mat.sheets.max_radius_diff", self.max_radius_diff, 0.0, 1.0)?;
-        if self.min_points == 0 {
-            return Err(ParamError::new("mat.sheets.min_points", 0, "must be at least 1"));
-        }
+        check_count("mat.sheets.min_points", self.min_points, 1, 1_000_000)?;
         check_range("mat.sheets.area_cell", self.area_cell, 0.0, 10.0)
     }
 }

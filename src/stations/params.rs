@@ -123,14 +123,14 @@ impl StationParams {
         check_range("stations.min_overlap", self.min_overlap, 0.0, 1.0)?;
         check_range("stations.same_origin", self.same_origin, 0.0, 1.0)?;
         check_range("stations.floor_radius", self.floor_radius, 0.0, 50.0)?;
-        check_range("stations.floor_max_drop", self.floor_max_drop, self.floor_min_drop, 10.0)?;
         check_range("stations.floor_min_drop", self.floor_min_drop, -0.001, 10.0)?;
+        check_range("stations.floor_max_drop", self.floor_max_drop, self.floor_min_drop, 10.0)?;
         check_range("stations.floor_bin", self.floor_bin, 0.0, 0.5)?;
         check_range("stations.floor_share", self.floor_share, 0.0, 1.0)?;
         check_range("stations.cell", self.cell, 0.0, 1.0)?;
         check_range("stations.floor_band", self.floor_band, 0.0, 0.5)?;
-        check_range("stations.obstacle_max", self.obstacle_max, self.obstacle_min, 5.0)?;
         check_range("stations.obstacle_min", self.obstacle_min, self.floor_band - 1e-9, 5.0)?;
+        check_range("stations.obstacle_max", self.obstacle_max, self.obstacle_min, 5.0)?;
         check_count("stations.obstacle_points", self.obstacle_points as usize, 1, 1000)?;
         check_range("stations.see_through", self.see_through, 0.0, 1e6)?;
         check_range("stations.tripod_radius", self.tripod_radius, -0.001, 5.0)?;
