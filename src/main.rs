@@ -42,6 +42,23 @@ async fn run(cli: Cli) -> anyhow::Result<ExitCode> {
 }
 
 /// A write to a reader that went away (`indoorload datasets list | head -1`): not a failure.
+/// `e` and its causes, each once: a cause whose text its error's message
+/// already ends with (a stage error that shows its cause) is not repeated.
+fn message(e: &anyhow::Error) -> String {
+    let mut out = String::new();
+    for c in e.chain() {
+        let text = c.to_string();
+        if out.ends_with(&text) {
+            continue;
+        }
+        if !out.is_empty() {
+            out.push_str(": ");
+        }
+        out.push_str(&text);
+    }
+    out
+}
+
 fn is_broken_pipe(e: &anyhow::Error) -> bool {
     e.chain().any(|c| c.downcast_ref::<std::io::Error>().is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe))
 }
@@ -75,10 +92,27 @@ fn main() -> ExitCode {
             }
             Err(e) if is_broken_pipe(&e) => ExitCode::SUCCESS,
             Err(e) => {
-                eprintln!("error: {e:#}");
+                eprintln!("error: {}", message(&e));
                 tracing::debug!("peak memory: {} MiB", indoorload::stage::peak_rss_bytes() >> 20);
                 ExitCode::FAILURE
             }
         }
     })
+}
+
+#[cfg(test)]
+mod test {
+    use super::*;
+
+    #[test]
+    fn an_error_shows_each_cause_once() {
+        let stage = indoorload::error::Error::Stage {
+            stage: indoorload::stage::Stage::Walkable,
+            source: indoorload::error::ExtractError::Empty { stage: "walkable", message: "no floor found".into() },
+        };
+        let e = anyhow::Error::new(stage).context("extraction");
+        assert_eq!(message(&e), "extraction: stage walkable: no floor found");
+        let io = anyhow::Error::new(std::io::Error::other("disk full")).context("writing x");
+        assert_eq!(message(&io), "writing x: disk full");
+    }
 }

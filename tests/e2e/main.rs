@@ -24,6 +24,7 @@ mod plans;
 mod points;
 mod publish;
 mod qgis;
+mod server_faults;
 mod sql_api;
 mod sql_defaults;
 mod stations;
