@@ -89,9 +89,11 @@ pub async fn ingest_cmd(url: &str, a: IngestArgs) -> Result<IngestOutcome> {
         }),
     };
     // Check the files before touching the database.
-    ingest::read_inputs(&req).context("ingest")?;
+    let (info, _) = ingest::read_inputs(&req).context("ingest")?;
+    let est = indoorload::ingest::memory::estimate(info.min, info.max, info.n_points, config.voxel.size);
+    let need = DiskNeed { bytes: indoorload::ingest::memory::disk_bytes(info.n_points, &est), points: info.n_points, voxels: est.voxels };
     let mut client = db::open(url).await.context("database")?;
-    let loaded = ingest::load(url, &mut client, &req).await.context("ingest")?;
+    let loaded = ingest::load(url, &mut client, &req).await.context("ingest").map_err(|e| need.explain(e))?;
     if req.load_only {
         if let Err(e) = ingest::publish_loaded(&mut client, &loaded).await {
             indoorload::db::dataset::abort(&mut client, loaded.id).await;
@@ -129,8 +131,39 @@ pub async fn ingest_cmd(url: &str, a: IngestArgs) -> Result<IngestOutcome> {
         Err(e) => {
             indoorload::db::dataset::abort(&mut client, id).await;
             indoorload::interrupt::set_loading(0);
-            Err(e)
+            Err(need.explain(e))
         }
+    }
+}
+
+/// The disk space a load needs on the database server, for the message of a full disk.
+struct DiskNeed {
+    /// Bytes ([`indoorload::ingest::memory::disk_bytes`]).
+    bytes: u64,
+    /// Points of the cloud.
+    points: u64,
+    /// Occupied voxels expected.
+    voxels: u64,
+}
+
+impl DiskNeed {
+    /// `e` as it is, or, when the server's disk filled up, led by what the dataset needs there.
+    fn explain(&self, e: anyhow::Error) -> anyhow::Error {
+        let full = e.chain().any(|c| {
+            c.downcast_ref::<indoorload::error::Error>().is_some_and(|x| x.is_disk_full())
+                || c.downcast_ref::<indoorload::ingest::IngestError>().is_some_and(|x| x.is_disk_full())
+                || c.downcast_ref::<indoorload::db::DbError>().is_some_and(|x| x.is_disk_full())
+        });
+        if !full {
+            return e;
+        }
+        use indoorload::ingest::memory::{DISK_BYTES_PER_POINT, DISK_BYTES_PER_VOXEL};
+        e.context(format!(
+            "the database server's disk is full: this dataset needs about {} MiB there ({} points at {DISK_BYTES_PER_POINT} B, {} voxels expected at {DISK_BYTES_PER_VOXEL} B); nothing of this load was kept and the other datasets are unchanged: free that much where the server keeps its data (or its tablespace) and run again",
+            self.bytes.div_ceil(1 << 20),
+            self.points,
+            self.voxels
+        ))
     }
 }
 

@@ -66,6 +66,25 @@ pub enum ExtractError {
     },
 }
 
+impl Error {
+    /// The database server ran out of disk space ([`crate::db::DbError::is_disk_full`]).
+    pub fn is_disk_full(&self) -> bool {
+        match self {
+            Error::Stage { source, .. } => source.is_disk_full(),
+            Error::Ingest(e) => e.is_disk_full(),
+            Error::Db(e) => e.is_disk_full(),
+            _ => false,
+        }
+    }
+}
+
+impl ExtractError {
+    /// The database server ran out of disk space.
+    pub fn is_disk_full(&self) -> bool {
+        matches!(self, ExtractError::Db(e) if e.is_disk_full())
+    }
+}
+
 /// Result with the top-level [`Error`].
 pub type Result<T> = std::result::Result<T, Error>;
 

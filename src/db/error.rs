@@ -90,6 +90,14 @@ pub enum DbError {
     },
 }
 
+impl DbError {
+    /// The server ran out of disk space (SQLSTATE 53100, `disk_full`: a table
+    /// or its WAL could not grow).
+    pub fn is_disk_full(&self) -> bool {
+        matches!(self, DbError::Query { error, .. } if error.code() == Some(&tokio_postgres::error::SqlState::DISK_FULL))
+    }
+}
+
 /// Tag a tokio-postgres error with the step it happened in.
 pub trait QueryContext<T> {
     /// Name the step.

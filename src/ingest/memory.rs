@@ -53,6 +53,21 @@ pub struct Estimate {
     pub storeys: u64,
 }
 
+/// Bytes on the database server of a point, in its patch (measured: 8.6–12.9
+/// over the 17 pooled buildings of `scripts/score-random.sh`).
+pub const DISK_BYTES_PER_POINT: u64 = 13;
+/// Bytes on the database server of an occupied voxel, with everything derived
+/// from it (its rows and indexes, the trajectory and wall voxels, the medial
+/// points): 720–870 measured over the same buildings.
+pub const DISK_BYTES_PER_VOXEL: u64 = 900;
+
+/// The disk space a dataset takes on the database server, bytes: its points
+/// and the voxels [`estimate`] expects ([`DISK_BYTES_PER_POINT`],
+/// [`DISK_BYTES_PER_VOXEL`]).
+pub fn disk_bytes(n_points: u64, e: &Estimate) -> u64 {
+    n_points.saturating_mul(DISK_BYTES_PER_POINT).saturating_add(e.voxels.saturating_mul(DISK_BYTES_PER_VOXEL))
+}
+
 /// The peak memory of loading and processing a cloud with header bounds
 /// `min`..`max` and `n_points` points on voxels of `voxel_size` m.
 pub fn estimate(min: [f64; 3], max: [f64; 3], n_points: u64, voxel_size: f64) -> Estimate {

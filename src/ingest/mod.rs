@@ -583,6 +583,13 @@ fn check_time_overlap(req: &IngestRequest, range: Option<(f64, f64)>, traj: &[Sa
     })
 }
 
+impl IngestError {
+    /// The database server ran out of disk space while loading.
+    pub fn is_disk_full(&self) -> bool {
+        matches!(self, IngestError::Db(e) if e.is_disk_full())
+    }
+}
+
 /// Longest time without a trajectory sample while the scanner recorded, s:
 /// hand-held and trolley scanners log their pose at 10–2000 Hz, so a longer
 /// gap is lost data (a dropped export chunk, a clipped file), and the pose of

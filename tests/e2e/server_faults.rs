@@ -24,17 +24,25 @@ struct Cluster {
 }
 
 impl Cluster {
-    /// `None` (after [`skip`]) where clusters cannot be made here.
-    fn new(tag: &str) -> Option<Self> {
+    /// Whether clusters (and mounts) can be made here; [`skip`] if not.
+    fn possible(tag: &str) -> bool {
         let have = Command::new("pg_lsclusters").output().is_ok_and(|o| o.status.success());
         let root = Command::new("id").arg("-u").output().is_ok_and(|o| String::from_utf8_lossy(&o.stdout).trim() == "0");
         if !have || !root {
             skip(tag, "needs pg_createcluster (postgresql-common) run as root");
+        }
+        have && root
+    }
+
+    /// `None` (after [`skip`]) where clusters cannot be made here. Each test
+    /// looks for a free port from its own `first` (the tests run side by side).
+    fn new(tag: &str, first: u16) -> Option<Self> {
+        if !Self::possible(tag) {
             return None;
         }
         let name = format!("il{tag}{}", std::process::id());
         // A port nobody listens on.
-        let port = (5490..5590).find(|p| std::net::TcpStream::connect(("127.0.0.1", *p)).is_err()).expect("a free port");
+        let port = (first..first + 40).find(|p| std::net::TcpStream::connect(("127.0.0.1", *p)).is_err()).expect("a free port");
         let made = Command::new("pg_createcluster")
             .args(["15", &name, "-p", &port.to_string(), "--start", "--", "--auth=trust"])
             .output()
@@ -144,7 +152,7 @@ const COPY_RUNNING: &str = "SELECT count(*) FROM pg_stat_activity WHERE state = 
 
 #[test]
 fn a_server_restart_or_a_dropped_connection_mid_ingest_ends_it_with_one_clear_error_and_keeps_the_earlier_dataset() {
-    let Some(pg) = Cluster::new("server_faults") else { return };
+    let Some(pg) = Cluster::new("server_faults", 5490) else { return };
     let url = pg.url();
     let d = simulated_once("office", &[]).display().to_string();
     let (cloud, traj) = (format!("{d}/cloud.laz"), format!("{d}/trajectory.txt"));
@@ -202,5 +210,81 @@ fn a_server_restart_or_a_dropped_connection_mid_ingest_ends_it_with_one_clear_er
     let after = pg.state("office");
     assert_ne!(after.split(' ').next(), before.split(' ').next(), "a new dataset: {after}");
     assert_eq!(after.split(' ').skip(1).collect::<Vec<_>>(), before.split(' ').skip(1).collect::<Vec<_>>(), "the same result");
+    assert_eq!(pg.psql("faults", "SELECT count(*) FROM indoor.dataset WHERE status = 'loading' OR name IS NULL"), "0", "no failed load left");
+}
+
+/// A tmpfs of `mib` MiB mounted on a fresh directory, owned by the server's
+/// user; unmounted when it goes out of scope.
+struct SmallDisk {
+    dir: std::path::PathBuf,
+}
+
+impl SmallDisk {
+    fn new(tag: &str, mib: u32) -> Self {
+        let dir = std::env::temp_dir().join(format!("indoorload-{tag}-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let sh = |args: &[&str]| {
+            let out = Command::new(args[0]).args(&args[1..]).output().expect("runs");
+            assert!(out.status.success(), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
+        };
+        let d = dir.to_str().unwrap();
+        sh(&["mount", "-t", "tmpfs", "-o", &format!("size={mib}m"), "tmpfs", d]);
+        sh(&["chown", "postgres:postgres", d]);
+        SmallDisk { dir }
+    }
+
+    /// Grows it to `mib` MiB (frees space without touching the data).
+    fn grow(&self, mib: u32) {
+        let out = Command::new("mount").args(["-o", &format!("remount,size={mib}m"), self.dir.to_str().unwrap()]).output().unwrap();
+        assert!(out.status.success(), "remount: {}", String::from_utf8_lossy(&out.stderr));
+    }
+}
+
+impl Drop for SmallDisk {
+    fn drop(&mut self) {
+        let _ = Command::new("umount").arg(&self.dir).output();
+        let _ = std::fs::remove_dir(&self.dir);
+    }
+}
+
+#[test]
+fn a_full_disk_stops_the_ingest_naming_the_space_it_needs_and_the_other_datasets_still_read() {
+    if !Cluster::possible("full_disk") {
+        return;
+    }
+    // Made before the cluster, so unmounted after it is dropped.
+    let disk = SmallDisk::new("full-disk", 48);
+    let Some(pg) = Cluster::new("full_disk", 5530) else { return };
+    // Every table of the datasets goes to a tablespace on the small disk.
+    pg.psql("faults", &format!("CREATE TABLESPACE small LOCATION '{}'", disk.dir.display()));
+    pg.psql("faults", "ALTER DATABASE faults SET default_tablespace = small");
+    let url = pg.url();
+    let scan = |scene: &str| {
+        let d = simulated_once(scene, &[]).display().to_string();
+        (format!("{d}/cloud.laz"), format!("{d}/trajectory.txt"))
+    };
+    let (tiny, tiny_traj) = scan("tiny");
+    let out = run(&url, &["ingest", &tiny, "--trajectory", &tiny_traj, "--dataset", "tiny"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let before = pg.state("tiny");
+
+    // The office scan (about 180 MB on the server) does not fit.
+    let (office, office_traj) = scan("office");
+    let out = run(&url, &["ingest", &office, "--trajectory", &office_traj, "--dataset", "office"]);
+    let e = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(!out.status.success(), "{e}");
+    let line = e.lines().find(|l| l.starts_with("error:")).unwrap_or_else(|| panic!("one error: {e}"));
+    assert!(line.contains("disk is full") && line.contains("MiB there") && line.contains("1633505 points"), "{line}");
+    let mib: u64 = line.split("needs about ").nth(1).and_then(|r| r.split(' ').next()).and_then(|v| v.parse().ok()).expect("the space needed");
+    assert!((150..=400).contains(&mib), "the office needs about 180 MB: {line}");
+    assert_eq!(pg.listed(), ["tiny"], "nothing half-visible");
+    assert_eq!(pg.state("tiny"), before, "the other dataset as it was");
+    assert!(pg.psql("faults", "SELECT count(*) FROM ds_tiny.spaces").parse::<i64>().unwrap() > 0, "and it reads");
+
+    // Space freed: the same command succeeds.
+    disk.grow(512);
+    let out = run(&url, &["ingest", &office, "--trajectory", &office_traj, "--dataset", "office"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(pg.listed(), ["office", "tiny"]);
     assert_eq!(pg.psql("faults", "SELECT count(*) FROM indoor.dataset WHERE status = 'loading' OR name IS NULL"), "0", "no failed load left");
 }
