@@ -98,7 +98,7 @@ pub fn refine(d: &DoorFound, pts: &PointIndex, p: &DoorParams) -> DoorFound {
     let mut fz: Vec<f64> =
         local.iter().filter(|(a, x, z)| a.abs() < d.width / 2.0 - FLOOR_JAMB_MARGIN && x.abs() < FLOOR_ACROSS && (z - d.center[2]).abs() < FLOOR_DZ).map(|t| t.2).collect();
     if fz.len() >= MIN_FLOOR_POINTS {
-        out.center[2] = median(&mut fz).unwrap_or(f64::NAN);
+        out.center[2] = to_resolution(median(&mut fz).unwrap_or(f64::NAN));
     }
     let floor = out.center[2];
     // Jambs: per height band and side, the points along the wall nearest the
@@ -132,10 +132,10 @@ pub fn refine(d: &DoorFound, pts: &PointIndex, p: &DoorParams) -> DoorFound {
         let (l, r) = (median(&mut lefts).unwrap_or(f64::NAN), median(&mut rights).unwrap_or(f64::NAN));
         let w = l + r;
         if (w - d.width).abs() < MAX_CHANGE {
-            out.width = w;
+            out.width = to_resolution(w);
             let shift = (l - r) / 2.0;
-            out.center[0] += u[0] * shift;
-            out.center[1] += u[1] * shift;
+            out.center[0] = to_resolution(out.center[0] + u[0] * shift);
+            out.center[1] = to_resolution(out.center[1] + u[1] * shift);
         }
     }
     // Lintel (or ceiling) over the middle of the opening.
@@ -145,10 +145,20 @@ pub fn refine(d: &DoorFound, pts: &PointIndex, p: &DoorParams) -> DoorFound {
         tops.sort_by(f64::total_cmp);
         let top = tops[tops.len() / LINTEL_PERCENTILE_DIVISOR];
         if (top - floor - d.height).abs() < MAX_CHANGE {
-            out.height = top - floor;
+            out.height = to_resolution(top - floor);
         }
     }
     out
+}
+
+/// What the points' measures are rounded to, m: far below their noise (mm).
+/// The thinned points are cell means, whose last bits follow the order the
+/// cloud was read in; on this grid a rerun (`process --from doors`) gives the
+/// same door, bit for bit.
+pub const RESOLUTION_M: f64 = 1e-6;
+
+fn to_resolution(v: f64) -> f64 {
+    (v / RESOLUTION_M).round() * RESOLUTION_M
 }
 
 #[cfg(test)]
