@@ -43,8 +43,17 @@ tier "unit tests and tests/offline" cargo test "${profile[@]}" --workspace --lib
 tier "doctests" cargo test "${profile[@]}" --workspace --doc -- --test-threads=2
 # Everything against PostGIS, end to end through the binary (tests/e2e).
 tier "end to end (tests/e2e)" cargo test "${profile[@]}" --test e2e -- --test-threads=2 "${extra[@]}"
-echo "test: results (unit tests of the library and the binary, tests/offline, doctests, tests/e2e):" >&2
-grep -E '^test result:|^test: .*: [0-9]+ s$' "$log" >&2 || true
+# Many loads at once for 60 s, on a cluster of its own, after the other tests.
+if [ "$(id -u)" = 0 ] && command -v pg_createcluster >/dev/null; then
+  tier "soak (scripts/soak.sh 60)" bash scripts/soak.sh 60
+elif [ -n "${CI:-}" ]; then
+  echo "test: the soak cannot run here (it needs root and pg_createcluster)" | tee -a "$log" >&2
+  status=1
+else
+  echo "scripts/soak.sh: needs root and pg_createcluster" >> "$skips"
+fi
+echo "test: results (unit tests of the library and the binary, tests/offline, doctests, tests/e2e, the soak):" >&2
+grep -E '^test result:|^test: .*: [0-9]+ s$|^soak: ' "$log" >&2 || true
 n=0
 [ -f "$skips" ] && n=$(wc -l < "$skips")
 if [ "$n" -gt 0 ]; then
