@@ -98,7 +98,7 @@ pub fn refine(d: &DoorFound, pts: &PointIndex, p: &DoorParams) -> DoorFound {
     let mut fz: Vec<f64> =
         local.iter().filter(|(a, x, z)| a.abs() < d.width / 2.0 - FLOOR_JAMB_MARGIN && x.abs() < FLOOR_ACROSS && (z - d.center[2]).abs() < FLOOR_DZ).map(|t| t.2).collect();
     if fz.len() >= MIN_FLOOR_POINTS {
-        out.center[2] = to_resolution(median(&mut fz).unwrap_or(f64::NAN));
+        out.center[2] = median(&mut fz).unwrap_or(f64::NAN);
     }
     let floor = out.center[2];
     // Jambs: per height band and side, the points along the wall nearest the
@@ -134,8 +134,8 @@ pub fn refine(d: &DoorFound, pts: &PointIndex, p: &DoorParams) -> DoorFound {
         if (w - d.width).abs() < MAX_CHANGE {
             out.width = to_resolution(w);
             let shift = (l - r) / 2.0;
-            out.center[0] = to_resolution(out.center[0] + u[0] * shift);
-            out.center[1] = to_resolution(out.center[1] + u[1] * shift);
+            out.center[0] += u[0] * shift;
+            out.center[1] += u[1] * shift;
         }
     }
     // Lintel (or ceiling) over the middle of the opening.
@@ -151,10 +151,12 @@ pub fn refine(d: &DoorFound, pts: &PointIndex, p: &DoorParams) -> DoorFound {
     out
 }
 
-/// What the points' measures are rounded to, m: far below their noise (mm).
-/// The thinned points are cell means, whose last bits follow the order the
-/// cloud was read in; on this grid a rerun (`process --from doors`) gives the
-/// same door, bit for bit.
+/// What the points' width and height are rounded to, m: far below their noise
+/// (mm). The thinned points are cell means, whose last bits follow the order
+/// the cloud was read in; on this grid a rerun (`process --from doors`) gives
+/// the same measures, bit for bit. (Rounding the centre as well moved a
+/// navigation node of `plan:corridors:8` and its route p90 from 1.156 to 1.208:
+/// the centre is left as measured.)
 pub const RESOLUTION_M: f64 = 1e-6;
 
 fn to_resolution(v: f64) -> f64 {
