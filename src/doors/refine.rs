@@ -132,7 +132,7 @@ pub fn refine(d: &DoorFound, pts: &PointIndex, p: &DoorParams) -> DoorFound {
         let (l, r) = (median(&mut lefts).unwrap_or(f64::NAN), median(&mut rights).unwrap_or(f64::NAN));
         let w = l + r;
         if (w - d.width).abs() < MAX_CHANGE {
-            out.width = to_resolution(w);
+            out.width = w;
             let shift = (l - r) / 2.0;
             out.center[0] += u[0] * shift;
             out.center[1] += u[1] * shift;
@@ -145,22 +145,10 @@ pub fn refine(d: &DoorFound, pts: &PointIndex, p: &DoorParams) -> DoorFound {
         tops.sort_by(f64::total_cmp);
         let top = tops[tops.len() / LINTEL_PERCENTILE_DIVISOR];
         if (top - floor - d.height).abs() < MAX_CHANGE {
-            out.height = to_resolution(top - floor);
+            out.height = top - floor;
         }
     }
     out
-}
-
-/// What the points' width and height are rounded to, m: far below their noise
-/// (mm). The thinned points are cell means, whose last bits follow the order
-/// the cloud was read in; on this grid a rerun (`process --from doors`) gives
-/// the same measures, bit for bit. (Rounding the centre as well moved a
-/// navigation node of `plan:corridors:8` and its route p90 from 1.156 to 1.208:
-/// the centre is left as measured.)
-pub const RESOLUTION_M: f64 = 1e-6;
-
-fn to_resolution(v: f64) -> f64 {
-    (v / RESOLUTION_M).round() * RESOLUTION_M
 }
 
 #[cfg(test)]

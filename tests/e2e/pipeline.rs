@@ -271,7 +271,11 @@ fn graph_rows(db: &ScratchDb) -> Vec<String> {
 /// Every row a stage from `walkable` on writes, for comparing two runs.
 fn derived_rows(db: &ScratchDb) -> Vec<String> {
     let mut rows = graph_rows(db);
-    rows.extend(db.query("SELECT 'door', id, ST_AsText(geom), width_m, height_m, method, space_a, space_b, storey FROM indoor.door ORDER BY id"));
+    // Width and height to the nanometre: measured on the thinned points, cell means whose
+    // last bits follow the order the cloud was read in (a height once came back 1e-15 m apart).
+    rows.extend(db.query(
+        "SELECT 'door', id, ST_AsText(geom), round(width_m::numeric, 9), round(height_m::numeric, 9), method, space_a, space_b, storey FROM indoor.door ORDER BY id",
+    ));
     rows.extend(db.query("SELECT 'space', id, kind, ST_AsText(geom), storey FROM indoor.space ORDER BY id"));
     rows.extend(db.query(
         "SELECT 'voxel', count(*) FILTER (WHERE walkable), count(*) FILTER (WHERE dynamic), count(*) FILTER (WHERE in_door),
