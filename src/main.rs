@@ -41,7 +41,6 @@ async fn run(cli: Cli) -> anyhow::Result<ExitCode> {
     }
 }
 
-/// A write to a reader that went away (`indoorload datasets list | head -1`): not a failure.
 /// `e` and its causes, each once: a cause whose text its error's message
 /// already ends with (a stage error that shows its cause) is not repeated.
 fn message(e: &anyhow::Error) -> String {
@@ -59,6 +58,7 @@ fn message(e: &anyhow::Error) -> String {
     out
 }
 
+/// A write to a reader that went away (`indoorload datasets list | head -1`): not a failure.
 fn is_broken_pipe(e: &anyhow::Error) -> bool {
     e.chain().any(|c| c.downcast_ref::<std::io::Error>().is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe))
 }

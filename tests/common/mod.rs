@@ -3,7 +3,7 @@
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::{Child, Command, Output, Stdio};
 use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex, OnceLock};
@@ -91,6 +91,28 @@ pub fn bin() -> PathBuf {
 /// Run the binary with `DATABASE_URL = db` and return its output.
 pub fn run(db: &str, args: &[&str]) -> Output {
     Command::new(bin()).env("DATABASE_URL", db).env("NO_COLOR", "1").args(args).output().expect("binary runs")
+}
+
+/// Start the binary with `DATABASE_URL = db`, its output piped (for a test
+/// that signals it, faults its server, or runs several at once).
+pub fn spawn(db: &str, args: &[&str]) -> Child {
+    Command::new(bin()).env("DATABASE_URL", db).env("NO_COLOR", "1").args(args).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().expect("binary runs")
+}
+
+/// Wait for `child` at most `limit` (else kill it and fail, naming `what`):
+/// its output and how long the wait took.
+pub fn wait_within(mut child: Child, limit: std::time::Duration, what: &str) -> (Output, std::time::Duration) {
+    let t = std::time::Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if t.elapsed() > limit {
+            let _ = child.kill();
+            let out = child.wait_with_output().unwrap();
+            panic!("{what}: still running after {limit:?}: {}", String::from_utf8_lossy(&out.stderr));
+        }
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    let took = t.elapsed();
+    (child.wait_with_output().unwrap(), took)
 }
 
 /// Project root.

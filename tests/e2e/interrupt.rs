@@ -7,7 +7,7 @@
 use crate::common;
 use common::*;
 
-use std::process::{Child, Command, Output, Stdio};
+use std::process::{Child, Command, Output};
 use std::time::{Duration, Instant};
 
 /// The promise: stopped this soon after the signal.
@@ -19,27 +19,13 @@ fn office() -> (String, String) {
     (format!("{d}/cloud.laz"), format!("{d}/trajectory.txt"))
 }
 
-fn spawn(db: &ScratchDb, args: &[&str]) -> Child {
-    Command::new(bin()).env("DATABASE_URL", &db.url).env("NO_COLOR", "1").args(args).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap()
-}
-
 fn signal(child: &Child, sig: &str) {
     assert!(Command::new("kill").args([sig, &child.id().to_string()]).status().unwrap().success());
 }
 
-/// Wait for the child, returning its output and how long it took.
-fn wait(mut child: Child, limit: Duration) -> (Output, Duration) {
-    let t = Instant::now();
-    while child.try_wait().unwrap().is_none() {
-        if t.elapsed() > limit {
-            let _ = child.kill();
-            let out = child.wait_with_output().unwrap();
-            panic!("still running {limit:?} after the signal: {}", String::from_utf8_lossy(&out.stderr));
-        }
-        std::thread::sleep(Duration::from_millis(10));
-    }
-    let took = t.elapsed();
-    (child.wait_with_output().unwrap(), took)
+/// Wait for the child after its signal, returning its output and how long it took.
+fn wait(child: Child, limit: Duration) -> (Output, Duration) {
+    wait_within(child, limit, "after the signal")
 }
 
 fn until(db: &ScratchDb, sql: &str, what: &str) {
@@ -98,7 +84,7 @@ fn signals_stop_the_mat_within_two_seconds_and_kill_9_leaves_nothing_behind() {
     assert!(!before.is_empty() && !before.ends_with(" 0"), "a whole dataset: {before}");
 
     // Ctrl-C while a replacing ingest runs its MAT.
-    let child = spawn(&db, &ingest);
+    let child = spawn(&db.url, &ingest);
     extraction_running(&db, "office");
     std::thread::sleep(Duration::from_millis(800));
     signal(&child, "-INT");
@@ -114,7 +100,7 @@ fn signals_stop_the_mat_within_two_seconds_and_kill_9_leaves_nothing_behind() {
 
     // SIGTERM while `process` runs its MAT: the transaction is rolled back.
     let id = before.split(' ').next().unwrap().to_string();
-    let child = spawn(&db, &["process", "--dataset", "office"]);
+    let child = spawn(&db.url, &["process", "--dataset", "office"]);
     until(
         &db,
         &format!("SELECT count(*) FROM pg_locks WHERE locktype = 'advisory' AND database = (SELECT oid FROM pg_database WHERE datname = current_database()) AND classid = {} AND objid = {id} AND objsubid = 2 AND granted", indoorload::db::LOCK_NS),
@@ -131,7 +117,7 @@ fn signals_stop_the_mat_within_two_seconds_and_kill_9_leaves_nothing_behind() {
     clean(&db);
 
     // kill -9 during the MAT: the nameless load stays until the next command removes it.
-    let child = spawn(&db, &ingest);
+    let child = spawn(&db.url, &ingest);
     extraction_running(&db, "office");
     std::thread::sleep(Duration::from_millis(800));
     signal(&child, "-KILL");

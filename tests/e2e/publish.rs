@@ -6,7 +6,7 @@
 use crate::common;
 use common::*;
 
-use std::process::{Child, Command, Output, Stdio};
+use std::process::{Child, Output};
 use std::time::{Duration, Instant};
 
 /// The built-in `tiny` scene, simulated once per run: (cloud, trajectory).
@@ -20,22 +20,9 @@ fn ingest(db: &ScratchDb, scan: &(String, String), name: &str) {
     assert!(out.status.success(), "ingest {name}: {}", String::from_utf8_lossy(&out.stderr));
 }
 
-fn spawn(db: &ScratchDb, args: &[&str]) -> Child {
-    Command::new(bin()).env("DATABASE_URL", &db.url).env("NO_COLOR", "1").args(args).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap()
-}
-
 /// Wait for `child` at most `limit`; a child still running then is killed and the test fails.
-fn finish(mut child: Child, limit: Duration, what: &str) -> Output {
-    let t = Instant::now();
-    while child.try_wait().unwrap().is_none() {
-        if t.elapsed() > limit {
-            let _ = child.kill();
-            let out = child.wait_with_output().unwrap();
-            panic!("{what} still running after {limit:?} (a deadlock?): {}", String::from_utf8_lossy(&out.stderr));
-        }
-        std::thread::sleep(Duration::from_millis(50));
-    }
-    child.wait_with_output().unwrap()
+fn finish(child: Child, limit: Duration, what: &str) -> Output {
+    wait_within(child, limit, &format!("{what} (a deadlock?)")).0
 }
 
 fn id_of(db: &ScratchDb, name: &str) -> i32 {
@@ -83,7 +70,7 @@ fn readers_of_another_dataset_never_wait_for_a_replacing_ingest() {
     let (expected, _) = read_all();
     assert!(expected.iter().all(|&n| n > 0), "dataset b has all of it: {expected:?}");
 
-    let child = spawn(&db, &["ingest", &scan.0, "--trajectory", &scan.1, "--dataset", "a"]);
+    let child = spawn(&db.url, &["ingest", &scan.0, "--trajectory", &scan.1, "--dataset", "a"]);
     // The new load's extraction runs once its partitions are attached while its row is still nameless.
     let extracting = "SELECT count(*) FROM indoor.dataset d JOIN pg_class c ON c.relname = 'voxel_p' || d.id
                       JOIN pg_inherits i ON i.inhrelid = c.oid WHERE d.pending_name = 'a' AND d.status = 'loading' AND d.name IS NULL";
@@ -139,13 +126,13 @@ fn process_and_drop_at_the_same_time_never_deadlock() {
 
     // The same dataset: the drop waits for the process (or the process finds it gone), both end.
     let a = id_of(&db, "a");
-    let p = spawn(&db, &["process", "--dataset", "a"]);
+    let p = spawn(&db.url, &["process", "--dataset", "a"]);
     let t = Instant::now();
     while !locked(&db, a) {
         assert!(t.elapsed() < Duration::from_secs(60), "process never started");
         std::thread::sleep(Duration::from_millis(20));
     }
-    let d = spawn(&db, &["datasets", "drop", "a"]);
+    let d = spawn(&db.url, &["datasets", "drop", "a"]);
     let (pd, dd) = (finish(p, limit, "process a"), finish(d, limit, "datasets drop a"));
     no_deadlock(&pd, "process a");
     no_deadlock(&dd, "drop a");
@@ -157,10 +144,10 @@ fn process_and_drop_at_the_same_time_never_deadlock() {
     // The drop first: a process started just after it finds nothing or waits, never half a dataset.
     let c = id_of(&db, "c");
     let before_b = db.scalar(&format!("SELECT count(*) FROM indoor.door WHERE dataset_id = {}", id_of(&db, "b")));
-    let d = spawn(&db, &["datasets", "drop", "c"]);
-    let p = spawn(&db, &["process", "--dataset", "c"]);
+    let d = spawn(&db.url, &["datasets", "drop", "c"]);
+    let p = spawn(&db.url, &["process", "--dataset", "c"]);
     // Another dataset processed while c goes: its long transaction and c's brief drops meet on the parents.
-    let pb = spawn(&db, &["process", "--dataset", "b"]);
+    let pb = spawn(&db.url, &["process", "--dataset", "b"]);
     let (dd, pd, pbd) = (finish(d, limit, "drop c"), finish(p, limit, "process c"), finish(pb, limit, "process b"));
     for (o, w) in [(&dd, "drop c"), (&pd, "process c"), (&pbd, "process b")] {
         no_deadlock(o, w);

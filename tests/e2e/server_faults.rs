@@ -10,7 +10,7 @@
 use crate::common;
 use common::*;
 
-use std::process::{Child, Command, Output, Stdio};
+use std::process::{Child, Command};
 use std::time::{Duration, Instant};
 
 /// The promise: a command whose server went away ends this soon.
@@ -120,23 +120,10 @@ impl Drop for Cluster {
     }
 }
 
-fn spawn(url: &str, args: &[&str]) -> Child {
-    Command::new(bin()).env("DATABASE_URL", url).env("NO_COLOR", "1").args(args).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap()
-}
-
 /// Waits for `child`, which must fail within [`FAIL_WITHIN`] of `since` with an error naming `phase`.
 fn fails_naming(child: Child, since: Instant, phase: &str) -> String {
-    let mut child = child;
-    while child.try_wait().unwrap().is_none() {
-        if since.elapsed() > FAIL_WITHIN {
-            let _ = child.kill();
-            let out = child.wait_with_output().unwrap();
-            panic!("still running {FAIL_WITHIN:?} after the fault: {}", String::from_utf8_lossy(&out.stderr));
-        }
-        std::thread::sleep(Duration::from_millis(20));
-    }
+    let (out, _) = wait_within(child, FAIL_WITHIN.saturating_sub(since.elapsed()), "after the fault");
     let took = since.elapsed();
-    let out: Output = child.wait_with_output().unwrap();
     let e = String::from_utf8_lossy(&out.stderr).into_owned();
     assert!(!out.status.success(), "it failed: {e}");
     assert!(!e.contains("panicked"), "{e}");
