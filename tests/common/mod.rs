@@ -44,6 +44,21 @@ impl ScratchDb {
         Self { name, url }
     }
 
+    /// A copy of the database `template` (`CREATE DATABASE … TEMPLATE`), named
+    /// as [`ScratchDb::new`] names it. Nothing may be connected to `template`
+    /// meanwhile: the templates of [`demo_copy`] are read by no test.
+    pub fn copy_of(tag: &str, template: &str) -> Self {
+        static COPYING: Mutex<()> = Mutex::new(());
+        let n = N.fetch_add(1, Ordering::SeqCst);
+        let prefix = std::env::var("INDOORLOAD_TEST_DB_PREFIX").unwrap_or_else(|_| "il_t_".into());
+        let name = format!("{prefix}{tag}_{}_{n}", std::process::id());
+        let _one_at_a_time = COPYING.lock().unwrap_or_else(|e| e.into_inner());
+        admin(&format!("DROP DATABASE IF EXISTS {name}"));
+        admin(&format!("CREATE DATABASE {name} TEMPLATE {template}"));
+        let url = format!("{}/{name}", server());
+        Self { name, url }
+    }
+
     /// Run SQL, return rows as `|`-separated text lines.
     pub fn query(&self, sql: &str) -> Vec<String> {
         let out = Command::new("psql").args([&self.url, "-qAt", "-v", "ON_ERROR_STOP=1", "-c", sql]).output().expect("psql runs");
@@ -251,22 +266,67 @@ extern "C" fn drop_shared_dbs() {
     }
 }
 
-/// A scratch database holding the built-in `scene` (simulated once,
-/// [`simulated_once`]) ingested with the full extraction as dataset `scene`,
-/// made once per test run for the tests that only read it (they must not
-/// change it); dropped when the test binary exits.
+/// Add `name` to the databases dropped when the test binary exits.
+fn drop_at_exit(name: &str) {
+    let mut names = SHARED_DBS.lock().unwrap_or_else(|e| e.into_inner());
+    if names.is_empty() {
+        atexit(drop_shared_dbs);
+    }
+    names.push(name.to_string());
+}
+
+/// What `indoorload demo` made, once per test run: its database (read by no
+/// test, only copied), its output directory and its stdout.
+struct Demo {
+    template: ScratchDb,
+    dir: PathBuf,
+    stdout: String,
+}
+
+static DEMO: OnceLock<Demo> = OnceLock::new();
+
+/// `indoorload demo` (the built-in two-storey scene, simulated and ingested
+/// as dataset `demo`), run once per test run: each caller gets a database of
+/// its own holding that result ([`ScratchDb::copy_of`]), a copy of the
+/// demo's output directory to write beside, and the demo's stdout.
+pub fn demo_copy(tag: &str) -> (ScratchDb, PathBuf, String) {
+    let demo = DEMO.get_or_init(|| {
+        let template = ScratchDb::new("demo_template");
+        drop_at_exit(&template.name);
+        let dir = temp_dir("demo_template");
+        let stdout = ok(&run(&template.url, &["demo", "-o", dir.to_str().unwrap()]));
+        Demo { template, dir, stdout }
+    });
+    let db = ScratchDb::copy_of(tag, &demo.template.name);
+    let dir = temp_dir(tag);
+    copy_tree(&demo.dir, &dir);
+    (db, dir, demo.stdout.clone())
+}
+
+static TEMPLATES: Mutex<BTreeMap<String, &'static OnceLock<ScratchDb>>> = Mutex::new(BTreeMap::new());
+
+/// A database of the built-in `scene` (simulated once, [`simulated_once`])
+/// ingested with the full extraction as dataset `scene`, once per test run,
+/// that no test reads or changes: each caller gets a copy of its own
+/// ([`ScratchDb::copy_of`]), to read or change, dropped with it.
+pub fn ingested_copy(scene: &str, tag: &str) -> ScratchDb {
+    let cell = *TEMPLATES.lock().unwrap_or_else(|e| e.into_inner()).entry(scene.to_string()).or_insert_with(|| &*Box::leak(Box::new(OnceLock::new())));
+    let template = cell.get_or_init(|| {
+        let db = ScratchDb::new(&format!("template_{scene}"));
+        drop_at_exit(&db.name);
+        ingest_scene(&db, &simulated_once(scene, &[]), scene, true);
+        db
+    });
+    ScratchDb::copy_of(tag, &template.name)
+}
+
+/// One copy of [`ingested_copy`]'s `scene` shared by the tests that only
+/// read it (they must not change it); dropped when the test binary exits.
 pub fn ingested_once(scene: &str) -> &'static ScratchDb {
     let cell = *SHARED.lock().unwrap_or_else(|e| e.into_inner()).entry(scene.to_string()).or_insert_with(|| &*Box::leak(Box::new(OnceLock::new())));
     cell.get_or_init(|| {
-        let db = ScratchDb::new(&format!("shared_{scene}"));
-        {
-            let mut names = SHARED_DBS.lock().unwrap_or_else(|e| e.into_inner());
-            if names.is_empty() {
-                atexit(drop_shared_dbs);
-            }
-            names.push(db.name.clone());
-        }
-        ingest_scene(&db, &simulated_once(scene, &[]), scene, true);
+        let db = ingested_copy(scene, &format!("shared_{scene}"));
+        drop_at_exit(&db.name);
         db
     })
 }

@@ -97,7 +97,8 @@ fn office_scene_exports_a_clean_partition_and_graph() {
 
 #[test]
 fn two_storey_scene_exports_a_clean_partition_and_graph() {
-    let (d, text) = scene_with("two_storey", ingested_once("two_storey"), None);
+    // the demo is the two_storey scene (its database is a copy of the demo's)
+    let (d, text) = scene_with("demo", &demo_copy("gml_demo").0, None);
     assert!(d.transfer_boundaries > 0, "the stairs meet their floors without doors: {}", d.summary());
     // the ramp's cell follows its slope (0.3 m up onto the stage): its floor face rises
     let doc = roxmltree::Document::parse(&text).unwrap();

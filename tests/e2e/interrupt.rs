@@ -75,11 +75,10 @@ fn clean(db: &ScratchDb) {
 
 #[test]
 fn signals_stop_the_mat_within_two_seconds_and_kill_9_leaves_nothing_behind() {
-    let db = ScratchDb::new("interrupt");
+    // the office ingested (a copy of the run's one ingest of it)
+    let db = ingested_copy("office", "interrupt");
     let scan = office();
     let ingest = ["ingest", &scan.0, "--trajectory", &scan.1, "--dataset", "office"];
-    let out = run(&db.url, &ingest);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let before = state(&db, "office");
     assert!(!before.is_empty() && !before.ends_with(" 0"), "a whole dataset: {before}");
 

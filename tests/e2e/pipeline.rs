@@ -164,9 +164,7 @@ fn process_reruns_with_new_parameters_and_a_failed_rerun_keeps_the_old_result() 
 
 #[test]
 fn demo_runs_the_two_storey_building_with_the_hard_cases() {
-    let db = ScratchDb::new("demo");
-    let dir = temp_dir("demo");
-    let out = ok(&run(&db.url, &["demo", "-o", dir.to_str().unwrap()]));
+    let (db, dir, out) = demo_copy("demo");
     assert!(out.contains("IndoorGML"), "{out}");
     assert!(dir.join("demo.geojson").exists());
     validate_gml(&dir.join("demo.gml"));
@@ -289,18 +287,16 @@ fn derived_rows(db: &ScratchDb) -> Vec<String> {
 
 /// The stats keys of this dataset's last run, sorted.
 fn stage_keys(db: &ScratchDb) -> Vec<String> {
-    db.query("SELECT k FROM indoor.dataset, jsonb_object_keys(stats->'stages') k WHERE name = 't' ORDER BY k")
+    db.query("SELECT k FROM indoor.dataset, jsonb_object_keys(stats->'stages') k WHERE name = 'demo' ORDER BY k")
 }
 
 #[test]
 fn process_from_any_stage_runs_only_it_and_the_later_ones_and_gives_the_same_result() {
     // `--from` takes every stage of the registry (indoorload::stage::Stage); what
     // the earlier stages stored is read back, so they do not run again.
-    let db = ScratchDb::new("from");
-    let dir = simulate_scene("two_storey", "from");
-    ingest_scene(&db, &dir, "t", false);
+    let (db, _, _) = demo_copy("from");
     let first = derived_rows(&db);
-    let leaks = db.scalar("SELECT stats->'leaks' FROM indoor.dataset WHERE name = 't'");
+    let leaks = db.scalar("SELECT stats->'leaks' FROM indoor.dataset WHERE name = 'demo'");
     assert!(first.iter().any(|r| r.starts_with("stage_voxel|component|")), "the clusters stage stored its components: {first:?}");
     // The stats keys each stage records (indoorload::stage::Stage::stats_keys), in run order.
     let keys: [(&str, &[&str]); 9] = [
@@ -316,13 +312,13 @@ fn process_from_any_stage_runs_only_it_and_the_later_ones_and_gives_the_same_res
     ];
     for n in (1..keys.len()).rev() {
         let from = keys[n].0;
-        let out = ok(&run(&db.url, &["process", "--dataset", "t", "--from", from]));
+        let out = ok(&run(&db.url, &["process", "--dataset", "demo", "--from", from]));
         assert!(out.contains("doors"), "{out}");
         let mut want: Vec<String> = keys[n..].iter().flat_map(|(_, k)| k.iter().map(|s| s.to_string())).collect();
         want.sort();
         assert_eq!(stage_keys(&db), want, "--from {from} ran other stages");
         assert_eq!(derived_rows(&db), first, "--from {from} changed the result");
-        assert_eq!(db.scalar("SELECT stats->'leaks' FROM indoor.dataset WHERE name = 't'"), leaks, "--from {from}: the leak report");
+        assert_eq!(db.scalar("SELECT stats->'leaks' FROM indoor.dataset WHERE name = 'demo'"), leaks, "--from {from}: the leak report");
     }
-    assert!(!run(&db.url, &["process", "--dataset", "t", "--from", "nosuch"]).status.success());
+    assert!(!run(&db.url, &["process", "--dataset", "demo", "--from", "nosuch"]).status.success());
 }
