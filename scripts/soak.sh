@@ -50,10 +50,13 @@ layers() {
     (SELECT md5(string_agg(ST_AsEWKT(ST_SnapToGrid(geom, 1e-6)), ';' ORDER BY id)) FROM ds_$1.spaces))"
 }
 
-# The reference, and a first version of every dataset.
-for d in ref a b c d shared proc; do
-  "$BIN" -q ingest "$cloud" --trajectory "$traj" --dataset "$d" >/dev/null
+# The reference, a lone ingest; then a first version of every dataset, all at once.
+"$BIN" -q ingest "$cloud" --trajectory "$traj" --dataset ref >/dev/null
+pids=()
+for d in a b c d shared proc; do
+  "$BIN" -q ingest "$cloud" --trajectory "$traj" --dataset "$d" >/dev/null & pids+=($!)
 done
+for p in "${pids[@]}"; do wait "$p" || { echo "soak: a first ingest failed" >&2; exit 1; }; done
 ref="$(layers ref)"
 doors="$(psql "$DATABASE_URL" -qAt -c "SELECT min(id) || ' ' || max(id) FROM ds_ref.doors")"
 from_door="door:${doors% *}"
