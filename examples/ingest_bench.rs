@@ -176,6 +176,13 @@ fn scan(pps: u64) {
     let bin = binary();
     let dir = root.join(format!("target/bench/scan_{pps}"));
     let url = url();
+    // The scorer is checked before the run, so a missing one costs no minutes of ingest.
+    let py = root.join(".venv-score/bin/python");
+    let score_py = root.join("../shared/bench/score.py");
+    if let Some(missing) = [&py, &score_py].into_iter().find(|p| !p.is_file()) {
+        eprintln!("ingest_bench --scan: the scorer is missing: {} (run `bash scripts/setup-scorer.sh`; score.py lives in ../shared/bench)", missing.display());
+        std::process::exit(2);
+    }
     if !dir.join("truth.json").exists() {
         simulate_walk(&dir, pps, "laz");
     }
@@ -199,12 +206,21 @@ fn scan(pps: u64) {
         (r.get::<_, i64>(0), r.get::<_, f64>(1), bpp, q)
     });
     println!("scan two_storey at {pps} points/s: {n} points, end to end {wall:.1} s ({:.2} M points/s), peak RSS {:.0} MiB, {bpp:.2} bytes/point, {q:.1} patches per 1 m box", n as f64 / wall / 1e6, rss / 1048576.0);
-    let py = root.join(".venv-score/bin/python");
-    let out = std::process::Command::new(py)
+    let out = match std::process::Command::new(&py)
         .env("DATABASE_URL", &url)
-        .args([root.join("../shared/bench/score.py").to_str().unwrap(), "--truth", dir.join("truth.json").to_str().unwrap(), "--dataset", &name])
+        .args([score_py.to_str().unwrap(), "--truth", dir.join("truth.json").to_str().unwrap(), "--dataset", &name])
         .output()
-        .unwrap();
+    {
+        Ok(out) => out,
+        Err(e) => {
+            eprintln!("ingest_bench --scan: cannot run the scorer {}: {e}", py.display());
+            std::process::exit(2);
+        }
+    };
+    if !out.status.success() {
+        eprintln!("ingest_bench --scan: the scorer failed ({}): {}", out.status, String::from_utf8_lossy(&out.stderr).trim());
+        std::process::exit(1);
+    }
     let text = String::from_utf8_lossy(&out.stdout);
     println!("{}", text.lines().last().unwrap_or("scorer printed nothing"));
 }
