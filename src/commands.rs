@@ -89,11 +89,11 @@ pub async fn ingest_cmd(url: &str, a: IngestArgs) -> Result<IngestOutcome> {
         }),
     };
     // Check the files before touching the database.
-    let (info, _) = ingest::read_inputs(&req).context("ingest")?;
-    let est = indoorload::ingest::memory::estimate(info.min, info.max, info.n_points, config.voxel.size);
-    let need = DiskNeed { bytes: indoorload::ingest::memory::disk_bytes(info.n_points, &est), points: info.n_points, voxels: est.voxels };
+    let inputs = ingest::read_inputs(&req).context("ingest")?;
+    let (n, est) = (inputs.info.n_points, &inputs.estimate);
+    let need = DiskNeed { bytes: indoorload::ingest::memory::disk_bytes(n, est), points: n, voxels: est.voxels };
     let mut client = db::open(url).await.context("database")?;
-    let loaded = ingest::load(url, &mut client, &req).await.context("ingest").map_err(|e| need.explain(e))?;
+    let loaded = ingest::load_inputs(url, &mut client, &req, inputs).await.context("ingest").map_err(|e| need.explain(e))?;
     if req.load_only {
         if let Err(e) = ingest::publish_loaded(&mut client, &loaded).await {
             indoorload::db::dataset::abort(&mut client, loaded.id).await;

@@ -102,10 +102,9 @@ pub fn parse_size(s: &str) -> Result<u64, String> {
     Ok((v * (1u64 << shift) as f64) as u64)
 }
 
-/// Refuse the ingest when the estimate is above `--max-memory` (or, without
+/// Refuse the ingest of `info` when its estimate `e` is above `--max-memory` (or, without
 /// it, above the available memory).
-pub fn check(req: &IngestRequest, info: &CloudInfo) -> Result<(), IngestError> {
-    let e = estimate(info.min, info.max, info.n_points, req.config.voxel.size);
+pub fn check(req: &IngestRequest, info: &CloudInfo, e: &Estimate) -> Result<(), IngestError> {
     let (limit, from) = match req.max_memory {
         Some(m) => (m, "--max-memory".to_string()),
         None => match available() {

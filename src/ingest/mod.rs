@@ -461,8 +461,19 @@ pub fn patch_format(info: &CloudInfo, transformed: bool, grid: Grid) -> PatchFor
     PatchFormat { scale, offset: if transformed { grid.origin } else { info.offset } }
 }
 
+/// What [`read_inputs`] found in the files, checked.
+#[derive(Debug, Clone)]
+pub struct Inputs {
+    /// The cloud's header (bounds after `--transform`).
+    pub info: CloudInfo,
+    /// The trajectory (after `--transform`; empty without one).
+    pub trajectory: Vec<Sample>,
+    /// The peak memory and voxels the load is expected to take ([`memory::estimate`]).
+    pub estimate: memory::Estimate,
+}
+
 /// Check inputs that need no database, before anything is written.
-pub fn read_inputs(req: &IngestRequest) -> Result<(CloudInfo, Vec<Sample>), IngestError> {
+pub fn read_inputs(req: &IngestRequest) -> Result<Inputs, IngestError> {
     req.config.validate()?;
     if req.trajectory.is_none() && !req.load_only {
         return Err(IngestError::NoTrajectory);
@@ -497,15 +508,15 @@ pub fn read_inputs(req: &IngestRequest) -> Result<(CloudInfo, Vec<Sample>), Inge
     if let Some(g) = &req.transform {
         (info.min, info.max) = g.bounds(info.min, info.max);
     }
+    let estimate = memory::estimate(info.min, info.max, info.n_points, req.config.voxel.size);
     if info.n_points > 0 {
         check_trajectory_inside(req, &info, &traj)?;
-        memory::check(req, &info)?;
+        memory::check(req, &info, &estimate)?;
         // The points' clock against the trajectory's, on a sample (the whole range is checked again after the COPY).
         let sample = reader.sample_time_range(TIME_SAMPLE_RUNS, TIME_SAMPLE_RUN_POINTS)?;
-        check_time_overlap(req, sample, &traj)?;
-        check_time_cover(req, sample, &traj)?;
+        check_times(req, sample, &traj)?;
     }
-    Ok((info, traj))
+    Ok(Inputs { info, trajectory: traj, estimate })
 }
 
 /// Runs of points read, spread over the file, for the early time-overlap check.
@@ -562,6 +573,15 @@ fn outside_why(traj: &[Sample], inside: impl Fn([f64; 3]) -> bool) -> &'static s
     } else {
         "is the trajectory in another frame or CRS than the cloud (see --transform), or is that sample broken?"
     }
+}
+
+/// The points' times `range` against the trajectory's: they overlap
+/// ([`check_time_overlap`]) and the trajectory covers them
+/// ([`check_time_cover`]). Run on a sample before the stream and on the
+/// whole range after it.
+fn check_times(req: &IngestRequest, range: Option<(f64, f64)>, traj: &[Sample]) -> Result<(), IngestError> {
+    check_time_overlap(req, range, traj)?;
+    check_time_cover(req, range, traj)
 }
 
 fn check_time_overlap(req: &IngestRequest, range: Option<(f64, f64)>, traj: &[Sample]) -> Result<(), IngestError> {
@@ -634,8 +654,14 @@ fn check_time_cover(req: &IngestRequest, range: Option<(f64, f64)>, traj: &[Samp
 /// attach them ([`dataset::attach_new`]; unpublished: the row has no name
 /// until [`dataset::publish`]). On error the partial load is removed before returning.
 pub async fn load(url: &str, client: &mut Client, req: &IngestRequest) -> Result<Loaded, IngestError> {
+    let inputs = read_inputs(req)?;
+    load_inputs(url, client, req, inputs).await
+}
+
+/// [`load`] of inputs [`read_inputs`] has read and checked for `req`.
+pub async fn load_inputs(url: &str, client: &mut Client, req: &IngestRequest, inputs: Inputs) -> Result<Loaded, IngestError> {
     db::check_name(&req.dataset)?;
-    let (info, traj) = read_inputs(req)?;
+    let Inputs { info, trajectory: traj, .. } = inputs;
     // A georeferenced scan is in the target CRS (--srid), no longer in the file's.
     let file_crs = if req.transform.is_some() { None } else { info.epsg };
     let srid = req.srid.or(file_crs).unwrap_or(dataset::LOCAL_SRID);
@@ -731,8 +757,7 @@ async fn load_into(
         }
         (Err(e), _) => return Err(e),
     };
-    check_time_overlap(req, streamed.time_range, &traj)?;
-    check_time_cover(req, streamed.time_range, &traj)?;
+    check_times(req, streamed.time_range, &traj)?;
     let n_points = streamed.n_points;
     let read_s = t0.elapsed().as_secs_f64();
     stats.record("ingest", read_s, n_points, streamed.n_patches);
