@@ -97,10 +97,13 @@ fn qgis_opens_and_renders_every_layer_of_the_demo_dataset() {
     if let Some(reason) = qgis_missing() {
         return common::skip("qgis", &reason);
     }
-    let db = ScratchDb::new("qgisdemo");
-    let dir = temp_dir("qgisdemo");
-    let out = run(&db.url, &["demo", "-o", dir.to_str().unwrap()]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    // A copy of the run's demo database; the QGIS project stored in it names the database the
+    // demo ran in, so it is stored again for this one (the storeys stage, the last, republishes
+    // the layers and the project).
+    let (db, dir, _) = demo_copy("qgisdemo");
+    ok(&run(&db.url, &["process", "--dataset", "demo", "--from", "storeys"]));
+    let names_this_db = "SELECT position(convert_to('dbname=&apos;' || current_database() || '&apos;', 'UTF8') IN content) > 0 FROM public.qgis_projects WHERE name = 'demo'";
+    assert_eq!(db.scalar(names_this_db), "t", "the project's layers read this database");
     let schema = "ds_demo";
     let expect: serde_json::Map<String, serde_json::Value> = EXAMPLE_LAYERS
         .iter()
