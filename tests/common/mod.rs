@@ -34,27 +34,27 @@ impl ScratchDb {
     /// that uses it); the prefix is `INDOORLOAD_TEST_DB_PREFIX`, default `il_t_`
     /// (engineers sharing a server keep to their own names).
     pub fn new(tag: &str) -> Self {
+        Self::create(tag, "")
+    }
+
+    /// A copy of the database `template` (`CREATE DATABASE … TEMPLATE`), named
+    /// as [`ScratchDb::new`] names it. Nothing may be connected to `template`
+    /// meanwhile: the templates of [`demo_copy`] and [`ingested_copy`] are
+    /// read by no test.
+    pub fn copy_of(tag: &str, template: &str) -> Self {
+        static COPYING: Mutex<()> = Mutex::new(());
+        let _one_at_a_time = COPYING.lock().unwrap_or_else(|e| e.into_inner());
+        Self::create(tag, &format!(" TEMPLATE {template}"))
+    }
+
+    /// `CREATE DATABASE <prefix><tag>_<pid>_<n><options>` (see [`ScratchDb::new`]).
+    fn create(tag: &str, options: &str) -> Self {
         let n = N.fetch_add(1, Ordering::SeqCst);
         let prefix = std::env::var("INDOORLOAD_TEST_DB_PREFIX").unwrap_or_else(|_| "il_t_".into());
         assert!(prefix.chars().all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_'), "INDOORLOAD_TEST_DB_PREFIX {prefix:?}: lower-case letters, digits, _");
         let name = format!("{prefix}{tag}_{}_{n}", std::process::id());
         admin(&format!("DROP DATABASE IF EXISTS {name}"));
-        admin(&format!("CREATE DATABASE {name}"));
-        let url = format!("{}/{name}", server());
-        Self { name, url }
-    }
-
-    /// A copy of the database `template` (`CREATE DATABASE … TEMPLATE`), named
-    /// as [`ScratchDb::new`] names it. Nothing may be connected to `template`
-    /// meanwhile: the templates of [`demo_copy`] are read by no test.
-    pub fn copy_of(tag: &str, template: &str) -> Self {
-        static COPYING: Mutex<()> = Mutex::new(());
-        let n = N.fetch_add(1, Ordering::SeqCst);
-        let prefix = std::env::var("INDOORLOAD_TEST_DB_PREFIX").unwrap_or_else(|_| "il_t_".into());
-        let name = format!("{prefix}{tag}_{}_{n}", std::process::id());
-        let _one_at_a_time = COPYING.lock().unwrap_or_else(|e| e.into_inner());
-        admin(&format!("DROP DATABASE IF EXISTS {name}"));
-        admin(&format!("CREATE DATABASE {name} TEMPLATE {template}"));
+        admin(&format!("CREATE DATABASE {name}{options}"));
         let url = format!("{}/{name}", server());
         Self { name, url }
     }
