@@ -56,12 +56,13 @@ impl StageDef for SpacesStage {
         ctx.occupancy().await?;
         ctx.wall().await?;
         ctx.walk().await?;
+        ctx.dynamic().await?;
         let a = &ctx.art;
         let (door_vox, cuts, occ, wall) =
             (a.door_voxels.as_ref().expect("loaded"), a.cuts.as_ref().expect("loaded"), a.occupancy.as_ref().expect("loaded"), a.wall.as_ref().expect("loaded"));
         let n_walk = a.walk.as_ref().expect("loaded").len();
         let barriers: HashSet<VoxelKey> = door_vox.union(cuts).copied().collect();
-        let spaces = build_spaces(tx, ctx.input, config, occ.set(), &barriers, wall).await?;
+        let spaces = build_spaces(tx, ctx.input, config, occ.set(), a.dynamic.as_ref().expect("loaded"), &barriers, wall).await?;
         // A leak that is left: a walked door whose two sides are one space.
         let suspects = read::self_joining_doors(tx, id).await?;
         if !suspects.is_empty() {
@@ -92,7 +93,7 @@ struct Cluster {
 
 /// Build and write the spaces of dataset `input.id`.
 ///
-/// `occupied` are the occupied voxels without moving objects; `barriers` the
+/// `occupied` are the occupied voxels without moving objects, `moving` those; `barriers` the
 /// walkable voxels in no space (door frames, cut leaks), which no footprint
 /// takes; `walls` the wall-sheet voxels, which no footprint is pushed across.
 pub async fn build_spaces(
@@ -100,6 +101,7 @@ pub async fn build_spaces(
     input: &Input,
     config: &Config,
     occupied: &HashSet<VoxelKey>,
+    moving: &HashSet<VoxelKey>,
     barriers: &HashSet<VoxelKey>,
     walls: &HashSet<VoxelKey>,
 ) -> Result<Vec<SpaceOut>, ExtractError> {
@@ -132,7 +134,7 @@ pub async fn build_spaces(
         .iter()
         .map(|&cid| footprint::SpaceCells { id: cid as i64, cells: clusters[&cid].cells.clone(), keep: is_vertical(&clusters[&cid]) })
         .collect();
-    let filled = footprint::fill_footprints(occupied, &cells, barriers, walls, &config.spaces.fill_rule(grid.size));
+    let filled = footprint::fill_footprints(occupied, moving, &cells, barriers, walls, &config.spaces.fill_rule(grid.size));
     // The thinned points (local frame), on whose wall faces the outlines end.
     let points = PointIndex::new(&input.thinned, FACE_INDEX_CELL);
     let face_rule = config.spaces.face_rule(input.thin_cell);

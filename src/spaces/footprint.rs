@@ -12,6 +12,10 @@
 //! floor, a table, a cabinet, the ceiling) and not a *wall* (at least `wall_fill` of the
 //! voxels from `wall_low` to `wall_high` above the floor occupied: a wall or a
 //! full-height cabinet, which stop the growth), for at most `fill_distance`.
+//! A *raised* column (its lowest point a top `raised_low`–`raised_high` above
+//! the floor, no floor seen under it: a window sill, a cabinet's top) is not
+//! taken by the growth: whether it stands in the room or in a window bay
+//! beyond the wall line, its column does not say.
 //! Barrier columns (door frames, cut leaks), wall-sheet columns (a wall seen
 //! too sparsely for the wall test: the sill under a glass pane) and other
 //! spaces' columns are never taken, and stairs and ramps keep their own cells; the growth of a
@@ -34,7 +38,14 @@
 //! space's own footprint again); it takes nothing when it meets anything else:
 //! the outside or a wall's hollow (more than `snap_gap` columns in a row with
 //! no points: a sparse scan leaves holes of a few), another space, a barrier
-//! (a door, a cut leak) or a stair. A ray through an opening therefore takes
+//! (a door, a cut leak) or a stair. A ray crosses raised columns (the floor
+//! under a cabinet against a wall) but never starts from one (a ray along a
+//! sill would take its bay to the bay's end walls). An *empty* column is
+//! an unseen one where not even a moving object was seen: the empty columns right
+//! before the wall a ray ends on are the wall's hollow (a reveal, a shaft's gap)
+//! and not taken, and a ray that would take more than `snap_unseen_share` empty
+//! columns takes nothing (it runs through a closed shaft or cupboard, of which a
+//! few points of its top or walls were seen). A ray through an opening therefore takes
 //! nothing unless a wall closes it within reach, and a space's outline is
 //! filled out to the straight line of the wall it faces. Further passes cast
 //! from the columns the last one added (`snap_passes`): a strip filled along
@@ -66,6 +77,10 @@ pub struct FillRule {
     pub wall_fill: f64,
     /// Highest layer above the floor of the inside test.
     pub inside_high: i32,
+    /// Lowest layer above the floor of a raised column's lowest point (a sill's top).
+    pub raised_low: i32,
+    /// Highest layer above the floor of a raised column's lowest point.
+    pub raised_high: i32,
     /// Farthest a cell may be from the space's own voxels, in steps (voxels).
     pub max_steps: u32,
     /// Floors within this many layers are one level and compete for cells.
@@ -74,6 +89,8 @@ pub struct FillRule {
     pub snap_steps: u32,
     /// Most unseen columns in a row a ray of [`snap_to_walls`] crosses.
     pub snap_gap: u32,
+    /// Largest share of unseen columns among those a ray of [`snap_to_walls`] takes.
+    pub snap_unseen_share: f64,
     /// Passes of [`snap_to_walls`] (each casts from what the last one added).
     pub snap_passes: u32,
 }
@@ -81,11 +98,16 @@ pub struct FillRule {
 /// The grown footprint of every space that is not `keep`: space id → its
 /// columns (its own and the added ones), each once.
 ///
+/// `moving` are the moving-object voxels left out of `occupied`: a column that
+/// holds one was seen, though not as standing there, so it is no hollow
+/// ([`snap_to_walls`]).
+///
 /// `walls` are the wall-sheet voxels: neither the growth nor [`snap_to_walls`]
 /// crosses them (a wall seen too sparsely to pass the wall test, such as the
 /// sill under a glass pane, is still a wall).
 pub fn fill_footprints(
     occupied: &HashSet<VoxelKey>,
+    moving: &HashSet<VoxelKey>,
     spaces: &[SpaceCells],
     barriers: &HashSet<VoxelKey>,
     walls: &HashSet<VoxelKey>,
@@ -194,7 +216,7 @@ pub fn fill_footprints(
             }
             let footprints: Vec<Vec<(i32, i32)>> = members.iter().map(|s| grown.remove(&s.id).unwrap_or_default()).collect();
             if let Some(axes) = level_axes(&footprints) {
-                let scene = Obstacles { occupied, blocked: &blocked, sheets: &sheets };
+                let scene = Obstacles { occupied, moving, blocked: &blocked, sheets: &sheets };
                 for (s, own) in members.iter().zip(footprints) {
                     snap_to_walls(&scene, &mut taken, s.id, floor_k[&s.id], own, axes, rule);
                 }
@@ -222,8 +244,9 @@ enum Column {
     /// A wall (or full-height furniture): the ray ends and takes what it crossed.
     Wall,
     /// Nothing seen: a hole in a sparse scan (the ray goes on over up to `snap_gap`
-    /// of them in a row), a wall's hollow or the outside (more).
-    Unseen,
+    /// of them in a row), a wall's hollow or the outside (more). `empty` when not even
+    /// a moving object was seen there (what the hollow and share rules count).
+    Unseen { empty: bool },
     /// Another space, a barrier or a stair: the ray takes nothing.
     Stop,
 }
@@ -233,6 +256,8 @@ enum Column {
 pub struct Obstacles<'a> {
     /// Occupied voxels (the wall and inside tests).
     pub occupied: &'a HashSet<VoxelKey>,
+    /// Moving-object voxels: a column that holds one is unseen but not empty.
+    pub moving: &'a HashSet<VoxelKey>,
     /// Columns no ray crosses and no ray ends on: stairs and ramps of the level.
     pub blocked: &'a HashSet<(i32, i32)>,
     /// Wall-sheet columns of the level: a wall, however sparsely it was seen.
@@ -254,9 +279,13 @@ pub fn snap_to_walls(
 ) {
     // Each pass casts from the columns the last one added: rays along a wall from a
     // filled strip close the corners that the first rays could not see across.
+    // The first pass casts from the whole footprint: its raised columns are the space's
+    // own walkable voxels (a bed, a table the walk's floor reached), since the growth
+    // takes none; later passes never cast from a raised column a ray took.
     let mut from = own;
     for _ in 0..rule.snap_passes {
         from = snap_pass(scene, taken, id, kf, rule, &from, (u, v));
+        from.retain(|&c| casts(scene.occupied, c, kf, rule));
         if from.is_empty() {
             break;
         }
@@ -279,15 +308,15 @@ fn snap_pass(
         None if scene.blocked.contains(&c) => Column::Stop,
         None if scene.sheets.contains(&c) => Column::Wall,
         None => match column_kind(scene.occupied, c, kf, rule) {
-            Kind::Free => Column::Free,
+            Kind::Free | Kind::Raised => Column::Free,
             Kind::Wall => Column::Wall,
-            Kind::Outside => Column::Unseen,
+            Kind::Outside => Column::Unseen { empty: !(kf - 2..=kf + rule.inside_high).any(|k| scene.moving.contains(&(c.0, c.1, k))) },
         },
     };
     let mut add: Vec<(i32, i32)> = Vec::new();
     for &c in from {
         for d in [u, [-u[0], -u[1]], v, [-v[0], -v[1]]] {
-            add.extend(cast(c, d, rule.snap_steps, rule.snap_gap, |q| column(taken, q)));
+            add.extend(cast(c, d, rule, |q| column(taken, q)));
         }
     }
     add.sort_unstable();
@@ -300,12 +329,26 @@ fn snap_pass(
 }
 
 /// The columns a ray from `start` along unit vector `d` crosses before it ends on a
-/// [`Column::Wall`] or [`Column::Own`] column within `steps` columns; empty when it
-/// starts inside the footprint, meets a [`Column::Stop`], more than `gap`
-/// [`Column::Unseen`] ones in a row, or runs out of reach.
-fn cast(start: (i32, i32), d: [f64; 2], steps: u32, gap: u32, column: impl Fn((i32, i32)) -> Column) -> Vec<(i32, i32)> {
+/// [`Column::Wall`] or [`Column::Own`] column within `rule.snap_steps` columns, less
+/// the empty ones right before a wall; nothing when it starts inside the footprint,
+/// meets a [`Column::Stop`], more than `rule.snap_gap` [`Column::Unseen`] ones in a
+/// row, or runs out of reach, or when more than `rule.snap_unseen_share` of what it
+/// would take is empty (a run through a closed shaft or cupboard, whose inside shows
+/// a few points of its top, not over a sparsely seen floor, where moving objects
+/// were seen).
+fn cast(
+    start: (i32, i32),
+    d: [f64; 2],
+    rule: &FillRule,
+    column: impl Fn((i32, i32)) -> Column,
+) -> Vec<(i32, i32)> {
+    let (steps, gap) = (rule.snap_steps, rule.snap_gap);
+    let mostly_seen = |crossed: Vec<(i32, i32)>, unseen: usize| {
+        if (unseen as f64) > rule.snap_unseen_share * crossed.len() as f64 { Vec::new() } else { crossed }
+    };
     let mut crossed: Vec<(i32, i32)> = Vec::new();
-    let mut unseen = 0;
+    // Unseen columns in a row; empty ones in a row and in all.
+    let (mut unseen, mut empty_run, mut empty_total) = (0, 0, 0);
     let mut last = start;
     // Half-column steps, and a diagonal step taken as two 4-connected ones, so that a ray
     // never slips between the columns of a wall one voxel thick.
@@ -321,15 +364,27 @@ fn cast(start: (i32, i32), d: [f64; 2], steps: u32, gap: u32, column: impl Fn((i
         for &q in path {
             match column(q) {
                 Column::Free => {
-                    unseen = 0;
+                    (unseen, empty_run) = (0, 0);
                     crossed.push(q);
                 }
-                Column::Unseen if unseen < gap => {
+                Column::Unseen { empty } if unseen < gap => {
                     unseen += 1;
+                    if empty {
+                        empty_run += 1;
+                        empty_total += 1;
+                    } else {
+                        empty_run = 0;
+                    }
                     crossed.push(q);
                 }
-                Column::Own | Column::Wall => return crossed,
-                Column::Unseen | Column::Stop => return Vec::new(),
+                Column::Own => return mostly_seen(crossed, empty_total),
+                Column::Wall => {
+                    // The empty columns right before the wall are its hollow (a reveal, a
+                    // shaft's gap), not the room's.
+                    crossed.truncate(crossed.len() - empty_run);
+                    return mostly_seen(crossed, empty_total - empty_run);
+                }
+                Column::Unseen { .. } | Column::Stop => return Vec::new(),
             }
         }
         if crossed.len() as u32 >= steps {
@@ -395,6 +450,9 @@ enum Kind {
     Free,
     /// Inside, and at least `wall_fill` of `wall_low..=wall_high` occupied.
     Wall,
+    /// Inside and not a wall, its lowest point a top `raised_low..=raised_high`
+    /// above the floor with nothing seen under it: a sill or a cabinet's top.
+    Raised,
     /// Nothing seen from just under the floor up to `inside_high`.
     Outside,
 }
@@ -405,15 +463,26 @@ fn fillable(occupied: &HashSet<VoxelKey>, c: (i32, i32), kf: i32, rule: &FillRul
     column_kind(occupied, c, kf, rule) == Kind::Free
 }
 
+/// Whether a ray of [`snap_to_walls`] may start from column `c` that a ray took:
+/// any but a raised one (a ray along a sill would take its bay).
+fn casts(occupied: &HashSet<VoxelKey>, c: (i32, i32), kf: i32, rule: &FillRule) -> bool {
+    column_kind(occupied, c, kf, rule) != Kind::Raised
+}
+
 /// The [`Kind`] of column `(i, j)` over a floor at layer `kf`.
 fn column_kind(occupied: &HashSet<VoxelKey>, (i, j): (i32, i32), kf: i32, rule: &FillRule) -> Kind {
-    let inside = (kf - 2..=kf + rule.inside_high).any(|k| occupied.contains(&(i, j, k)));
-    if !inside {
+    let Some(lowest) = (kf - 2..=kf + rule.inside_high).find(|&k| occupied.contains(&(i, j, k))) else {
         return Kind::Outside;
-    }
+    };
     let layers = (rule.wall_high - rule.wall_low + 1).max(1);
     let filled = (kf + rule.wall_low..=kf + rule.wall_high).filter(|&k| occupied.contains(&(i, j, k))).count();
-    if (filled as f64) < rule.wall_fill * layers as f64 { Kind::Free } else { Kind::Wall }
+    if (filled as f64) >= rule.wall_fill * layers as f64 {
+        Kind::Wall
+    } else if (kf + rule.raised_low..=kf + rule.raised_high).contains(&lowest) {
+        Kind::Raised
+    } else {
+        Kind::Free
+    }
 }
 
 #[cfg(test)]
@@ -426,10 +495,13 @@ mod test {
             wall_high: 26,
             wall_fill: 0.5,
             inside_high: 50,
+            raised_low: 4,
+            raised_high: 17,
             max_steps: 14,
             level_gap: 10,
             snap_steps: 0,
             snap_gap: 0,
+            snap_unseen_share: 1.0,
             snap_passes: 1,
         }
     }
@@ -459,7 +531,7 @@ mod test {
         let occ = room();
         // Walkable: everything but the cabinet and a one-voxel band along the walls.
         let cells: Vec<VoxelKey> = (1..19).flat_map(|i| (1..9).map(move |j| (i, j, 0))).filter(|c| !((15..20).contains(&c.0) && c.1 < 3)).collect();
-        let out = fill_footprints(&occ, &[SpaceCells { id: 1, cells, keep: false }], &HashSet::new(), &HashSet::new(), &rule());
+        let out = fill_footprints(&occ, &HashSet::new(), &[SpaceCells { id: 1, cells, keep: false }], &HashSet::new(), &HashSet::new(), &rule());
         let got: HashSet<(i32, i32)> = out[&1].iter().copied().collect();
         // The whole 20 × 10 interior, not the walls, not beyond them.
         assert_eq!(got.len(), 200);
@@ -488,6 +560,7 @@ mod test {
         let stair: Vec<VoxelKey> = vec![(12, 9, 3)];
         let out = fill_footprints(
             &occ,
+            &HashSet::new(),
             &[
                 SpaceCells { id: 1, cells: a, keep: false },
                 SpaceCells { id: 2, cells: b, keep: false },
@@ -534,6 +607,7 @@ mod test {
         let landing: Vec<VoxelKey> = (0..8).flat_map(|i| (0..8).map(move |j| (i, j, 0))).collect();
         let out = fill_footprints(
             &occ,
+            &HashSet::new(),
             &[
                 SpaceCells { id: 1, cells: landing, keep: false },
                 SpaceCells { id: 2, cells: stair, keep: true },
@@ -565,7 +639,7 @@ mod test {
         occ.extend(flight.iter().copied());
         let landing: Vec<VoxelKey> = (0..8).flat_map(|i| (0..8).map(move |j| (i, j, 0))).collect();
         let spaces = [SpaceCells { id: 1, cells: landing, keep: false }, SpaceCells { id: 2, cells: flight, keep: true }];
-        let out = fill_footprints(&occ, &spaces, &HashSet::new(), &HashSet::new(), &FillRule { snap_steps: 20, snap_gap: 3, ..rule() });
+        let out = fill_footprints(&occ, &HashSet::new(), &spaces, &HashSet::new(), &HashSet::new(), &FillRule { snap_steps: 20, snap_gap: 3, ..rule() });
         let got: HashSet<(i32, i32)> = out[&1].iter().copied().collect();
         assert!(got.contains(&(19, 0)), "beside the flight the floor is the landing's, up to the wall");
         assert!(!got.iter().any(|c| c.0 >= 10 && c.1 >= 4), "not under the flight");
@@ -595,7 +669,7 @@ mod test {
         occ.extend(flight.iter().copied());
         let floor: Vec<VoxelKey> = (0..8).flat_map(|i| (0..6).map(move |j| (i, j, 40))).collect();
         let spaces = [SpaceCells { id: 1, cells: floor, keep: false }, SpaceCells { id: 2, cells: flight, keep: true }];
-        let out = fill_footprints(&occ, &spaces, &HashSet::new(), &HashSet::new(), &FillRule { snap_steps: 20, snap_gap: 3, ..rule() });
+        let out = fill_footprints(&occ, &HashSet::new(), &spaces, &HashSet::new(), &HashSet::new(), &FillRule { snap_steps: 20, snap_gap: 3, ..rule() });
         assert!(out[&1].iter().all(|c| c.0 < 8), "not over the void: {:?}", out[&1].iter().filter(|c| c.0 >= 8).count());
     }
 
@@ -625,14 +699,14 @@ mod test {
         occ.retain(|c| !(30..32).contains(&c.0) || c.1 < 0 || c.1 > 9);
         let space = [SpaceCells { id: 1, cells, keep: false }];
         // The growth alone stops 14 columns beyond the walkable voxels (i = 23).
-        let grown = fill_footprints(&occ, &space, &HashSet::new(), &HashSet::new(), &rule());
+        let grown = fill_footprints(&occ, &HashSet::new(), &space, &HashSet::new(), &HashSet::new(), &rule());
         assert_eq!(grown[&1].iter().map(|c| c.0).max(), Some(23));
         // A reach of 20 columns closes the 16 up to the wall; 10 do not reach it and take nothing.
-        let snapped = fill_footprints(&occ, &space, &HashSet::new(), &HashSet::new(), &FillRule { snap_steps: 20, snap_gap: 3, ..rule() });
+        let snapped = fill_footprints(&occ, &HashSet::new(), &space, &HashSet::new(), &HashSet::new(), &FillRule { snap_steps: 20, snap_gap: 3, ..rule() });
         assert_eq!(snapped[&1].len(), 400, "the whole 40 × 10 interior, the unseen columns too");
-        let no_gap = fill_footprints(&occ, &space, &HashSet::new(), &HashSet::new(), &FillRule { snap_steps: 20, snap_gap: 1, ..rule() });
+        let no_gap = fill_footprints(&occ, &HashSet::new(), &space, &HashSet::new(), &HashSet::new(), &FillRule { snap_steps: 20, snap_gap: 1, ..rule() });
         assert_eq!(no_gap[&1].len(), grown[&1].len(), "two unseen columns in a row stop a ray that crosses one");
-        let short = fill_footprints(&occ, &space, &HashSet::new(), &HashSet::new(), &FillRule { snap_steps: 10, snap_gap: 3, ..rule() });
+        let short = fill_footprints(&occ, &HashSet::new(), &space, &HashSet::new(), &HashSet::new(), &FillRule { snap_steps: 10, snap_gap: 3, ..rule() });
         assert_eq!(short[&1].len(), grown[&1].len());
     }
 
@@ -649,6 +723,7 @@ mod test {
         let cells: Vec<VoxelKey> = cells.iter().flat_map(|c| (0..4).map(move |n| (c.0 + 10 * n, c.1, 0))).filter(|c| c.0 < 39).collect();
         let out = fill_footprints(
             &occ,
+            &HashSet::new(),
             &[SpaceCells { id: 1, cells: cells.clone(), keep: false }],
             &HashSet::new(),
             &HashSet::new(),
@@ -663,6 +738,7 @@ mod test {
         let b: Vec<VoxelKey> = (21..40).flat_map(|i| (0..10).map(move |j| (i, j, 0))).collect();
         let out = fill_footprints(
             &occ2,
+            &HashSet::new(),
             &[SpaceCells { id: 1, cells: a, keep: false }, SpaceCells { id: 2, cells: b, keep: false }],
             &HashSet::new(),
             &HashSet::new(),
@@ -684,11 +760,11 @@ mod test {
         let space = [SpaceCells { id: 1, cells, keep: false }];
         let snap = FillRule { snap_steps: 30, snap_gap: 3, ..rule() };
         let sheet: HashSet<VoxelKey> = (0..10).flat_map(|j| (1..40).map(move |k| (40, j, k))).collect();
-        let with = fill_footprints(&occ, &space, &HashSet::new(), &sheet, &snap);
+        let with = fill_footprints(&occ, &HashSet::new(), &space, &HashSet::new(), &sheet, &snap);
         assert_eq!(with[&1].len(), 400, "up to the sheet, the whole interior");
         // Without the sheet the rays run on through the sparse wall into the unseen outside, and take nothing.
-        let without = fill_footprints(&occ, &space, &HashSet::new(), &HashSet::new(), &snap);
-        assert_eq!(without[&1].len(), fill_footprints(&occ, &space, &HashSet::new(), &HashSet::new(), &rule())[&1].len());
+        let without = fill_footprints(&occ, &HashSet::new(), &space, &HashSet::new(), &HashSet::new(), &snap);
+        assert_eq!(without[&1].len(), fill_footprints(&occ, &HashSet::new(), &space, &HashSet::new(), &HashSet::new(), &rule())[&1].len());
     }
 
     #[test]
@@ -717,11 +793,87 @@ mod test {
         let sheet: HashSet<VoxelKey> = (-1..=10).flat_map(|j| (1..40).map(move |k| (20, j, k))).collect();
         let room_2 = |out: &HashMap<i64, Vec<(i32, i32)>>| out[&1].iter().filter(|c| c.0 > 20).count();
         // Without the sheet room 1 grows under the glass and on into room 2.
-        assert!(room_2(&fill_footprints(&occ, &spaces, &HashSet::new(), &HashSet::new(), &rule())) > 0);
-        let with = fill_footprints(&occ, &spaces, &HashSet::new(), &sheet, &rule());
+        assert!(room_2(&fill_footprints(&occ, &HashSet::new(), &spaces, &HashSet::new(), &HashSet::new(), &rule())) > 0);
+        let with = fill_footprints(&occ, &HashSet::new(), &spaces, &HashSet::new(), &sheet, &rule());
         assert_eq!(room_2(&with), 0);
         assert!(!with[&1].iter().chain(&with[&2]).any(|c| c.0 == 20), "the window's columns are nobody's");
         assert_eq!(with[&1].len(), 200);
+    }
+
+    #[test]
+    fn a_window_bays_sill_is_not_taken_and_a_cabinet_with_no_floor_seen_is_taken_by_a_ray() {
+        // The first test's room; its wall j = 10 has a window bay at i in 5..10: the wall is
+        // a sill up to k = 11 there, the sill's top (k = 11) runs 3 columns out (j = 11..13),
+        // the bay's end walls stand at i = 4 and i = 10 and its glass (j = 14) was not seen.
+        let mut occ = room();
+        for i in 5..10 {
+            for k in 12..40 {
+                occ.remove(&(i, 10, k));
+            }
+            for j in 11..14 {
+                occ.insert((i, j, 11));
+            }
+        }
+        for i in [4, 10] {
+            for j in 11..14 {
+                occ.extend((0..40).map(|k| (i, j, k)));
+            }
+        }
+        // The cabinet's floor was not seen (its top at k = 11 was).
+        for i in 15..20 {
+            for j in 0..3 {
+                occ.remove(&(i, j, 0));
+            }
+        }
+        let cells: Vec<VoxelKey> = (1..19).flat_map(|i| (1..9).map(move |j| (i, j, 0))).filter(|c| !((15..20).contains(&c.0) && c.1 < 3)).collect();
+        let space = [SpaceCells { id: 1, cells, keep: false }];
+        let cabinet = |out: &HashMap<i64, Vec<(i32, i32)>>| out[&1].iter().filter(|c| (15..20).contains(&c.0) && c.1 < 3).count();
+        let bay = |out: &HashMap<i64, Vec<(i32, i32)>>| out[&1].iter().filter(|c| c.1 > 10).count();
+        // The growth takes neither the sill's top nor the cabinet's.
+        let grown = fill_footprints(&occ, &HashSet::new(), &space, &HashSet::new(), &HashSet::new(), &rule());
+        assert_eq!((cabinet(&grown), bay(&grown)), (0, 0));
+        // The rays take the cabinet (they end on the wall behind it) and not the bay (its glass is unseen).
+        let snapped = fill_footprints(&occ, &HashSet::new(), &space, &HashSet::new(), &HashSet::new(), &FillRule { snap_steps: 20, snap_gap: 3, ..rule() });
+        assert_eq!(cabinet(&snapped), 15);
+        assert_eq!(bay(&snapped), 0);
+        // Were the sill's top a floor column (as without the rule), the growth would take the bay.
+        let flat = FillRule { raised_low: 30, raised_high: 30, ..rule() };
+        assert_eq!(bay(&fill_footprints(&occ, &HashSet::new(), &space, &HashSet::new(), &HashSet::new(), &flat)), 15);
+    }
+
+    #[test]
+    fn the_unseen_columns_right_before_a_wall_are_its_hollow_and_not_taken() {
+        // The long room, walked up to i < 10, with nothing seen at i = 38 and 39 (a reveal or a
+        // shaft's gap before the far wall at i = 40).
+        let (mut occ, cells) = long_room();
+        occ.retain(|c| !(38..40).contains(&c.0) || c.1 < 0 || c.1 > 9);
+        let space = [SpaceCells { id: 1, cells, keep: false }];
+        let out = fill_footprints(&occ, &HashSet::new(), &space, &HashSet::new(), &HashSet::new(), &FillRule { snap_steps: 40, snap_gap: 3, ..rule() });
+        let far = out[&1].iter().map(|c| c.0).max();
+        assert_eq!(far, Some(37), "up to the hollow, not into it");
+        assert_eq!(out[&1].len(), 380);
+    }
+
+    /// What [`cast`] takes along +i from (0, 0) over the columns `row` (column i = 1, 2, ...).
+    fn cast_over(row: &[Column]) -> usize {
+        let rule = FillRule { snap_steps: 20, snap_gap: 3, snap_unseen_share: 0.5, ..rule() };
+        cast((0, 0), [1.0, 0.0], &rule, |q| row.get(q.0 as usize - 1).copied().unwrap_or(Column::Stop)).len()
+    }
+
+    #[test]
+    fn a_ray_through_a_closed_shaft_takes_nothing_and_one_where_moving_objects_were_seen_takes_it_all() {
+        let (f, e, m) = (Column::Free, Column::Unseen { empty: true }, Column::Unseen { empty: false });
+        // A shaft: empty columns with two seen points of its top, then its far wall.
+        assert_eq!(cast_over(&[e, f, e, e, f, e, Column::Wall]), 0);
+        // The same run where moving objects were seen is a sparse floor: all six are taken.
+        assert_eq!(cast_over(&[m, f, m, m, f, m, Column::Wall]), 6);
+        // A floor mostly seen, with an empty column: taken, all but the empty one before the wall.
+        assert_eq!(cast_over(&[f, e, f, f, e, Column::Wall]), 4);
+        // Back to the footprint over one seen and one empty column: a hole, half empty, filled.
+        assert_eq!(cast_over(&[f, e, Column::Own]), 2);
+        assert_eq!(cast_over(&[e, e, Column::Own]), 0);
+        // More than snap_gap unseen in a row: the outside.
+        assert_eq!(cast_over(&[f, m, m, m, m, Column::Wall]), 0);
     }
 
     #[test]
@@ -763,7 +915,7 @@ mod test {
             }
         }
         let rule = FillRule { max_steps: 4, snap_steps: 30, snap_gap: 3, snap_passes: 3, ..rule() };
-        let out = fill_footprints(&occ, &[SpaceCells { id: 1, cells: walked.clone(), keep: false }], &HashSet::new(), &HashSet::new(), &rule);
+        let out = fill_footprints(&occ, &HashSet::new(), &[SpaceCells { id: 1, cells: walked.clone(), keep: false }], &HashSet::new(), &HashSet::new(), &rule);
         let got: HashSet<(i32, i32)> = out[&1].iter().copied().collect();
         assert!(got.is_subset(&room), "nothing beyond the walls: {:?}", got.difference(&room).count());
         assert!(got.len() * 100 >= room.len() * 97, "{} of {} columns (walked {})", got.len(), room.len(), walked.len());

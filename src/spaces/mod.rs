@@ -116,6 +116,8 @@ pub struct SpaceParams {
     pub fill_distance: f64,
     /// The wall test of a column (`[spaces.wall]`).
     pub wall: WallTestParams,
+    /// Raised columns: sills and furniture tops with no floor seen under them (`[spaces.raised]`).
+    pub raised: RaisedParams,
     /// Footprints pushed out to the walls they face (`[spaces.snap]`).
     pub snap: SnapParams,
     /// Outline edges moved onto the wall faces (`[spaces.face]`).
@@ -154,6 +156,7 @@ impl Default for SpaceParams {
             door: DoorSpaceParams::default(),
             fill_distance: 1.0,
             wall: WallTestParams::default(),
+            raised: RaisedParams::default(),
             snap: SnapParams::default(),
             face: FaceParams::default(),
             inside_high: 3.5,
@@ -198,6 +201,7 @@ impl SpaceParams {
         check_nonneg("spaces.fill_distance", self.fill_distance, 10.0)?;
         check_nonneg("spaces.snap.reach", self.snap.reach, 10.0)?;
         check_nonneg("spaces.snap.gap", self.snap.gap, 2.0)?;
+        check_nonneg("spaces.snap.unseen_share", self.snap.unseen_share, 1.0)?;
         check_count("spaces.snap.passes", self.snap.passes as usize, 0, 100)?;
         check_nonneg("spaces.face.reach", self.face.reach, 1.0)?;
         check_nonneg("spaces.face.inside", self.face.inside, 1.0)?;
@@ -207,6 +211,8 @@ impl SpaceParams {
         check_range("spaces.wall.high", self.wall.high, self.wall.low, 5.0)?;
         check_range("spaces.wall.fill", self.wall.fill, 0.0, 1.0)?;
         check_range("spaces.inside_high", self.inside_high, self.wall.high, 20.0)?;
+        check_nonneg("spaces.raised.low", self.raised.low, 5.0)?;
+        check_range("spaces.raised.high", self.raised.high, self.raised.low, self.inside_high)?;
         check_nonneg("spaces.level_gap", self.level_gap, 10.0)?;
         check_range("spaces.corridor.min_elongation", self.corridor.min_elongation, 0.0, 1000.0)?;
         check_count("spaces.corridor.min_doors", self.corridor.min_doors, 0, 1000)?;
@@ -227,10 +233,13 @@ impl SpaceParams {
             wall_high: v(self.wall.high),
             wall_fill: self.wall.fill,
             inside_high: v(self.inside_high),
+            raised_low: v(self.raised.low),
+            raised_high: v(self.raised.high),
             max_steps: (self.fill_distance / voxel).round() as u32,
             level_gap: v(self.level_gap).max(1),
             snap_steps: (self.snap.reach / voxel).round() as u32,
             snap_gap: (self.snap.gap / voxel).round() as u32,
+            snap_unseen_share: self.snap.unseen_share,
             snap_passes: self.snap.passes,
         }
     }
@@ -329,6 +338,13 @@ pub struct SnapParams {
     /// [`footprint::snap_to_walls`] crosses, m (holes in a sparse scan; a
     /// wall's hollow is behind its seen face, the outside is wider).
     pub gap: f64,
+    /// Largest share of empty columns (nothing seen from the floor to
+    /// `inside_high`, not even a moving object) among those a ray of
+    /// [`footprint::snap_to_walls`] takes (default 0.5): a sparsely seen floor
+    /// has holes among columns that saw the floor, furniture or the ceiling; a
+    /// ray that is more empty than seen runs through a closed shaft or
+    /// cupboard, of which a few points of its top or walls were seen.
+    pub unseen_share: f64,
     /// Passes of [`footprint::snap_to_walls`]: each casts its rays from the
     /// columns the last one added, so a strip filled along one wall reaches
     /// the corners beside it (default 3, set by hand: a room's corner needs 2).
@@ -340,6 +356,7 @@ impl Default for SnapParams {
         Self {
             reach: 2.0,
             gap: 0.3,
+            unseen_share: 0.5,
             passes: 3,
         }
     }
@@ -462,6 +479,32 @@ impl Default for WallTestParams {
             high: 1.8,
             fill: 0.5,
         }
+    }
+}
+
+/// Raised columns ([`footprint`], `[spaces.raised]`): a column whose lowest
+/// point seen is a top between `low` and `high` above the floor, with no floor
+/// seen under it, is a window sill or a cabinet's top. The scanner saw its top
+/// and not the floor, so whether it stands in the room or in a window bay
+/// beyond the wall line is not known from the column: the growth does not take
+/// it, and a ray to a wall does (under a cabinet against a wall), and no ray
+/// starts from it (a ray along a sill would take the bay to its end walls).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct RaisedParams {
+    /// Lowest top of a raised column above the floor, m: over skirting,
+    /// thresholds and floor noise (a voxel or two), under the lowest sill or
+    /// low cabinet (0.4–0.5 m).
+    pub low: f64,
+    /// Highest top of a raised column above the floor, m: window sills and
+    /// counters are 0.6–1.1 m; a column seen only higher up (a high shelf, the
+    /// ceiling) is inside as before.
+    pub high: f64,
+}
+
+impl Default for RaisedParams {
+    fn default() -> Self {
+        Self { low: 0.3, high: 1.2 }
     }
 }
 
