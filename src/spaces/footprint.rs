@@ -469,8 +469,23 @@ fn casts(occupied: &HashSet<VoxelKey>, c: (i32, i32), kf: i32, rule: &FillRule) 
     column_kind(occupied, c, kf, rule) != Kind::Raised
 }
 
-/// The [`Kind`] of column `(i, j)` over a floor at layer `kf`.
+/// The [`Kind`] of column `(i, j)` over a floor at layer `kf`. A column is
+/// raised only as part of a raised surface: when at least two of its four
+/// neighbours would be raised too (a sill or a cabinet's top is several
+/// columns wide; a lone column whose lowest point is a wall's face seen from
+/// some height up, along an oblique wall's staircase of columns, is not).
 fn column_kind(occupied: &HashSet<VoxelKey>, (i, j): (i32, i32), kf: i32, rule: &FillRule) -> Kind {
+    match lone_kind(occupied, (i, j), kf, rule) {
+        Kind::Raised => {
+            let around = [(1, 0), (-1, 0), (0, 1), (0, -1)].iter().filter(|(di, dj)| lone_kind(occupied, (i + di, j + dj), kf, rule) == Kind::Raised).count();
+            if around >= 2 { Kind::Raised } else { Kind::Free }
+        }
+        other => other,
+    }
+}
+
+/// The [`Kind`] of column `(i, j)` by itself (its neighbours not looked at).
+fn lone_kind(occupied: &HashSet<VoxelKey>, (i, j): (i32, i32), kf: i32, rule: &FillRule) -> Kind {
     let Some(lowest) = (kf - 2..=kf + rule.inside_high).find(|&k| occupied.contains(&(i, j, k))) else {
         return Kind::Outside;
     };
@@ -839,6 +854,26 @@ mod test {
         // Were the sill's top a floor column (as without the rule), the growth would take the bay.
         let flat = FillRule { raised_low: 30, raised_high: 30, ..rule() };
         assert_eq!(bay(&fill_footprints(&occ, &HashSet::new(), &space, &HashSet::new(), &HashSet::new(), &flat)), 15);
+    }
+
+    #[test]
+    fn a_lone_raised_column_along_a_wall_is_taken_by_the_growth() {
+        // The first test's room; the column (10, 9) by its wall j = 10 shows no floor and
+        // the wall's face from k = 8 up (an oblique wall's column): alone, it is no sill.
+        let mut occ = room();
+        occ.remove(&(10, 9, 0));
+        occ.insert((10, 9, 8));
+        let cells: Vec<VoxelKey> = (1..19).flat_map(|i| (1..9).map(move |j| (i, j, 0))).collect();
+        let out = fill_footprints(&occ, &HashSet::new(), &[SpaceCells { id: 1, cells, keep: false }], &HashSet::new(), &HashSet::new(), &rule());
+        assert!(out[&1].contains(&(10, 9)));
+        // Two columns beside it raised too: a surface, not taken.
+        for i in [9, 11] {
+            occ.remove(&(i, 9, 0));
+            occ.insert((i, 9, 8));
+        }
+        let cells: Vec<VoxelKey> = (1..19).flat_map(|i| (1..9).map(move |j| (i, j, 0))).collect();
+        let out = fill_footprints(&occ, &HashSet::new(), &[SpaceCells { id: 1, cells, keep: false }], &HashSet::new(), &HashSet::new(), &rule());
+        assert!(!out[&1].contains(&(10, 9)));
     }
 
     #[test]

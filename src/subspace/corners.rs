@@ -13,8 +13,10 @@
 //! 2. A corner where the ring turns away from the space (a reflex corner) by
 //!    at least `corner.min_turn_deg`, between two edges of at least
 //!    `corner.min_edge`, gets a node `corner.clearance` from both edges,
-//!    on the bisector, when that point lies in the space's sight area and no
-//!    node is nearer than `corner.clearance`.
+//!    on the bisector, when that point lies in the space's sight area, not in a
+//!    stair's or ramp's footprint (where a space's outline overlaps one, the
+//!    floor there is the flight's: the export gives it to the flight's cell),
+//!    and no node is nearer than `corner.clearance`.
 //! 3. Each such node is joined by a straight edge to every node of the graph
 //!    (and every other corner node) it sees inside the sight area.
 
@@ -109,8 +111,9 @@ fn sees(sight: &MultiPolygon<f64>, a: [f64; 2], b: [f64; 2]) -> bool {
 }
 
 /// Add the inner-corner nodes of `poly` and their edges to `g` (see the
-/// module docs); lines of sight are tested against `sight`.
-pub fn add_corner_nodes(g: &mut SubspaceGraph, poly: &MultiPolygon<f64>, sight: &MultiPolygon<f64>, p: &CornerParams) {
+/// module docs); lines of sight are tested against `sight`, and no corner
+/// node stands in `flights` (the footprints of the stairs and ramps).
+pub fn add_corner_nodes(g: &mut SubspaceGraph, poly: &MultiPolygon<f64>, sight: &MultiPolygon<f64>, flights: &MultiPolygon<f64>, p: &CornerParams) {
     if !p.enabled || g.nodes.is_empty() {
         return;
     }
@@ -119,7 +122,8 @@ pub fn add_corner_nodes(g: &mut SubspaceGraph, poly: &MultiPolygon<f64>, sight: 
         let ring = ccw_points(&part.exterior().simplify(p.simplify));
         for q in reflex_points(&ring, p) {
             let clear = |x: [f64; 2]| dist2d(x, q) >= p.clearance;
-            if corners.len() < p.max_nodes && sight.contains(&geo::Point::new(q[0], q[1])) && g.nodes.iter().all(|n| clear(n.pos)) && corners.iter().all(|c| clear(*c)) {
+            let at = geo::Point::new(q[0], q[1]);
+            if corners.len() < p.max_nodes && sight.contains(&at) && !flights.contains(&at) && g.nodes.iter().all(|n| clear(n.pos)) && corners.iter().all(|c| clear(*c)) {
                 corners.push(q);
             }
         }
@@ -174,7 +178,10 @@ mod test {
         };
         g.edges = vec![SubEdge { a: 0, b: 2, line: vec![[6.5, 1.7], [9.0, 1.0]] }, SubEdge { a: 2, b: 1, line: vec![[9.0, 1.0], [8.3, 3.5]] }];
         let along_axis: f64 = g.edges.iter().map(|e| e.length()).sum();
-        add_corner_nodes(&mut g, &poly, &poly, &CornerParams::default());
+        let mut in_flight = g.clone();
+        add_corner_nodes(&mut in_flight, &poly, &poly, &MultiPolygon(vec![geo::Rect::new((8.0, 1.0), (9.0, 2.0)).to_polygon()]), &CornerParams::default());
+        assert_eq!(in_flight.nodes.len(), 3, "no corner node where a stair's footprint covers the corner");
+        add_corner_nodes(&mut g, &poly, &poly, &MultiPolygon(vec![]), &CornerParams::default());
         assert_eq!(g.nodes.len(), 4);
         let c = 3;
         let via: f64 = g.edges.iter().filter(|e| e.b == c && (e.a == 0 || e.a == 1)).map(|e| e.length()).sum();
@@ -182,7 +189,7 @@ mod test {
         assert!(via < along_axis * 0.8, "round the corner {via:.2} m, along the axis {along_axis:.2} m");
         // off: nothing added
         let mut h = SubspaceGraph { nodes: g.nodes[..3].to_vec(), edges: vec![] };
-        add_corner_nodes(&mut h, &poly, &poly, &CornerParams { enabled: false, ..CornerParams::default() });
+        add_corner_nodes(&mut h, &poly, &poly, &MultiPolygon(vec![]), &CornerParams { enabled: false, ..CornerParams::default() });
         assert_eq!(h.nodes.len(), 3);
     }
 

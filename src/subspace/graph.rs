@@ -274,6 +274,10 @@ pub fn navigation_graph(
         flights.entry(e.stair_space).or_default().push((node, e.at, e.top));
     }
 
+    // The stairs' and ramps' footprints: no corner node of a floor space stands in one.
+    let flight_footprints = geo::MultiPolygon(
+        spaces.iter().filter(|s| matches!(s.kind, SpaceKind::Stair | SpaceKind::Slope)).flat_map(|s| s.polygon.0.iter().cloned()).collect(),
+    );
     let mut next = SUB_BASE;
     for s in spaces {
         let ps = portals.get(&s.id).cloned().unwrap_or_default();
@@ -315,7 +319,7 @@ pub fn navigation_graph(
         }
         let extra = shortcuts(&g, &sight, p);
         g.edges.extend(extra);
-        super::corners::add_corner_nodes(&mut g, &s.polygon, &sight, &p.corner);
+        super::corners::add_corner_nodes(&mut g, &s.polygon, &sight, &flight_footprints, &p.corner);
         let mut ids = Vec::with_capacity(g.nodes.len());
         // The portal's own position where its graph starts at an approach point.
         let mut lead: HashMap<i32, [f64; 3]> = HashMap::new();

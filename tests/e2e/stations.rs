@@ -45,7 +45,7 @@ fn apartment16_from_its_folder_of_stations() {
     assert!(log.contains("16 stations") || log.matches("scan").count() >= 16, "{log}");
     let s = score(&db, &root().join("tests/fixtures/apartment16/truth.json"), "apt");
     // measured: doors 5 of 5 (no false one), every room its own space with
-    // its doors joined, IoU 0.862 (rooms 0.779-0.901), no edge through a wall
+    // its doors joined, IoU 0.868 (rooms 0.758-0.904), no edge through a wall
     assert_eq!(s["door_precision"], 1.0, "{s:?}");
     assert_eq!(s["door_recall"], 1.0, "{s:?}");
     assert_eq!(s["space_recall"], 1.0, "{s:?}");
