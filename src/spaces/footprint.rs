@@ -13,7 +13,8 @@
 //! voxels from `wall_low` to `wall_high` above the floor occupied: a wall or a
 //! full-height cabinet, which stop the growth), for at most `fill_distance`.
 //! A *raised* column (its lowest point a top `raised_low`–`raised_high` above
-//! the floor, no floor seen under it: a window sill, a cabinet's top) is not
+//! the floor, no floor seen under it, two of its neighbours alike: a window
+//! sill, a cabinet's top) is not
 //! taken by the growth: whether it stands in the room or in a window bay
 //! beyond the wall line, its column does not say.
 //! Barrier columns (door frames, cut leaks), wall-sheet columns (a wall seen
@@ -89,10 +90,18 @@ pub struct FillRule {
     pub snap_steps: u32,
     /// Most unseen columns in a row a ray of [`snap_to_walls`] crosses.
     pub snap_gap: u32,
-    /// Largest share of unseen columns among those a ray of [`snap_to_walls`] takes.
+    /// Largest share of empty columns among those a ray of [`snap_to_walls`] takes.
     pub snap_unseen_share: f64,
     /// Passes of [`snap_to_walls`] (each casts from what the last one added).
     pub snap_passes: u32,
+}
+
+impl FillRule {
+    /// The layers of the inside test over a floor at layer `kf`: from just under the
+    /// floor up to `inside_high`.
+    fn inside_layers(&self, kf: i32) -> std::ops::RangeInclusive<i32> {
+        kf - 2..=kf + self.inside_high
+    }
 }
 
 /// The grown footprint of every space that is not `keep`: space id → its
@@ -310,7 +319,7 @@ fn snap_pass(
         None => match column_kind(scene.occupied, c, kf, rule) {
             Kind::Free | Kind::Raised => Column::Free,
             Kind::Wall => Column::Wall,
-            Kind::Outside => Column::Unseen { empty: !(kf - 2..=kf + rule.inside_high).any(|k| scene.moving.contains(&(c.0, c.1, k))) },
+            Kind::Outside => Column::Unseen { empty: !rule.inside_layers(kf).any(|k| scene.moving.contains(&(c.0, c.1, k))) },
         },
     };
     let mut add: Vec<(i32, i32)> = Vec::new();
@@ -343,8 +352,8 @@ fn cast(
     column: impl Fn((i32, i32)) -> Column,
 ) -> Vec<(i32, i32)> {
     let (steps, gap) = (rule.snap_steps, rule.snap_gap);
-    let mostly_seen = |crossed: Vec<(i32, i32)>, unseen: usize| {
-        if (unseen as f64) > rule.snap_unseen_share * crossed.len() as f64 { Vec::new() } else { crossed }
+    let mostly_seen = |crossed: Vec<(i32, i32)>, empty: usize| {
+        if (empty as f64) > rule.snap_unseen_share * crossed.len() as f64 { Vec::new() } else { crossed }
     };
     let mut crossed: Vec<(i32, i32)> = Vec::new();
     // Unseen columns in a row; empty ones in a row and in all.
@@ -451,7 +460,8 @@ enum Kind {
     /// Inside, and at least `wall_fill` of `wall_low..=wall_high` occupied.
     Wall,
     /// Inside and not a wall, its lowest point a top `raised_low..=raised_high`
-    /// above the floor with nothing seen under it: a sill or a cabinet's top.
+    /// above the floor with nothing seen under it, and part of a surface of such
+    /// columns ([`column_kind`]): a sill or a cabinet's top.
     Raised,
     /// Nothing seen from just under the floor up to `inside_high`.
     Outside,
@@ -478,15 +488,21 @@ fn column_kind(occupied: &HashSet<VoxelKey>, (i, j): (i32, i32), kf: i32, rule: 
     match lone_kind(occupied, (i, j), kf, rule) {
         Kind::Raised => {
             let around = [(1, 0), (-1, 0), (0, 1), (0, -1)].iter().filter(|(di, dj)| lone_kind(occupied, (i + di, j + dj), kf, rule) == Kind::Raised).count();
-            if around >= 2 { Kind::Raised } else { Kind::Free }
+            if around >= RAISED_SURFACE_NEIGHBOURS { Kind::Raised } else { Kind::Free }
         }
         other => other,
     }
 }
 
+/// Raised 4-neighbours that make a raised column part of a surface ([`column_kind`]):
+/// two, so that a row of columns (a sill's edge, a cabinet's side) is a surface and
+/// a lone column on a diagonal staircase of columns, whose raised neighbours touch
+/// it at its corners only, is not.
+const RAISED_SURFACE_NEIGHBOURS: usize = 2;
+
 /// The [`Kind`] of column `(i, j)` by itself (its neighbours not looked at).
 fn lone_kind(occupied: &HashSet<VoxelKey>, (i, j): (i32, i32), kf: i32, rule: &FillRule) -> Kind {
-    let Some(lowest) = (kf - 2..=kf + rule.inside_high).find(|&k| occupied.contains(&(i, j, k))) else {
+    let Some(lowest) = rule.inside_layers(kf).find(|&k| occupied.contains(&(i, j, k))) else {
         return Kind::Outside;
     };
     let layers = (rule.wall_high - rule.wall_low + 1).max(1);

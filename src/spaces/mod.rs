@@ -484,7 +484,8 @@ impl Default for WallTestParams {
 
 /// Raised columns ([`footprint`], `[spaces.raised]`): a column whose lowest
 /// point seen is a top between `low` and `high` above the floor, with no floor
-/// seen under it, is a window sill or a cabinet's top. The scanner saw its top
+/// seen under it and two of its four neighbours alike, is a window sill or a
+/// cabinet's top. The scanner saw its top
 /// and not the floor, so whether it stands in the room or in a window bay
 /// beyond the wall line is not known from the column: the growth does not take
 /// it, and a ray to a wall does (under a cabinet against a wall), and no ray
