@@ -26,7 +26,9 @@ struct Cluster {
 impl Cluster {
     /// Whether clusters (and mounts) can be made here; [`skip`] if not.
     fn possible(tag: &str) -> bool {
-        let have = Command::new("pg_lsclusters").output().is_ok_and(|o| o.status.success());
+        // Whether pg_createcluster is installed (it runs at all): not pg_lsclusters' exit
+        // status, which fails while the test beside this one drops its cluster.
+        let have = Command::new("pg_createcluster").arg("--help").output().is_ok();
         let root = Command::new("id").arg("-u").output().is_ok_and(|o| String::from_utf8_lossy(&o.stdout).trim() == "0");
         if !have || !root {
             skip(tag, "needs pg_createcluster (postgresql-common) run as root");
